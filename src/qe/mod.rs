@@ -1,12 +1,95 @@
 //! Decision procedures and quantifier elimination.
 //!
-//! This release has the exact one-variable decision ([`onevar`]): for a quantifier-free formula
-//! in one variable `t`, decide "for all t in I" and "exists t in I" and return the witness or
-//! counterexample as an exact real (rational or algebraic). It also decides every *closed*
-//! formula in one variable ([`decide_closed`]). Virtual substitution and CAD for formulas with
-//! several variables are later issues; such formulas get an explicit
-//! [`Error::Unsupported`](crate::Error::Unsupported) naming why.
+//! * [`onevar`]: the exact one-variable decision (a 1-D CAD with exact samples). It decides every
+//!   *closed* formula in one variable ([`decide_closed`]) and "for all / exists t in I".
+//! * Quantifier elimination ([`eliminate`], issue 5): normal forms, simplification, linear
+//!   equations solved first, and Weispfenning's virtual substitution for variables of degree at
+//!   most 2, with answers (witness terms) and generic QE.
+//!
+//! # Shared types (the contract between the QE modules)
+//! A virtual-substitution test value is a [`RootTerm`] `(a + b*sqrt(c)) / d` with polynomial
+//! `a, b, c, d` in the remaining variables, possibly shifted by an infinitesimal, or `-infinity`
+//! ([`TestValue`]). An [`Answer`] says: under `guard`, the eliminated variables take these values
+//! (innermost-eliminated last, so each value may mention the variables listed before it).
 
 pub mod onevar;
 
 pub use onevar::{decide_closed, decide_interval, ClosedDecision, Decision, Quantifier};
+
+use crate::algebraic::Real;
+use crate::logic::Formula;
+use crate::poly::{MPoly, Var};
+
+/// Which elimination method [`eliminate`] may use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// Choose: the one-variable decision, linear equations, virtual substitution; the rest is
+    /// reported as needing CAD until CAD lands.
+    #[default]
+    Auto,
+    /// Virtual substitution only (after equation solving and simplification).
+    Vs,
+}
+
+/// Options for [`eliminate`].
+#[derive(Debug, Clone, Default)]
+pub struct QeOptions {
+    pub method: Method,
+    /// Produce [`Answer`]s for the outermost existential block.
+    pub answers: bool,
+    /// Generic QE (REDLOG's `rlgqe`): assume non-degeneracy conditions `p <> 0` on the free
+    /// variables instead of splitting cases, and report them in [`QeOutput::assumptions`].
+    pub generic: bool,
+}
+
+/// The term `(a + b*sqrt(c)) / d`. `b = 0` (and then `c = 0`) for a rational-function term.
+/// `d` is non-zero and `c >= 0` wherever the term is used (its answer's guard implies it).
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct RootTerm {
+    pub a: MPoly,
+    pub b: MPoly,
+    pub c: MPoly,
+    pub d: MPoly,
+}
+
+/// A virtual-substitution test value.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub enum TestValue {
+    /// Exactly the term.
+    Term(RootTerm),
+    /// The term plus a positive infinitesimal.
+    PlusEpsilon(RootTerm),
+    /// The term minus a positive infinitesimal.
+    MinusEpsilon(RootTerm),
+    /// Smaller than every real.
+    MinusInfinity,
+    /// Larger than every real.
+    PlusInfinity,
+}
+
+/// One disjunct of an existential elimination with its witness values.
+#[derive(Debug, Clone)]
+pub struct Answer {
+    /// A quantifier-free condition on the free variables under which `values` are witnesses.
+    pub guard: Formula,
+    /// Eliminated variables and their values, outermost first; a value may mention the free
+    /// variables and the variables listed before it.
+    pub values: Vec<(Var, TestValue)>,
+}
+
+/// The result of [`eliminate`].
+#[derive(Debug, Clone)]
+pub struct QeOutput {
+    /// A simplified quantifier-free formula in the free variables equivalent to the input
+    /// (under [`QeOutput::assumptions`] in generic mode).
+    pub result: Formula,
+    /// Answers for the outermost existential block (empty unless requested).
+    pub answers: Vec<Answer>,
+    /// Generic mode: the conditions assumed (each an atom `p <> 0` in the free variables).
+    pub assumptions: Vec<Formula>,
+    /// For a closed formula that is true and starts with `ex`: an exact witness point for the
+    /// outermost block, outermost variable first. For a closed false `all`: a counterexample.
+    pub point: Option<Vec<(Var, Real)>>,
+    /// The methods used, in words (for the user).
+    pub method: String,
+}
