@@ -12,6 +12,8 @@
 //! ([`TestValue`]). An [`Answer`] says: under `guard`, the eliminated variables take these values
 //! (innermost-eliminated last, so each value may mention the variables listed before it).
 
+pub mod lineq;
+pub mod normal;
 pub mod onevar;
 
 pub use onevar::{decide_closed, decide_interval, ClosedDecision, Decision, Quantifier};
