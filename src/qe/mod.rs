@@ -13,6 +13,7 @@
 //! (innermost-eliminated last, so each value may mention the variables listed before it).
 
 pub mod onevar;
+pub mod vs;
 
 pub use onevar::{decide_closed, decide_interval, ClosedDecision, Decision, Quantifier};
 
