@@ -2,6 +2,7 @@
 //!
 //! * [`onevar`]: the exact one-variable decision (a 1-D CAD with exact samples). It decides every
 //!   *closed* formula in one variable ([`decide_closed`]) and "for all / exists t in I".
+//! * [`simplify`]: normal-form atoms and smart simplification of formulas.
 //! * Quantifier elimination ([`eliminate`], issue 5): normal forms, simplification, linear
 //!   equations solved first, and Weispfenning's virtual substitution for variables of degree at
 //!   most 2, with answers (witness terms) and generic QE.
@@ -13,6 +14,7 @@
 //! (innermost-eliminated last, so each value may mention the variables listed before it).
 
 pub mod onevar;
+pub mod simplify;
 
 pub use onevar::{decide_closed, decide_interval, ClosedDecision, Decision, Quantifier};
 

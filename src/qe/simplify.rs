@@ -1,0 +1,746 @@
+//! Formula simplification: normal-form atoms and REDLOG-style "smart simplification".
+//!
+//! [`simplify`] returns a formula equivalent to its input over the reals, smaller or equal in
+//! practice, printed in a deterministic order so that QE answers print small and stable.
+//! Quantifiers are kept: a quantified subformula is simplified inside, never eliminated.
+//!
+//! # Atoms ([`normalize_atom`])
+//! `p rel 0` becomes `q rel' 0` with `q` the canonical associate of `p`
+//! ([`MPoly::canonical_associate`]: integer coefficients of gcd 1, first printed term positive),
+//! `rel'` flipped when the factor is negative. Constant atoms fold to `true` / `false`. Then
+//! *factor parity*: `p = k * O * E1^(2a1) * ... ` where the monomial content and (when cheap) the
+//! square-free decomposition give the odd part `O` (square-free) and the even-multiplicity factors
+//! `Ei`, and only the sign of `O` and the vanishing of the `Ei` matter:
+//! `x^2*y > 0` is `y > 0 and x <> 0`, `x^2 >= 0` is `true`, `(x - y)^2 = 0` is `x - y = 0`.
+//! The square-free decomposition runs under a small local budget; when that runs out only the
+//! monomial content is used (the steps spent are charged to the caller's budget either way).
+//!
+//! # Connectives
+//! `not` is pushed into atoms (and through quantifiers, which turns `ex` into `all`),
+//! `==>` becomes a disjunction, `<==>` is expanded only when both sides are small and
+//! quantifier-free. Nested conjunctions and disjunctions are flattened, constants folded,
+//! duplicates removed. Atoms over the same *key* are merged: the key of `q rel 0` is the
+//! canonical associate `N` of the non-constant part of `q`, so that `q rel 0` says `N` lies in a
+//! set of reals with one rational breakpoint (`2*x + 2*y - 3 < 0` is `x + y < 3/2`). The sets of a
+//! conjunction are intersected and those of a disjunction united, exactly (finite unions of
+//! points and open intervals with rational ends), which covers `p < 0 and p <= 0` (`p < 0`),
+//! `p <= 0 and p >= 0` (`p = 0`), `p < 0 or p > 0` (`p <> 0`), `p and -p`, scaled copies and
+//! constant offsets (`x > 1 and x > 3` is `x > 3`). The merged sets of a conjunction's atoms are
+//! *knowledge* when its other members are simplified (and the negated atoms of a disjunction for
+//! its other members): an atom implied by the knowledge becomes `true`, one contradicting it
+//! `false` (`x > 0 and (x < 0 or y > 0)` is `x > 0 and y > 0`), also inside quantifiers for
+//! polynomials free of the bound variables. Absorption removes
+//! `A or B` next to `A` in a conjunction, and a disjunction whose disjuncts include those of
+//! another member (duals likewise). Members are sorted by (kind, degree, printed text).
+//! Finally the whole pass repeats until nothing changes (at most [`MAX_ROUNDS`] rounds), so the
+//! result is a fixed point in practice: `simplify(simplify(f)) == simplify(f)`.
+//!
+//! Every step is an equivalence over the reals; no floating-point value takes part.
+
+use crate::arith::{Rat, Rel, Sign};
+use crate::budget::Budget;
+use crate::error::Result;
+use crate::logic::{Atom, Formula};
+use crate::poly::{MPoly, Monomial, Var};
+use std::cmp::Ordering;
+use std::collections::{BTreeMap, HashMap};
+
+const STAGE: &str = "simplification";
+
+/// The most rounds of the whole pass [`simplify`] runs before returning.
+pub const MAX_ROUNDS: usize = 8;
+
+/// Steps the square-free decomposition of one atom may take before only its monomial content is
+/// used.
+const SQFREE_STEPS: u64 = 200_000;
+
+/// Simplify a formula (see the module documentation). Quantified subformulas are simplified
+/// inside, not eliminated.
+///
+/// Given any formula; returns an equivalent one, a fixed point of the pass in practice.
+///
+/// ```
+/// use qeplan::{logic::parse_formula, qe::simplify::simplify, Budget};
+/// let b = Budget::default();
+/// let f = parse_formula("x^2*y > 0 and 2*y >= 0 and not (x < 0 or x > 0)", &b).unwrap();
+/// assert_eq!(simplify(&f, &b).unwrap().to_string(), "false");
+/// ```
+///
+/// # Errors
+/// [`crate::Error::Budget`] (stage "simplification", or a polynomial stage) if the budget runs
+/// out.
+pub fn simplify(f: &Formula, budget: &Budget) -> Result<Formula> {
+    let mut s = Simp { budget, cache: HashMap::new() };
+    let mut cur = s.simp(f, false, &Know::new())?;
+    for _ in 1..MAX_ROUNDS {
+        let next = s.simp(&cur, false, &Know::new())?;
+        if next == cur {
+            break;
+        }
+        cur = next;
+    }
+    Ok(cur)
+}
+
+/// One atom in normal form: `true`, `false`, an atom `q rel 0` with `q` primitive, integer,
+/// sign-normalised (see [`MPoly::canonical_associate`]), or a small conjunction / disjunction of
+/// such atoms from factor parity (`x^2*y > 0` is `y > 0 and x <> 0`).
+///
+/// # Errors
+/// [`crate::Error::Budget`] if the budget runs out.
+pub fn normalize_atom(a: &Atom, budget: &Budget) -> Result<Formula> {
+    budget.spend(STAGE, a.poly.len() as u64 + 1)?;
+    let p = &a.poly;
+    if let Some(c) = p.as_constant() {
+        return Ok(constant(a.rel.holds(c.sign())));
+    }
+    // Monomial content: the least exponent of every variable over all terms.
+    let mut content: BTreeMap<Var, u32> = BTreeMap::new();
+    let mut first = true;
+    for (m, _) in p.terms() {
+        if first {
+            content = m.pairs().iter().copied().collect();
+            first = false;
+        } else {
+            content.retain(|v, e| {
+                let d = m.degree_in(*v);
+                *e = (*e).min(d);
+                d > 0
+            });
+        }
+    }
+    let q = if content.is_empty() {
+        p.canonical_associate()
+    } else {
+        MPoly::from_terms(p.terms().map(|(m, c)| {
+            let pairs: Vec<(Var, u32)> =
+                m.pairs().iter().map(|&(v, e)| (v, e - content.get(&v).copied().unwrap_or(0))).collect();
+            (c.clone(), Monomial::from_pairs(&pairs))
+        }))
+        .canonical_associate()
+    };
+    // Square-free decomposition of the rest, under a local budget.
+    let mut factors: Vec<(MPoly, u32)> = Vec::new();
+    if q.as_constant().is_none() {
+        let local = Budget::new(SQFREE_STEPS.min(budget.remaining()));
+        let dec = if q.total_degree() >= 2 && q.len() >= 2 && q.len() <= 64 && q.total_degree() <= 16 {
+            sqfree_decomposition(&q, &local)
+        } else {
+            None
+        };
+        budget.spend(STAGE, local.spent())?;
+        factors = dec.unwrap_or_else(|| vec![(q.clone(), 1)]);
+    }
+    for (&v, &e) in &content {
+        factors.push((MPoly::var(v), e));
+    }
+    // Odd part O (a product of distinct factors) and the even-multiplicity factors.
+    let mut odd = MPoly::one();
+    let mut even: Vec<MPoly> = Vec::new();
+    for (f, m) in &factors {
+        if m % 2 == 1 {
+            odd = odd.mul_budgeted(f, budget)?;
+        } else {
+            even.push(f.clone());
+        }
+    }
+    let odd_raw = odd;
+    let odd = odd_raw.canonical_associate();
+    // p = k * odd * (squares): the sign of k is the sign of the lex-leading coefficients' ratio
+    // (lex is a monomial order, so leading terms multiply, and squares lead positively).
+    let flip = lex_lc_sign(p) != lex_lc_sign(&odd);
+    let rel = if flip { a.rel.flip() } else { a.rel };
+    let ne = |e: &MPoly| Formula::atom(e.clone(), Rel::Ne);
+    let eq = |e: &MPoly| Formula::atom(e.clone(), Rel::Eq);
+    let odd_const = odd.as_constant().is_some(); // then odd = 1 > 0
+    let odd_atom = |r: Rel| if odd_const { constant(r.holds(Sign::Positive)) } else { Formula::atom(odd.clone(), r) };
+    let out = match rel {
+        Rel::Eq => Formula::or(std::iter::once(odd_atom(Rel::Eq)).chain(even.iter().map(eq)).collect()),
+        Rel::Ne => Formula::and(std::iter::once(odd_atom(Rel::Ne)).chain(even.iter().map(ne)).collect()),
+        Rel::Lt | Rel::Gt => Formula::and(std::iter::once(odd_atom(rel)).chain(even.iter().map(ne)).collect()),
+        Rel::Le | Rel::Ge => Formula::or(std::iter::once(odd_atom(rel)).chain(even.iter().map(eq)).collect()),
+    };
+    Ok(out)
+}
+
+fn constant(b: bool) -> Formula {
+    if b {
+        Formula::True
+    } else {
+        Formula::False
+    }
+}
+
+/// The sign of the leading coefficient in the lexicographic order with variables compared by
+/// their index (a monomial order; the sign is independent of which variable order is used
+/// as long as one fixed order is, which is all the callers need within one process).
+fn lex_lc_sign(p: &MPoly) -> Sign {
+    let mut best: Option<(&Monomial, &Rat)> = None;
+    for (m, c) in p.terms() {
+        if best.map_or(true, |(bm, _)| lex_cmp(m, bm) == Ordering::Greater) {
+            best = Some((m, c));
+        }
+    }
+    best.map_or(Sign::Zero, |(_, c)| c.sign())
+}
+
+/// Lexicographic comparison of exponent vectors, the smallest-index variable most significant.
+fn lex_cmp(a: &Monomial, b: &Monomial) -> Ordering {
+    let (a, b) = (a.pairs(), b.pairs());
+    let (mut i, mut j) = (0, 0);
+    loop {
+        match (a.get(i), b.get(j)) {
+            (None, None) => return Ordering::Equal,
+            (Some(_), None) => return Ordering::Greater,
+            (None, Some(_)) => return Ordering::Less,
+            (Some(&(va, ea)), Some(&(vb, eb))) => {
+                if va == vb {
+                    if ea != eb {
+                        return ea.cmp(&eb);
+                    }
+                    i += 1;
+                    j += 1;
+                } else if va < vb {
+                    return Ordering::Greater; // a has va, b has exponent 0 there
+                } else {
+                    return Ordering::Less;
+                }
+            }
+        }
+    }
+}
+
+/// The square-free decomposition `q = k * prod f_j^j` (distinct `j`, each `f_j` square-free,
+/// canonical, non-constant) by repeated square-free parts; `None` if the budget runs out.
+fn sqfree_decomposition(q: &MPoly, budget: &Budget) -> Option<Vec<(MPoly, u32)>> {
+    let mut s_prev = q.square_free_part_budgeted(budget).ok()?; // prod_{i>=1} f_i
+    if &s_prev == q {
+        return Some(vec![(q.clone(), 1)]);
+    }
+    let mut r = q.exact_div(&s_prev)?; // prod f_i^(i-1)
+    let mut out = Vec::new();
+    let mut j = 1u32;
+    loop {
+        budget.spend(STAGE, r.len() as u64 + 1).ok()?;
+        if r.as_constant().is_some() {
+            out.push((s_prev, j));
+            return Some(out);
+        }
+        let s_next = r.square_free_part_budgeted(budget).ok()?; // prod_{i>j} f_i
+        let f = s_prev.exact_div(&s_next)?;
+        if f.as_constant().is_none() {
+            out.push((f.canonical_associate(), j));
+        }
+        r = r.exact_div(&s_next)?;
+        s_prev = s_next;
+        j += 1;
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Sets of reals with finitely many rational breakpoints.
+
+/// A subset of the reals that is a finite union of points and open intervals with rational
+/// ends: breakpoints `pts` (strictly increasing) and membership of the `2 k + 1` regions
+/// `(-inf, t1), {t1}, (t1, t2), ..., {tk}, (tk, inf)`. Normalised: no breakpoint whose point
+/// and both neighbouring intervals agree.
+#[derive(Clone, PartialEq, Eq, Debug)]
+struct RSet {
+    pts: Vec<Rat>,
+    ins: Vec<bool>,
+}
+
+impl RSet {
+    fn full() -> RSet {
+        RSet { pts: Vec::new(), ins: vec![true] }
+    }
+    /// `{ N : N - t rel 0 }`.
+    fn from_rel(t: Rat, rel: Rel) -> RSet {
+        let ins = vec![rel.holds(Sign::Negative), rel.holds(Sign::Zero), rel.holds(Sign::Positive)];
+        RSet { pts: vec![t], ins }.normalized()
+    }
+    fn is_empty(&self) -> bool {
+        self.ins.iter().all(|b| !b)
+    }
+    fn is_full(&self) -> bool {
+        self.ins.iter().all(|&b| b)
+    }
+    /// Membership of the regions of the breakpoints `pts` (a superset of `self.pts`).
+    fn refine(&self, pts: &[Rat]) -> Vec<bool> {
+        let mut out = Vec::with_capacity(2 * pts.len() + 1);
+        let mut j = 0; // number of self.pts strictly below the current position
+        for p in pts {
+            // The open interval before p: inside self's region 2j.
+            out.push(self.ins[2 * j]);
+            if j < self.pts.len() && &self.pts[j] == p {
+                out.push(self.ins[2 * j + 1]);
+                j += 1;
+            } else {
+                out.push(self.ins[2 * j]);
+            }
+        }
+        out.push(self.ins[2 * j]);
+        out
+    }
+    fn combine(&self, o: &RSet, op: impl Fn(bool, bool) -> bool) -> RSet {
+        let mut pts: Vec<Rat> = self.pts.iter().chain(o.pts.iter()).cloned().collect();
+        pts.sort();
+        pts.dedup();
+        let (a, b) = (self.refine(&pts), o.refine(&pts));
+        let ins = a.iter().zip(&b).map(|(&x, &y)| op(x, y)).collect();
+        RSet { pts, ins }.normalized()
+    }
+    fn meet(&self, o: &RSet) -> RSet {
+        self.combine(o, |x, y| x && y)
+    }
+    fn join(&self, o: &RSet) -> RSet {
+        self.combine(o, |x, y| x || y)
+    }
+    fn complement(&self) -> RSet {
+        RSet { pts: self.pts.clone(), ins: self.ins.iter().map(|b| !b).collect() }
+    }
+    fn subset_of(&self, o: &RSet) -> bool {
+        self.combine(o, |x, y| !x || y).is_full()
+    }
+    fn normalized(mut self) -> RSet {
+        let mut i = 0;
+        while i < self.pts.len() {
+            let (l, p, r) = (self.ins[2 * i], self.ins[2 * i + 1], self.ins[2 * i + 2]);
+            if l == p && p == r {
+                self.pts.remove(i);
+                self.ins.drain(2 * i + 1..2 * i + 3);
+            } else {
+                i += 1;
+            }
+        }
+        self
+    }
+    /// Maximal runs of regions with membership `want`, as `(first, last)` region indices.
+    fn runs(&self, want: bool) -> Vec<(usize, usize)> {
+        let mut out = Vec::new();
+        let mut start = None;
+        for (i, &b) in self.ins.iter().enumerate() {
+            match (b == want, start) {
+                (true, None) => start = Some(i),
+                (false, Some(s)) => {
+                    out.push((s, i - 1));
+                    start = None;
+                }
+                _ => {}
+            }
+        }
+        if let Some(s) = start {
+            out.push((s, self.ins.len() - 1));
+        }
+        out
+    }
+}
+
+/// The formula `n in set`, as a conjunction (`conj`: the complement's components excluded one
+/// by one) or a disjunction (the set's components).
+fn set_formula(n: &MPoly, set: &RSet, conj: bool) -> Formula {
+    let atom = |t: &Rat, rel: Rel| {
+        let q = (n - &MPoly::constant(t.clone())).canonical_associate();
+        Formula::atom(q, rel)
+    };
+    // Region index -> (breakpoint, whether the region is that point).
+    let lower = |i: usize| -> Option<(Rat, bool)> {
+        if i == 0 {
+            None
+        } else if i % 2 == 1 {
+            Some((set.pts[(i - 1) / 2].clone(), true))
+        } else {
+            Some((set.pts[i / 2 - 1].clone(), false))
+        }
+    };
+    let last = set.ins.len() - 1;
+    let upper = |j: usize| -> Option<(Rat, bool)> {
+        if j == last {
+            None
+        } else if j % 2 == 1 {
+            Some((set.pts[(j - 1) / 2].clone(), true))
+        } else {
+            Some((set.pts[j / 2].clone(), false))
+        }
+    };
+    if conj {
+        let mut parts = Vec::new();
+        for (i, j) in set.runs(false) {
+            // not (n in component i..=j)
+            if i == j && i % 2 == 1 {
+                parts.push(atom(&set.pts[(i - 1) / 2], Rel::Ne));
+                continue;
+            }
+            let lo = lower(i).map(|(t, closed)| atom(&t, if closed { Rel::Lt } else { Rel::Le }));
+            let hi = upper(j).map(|(t, closed)| atom(&t, if closed { Rel::Gt } else { Rel::Ge }));
+            parts.push(Formula::or(lo.into_iter().chain(hi).collect()));
+        }
+        Formula::and(parts)
+    } else {
+        let mut parts = Vec::new();
+        for (i, j) in set.runs(true) {
+            if i == j && i % 2 == 1 {
+                parts.push(atom(&set.pts[(i - 1) / 2], Rel::Eq));
+                continue;
+            }
+            let lo = lower(i).map(|(t, closed)| atom(&t, if closed { Rel::Ge } else { Rel::Gt }));
+            let hi = upper(j).map(|(t, closed)| atom(&t, if closed { Rel::Le } else { Rel::Lt }));
+            parts.push(Formula::and(lo.into_iter().chain(hi).collect()));
+        }
+        Formula::or(parts)
+    }
+}
+
+/// The key and set of a normalised atom `q rel 0`: `N` the canonical associate of `q`'s
+/// non-constant part and the set of values of `N` where the atom holds.
+fn key_of(a: &Atom) -> Option<(MPoly, RSet)> {
+    let q = &a.poly;
+    let c = q.constant_term();
+    let raw = q - &MPoly::constant(c.clone());
+    if raw.is_zero() {
+        return None;
+    }
+    let n = raw.canonical_associate();
+    let (m, rc) = raw.terms().next()?;
+    let nc = n.terms().find(|(mm, _)| *mm == m).map(|(_, c)| c.clone())?;
+    let mu = &nc / rc; // n = mu * raw
+    let t = -(&c * &mu);
+    // q rel 0  <=>  raw + c rel 0  <=>  n/mu + c rel 0  <=>  n - t rel' 0 (rel' = rel when mu > 0)
+    let rel = if mu.is_negative() { a.rel.flip() } else { a.rel };
+    Some((n, RSet::from_rel(t, rel)))
+}
+
+// ---------------------------------------------------------------------------------------------
+// The pass.
+
+/// What is known about keys: `N` lies in the set.
+type Know = HashMap<MPoly, RSet>;
+
+struct Simp<'b> {
+    budget: &'b Budget,
+    cache: HashMap<Atom, Formula>,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Op {
+    And,
+    Or,
+}
+
+impl Simp<'_> {
+    fn atom(&mut self, a: &Atom) -> Result<Formula> {
+        if let Some(f) = self.cache.get(a) {
+            self.budget.spend(STAGE, 1)?;
+            return Ok(f.clone());
+        }
+        let f = normalize_atom(a, self.budget)?;
+        self.cache.insert(a.clone(), f.clone());
+        Ok(f)
+    }
+
+    /// Simplify `f` (negated if `neg`) given the knowledge `know`.
+    fn simp(&mut self, f: &Formula, neg: bool, know: &Know) -> Result<Formula> {
+        self.budget.spend(STAGE, 1)?;
+        Ok(match f {
+            Formula::True => constant(!neg),
+            Formula::False => constant(neg),
+            Formula::Not(g) => self.simp(g, !neg, know)?,
+            Formula::Atom(a) => {
+                let a = if neg { a.negate() } else { a.clone() };
+                let g = self.atom(&a)?;
+                match g {
+                    Formula::Atom(_) => self.junction(Op::And, vec![(&g, false)], know)?,
+                    Formula::And(_) | Formula::Or(_) => self.junction_normalized(g, know)?,
+                    g => g,
+                }
+            }
+            Formula::And(v) | Formula::Or(v) => {
+                let is_and = matches!(f, Formula::And(_)) != neg;
+                let op = if is_and { Op::And } else { Op::Or };
+                self.junction(op, v.iter().map(|c| (c, neg)).collect(), know)?
+            }
+            Formula::Implies(a, b) => {
+                if neg {
+                    self.junction(Op::And, vec![(a, false), (b, true)], know)?
+                } else {
+                    self.junction(Op::Or, vec![(a, true), (b, false)], know)?
+                }
+            }
+            Formula::Equiv(a, b) => {
+                let a1 = self.simp(a, false, know)?;
+                let b1 = self.simp(b, neg, know)?; // not (a <==> b) is a <==> not b
+                match (&a1, &b1) {
+                    (Formula::True, _) => b1,
+                    (Formula::False, _) => self.simp(&b1, true, know)?,
+                    (_, Formula::True) => a1,
+                    (_, Formula::False) => self.simp(&a1, true, know)?,
+                    _ if a1 == b1 => Formula::True,
+                    _ if small_qf(&a1) && small_qf(&b1) => {
+                        let x = Formula::And(vec![a1.clone(), b1.clone()]);
+                        let y = Formula::And(vec![Formula::Not(Box::new(a1)), Formula::Not(Box::new(b1))]);
+                        self.junction(Op::Or, vec![(&x, false), (&y, false)], know)?
+                    }
+                    _ => {
+                        let (mut l, mut r) = (a1, b1);
+                        if sort_key(&r) < sort_key(&l) {
+                            std::mem::swap(&mut l, &mut r);
+                        }
+                        Formula::Equiv(Box::new(l), Box::new(r))
+                    }
+                }
+            }
+            Formula::Exists(vs, body) | Formula::Forall(vs, body) => {
+                let exists = matches!(f, Formula::Exists(..)) != neg;
+                // Knowledge about polynomials free of the bound variables stays valid inside.
+                let inner: Know =
+                    know.iter().filter(|(n, _)| !vs.iter().any(|&v| n.contains_var(v))).map(|(n, s)| (n.clone(), s.clone())).collect();
+                let body = self.simp(body, neg, &inner)?;
+                let free = body.free_vars();
+                let vs: Vec<Var> = vs.iter().copied().filter(|v| free.contains(v)).collect();
+                if exists {
+                    Formula::exists(vs, body)
+                } else {
+                    Formula::forall(vs, body)
+                }
+            }
+        })
+    }
+
+    /// A conjunction or disjunction of normalised atoms (from [`normalize_atom`]) under `know`.
+    fn junction_normalized(&mut self, g: Formula, know: &Know) -> Result<Formula> {
+        let (op, v) = match g {
+            Formula::And(v) => (Op::And, v),
+            Formula::Or(v) => (Op::Or, v),
+            g => return Ok(g),
+        };
+        let refs: Vec<(&Formula, bool)> = v.iter().map(|c| (c, false)).collect();
+        self.junction(op, refs, know)
+    }
+
+    /// `op` over the children (each negated if its flag is set) under `know`.
+    fn junction(&mut self, op: Op, children: Vec<(&Formula, bool)>, know: &Know) -> Result<Formula> {
+        // Syntactic flattening: members of the same effective connective are spliced.
+        let mut flat: Vec<(&Formula, bool)> = Vec::new();
+        let mut stack: Vec<(&Formula, bool)> = children.into_iter().rev().collect();
+        while let Some((f, neg)) = stack.pop() {
+            self.budget.spend(STAGE, 1)?;
+            match f {
+                Formula::Not(g) => stack.push((g, !neg)),
+                Formula::And(v) | Formula::Or(v) if (matches!(f, Formula::And(_)) != neg) == (op == Op::And) => {
+                    stack.extend(v.iter().rev().map(|c| (c, neg)));
+                }
+                Formula::Implies(a, b) if (op == Op::And) == neg => {
+                    // a ==> b is (not a) or b; not (a ==> b) is a and not b.
+                    stack.push((b, neg));
+                    stack.push((a, !neg));
+                }
+                _ => flat.push((f, neg)),
+            }
+        }
+        let absorbing = constant(op == Op::Or);
+        // Groups of atoms by key (BTreeMap on the printed key for a deterministic order).
+        let mut groups: BTreeMap<String, (MPoly, RSet)> = BTreeMap::new();
+        let mut others: Vec<Formula> = Vec::new();
+        let mut rest: Vec<(&Formula, bool)> = Vec::new();
+        let mut pending: Vec<Formula> = Vec::new();
+        for (f, neg) in flat {
+            if let Formula::Atom(a) = f {
+                let a = if neg { a.negate() } else { a.clone() };
+                pending.push(self.atom(&a)?);
+            } else if matches!(f, Formula::True | Formula::False) {
+                pending.push(if neg { f.clone().not() } else { f.clone() });
+            } else {
+                rest.push((f, neg));
+            }
+        }
+        // Absorb the atoms; `add` returns false when the junction is decided.
+        let decided = |groups: &mut BTreeMap<String, (MPoly, RSet)>, others: &mut Vec<Formula>, g: Formula| -> bool {
+            let mut todo = vec![g];
+            while let Some(g) = todo.pop() {
+                match g {
+                    Formula::True | Formula::False => {
+                        if g == absorbing {
+                            return true;
+                        }
+                    }
+                    Formula::And(v) if op == Op::And => todo.extend(v),
+                    Formula::Or(v) if op == Op::Or => todo.extend(v),
+                    Formula::Atom(a) => match key_of(&a) {
+                        Some((n, s)) => {
+                            let k = n.to_string();
+                            match groups.get_mut(&k) {
+                                Some((_, old)) => *old = if op == Op::And { old.meet(&s) } else { old.join(&s) },
+                                None => {
+                                    groups.insert(k, (n, s));
+                                }
+                            }
+                        }
+                        None => others.push(Formula::Atom(a)),
+                    },
+                    g => others.push(g),
+                }
+            }
+            false
+        };
+        for g in pending {
+            if decided(&mut groups, &mut others, g) {
+                return Ok(absorbing);
+            }
+        }
+        // Knowledge for the other members.
+        let mut inner = know.clone();
+        for (n, s) in groups.values() {
+            let s = if op == Op::And { s.clone() } else { s.complement() };
+            let e = inner.entry(n.clone()).or_insert_with(RSet::full);
+            *e = e.meet(&s);
+        }
+        for (f, neg) in rest {
+            let g = self.simp(f, neg, &inner)?;
+            if decided(&mut groups, &mut others, g) {
+                return Ok(absorbing);
+            }
+        }
+        // Atom groups against the outer knowledge, then back to formulas.
+        let mut members: Vec<Formula> = Vec::new();
+        for (n, s) in groups.values() {
+            self.budget.spend(STAGE, s.pts.len() as u64 + 1)?;
+            let s = match know.get(n) {
+                Some(k) => {
+                    if op == Op::And {
+                        if s.meet(k).is_empty() {
+                            return Ok(absorbing);
+                        }
+                        if k.subset_of(s) {
+                            continue;
+                        }
+                    } else {
+                        if k.subset_of(s) {
+                            return Ok(absorbing);
+                        }
+                        if s.meet(k).is_empty() {
+                            continue;
+                        }
+                    }
+                    s
+                }
+                None => s,
+            };
+            if (op == Op::And && s.is_empty()) || (op == Op::Or && s.is_full()) {
+                return Ok(absorbing);
+            }
+            if (op == Op::And && s.is_full()) || (op == Op::Or && s.is_empty()) {
+                continue;
+            }
+            // The shorter of the two descriptions, the connective's own on a tie.
+            let own = set_formula(n, s, op == Op::And);
+            let dual = set_formula(n, s, op != Op::And);
+            let g = if dual.atoms().len() < own.atoms().len() { dual } else { own };
+            match g {
+                Formula::And(v) if op == Op::And => members.extend(v),
+                Formula::Or(v) if op == Op::Or => members.extend(v),
+                g => members.push(g),
+            }
+        }
+        members.extend(others);
+        // Sort, remove duplicates, absorb.
+        let mut keyed: Vec<(SortKey, Formula)> = members.into_iter().map(|f| (sort_key(&f), f)).collect();
+        keyed.sort_by(|a, b| a.0.cmp(&b.0));
+        keyed.dedup_by(|a, b| a.1 == b.1);
+        self.budget.spend(STAGE, (keyed.len() * keyed.len()) as u64)?;
+        let dual_members = |f: &Formula| -> Option<Vec<Formula>> {
+            match (op, f) {
+                (Op::And, Formula::Or(v)) | (Op::Or, Formula::And(v)) => Some(v.clone()),
+                _ => None,
+            }
+        };
+        let n = keyed.len();
+        let mut drop = vec![false; n];
+        for i in 0..n {
+            let Some(di) = dual_members(&keyed[i].1) else { continue };
+            for j in 0..n {
+                if i == j || drop[j] {
+                    continue;
+                }
+                let absorbed = match dual_members(&keyed[j].1) {
+                    // j's members are a proper subset of i's: i is implied (and) / implies (or).
+                    Some(dj) => dj.len() < di.len() && dj.iter().all(|x| di.contains(x)),
+                    None => di.contains(&keyed[j].1),
+                };
+                if absorbed {
+                    drop[i] = true;
+                    break;
+                }
+            }
+        }
+        let out: Vec<Formula> =
+            keyed.into_iter().zip(drop).filter(|(_, d)| !d).map(|((_, f), _)| f).collect();
+        Ok(match (op, out.len()) {
+            (Op::And, 0) => Formula::True,
+            (Op::Or, 0) => Formula::False,
+            (_, 1) => out.into_iter().next().expect("one member"),
+            (Op::And, _) => Formula::And(out),
+            (Op::Or, _) => Formula::Or(out),
+        })
+    }
+}
+
+/// Whether `f` is quantifier-free with few atoms (so expanding an equivalence is cheap).
+fn small_qf(f: &Formula) -> bool {
+    f.is_quantifier_free() && f.atoms().len() <= 4
+}
+
+type SortKey = (u8, u32, String);
+
+/// Members sort atoms first (by total degree, then text), then conjunctions and disjunctions,
+/// then quantified formulas.
+fn sort_key(f: &Formula) -> SortKey {
+    let (rank, deg) = match f {
+        Formula::True | Formula::False => (0, 0),
+        Formula::Atom(a) => (1, a.poly.total_degree()),
+        Formula::And(_) | Formula::Or(_) | Formula::Not(_) | Formula::Implies(..) | Formula::Equiv(..) => (2, 0),
+        Formula::Exists(..) | Formula::Forall(..) => (3, 0),
+    };
+    (rank, deg, f.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::logic::parse_formula;
+
+    fn s(src: &str) -> String {
+        let b = Budget::default();
+        simplify(&parse_formula(src, &b).unwrap(), &b).unwrap().to_string()
+    }
+
+    #[test]
+    fn sets() {
+        let a = RSet::from_rel(Rat::from_i64(1), Rel::Gt);
+        let b = RSet::from_rel(Rat::from_i64(3), Rel::Lt);
+        let m = a.meet(&b);
+        assert_eq!(m.pts.len(), 2);
+        assert_eq!(m.ins, vec![false, false, true, false, false]);
+        assert!(a.join(&b).is_full());
+        assert!(a.meet(&a.complement()).is_empty());
+        assert!(RSet::from_rel(Rat::from_i64(3), Rel::Gt).subset_of(&a));
+    }
+
+    #[test]
+    fn atoms() {
+        assert_eq!(s("x^2 >= 0"), "true");
+        assert_eq!(s("x^2*y > 0"), "x <> 0 and y > 0");
+        assert_eq!(s("(x - y)^2 = 0"), "x - y = 0");
+        assert_eq!(s("-2*x + 4 < 0"), "x - 2 > 0");
+        assert_eq!(s("3 < 2"), "false");
+    }
+
+    #[test]
+    fn merging() {
+        assert_eq!(s("p < 0 and p <= 0"), "p < 0");
+        assert_eq!(s("p <= 0 and p >= 0"), "p = 0");
+        assert_eq!(s("p < 0 and -p < 0"), "false");
+        assert_eq!(s("x + y < 0 or 2*x + 2*y > 0"), "x + y <> 0");
+        assert_eq!(s("x > 1 and x > 3"), "x - 3 > 0");
+        assert_eq!(s("x > 0 and (x < 0 or y > 0)"), "x > 0 and y > 0");
+    }
+}
