@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! qeplan roots [--json] [--digits N] [--budget STEPS] POLY|-
-//! qeplan qe    [--json] [--budget STEPS] [FORMULA|-]
+//! qeplan qe    [--method auto|vs] [--answer] [--generic] [--json] [--budget STEPS] [FORMULA|-]
 //! ```
 //! Exit status: 0 success, 2 bad input (one line `error: ...` on standard error), 3 when the
 //! work budget runs out (naming the stage), 70 for an internal error (a bug: please report it).
@@ -17,8 +17,10 @@ qeplan — exact motion-planning feasibility checker built on real quantifier el
 usage:
   qeplan roots [--json] [--digits N] [--budget STEPS] POLY|-
       all real roots of a univariate polynomial, exactly isolated
-  qeplan qe [--json] [--budget STEPS] [FORMULA|-]
-      decide a closed formula in one variable (read from standard input when - or absent)
+  qeplan qe [--method auto|vs] [--answer] [--generic] [--json] [--budget STEPS] [FORMULA|-]
+      eliminate quantifiers (decide a closed formula); --answer adds witness terms and an exact
+      witness point, --generic assumes non-degeneracy conditions (printed) instead of case splits;
+      read from standard input when - or absent
   qeplan plan [--budget STEPS] [FILE|-]
       plan a motion from a problem file (JSON); prints the plan as JSON (exit 0 whatever the verdict)
   qeplan verify [--budget STEPS] [FILE|-]
@@ -33,6 +35,10 @@ struct Opts {
     json: bool,
     digits: Option<u32>,
     budget: Option<u64>,
+    /// `qe` only: `--method`, `--answer`, `--generic`.
+    method: Option<String>,
+    answer: bool,
+    generic: bool,
     positional: Vec<String>,
 }
 
@@ -42,7 +48,11 @@ fn usage_error(msg: &str) -> ExitCode {
 }
 
 fn parse_opts(args: &[String], allow_digits: bool) -> Result<Opts, String> {
-    let mut o = Opts { json: false, digits: None, budget: None, positional: Vec::new() };
+    parse_opts_for(args, allow_digits, false)
+}
+
+fn parse_opts_for(args: &[String], allow_digits: bool, allow_qe: bool) -> Result<Opts, String> {
+    let mut o = Opts { json: false, digits: None, budget: None, method: None, answer: false, generic: false, positional: Vec::new() };
     let mut i = 0;
     while i < args.len() {
         let a = &args[i];
@@ -56,6 +66,9 @@ fn parse_opts(args: &[String], allow_digits: bool) -> Result<Opts, String> {
                 let v = value("--digits")?;
                 o.digits = Some(v.parse().map_err(|_| format!("--digits takes a natural number, not `{v}`"))?);
             }
+            "--method" if allow_qe => o.method = Some(value("--method")?),
+            "--answer" if allow_qe => o.answer = true,
+            "--generic" if allow_qe => o.generic = true,
             "--budget" => {
                 let v = value("--budget")?;
                 o.budget = Some(v.parse().map_err(|_| format!("--budget takes a natural number of steps, not `{v}`"))?);
@@ -136,7 +149,7 @@ fn cmd_roots(args: &[String]) -> ExitCode {
 }
 
 fn cmd_qe(args: &[String]) -> ExitCode {
-    let o = match parse_opts(args, false) {
+    let o = match parse_opts_for(args, false, true) {
         Ok(o) => o,
         Err(m) => return usage_error(&m),
     };
@@ -144,13 +157,30 @@ fn cmd_qe(args: &[String]) -> ExitCode {
         Ok(p) => p,
         Err(m) => return usage_error(&m),
     };
-    match api::qe(&QeRequest { formula, budget: o.budget }) {
+    let req = QeRequest { formula, budget: o.budget, method: o.method.clone(), answer: o.answer, generic: o.generic };
+    match api::qe(&req) {
         Ok(r) if o.json => {
             emit_json(&r);
             ExitCode::SUCCESS
         }
         Ok(r) => {
             println!("{}", r.result);
+            if o.answer {
+                for a in &r.answers {
+                    let vals: Vec<String> = a.values.iter().map(|v| format!("{} = {}", v.variable, v.value)).collect();
+                    println!("answer: if {}: {}", a.guard, vals.join(", "));
+                }
+                if let Some(pt) = &r.point {
+                    let vals: Vec<String> = pt
+                        .iter()
+                        .map(|p| if p.exact == p.approx { format!("{} = {}", p.variable, p.exact) } else { format!("{} = {} (approx {})", p.variable, p.exact, p.approx) })
+                        .collect();
+                    println!("point: {}", vals.join(", "));
+                }
+            }
+            for a in &r.assumptions {
+                println!("assuming: {a}");
+            }
             ExitCode::SUCCESS
         }
         Err(e) => fail(&e),

@@ -10,7 +10,7 @@ use crate::budget::Budget;
 use crate::error::Error;
 use crate::logic::parse_formula;
 use crate::poly::parse::parse_poly;
-use crate::qe::{decide_closed, Quantifier};
+
 use crate::roots;
 use serde::{Deserialize, Serialize};
 
@@ -56,27 +56,72 @@ pub struct RootInfo {
     pub approx: String,
 }
 
-/// `qe`: decide a closed formula (in this release: formulas in one variable).
+/// `qe`: quantifier elimination (a closed formula is decided).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct QeRequest {
     pub formula: String,
     #[serde(default)]
     pub budget: Option<u64>,
+    /// `"auto"` (default) or `"vs"` (linear equations and virtual substitution only).
+    #[serde(default)]
+    pub method: Option<String>,
+    /// Report answers (witness terms) for the outermost existential block.
+    #[serde(default)]
+    pub answer: bool,
+    /// Generic QE: assume non-degeneracy conditions on the free variables (reported in
+    /// `assumptions`) instead of splitting cases.
+    #[serde(default)]
+    pub generic: bool,
 }
 
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct QeReply {
-    /// The quantifier-free result: `"true"` or `"false"` for closed formulas.
+    /// The quantifier-free result in the qeplan grammar: `"true"` or `"false"` for closed
+    /// formulas.
     pub result: String,
     /// The truth value when the result is closed.
     pub truth: Option<bool>,
-    /// The outermost quantifier's witness (true `ex`) or counterexample (false `all`).
+    /// Closed formulas in one variable: the outermost quantifier's witness (true `ex`) or
+    /// counterexample (false `all`).
     pub witness: Option<Witness>,
-    /// Which method decided it.
+    /// With `answer`: per disjunct of the result, its guard and the values of the outermost
+    /// existential block's variables (outermost first; a value may mention the free variables
+    /// and the variables before it).
+    pub answers: Vec<AnswerReply>,
+    /// With `generic`: the conditions assumed (atoms `p <> 0` in the free variables).
+    pub assumptions: Vec<String>,
+    /// Closed formulas: an exact witness point for the outermost block (true `ex`), or a
+    /// counterexample (false `all`); `null` when none could be given (`method` says why).
+    pub point: Option<Vec<PointValue>>,
+    /// Which methods were used, in words.
     pub method: String,
     /// Budget steps spent.
     pub steps: u64,
+}
+
+/// One answer: under `guard`, the variables take these values.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct AnswerReply {
+    pub guard: String,
+    pub values: Vec<AnswerValue>,
+}
+
+/// A variable's value in an answer: a term `(a + b*sqrt(c))/d`, possibly shifted by an
+/// infinitesimal, or an infinity (printed as the root term's `Display` shows it).
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct AnswerValue {
+    pub variable: String,
+    pub value: String,
+}
+
+/// One coordinate of a witness point.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct PointValue {
+    pub variable: String,
+    /// A rational `"1/2"` or an algebraic number `root(x^2 - 2, (1, 3/2))`.
+    pub exact: String,
+    pub approx: String,
 }
 
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -214,35 +259,84 @@ pub fn roots(req: &RootsRequest) -> Result<RootsReply, ApiError> {
     })
 }
 
-/// Decide a closed formula.
+/// Eliminate the quantifiers of a formula (decide it, if closed).
+///
+/// Closed formulas in one variable use the exact one-variable decision and report its
+/// `witness` as before (inside [`crate::qe::eliminate`]); everything goes through [`crate::qe::eliminate`].
 ///
 /// # Errors
-/// `parse_error` with line/column; `unsupported` for formulas outside this release's fragment
-/// (free variables, two or more variables); `budget_exceeded` naming the stage.
+/// `parse_error` with line/column; `invalid_input` for an unknown `method` (field `method`);
+/// `unsupported` for formulas that need CAD (the variable and atom named); `budget_exceeded`
+/// naming the stage.
 pub fn qe(req: &QeRequest) -> Result<QeReply, ApiError> {
+    use crate::qe::{eliminate, Method, QeOptions};
+    let method = match req.method.as_deref().map(str::trim) {
+        None | Some("auto") => Method::Auto,
+        Some("vs") => Method::Vs,
+        Some(other) => {
+            return Err(ApiError::from_error(
+                &Error::invalid("method", format!("\"{other}\" is not a quantifier-elimination method"))
+                    .with_hint("use auto or vs"),
+                None,
+            ))
+        }
+    };
     let budget = budget_of(req.budget);
     let src = req.formula.as_str();
     let f = parse_formula(src, &budget).map_err(|e| ApiError::from_error(&e, Some(src)))?;
-    let d = decide_closed(&f, &budget).map_err(|e| ApiError::from_error(&e, Some(src)))?;
-    let witness = d.witness.map(|(v, q, p)| {
-        let (lo, hi) = p.enclosure();
-        Witness {
-            variable: v.name().to_string(),
-            kind: match q {
-                Quantifier::Exists => "witness",
-                Quantifier::Forall => "counterexample",
-            }
-            .to_string(),
-            exact: p.to_string(),
-            interval: [lo.to_string(), hi.to_string()],
-            approx: p.to_decimal(DEFAULT_DIGITS as usize),
+    let opts = QeOptions { method, answers: req.answer, generic: req.generic };
+    let one_variable = method == Method::Auto && f.is_closed() && f.all_vars().len() <= 1;
+    let out = eliminate(&f, &opts, &budget).map_err(|e| ApiError::from_error(&e, Some(src)))?;
+    let truth = match out.result {
+        crate::logic::Formula::True => Some(true),
+        crate::logic::Formula::False => Some(false),
+        _ => None,
+    };
+    // The one-variable decision's point is its witness (true `ex`) or counterexample (false
+    // `all`) for the outermost quantifier.
+    let witness = match (&out.point, truth) {
+        (Some(pt), Some(t)) if one_variable && pt.len() == 1 => {
+            let (v, p) = &pt[0];
+            let (lo, hi) = p.enclosure();
+            Some(Witness {
+                variable: v.name().to_string(),
+                kind: if t { "witness" } else { "counterexample" }.to_string(),
+                exact: p.to_string(),
+                interval: [lo.to_string(), hi.to_string()],
+                approx: p.to_decimal(DEFAULT_DIGITS as usize),
+            })
         }
+        _ => None,
+    };
+    let answers = out
+        .answers
+        .iter()
+        .map(|a| AnswerReply {
+            guard: a.guard.to_string(),
+            values: a
+                .values
+                .iter()
+                .map(|(v, t)| AnswerValue { variable: v.name().to_string(), value: t.to_string() })
+                .collect(),
+        })
+        .collect();
+    let point = out.point.as_ref().map(|pt| {
+        pt.iter()
+            .map(|(v, r)| PointValue {
+                variable: v.name().to_string(),
+                exact: r.to_string(),
+                approx: r.to_decimal(DEFAULT_DIGITS as usize),
+            })
+            .collect()
     });
     Ok(QeReply {
-        result: if d.truth { "true" } else { "false" }.to_string(),
-        truth: Some(d.truth),
+        result: out.result.to_string(),
+        truth,
         witness,
-        method: "one-variable decision (exact real root isolation and sign evaluation)".to_string(),
+        answers,
+        assumptions: out.assumptions.iter().map(|a| a.to_string()).collect(),
+        point,
+        method: out.method,
         steps: budget.spent(),
     })
 }

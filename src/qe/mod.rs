@@ -13,12 +13,14 @@
 //! ([`TestValue`]). An [`Answer`] says: under `guard`, the eliminated variables take these values
 //! (innermost-eliminated last, so each value may mention the variables listed before it).
 
+pub mod driver;
 pub mod lineq;
 pub mod normal;
 pub mod onevar;
 pub mod simplify;
 pub mod vs;
 
+pub use driver::eliminate;
 pub use onevar::{decide_closed, decide_interval, ClosedDecision, Decision, Quantifier};
 
 use crate::algebraic::Real;

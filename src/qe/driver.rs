@@ -1,0 +1,577 @@
+//! The quantifier-elimination driver: from a formula to an equivalent quantifier-free one, with
+//! answers and an exact witness point.
+//!
+//! # Method
+//! 1. A closed formula in at most one variable goes to the exact one-variable decision
+//!    ([`super::decide_closed`]) as before (method `auto` only).
+//! 2. [`super::normal::prenex`]: negation normal form, bound variables renamed apart, blocks of
+//!    equal quantifiers with the fewest alternations.
+//! 3. Equations first, across inner blocks: for an `ex` block, a top-level conjunct
+//!    `a*x + b = 0` of the matrix with constant `a`, in which no variable of an inner block
+//!    occurs, commutes with the inner quantifiers (`Q y: (E and R)` is `E and Q y: R` when `y`
+//!    is not in `E`), so `x := -b/a` is substituted before anything else (this is what removes
+//!    the coefficient variables of the paper's segment formula before its `all s`).
+//! 4. Blocks innermost first. `all X: phi` is `not ex X: not phi`. An `ex` block works on a list
+//!    of disjuncts, each with the variables still to eliminate: a disjunction is split (`ex`
+//!    distributes over `or`); a linear equation (lineq: constant pivot, else case split or
+//!    generic assumption) eliminates its variable; a disjunct closed in one remaining variable is
+//!    decided by the one-variable decision (method `auto`); otherwise the variable of least
+//!    degree (then fewest atoms) goes to virtual substitution, which needs degree at most 2.
+//!    Every intermediate formula is simplified ([`super::simplify::simplify`]).
+//! 5. Answers (outermost block, when it is `ex`): per final disjunct its guard and the values of
+//!    the block's variables, listed in reverse order of elimination, so each value mentions only
+//!    the free variables and the variables listed before it.
+//! 6. Witness point (closed formulas: a true `ex` block, or a false `all` block as a
+//!    counterexample): variables outermost first; for `y_i`, the formula
+//!    `ex y_(i+1) ... y_k: M` with the values already chosen substituted is eliminated to a
+//!    formula in `y_i` alone, and the one-variable decision picks a true cell, preferring a
+//!    rational sample; so infinitesimal and infinite test values never need resolving. An
+//!    irrational value is allowed only for the last variable (substituting algebraic numbers
+//!    into the later steps is not implemented: the point is then `None` and `method` says why).
+//!    The point is verified exactly against the block's matrix (rational evaluation, and exact
+//!    sign evaluation of univariate polynomials at the algebraic value).
+//!
+//! Degree above 2 in every remaining variable of a disjunct needs CAD, which is not in this
+//! release; the error names the variable and atom.
+
+use std::collections::{BTreeMap, BTreeSet};
+
+use crate::algebraic::Real;
+use crate::arith::{Interval, Rat, Rel, Sign};
+use crate::budget::Budget;
+use crate::error::{Error, Result};
+use crate::logic::{Atom, Formula};
+use crate::poly::{MPoly, UPoly, Var};
+
+use super::lineq::{self, Search};
+use super::normal::{nnf, prenex};
+use super::onevar::{decompose, eval_formula};
+use super::vs::{self, VsContext};
+use super::{decide_closed, Answer, Method, QeOptions, QeOutput, Quantifier, RootTerm, TestValue};
+
+/// Eliminate the quantifiers of `f`.
+///
+/// Given: any formula, options (method, answers, generic), a budget.
+/// Returns: a quantifier-free formula in the free variables of `f` equivalent to `f` (under the
+/// reported assumptions in generic mode), with answers and a witness point where requested and
+/// available (see the module header), and the methods used in words.
+///
+/// # Errors
+/// [`Error::Unsupported`] ("needs CAD") when a block cannot be finished by linear equations,
+/// virtual substitution (degree at most 2) or the one-variable decision;
+/// [`Error::Budget`] naming the stage.
+pub fn eliminate(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOutput> {
+    budget.spend("quantifier elimination", 1)?;
+    if f.is_quantifier_free() {
+        let result = simplify(f, budget)?;
+        return Ok(QeOutput {
+            result,
+            answers: Vec::new(),
+            assumptions: Vec::new(),
+            point: None,
+            method: "simplification (the formula has no quantifiers)".to_string(),
+        });
+    }
+    if opts.method == Method::Auto && f.is_closed() && f.all_vars().len() <= 1 {
+        return closed_one_variable(f, opts, budget);
+    }
+    let mut d = Driver { opts, params: f.free_vars(), assumptions: Vec::new(), used: BTreeMap::new(), notes: Vec::new(), budget };
+    let p = prenex(f);
+    let mut blocks = p.blocks;
+    let mut matrix = simplify(&p.matrix, budget)?;
+    let outer_vars: Vec<Var> = blocks.first().map(|b| b.1.clone()).unwrap_or_default();
+
+    // Step 3: equations first, outermost ex block first.
+    let mut presolved: Vec<(Var, RootTerm)> = Vec::new();
+    let mut presolved_eqs: Vec<Formula> = Vec::new();
+    for i in 0..blocks.len() {
+        if blocks[i].0 != Quantifier::Exists {
+            continue;
+        }
+        let avoid: Vec<Var> = blocks[i + 1..].iter().flat_map(|b| b.1.iter().copied()).collect();
+        loop {
+            let s = Search { vars: &blocks[i].1, avoid: &avoid, parametric: false };
+            let Some(eq) = lineq::find_equation(&matrix, s) else { break };
+            let step = lineq::eliminate_by(&matrix, &eq, false, &[], budget)?;
+            d.count("linear equations", eq.var);
+            if i == 0 {
+                presolved_eqs.push(Formula::atom(&(&eq.a * &MPoly::var(eq.var)) + &eq.b, Rel::Eq));
+                presolved.push((eq.var, step.value.clone()));
+            }
+            blocks[i].1.retain(|&v| v != eq.var);
+            matrix = simplify(&step.solved, budget)?;
+        }
+    }
+
+    // Step 4: inner blocks, innermost first.
+    for i in (1..blocks.len()).rev() {
+        let (q, vars) = blocks[i].clone();
+        matrix = d.block(q, &vars, &matrix)?;
+    }
+
+    // The outermost block, with answers.
+    let mut answers = Vec::new();
+    let result = match blocks.first().cloned() {
+        None => matrix.clone(),
+        Some((Quantifier::Exists, vars)) => {
+            let ds = d.exists(&vars, &matrix, opts.answers)?;
+            if opts.answers {
+                for (guard, vals) in &ds {
+                    let mut values: Vec<(Var, TestValue)> = vals.iter().rev().cloned().collect();
+                    values.extend(presolved.iter().rev().map(|(v, t)| (*v, TestValue::Term(t.clone()))));
+                    answers.push(Answer { guard: guard.clone(), values });
+                }
+            }
+            Formula::or(ds.into_iter().map(|(g, _)| g).collect())
+        }
+        Some((Quantifier::Forall, vars)) => {
+            let neg = nnf(&matrix.clone().not());
+            let ds = d.exists(&vars, &neg, false)?;
+            nnf(&Formula::or(ds.into_iter().map(|(g, _)| g).collect()).not())
+        }
+    };
+    let mut result = simplify(&result, budget)?;
+    if f.is_closed() {
+        // Every atom is constant now; fold whatever the simplifier left.
+        if let Some(t) = result.eval(&|_| None) {
+            result = if t { Formula::True } else { Formula::False };
+        }
+    }
+
+    // Step 6: the witness point.
+    let mut point = None;
+    if f.is_closed() {
+        let want = match blocks.first() {
+            Some((Quantifier::Exists, _)) => result == Formula::True,
+            Some((Quantifier::Forall, _)) => result == Formula::False,
+            None => false,
+        };
+        if want {
+            let (q, vars) = blocks[0].clone();
+            let (m, eqs) = match q {
+                Quantifier::Exists => (matrix.clone(), presolved_eqs.clone()),
+                Quantifier::Forall => (nnf(&matrix.clone().not()), Vec::new()),
+            };
+            match d.point(&vars, &m, &presolved, &eqs, &outer_vars)? {
+                Ok(pt) => point = Some(pt),
+                Err(why) => d.notes.push(format!("no witness point: {why}")),
+            }
+        }
+    }
+    let method = d.method(point.is_some());
+    Ok(QeOutput { result, answers, assumptions: d.assumptions, point, method })
+}
+
+/// A closed formula in at most one variable: the exact one-variable decision.
+fn closed_one_variable(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOutput> {
+    let dec = decide_closed(f, budget)?;
+    let mut answers = Vec::new();
+    let mut point = None;
+    if let Some((v, q, r)) = dec.witness {
+        if opts.answers && q == Quantifier::Exists {
+            if let Some(t) = real_term(&r) {
+                answers.push(Answer { guard: Formula::True, values: vec![(v, TestValue::Term(t))] });
+            }
+        }
+        point = Some(vec![(v, r)]);
+    }
+    Ok(QeOutput {
+        result: if dec.truth { Formula::True } else { Formula::False },
+        answers,
+        assumptions: Vec::new(),
+        point,
+        method: "one-variable decision (exact real root isolation and sign evaluation)".to_string(),
+    })
+}
+
+/// A rational, or a quadratic irrational `(-p1 +- sqrt(p1^2 - 4 p2 p0)) / (2 p2)`, as a root
+/// term; `None` for algebraic numbers of higher degree.
+fn real_term(r: &Real) -> Option<RootTerm> {
+    if let Some(q) = r.as_rat() {
+        return Some(rational_term(q));
+    }
+    let p = r.defining_poly()?;
+    if p.degree() != Some(2) {
+        return None;
+    }
+    let c: Vec<Rat> = p.coeffs().iter().map(|k| Rat::from_int(k.clone())).collect();
+    let (p0, p1, p2) = (&c[0], &c[1], &c[2]);
+    let disc = p1 * p1 - Rat::from_i64(4) * p2 * p0;
+    // r = m + s*sqrt(disc)/(2 p2) with m = -p1/(2 p2): s = sign(r - m) * sign(p2).
+    let two_p2 = Rat::from_i64(2) * p2;
+    let m = -(p1.clone()) / two_p2.clone();
+    let above = r.cmp_rat(&m) == std::cmp::Ordering::Greater;
+    let s = if above == p2.is_positive() { Rat::one() } else { -Rat::one() };
+    Some(RootTerm {
+        a: MPoly::constant(-(p1.clone())),
+        b: MPoly::constant(s),
+        c: MPoly::constant(disc),
+        d: MPoly::constant(two_p2),
+    })
+}
+
+fn rational_term(q: &Rat) -> RootTerm {
+    RootTerm { a: MPoly::constant(q.clone()), b: MPoly::zero(), c: MPoly::zero(), d: MPoly::one() }
+}
+
+/// Simplification between steps: constants folded, then the shared simplifier.
+fn simplify(f: &Formula, budget: &Budget) -> Result<Formula> {
+    let folded = fold_constants(f);
+    super::simplify::simplify(&folded, budget)
+}
+
+/// Constant atoms replaced by their truth; `and` / `or` rebuilt (flattened, units dropped).
+fn fold_constants(f: &Formula) -> Formula {
+    match f {
+        Formula::Atom(a) => match a.poly.as_constant() {
+            Some(c) => if a.rel.holds(c.sign()) { Formula::True } else { Formula::False },
+            None => f.clone(),
+        },
+        Formula::And(v) => Formula::and(v.iter().map(fold_constants).collect()),
+        Formula::Or(v) => Formula::or(v.iter().map(fold_constants).collect()),
+        Formula::Not(a) => fold_constants(a).not(),
+        Formula::Exists(vs, b) => Formula::exists(vs.clone(), fold_constants(b)),
+        Formula::Forall(vs, b) => Formula::forall(vs.clone(), fold_constants(b)),
+        other => other.clone(),
+    }
+}
+
+/// A disjunct with the variables still to eliminate and the values found so far.
+type Item = (Formula, Vec<Var>, Vec<(Var, TestValue)>);
+
+struct Driver<'a> {
+    opts: &'a QeOptions,
+    /// The free variables of the input (what generic assumptions may mention).
+    params: Vec<Var>,
+    assumptions: Vec<Formula>,
+    /// Method name -> variables it eliminated.
+    used: BTreeMap<&'static str, BTreeSet<&'static str>>,
+    notes: Vec<String>,
+    budget: &'a Budget,
+}
+
+impl Driver<'_> {
+    fn count(&mut self, method: &'static str, v: Var) {
+        self.used.entry(method).or_default().insert(v.name());
+    }
+
+    fn method(&self, with_point: bool) -> String {
+        let order = ["linear equations", "virtual substitution", "one-variable decision"];
+        let mut parts: Vec<String> = Vec::new();
+        for m in order {
+            if let Some(vs) = self.used.get(m) {
+                let n = vs.len();
+                parts.push(format!("{m} ({n} variable{})", if n == 1 { "" } else { "s" }));
+            }
+        }
+        if parts.is_empty() {
+            parts.push("simplification".to_string());
+        }
+        if with_point {
+            parts.push("witness point by the one-variable decision, verified exactly".to_string());
+        }
+        let mut s = parts.join(", ");
+        for n in &self.notes {
+            s.push_str("; ");
+            s.push_str(n);
+        }
+        s
+    }
+
+    /// `Q vars: phi` as a quantifier-free formula.
+    fn block(&mut self, q: Quantifier, vars: &[Var], phi: &Formula) -> Result<Formula> {
+        match q {
+            Quantifier::Exists => {
+                let ds = self.exists(vars, phi, false)?;
+                simplify(&Formula::or(ds.into_iter().map(|(g, _)| g).collect()), self.budget)
+            }
+            Quantifier::Forall => {
+                let neg = nnf(&phi.clone().not());
+                let ds = self.exists(vars, &neg, false)?;
+                simplify(&nnf(&Formula::or(ds.into_iter().map(|(g, _)| g).collect()).not()), self.budget)
+            }
+        }
+    }
+
+    /// `ex vars: phi` (quantifier-free `phi`) as disjuncts, each with the values of the
+    /// variables in order of elimination (when `track`).
+    fn exists(&mut self, vars: &[Var], phi: &Formula, track: bool) -> Result<Vec<(Formula, Vec<(Var, TestValue)>)>> {
+        let budget = self.budget;
+        let mut work: Vec<Item> = vec![(phi.clone(), vars.to_vec(), Vec::new())];
+        let mut out = Vec::new();
+        while let Some((phi, rem, mut vals)) = work.pop() {
+            budget.spend("quantifier elimination", 1)?;
+            let phi = simplify(&phi, budget)?;
+            if phi == Formula::False {
+                continue;
+            }
+            let occurring = phi.all_vars();
+            let (present, absent): (Vec<Var>, Vec<Var>) = rem.iter().partition(|v| occurring.contains(v));
+            if track {
+                // A variable that no longer occurs may take any value.
+                vals.extend(absent.into_iter().map(|v| (v, TestValue::Term(rational_term(&Rat::zero())))));
+            }
+            if present.is_empty() {
+                out.push((phi, vals));
+                continue;
+            }
+            if let Formula::Or(ds) = &phi {
+                for d in ds.iter().rev() {
+                    work.push((d.clone(), present.clone(), vals.clone()));
+                }
+                continue;
+            }
+            // Closed in one remaining variable: decide it exactly.
+            if self.opts.method == Method::Auto && present.len() == 1 && occurring == present {
+                let x = present[0];
+                self.count("one-variable decision", x);
+                if let Some(r) = pick_cell(x, &phi, budget)? {
+                    if track {
+                        match real_term(&r) {
+                            Some(t) => vals.push((x, TestValue::Term(t))),
+                            None => self.notes.push(format!(
+                                "the answer omits `{x}`: its value {} is algebraic of degree above 2",
+                                r.to_decimal(20)
+                            )),
+                        }
+                    }
+                    out.push((Formula::True, vals));
+                }
+                continue;
+            }
+            // A linear equation.
+            let s = Search { vars: &present, avoid: &[], parametric: true };
+            if let Some(eq) = lineq::find_equation(&phi, s) {
+                let step = lineq::eliminate_by(&phi, &eq, self.opts.generic, &self.params, budget)?;
+                self.count("linear equations", eq.var);
+                if let Some(a) = step.assumption {
+                    if !self.assumptions.contains(&a) {
+                        self.assumptions.push(a);
+                    }
+                }
+                let rest: Vec<Var> = present.iter().copied().filter(|&v| v != eq.var).collect();
+                let mut solved_vals = vals.clone();
+                if track {
+                    solved_vals.push((eq.var, TestValue::Term(step.value.clone())));
+                }
+                if let Some(dg) = step.degenerate {
+                    work.push((dg, present.clone(), vals));
+                }
+                work.push((step.solved, rest, solved_vals));
+                continue;
+            }
+            // Virtual substitution on the variable of least degree (degree reduction may
+            // still handle a variable of higher degree: those are tried in turn).
+            let mut found = None;
+            for x in vs_candidates(&phi, &present) {
+                let mut ctx = VsContext { generic: self.opts.generic, params: self.params.clone(), assumptions: Vec::new() };
+                match vs::eliminate_exists(x, &phi, &mut ctx, budget) {
+                    Ok(cases) => {
+                        found = Some((x, cases, ctx.assumptions));
+                        break;
+                    }
+                    Err(Error::Unsupported { .. }) if phi.atoms().iter().any(|a| a.poly.degree_in(x) > 2) => {}
+                    Err(e) => return Err(e),
+                }
+            }
+            let Some((x, cases, assumed)) = found else { return Err(needs_cad(&phi, &present)) };
+            self.count("virtual substitution", x);
+            for a in assumed {
+                if !self.assumptions.contains(&a) {
+                    self.assumptions.push(a);
+                }
+            }
+            let rest: Vec<Var> = present.iter().copied().filter(|&v| v != x).collect();
+            for (psi, tv) in cases.into_iter().rev() {
+                let mut v2 = vals.clone();
+                if track {
+                    v2.push((x, tv));
+                }
+                work.push((psi, rest.clone(), v2));
+            }
+        }
+        Ok(out)
+    }
+
+    /// An exact point for `ex vars: m` (closed, true), as described in the module header; the
+    /// presolved variables get their values from their equations. `Ok(Err(why))` when no point
+    /// can be given.
+    fn point(
+        &mut self,
+        vars: &[Var],
+        m: &Formula,
+        presolved: &[(Var, RootTerm)],
+        eqs: &[Formula],
+        order: &[Var],
+    ) -> Result<std::result::Result<Vec<(Var, Real)>, String>> {
+        let budget = self.budget;
+        let mut rats: BTreeMap<Var, Rat> = BTreeMap::new();
+        let mut last: Option<(Var, Real)> = None;
+        // The sub-eliminations are not part of the reported method.
+        let mut sub = Driver { opts: self.opts, params: Vec::new(), assumptions: Vec::new(), used: BTreeMap::new(), notes: Vec::new(), budget };
+        for (i, &y) in vars.iter().enumerate() {
+            let phi = subst_rats(m, &rats);
+            let inner = &vars[i + 1..];
+            let psi = if inner.is_empty() {
+                phi
+            } else {
+                let ds = sub.exists(inner, &phi, false)?;
+                simplify(&Formula::or(ds.into_iter().map(|(g, _)| g).collect()), budget)?
+            };
+            let Some(r) = pick_cell(y, &psi, budget)? else {
+                return Ok(Err(format!("no value of `{y}` was found (internal inconsistency)")));
+            };
+            match r.as_rat() {
+                Some(q) => {
+                    rats.insert(y, q.clone());
+                }
+                None if inner.is_empty() => last = Some((y, r)),
+                None => {
+                    return Ok(Err(format!(
+                        "`{y}` must take an irrational algebraic value ({}) and substituting algebraic values into the remaining variables is not implemented",
+                        r.to_decimal(20)
+                    )))
+                }
+            }
+        }
+        for (x, t) in presolved.iter().rev() {
+            let lookup = |v: Var| rats.get(&v).cloned();
+            match (t.a.eval(&lookup), t.d.eval(&lookup)) {
+                (Some(n), Some(dn)) if !dn.is_zero() => {
+                    rats.insert(*x, n / dn);
+                }
+                _ => {
+                    return Ok(Err(format!(
+                        "`{x}` is given by an equation in the irrational value of `{}`, and rational-function values at algebraic numbers are not implemented",
+                        last.as_ref().map_or("?", |(v, _)| v.name())
+                    )))
+                }
+            }
+        }
+        // Verify exactly: the solved equations and the matrix.
+        let mut check = eqs.to_vec();
+        check.push(m.clone());
+        let full = Formula::and(check);
+        let ok = match &last {
+            None => full.eval(&|v| rats.get(&v).cloned()) == Some(true),
+            Some((y, r)) => holds_at(&subst_rats(&full, &rats), *y, r, budget)?,
+        };
+        if !ok {
+            return Ok(Err("the computed point failed exact verification (a bug; please report it)".to_string()));
+        }
+        let mut pt = Vec::with_capacity(order.len());
+        for &v in order {
+            match (&last, rats.get(&v)) {
+                (Some((y, r)), _) if *y == v => pt.push((v, r.clone())),
+                (_, Some(q)) => pt.push((v, Real::from_rat(q.clone()))),
+                // Does not occur: any value.
+                _ => pt.push((v, Real::zero())),
+            }
+        }
+        Ok(Ok(pt))
+    }
+}
+
+/// The variables in the order virtual substitution tries them: least maximal degree, then
+/// fewest atoms.
+fn vs_candidates(phi: &Formula, present: &[Var]) -> Vec<Var> {
+    let atoms = phi.atoms();
+    let mut keyed: Vec<((u32, usize), Var)> = present
+        .iter()
+        .map(|&x| {
+            let deg = atoms.iter().map(|a| a.poly.degree_in(x)).max().unwrap_or(0);
+            let n = atoms.iter().filter(|a| a.poly.contains_var(x)).count();
+            ((deg, n), x)
+        })
+        .collect();
+    keyed.sort_by_key(|&(k, _)| k);
+    keyed.into_iter().map(|(_, x)| x).collect()
+}
+
+/// The error for a disjunct no method here can finish: the variable of least degree and an atom
+/// where that degree occurs.
+fn needs_cad(phi: &Formula, present: &[Var]) -> Error {
+    let x = vs_candidates(phi, present)[0];
+    let atoms = phi.atoms();
+    let deg = atoms.iter().map(|a| a.poly.degree_in(x)).max().unwrap_or(0);
+    let atom = atoms.iter().find(|a| a.poly.degree_in(x) == deg).map(|a| a.to_string()).unwrap_or_default();
+    let names: Vec<&str> = present.iter().map(|v| v.name()).collect();
+    Error::unsupported(
+        format!(
+            "quantifier elimination needs CAD: `{x}` has degree {deg} in `{atom}` (every variable left to eliminate, {}, has degree above 2 even after degree reduction), virtual substitution handles degree at most 2, and CAD is not in this release (method auto will hand such formulas to CAD once it lands)",
+            names.join(", ")
+        ),
+        Some(format!("give values to some parameters, or reformulate so that `{x}` occurs with degree at most 2")),
+    )
+}
+
+/// `m` with the given rational values substituted (constant atoms folded).
+fn subst_rats(m: &Formula, rats: &BTreeMap<Var, Rat>) -> Formula {
+    fold_constants(&m.map_atoms(&mut |a: &Atom| {
+        let mut p = a.poly.clone();
+        for (v, q) in rats {
+            if p.contains_var(*v) {
+                p = p.subst_rat(*v, q);
+            }
+        }
+        Formula::atom(p, a.rel)
+    }))
+}
+
+/// Whether the quantifier-free `phi` (no variable but `y`) holds at `y = r`, exactly.
+fn holds_at(phi: &Formula, y: Var, r: &Real, budget: &Budget) -> Result<bool> {
+    let mut err = None;
+    let t = eval_formula(phi, &mut |a: &Atom| {
+        if err.is_some() {
+            return false;
+        }
+        let s = match a.poly.to_upoly(y) {
+            Some(u) => match r.sign_of_budgeted(&u, budget) {
+                Ok(s) => s,
+                Err(e) => {
+                    err = Some(Error::from(e));
+                    Sign::Zero
+                }
+            },
+            None => {
+                err = Some(Error::unsupported(format!("atom `{a}` has variables other than `{y}`"), None));
+                Sign::Zero
+            }
+        };
+        a.rel.holds(s)
+    });
+    match err {
+        Some(e) => Err(e),
+        None => Ok(t),
+    }
+}
+
+/// A point where the quantifier-free `phi` (no variable but `y`) holds, preferring a rational
+/// one (an open cell's sample or a rational root) over an irrational root; `None` if `phi` holds
+/// nowhere.
+fn pick_cell(y: Var, phi: &Formula, budget: &Budget) -> Result<Option<Real>> {
+    let mut polys: Vec<UPoly> = Vec::new();
+    for a in phi.atoms() {
+        let u = a.poly.to_upoly(y).ok_or_else(|| {
+            Error::unsupported(format!("atom `{a}` has variables other than `{y}`"), None)
+        })?;
+        if u.degree().unwrap_or(0) > 0 && !polys.contains(&u) {
+            polys.push(u);
+        }
+    }
+    let cells = decompose(&polys, &Interval::whole(), budget)?;
+    let mut irrational = None;
+    for c in cells {
+        budget.spend("sign evaluation", 1)?;
+        let s = c.sample();
+        if s.is_rational() || irrational.is_none() {
+            if holds_at(phi, y, &s, budget)? {
+                if s.is_rational() {
+                    return Ok(Some(s));
+                }
+                irrational = Some(s);
+            }
+        }
+    }
+    Ok(irrational)
+}
