@@ -211,7 +211,7 @@ fn real_term(r: &Real) -> Option<RootTerm> {
 }
 
 fn rational_term(q: &Rat) -> RootTerm {
-    RootTerm { a: MPoly::constant(q.clone()), b: MPoly::zero(), c: MPoly::zero(), d: MPoly::one() }
+    RootTerm::rational(MPoly::constant(q.clone()), MPoly::one())
 }
 
 /// Simplification between steps: constants folded, then the shared simplifier.

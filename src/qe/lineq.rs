@@ -148,16 +148,9 @@ pub struct Equation {
 }
 
 impl Equation {
-    /// The solution `x = -b/a` as a root term (denominator made positive when constant).
+    /// The solution `x = -b/a` as a root term (a polynomial when `a` is constant).
     pub fn value(&self) -> RootTerm {
-        let (mut num, mut den) = (-&self.b, self.a.clone());
-        if let Some(c) = den.as_constant() {
-            // x = -b/c: divide through so the term is a polynomial.
-            let inv = c.recip().expect("invariant: constant pivots are non-zero");
-            num = num.scale(&inv);
-            den = MPoly::one();
-        }
-        RootTerm { a: num, b: MPoly::zero(), c: MPoly::zero(), d: den }
+        RootTerm::rational(-&self.b, self.a.clone())
     }
 }
 

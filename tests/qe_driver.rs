@@ -1,0 +1,580 @@
+//! The quantifier-elimination driver: normal forms, linear equations, the classics with
+//! parameters, answers, witness points, generic QE, errors and budgets.
+//!
+//! Oracles are independent of the driver: the exact one-variable decision (`decide_closed`) on
+//! the input with the free variables replaced by random rationals (when one quantified variable
+//! remains), hand-derived equivalents, and direct evaluation of answers and points.
+
+mod common;
+
+use common::{cases, Gen};
+use qeplan::algebraic::Real;
+use qeplan::api::{self, QeRequest};
+use qeplan::arith::{Interval, Rat, Rel};
+use qeplan::logic::{parse_formula, Atom, Formula};
+use qeplan::poly::{MPoly, UPoly, Var};
+use qeplan::qe::lineq::{subst_atom, linear_coeffs};
+use qeplan::qe::normal::{nnf, prenex, rename_apart};
+use qeplan::qe::onevar::decompose;
+use qeplan::qe::{decide_closed, eliminate, Method, QeOptions, QeOutput, Quantifier, TestValue};
+use qeplan::{Budget, Error};
+use std::collections::HashMap;
+
+fn f(s: &str) -> Formula {
+    parse_formula(s, &Budget::unlimited()).unwrap_or_else(|e| panic!("{s}: {e}"))
+}
+
+fn qe_with(s: &str, opts: &QeOptions) -> QeOutput {
+    eliminate(&f(s), opts, &Budget::new(50_000_000)).unwrap_or_else(|e| panic!("{s}: {e}"))
+}
+
+fn qe(s: &str) -> QeOutput {
+    qe_with(s, &QeOptions::default())
+}
+
+fn answers_opts() -> QeOptions {
+    QeOptions { answers: true, ..QeOptions::default() }
+}
+
+/// Replace the free variables by rationals (everything bound stays).
+fn instantiate(g: &Formula, point: &HashMap<Var, Rat>) -> Formula {
+    g.map_atoms(&mut |a: &Atom| {
+        let mut p = a.poly.clone();
+        for (v, q) in point {
+            p = p.subst_rat(*v, q);
+        }
+        Formula::atom(p, a.rel)
+    })
+}
+
+fn random_point(g: &mut Gen, vars: &[Var]) -> HashMap<Var, Rat> {
+    vars.iter().map(|&v| (v, if g.chance(1, 3) { Rat::zero() } else { g.rat() })).collect()
+}
+
+/// The QE output against the one-variable decision at random parameter points.
+fn check_semantics(input: &str, opts: &QeOptions, seed: u64, n: usize) {
+    let phi = f(input);
+    let out = eliminate(&phi, opts, &Budget::new(50_000_000)).unwrap_or_else(|e| panic!("{input}: {e}"));
+    assert!(out.result.is_quantifier_free(), "{input}: {}", out.result);
+    let free = phi.free_vars();
+    for v in out.result.free_vars() {
+        assert!(free.contains(&v), "{input}: result mentions `{v}`, which is not free in the input");
+    }
+    let mut g = Gen::new(input, seed);
+    for _ in 0..cases(n) {
+        let pt = random_point(&mut g, &free);
+        // Generic mode: only points satisfying the assumptions count.
+        if out.assumptions.iter().any(|a| a.eval(&|v| pt.get(&v).cloned()) != Some(true)) {
+            continue;
+        }
+        let closed = instantiate(&phi, &pt);
+        let want = decide_closed(&closed, &Budget::unlimited()).unwrap_or_else(|e| panic!("{input} at {pt:?}: {e}")).truth;
+        let got = out.result.eval(&|v| pt.get(&v).cloned()).expect("result in the free variables");
+        assert_eq!(got, want, "{input} at {pt:?}: result {} gives {got}", out.result);
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Normal forms
+
+fn has_connective(g: &Formula) -> bool {
+    match g {
+        Formula::Not(_) | Formula::Implies(..) | Formula::Equiv(..) => true,
+        Formula::And(v) | Formula::Or(v) => v.iter().any(has_connective),
+        Formula::Exists(_, b) | Formula::Forall(_, b) => has_connective(b),
+        _ => false,
+    }
+}
+
+#[test]
+fn nnf_removes_connectives_and_keeps_truth() {
+    let inputs = [
+        "not (x > 0 ==> y <= 1) or (x = y <==> not y < 2)",
+        "not (not (x <> 0 and y >= x) or (x + y < 1 <==> x - y > 0))",
+        "(x^2 > y ==> x > 0) <==> not (y = 0 or x < y)",
+    ];
+    let mut g = Gen::new("nnf", 11);
+    for s in inputs {
+        let a = f(s);
+        let b = nnf(&a);
+        assert!(!has_connective(&b), "{s}: {b}");
+        for _ in 0..cases(100) {
+            let pt = random_point(&mut g, &a.free_vars());
+            let val = |v: Var| pt.get(&v).cloned();
+            assert_eq!(a.eval(&val), b.eval(&val), "{s} at {pt:?}: nnf {b}");
+        }
+    }
+    // Quantifiers are dualised.
+    assert_eq!(nnf(&f("not ex x: x > y")).to_string(), "all x: x - y <= 0");
+    assert_eq!(nnf(&f("not all x: x > y ==> x > 0")).to_string(), "ex x: x - y > 0 and x <= 0");
+}
+
+#[test]
+fn rename_apart_separates_bound_from_free_and_each_other() {
+    let g = rename_apart(&f("x = 2 and (ex x: x > y) and (all x: x < 1) and ex y: y = x"));
+    let free = g.free_vars();
+    let names: Vec<&str> = free.iter().map(|v| v.name()).collect();
+    assert_eq!(names, ["x", "y"]);
+    let mut bound = Vec::new();
+    fn walk(g: &Formula, out: &mut Vec<Var>) {
+        match g {
+            Formula::Exists(vs, b) | Formula::Forall(vs, b) => {
+                out.extend(vs.iter().copied());
+                walk(b, out);
+            }
+            Formula::And(v) | Formula::Or(v) => v.iter().for_each(|c| walk(c, out)),
+            _ => {}
+        }
+    }
+    walk(&g, &mut bound);
+    assert_eq!(bound.len(), 3);
+    for (i, v) in bound.iter().enumerate() {
+        assert!(!free.contains(v), "bound {v} is also free in {g}");
+        assert!(!bound[i + 1..].contains(v), "{v} bound twice in {g}");
+    }
+    // The last quantifier's body still refers to the free x.
+    assert!(g.to_string().contains("ex y_1:"), "{g}");
+    let Formula::And(cs) = &g else { panic!("{g}") };
+    let Formula::Exists(_, body) = cs.last().unwrap() else { panic!("{g}") };
+    assert!(body.free_vars().contains(&Var::new("x")), "{g}");
+}
+
+#[test]
+fn prenex_merges_blocks_and_minimises_alternations() {
+    // ex-all and all: two blocks (all merged), not three.
+    let p = prenex(&f("(ex x: all y: x*y > 0) and (all z: z^2 >= 0)"));
+    let qs: Vec<Quantifier> = p.blocks.iter().map(|b| b.0).collect();
+    assert_eq!(qs, [Quantifier::Exists, Quantifier::Forall], "{:?}", p.blocks);
+    assert_eq!(p.blocks[1].1.len(), 2);
+    // ex and all-ex-all: the lone ex joins the inner ex block: three blocks, not four.
+    let p = prenex(&f("(ex u: u > 0) or (all x: ex y: all z: x + y + z > 0)"));
+    let qs: Vec<Quantifier> = p.blocks.iter().map(|b| b.0).collect();
+    assert_eq!(qs, [Quantifier::Forall, Quantifier::Exists, Quantifier::Forall], "{:?}", p.blocks);
+    // Equal lengths, different heads: ex first.
+    let p = prenex(&f("(ex u: u > 0) and (all x: x^2 >= 0)"));
+    assert_eq!(p.blocks[0].0, Quantifier::Exists);
+    // Negation dualises, and the matrix is quantifier-free NNF.
+    let p = prenex(&f("not (ex x: all y: x < y ==> x = 0)"));
+    let qs: Vec<Quantifier> = p.blocks.iter().map(|b| b.0).collect();
+    assert_eq!(qs, [Quantifier::Forall, Quantifier::Exists]);
+    assert!(p.matrix.is_quantifier_free() && !has_connective(&p.matrix));
+    // Adjacent same quantifiers merge, clashing names are renamed.
+    let p = prenex(&f("ex x: ex y: x < y and ex x: x > y"));
+    assert_eq!(p.blocks.len(), 1);
+    assert_eq!(p.blocks[0].1.len(), 3);
+    assert_eq!(p.to_formula().free_vars(), Vec::<Var>::new());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Linear equations
+
+#[test]
+fn rational_substitution_keeps_sign_where_the_denominator_is_non_zero() {
+    let mut g = Gen::new("subst_atom", 5);
+    let x = Var::new("x");
+    let (a, b) = (Var::new("a"), Var::new("b"));
+    let polys = ["x^3 - a*x + b", "a*x^2 - 2*x + b^2", "x - a", "(x - b)^2*(x + a)", "x^4*a - b"];
+    let num = MPoly::var(b) - MPoly::one();
+    let den = &MPoly::var(a) * &MPoly::var(a) - MPoly::var(b);
+    for s in polys {
+        let p = qeplan::poly::parse::parse_poly(s, &Budget::unlimited()).unwrap();
+        for rel in Rel::ALL {
+            let atom = Atom::new(p.clone(), rel);
+            let sub = subst_atom(&atom, x, &num, &den, &Budget::unlimited()).unwrap();
+            assert!(!sub.poly.contains_var(x));
+            for _ in 0..cases(40) {
+                let (va, vb) = (g.rat(), g.rat());
+                let val = |v: Var| if v == a { Some(va.clone()) } else if v == b { Some(vb.clone()) } else { None };
+                let d = den.eval(&val).unwrap();
+                if d.is_zero() {
+                    continue;
+                }
+                let xv = num.eval(&val).unwrap() / d;
+                let want = rel.holds(p.eval(&|v| if v == x { Some(xv.clone()) } else { val(v) }).unwrap().sign());
+                assert_eq!(sub.eval(&val), Some(want), "{s} {rel} 0 at a={va}, b={vb}: {sub}");
+            }
+        }
+    }
+    let (pa, pb) = linear_coeffs(&qeplan::poly::parse::parse_poly("a*x + b - x", &Budget::unlimited()).unwrap(), x).unwrap();
+    assert_eq!((pa.to_string(), pb.to_string()), ("a - 1".to_string(), "b".to_string()));
+}
+
+#[test]
+fn linear_systems_with_constant_pivots() {
+    // x + y = a, x - y = b, x > 0, y > 0  <=>  a + b > 0 and a - b > 0.
+    let out = qe("ex x, y: x + y = a and x - y = b and x > 0 and y > 0");
+    assert!(out.method.contains("linear equations (2 variables)"), "{}", out.method);
+    let want = f("a + b > 0 and a - b > 0");
+    let mut g = Gen::new("linear_systems", 3);
+    for _ in 0..cases(200) {
+        let pt = random_point(&mut g, &[Var::new("a"), Var::new("b")]);
+        let val = |v: Var| pt.get(&v).cloned();
+        assert_eq!(out.result.eval(&val), want.eval(&val), "{} at {pt:?}", out.result);
+    }
+    // Three equations, three unknowns, one inequality.
+    let out = qe("ex x, y, z: x + y + z = 1 and x - y = a and y - 2*z = b and z >= 0");
+    // By hand: z = (1 - a - 2b)/... solve: x = y + a, y = 2z + b, so 3y - 2... check numerically.
+    for _ in 0..cases(200) {
+        let pt = random_point(&mut g, &[Var::new("a"), Var::new("b")]);
+        let (va, vb) = (pt[&Var::new("a")].clone(), pt[&Var::new("b")].clone());
+        // x = 2z + b + a, y = 2z + b: 5z + 2b + a = 1.
+        let z = (Rat::one() - vb.clone() * Rat::from_i64(2) - va.clone()) / Rat::from_i64(5);
+        let want = !z.is_negative();
+        assert_eq!(out.result.eval(&|v| pt.get(&v).cloned()), Some(want), "{} at {pt:?}", out.result);
+    }
+}
+
+#[test]
+fn parametric_pivots_split_cases() {
+    check_semantics("ex x: a*x + b = 0", &QeOptions::default(), 21, 300);
+    check_semantics("ex x: a*x + b = 0 and c*x + d > 0", &QeOptions::default(), 22, 400);
+    check_semantics("ex x: a*x = 1 and x^2 <= b", &QeOptions::default(), 23, 300);
+    // Two unknowns, parametric pivot: by hand y = x - b, then ex x: (a + 1) x = 1 + b, x >= 0.
+    let out = qe("ex x, y: a*x + y = 1 and x - y = b and x >= 0");
+    let mut g = Gen::new("parametric_two", 24);
+    for _ in 0..cases(300) {
+        let pt = random_point(&mut g, &[Var::new("a"), Var::new("b")]);
+        let one = instantiate(&f("ex x: a*x + x - b = 1 and x >= 0"), &pt);
+        let want = decide_closed(&one, &Budget::unlimited()).unwrap().truth;
+        assert_eq!(out.result.eval(&|v| pt.get(&v).cloned()), Some(want), "{} at {pt:?}", out.result);
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The classics
+
+#[test]
+fn quadratic_has_a_root() {
+    let s = "ex x: a*x^2 + b*x + c = 0";
+    check_semantics(s, &QeOptions::default(), 31, 400);
+    let out = qe(s);
+    assert!(out.method.contains("virtual substitution (1 variable)"), "{}", out.method);
+    // The hand-derived equivalent.
+    let want = f("a <> 0 and b^2 - 4*a*c >= 0 or a = 0 and b <> 0 or a = 0 and b = 0 and c = 0");
+    let mut g = Gen::new("quadratic_hand", 32);
+    for _ in 0..cases(300) {
+        let pt = random_point(&mut g, &[Var::new("a"), Var::new("b"), Var::new("c")]);
+        let val = |v: Var| pt.get(&v).cloned();
+        assert_eq!(out.result.eval(&val), want.eval(&val), "{} at {pt:?}", out.result);
+    }
+}
+
+#[test]
+fn more_one_quantifier_classics() {
+    for (i, s) in [
+        "ex x: x^2 + a*x + b < 0",
+        "all x: x^2 + a*x + b >= 0",
+        "ex x: a*x^2 <= b and x > c",
+        "all x: x > a ==> x^2 > b",
+        "ex x: (x - a)*(x - b) < 0 and x > 0",
+    ]
+    .iter()
+    .enumerate()
+    {
+        check_semantics(s, &QeOptions::default(), 40 + i as u64, 200);
+        check_semantics(s, &QeOptions { method: Method::Vs, ..QeOptions::default() }, 50 + i as u64, 100);
+    }
+}
+
+#[test]
+fn alternation_all_ex() {
+    // all x ex y: x < y < x + a  <=>  a > 0.
+    let out = qe("all x: ex y: y > x and y < x + a");
+    let mut g = Gen::new("alternation", 61);
+    for _ in 0..cases(200) {
+        let a = g.rat();
+        assert_eq!(out.result.eval(&|_| Some(a.clone())), Some(a.is_positive()), "{}", out.result);
+    }
+    // ex x all y: y^2 + x >= a (x large enough): always true.
+    assert_eq!(qe("ex x: all y: y^2 + x >= a").result, Formula::True);
+    // all x: ex y: y^2 = x is false (x = -1); a counterexample is reported and checked.
+    let out = qe("all x: ex y: y^2 = x");
+    assert_eq!(out.result, Formula::False);
+    let pt = out.point.expect("a counterexample");
+    let r = pt[0].1.as_rat().expect("rational").clone();
+    assert!(r.is_negative(), "counterexample {r}");
+}
+
+/// Formula (9) of the paper for the worked example with the final time `t` free: every other
+/// variable is eliminated by linear equations (the coefficients' pivots are powers of `t`).
+#[test]
+fn formula_9_with_t_free() {
+    let scene = include_str!("../examples/scenes/worked-example.json");
+    let text = api::formula(&api::FormulaRequest {
+        problem: serde_json::from_str(scene).unwrap(),
+        form: "9".into(),
+        syntax: None,
+        segment: None,
+        pattern: None,
+        budget: None,
+    })
+    .unwrap()
+    .text;
+    let free_t = text.trim().replacen("ex t, ", "ex ", 1);
+    let out = qe(&free_t);
+    assert_eq!(out.result.free_vars(), vec![Var::new("t")], "{}", out.result);
+    // By hand: the start and goal are at rest, so the system is solvable exactly when t > 0.
+    for (n, d) in [(-2, 1), (-1, 3), (0, 1), (1, 1000), (1, 2), (1, 1), (7, 3)] {
+        let t = Rat::frac(n, d);
+        assert_eq!(out.result.eval(&|_| Some(t.clone())), Some(t.is_positive()), "{} at t = {t}", out.result);
+    }
+    assert!(out.method.starts_with("linear equations"), "{}", out.method);
+    // Generic mode assumes the pivots non-zero instead.
+    let g = qe_with(&free_t, &QeOptions { generic: true, ..QeOptions::default() });
+    assert!(!g.assumptions.is_empty());
+    for a in &g.assumptions {
+        assert_eq!(a.free_vars(), vec![Var::new("t")], "{a}");
+        assert_eq!(a.eval(&|_| Some(Rat::zero())), Some(false), "assumption {a} should exclude t = 0");
+    }
+}
+
+/// The Problem 3 segment formula: the linear coefficient variables go first (across the inner
+/// `all s`), and what is left needs CAD.
+#[test]
+fn segment_formula_eliminates_linear_variables_then_needs_cad() {
+    let scene = include_str!("../examples/scenes/worked-example.json");
+    let text = api::formula(&api::FormulaRequest {
+        problem: serde_json::from_str(scene).unwrap(),
+        form: "segment".into(),
+        syntax: None,
+        segment: None,
+        pattern: None,
+        budget: None,
+    })
+    .unwrap()
+    .text;
+    let t0 = std::time::Instant::now();
+    let e = eliminate(&f(text.trim()), &QeOptions::default(), &Budget::new(50_000_000)).unwrap_err();
+    eprintln!("segment formula: {:?} until the CAD refusal", t0.elapsed());
+    match &e {
+        Error::Unsupported { what, alternative } => {
+            assert!(what.contains("needs CAD") && what.contains("`s`"), "{what}");
+            for v in ["x0", "vx0", "y0", "vy0", "vx", "vy"] {
+                assert!(!what.contains(&format!("`{v}`")) && !what.contains(&format!(" {v},")), "{what}");
+            }
+            assert!(alternative.as_deref().unwrap_or("").contains('s'));
+        }
+        other => panic!("expected needs CAD, got {other}"),
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Answers and points
+
+/// The first open cell to the right (`dir = 1`) or left of `r`, or the unbounded cell, for the
+/// univariate `phi`: is `phi` true there?
+fn true_next_to(phi: &Formula, y: Var, r: Option<&Real>, right: bool) -> bool {
+    let polys: Vec<UPoly> = phi
+        .atoms()
+        .iter()
+        .map(|a| a.poly.to_upoly(y).unwrap())
+        .filter(|u| u.degree().unwrap_or(0) > 0)
+        .collect();
+    let iv = match (r, right) {
+        (Some(r), true) => Interval::new(qeplan::arith::Bound::Open(r.clone()), qeplan::arith::Bound::Unbounded),
+        (Some(r), false) => Interval::new(qeplan::arith::Bound::Unbounded, qeplan::arith::Bound::Open(r.clone())),
+        (None, _) => Interval::whole(),
+    };
+    let cells = decompose(&polys, &iv, &Budget::unlimited()).unwrap();
+    let cell = if right { cells.first() } else { cells.last() }.expect("a cell");
+    let s = cell.sample();
+    holds(phi, y, &s)
+}
+
+fn holds(phi: &Formula, y: Var, s: &Real) -> bool {
+    fn go(phi: &Formula, y: Var, s: &Real) -> bool {
+        match phi {
+            Formula::True => true,
+            Formula::False => false,
+            Formula::Atom(a) => a.rel.holds(s.sign_of(&a.poly.to_upoly(y).unwrap())),
+            Formula::And(v) => v.iter().all(|c| go(c, y, s)),
+            Formula::Or(v) => v.iter().any(|c| go(c, y, s)),
+            Formula::Not(c) => !go(c, y, s),
+            _ => panic!("unexpected {phi}"),
+        }
+    }
+    go(phi, y, s)
+}
+
+/// Check every answer at random parameter points where its guard holds: the values, taken in
+/// order, make the matrix true (infinitesimal and infinite values only for the last variable,
+/// checked on the adjacent cell). Returns how many (answer, point) pairs were checked.
+fn check_answers(matrix: &str, out: &QeOutput, params: &[Var], seed: u64) -> usize {
+    let m = f(matrix);
+    let mut g = Gen::new(matrix, seed);
+    let mut checked = 0;
+    for _ in 0..cases(200) {
+        let pt = random_point(&mut g, params);
+        for a in &out.answers {
+            if a.guard.eval(&|v| pt.get(&v).cloned()) != Some(true) {
+                continue;
+            }
+            let mut vals = pt.clone();
+            let n = a.values.len();
+            let mut ok = true;
+            for (i, (v, tv)) in a.values.iter().enumerate() {
+                let look = |w: Var| vals.get(&w).cloned();
+                let last = i + 1 == n;
+                let rest = instantiate(&m, &vals);
+                match tv {
+                    TestValue::Term(t) => {
+                        let r = t.eval(&look, &Budget::unlimited()).unwrap().expect("defined under the guard");
+                        match r.as_rat() {
+                            Some(q) => {
+                                vals.insert(*v, q.clone());
+                            }
+                            None => {
+                                assert!(last, "irrational value for a non-last variable");
+                                ok = holds(&rest, *v, &r);
+                            }
+                        }
+                    }
+                    TestValue::PlusEpsilon(t) | TestValue::MinusEpsilon(t) => {
+                        assert!(last, "this check handles infinitesimals for the last variable only");
+                        let r = t.eval(&look, &Budget::unlimited()).unwrap().expect("defined");
+                        ok = true_next_to(&rest, *v, Some(&r), matches!(tv, TestValue::PlusEpsilon(_)));
+                    }
+                    TestValue::MinusInfinity | TestValue::PlusInfinity => {
+                        assert!(last);
+                        ok = true_next_to(&rest, *v, None, matches!(tv, TestValue::MinusInfinity));
+                    }
+                }
+            }
+            if a.values.iter().all(|(_, tv)| matches!(tv, TestValue::Term(_))) {
+                let full = instantiate(&m, &vals);
+                if let Some(b) = full.eval(&|_| None) {
+                    ok = b;
+                }
+            }
+            assert!(ok, "{matrix}: answer {:?} fails at {pt:?}", a.values);
+            checked += 1;
+        }
+    }
+    checked
+}
+
+#[test]
+fn answers_instantiate_to_witnesses() {
+    let cases_ = [
+        ("ex x: a*x + b = 0 and c*x + d > 0", "a*x + b = 0 and c*x + d > 0", vec!["a", "b", "c", "d"]),
+        ("ex x: a*x^2 + b*x + c = 0", "a*x^2 + b*x + c = 0", vec!["a", "b", "c"]),
+        ("ex x, y: x + y = a and x - y = b and x > 0", "x + y = a and x - y = b and x > 0", vec!["a", "b"]),
+        ("ex x: x^2 < a and x > b", "x^2 < a and x > b", vec!["a", "b"]),
+    ];
+    for (i, (s, m, ps)) in cases_.iter().enumerate() {
+        let out = qe_with(s, &answers_opts());
+        assert!(!out.answers.is_empty(), "{s}");
+        // Every answer names every variable of the block.
+        let block = f(s).all_vars().len() - f(s).free_vars().len();
+        for a in &out.answers {
+            assert_eq!(a.values.len(), block, "{s}: {:?}", a.values);
+        }
+        // The guards' disjunction is the result.
+        let params: Vec<Var> = ps.iter().map(|n| Var::new(n)).collect();
+        let n = check_answers(m, &out, &params, 70 + i as u64);
+        assert!(n > 0, "{s}: no answer was checked");
+    }
+}
+
+#[test]
+fn witness_points_are_exact_and_verified() {
+    let out = qe_with("ex x, y: x + y = 1 and x - 2*y = 3 and x^2 + y^2 <= 10", &answers_opts());
+    assert_eq!(out.result, Formula::True);
+    let pt = out.point.expect("point");
+    assert_eq!(pt.iter().map(|(v, _)| v.name()).collect::<Vec<_>>(), ["x", "y"]);
+    assert_eq!(pt[0].1.as_rat(), Some(&Rat::frac(5, 3)));
+    assert_eq!(pt[1].1.as_rat(), Some(&Rat::frac(-2, 3)));
+    // Strict inequalities: the point is inside the open set.
+    let m = f("x^2 + y^2 < 1 and x + y > 1");
+    let out = qe("ex x, y: x^2 + y^2 < 1 and x + y > 1");
+    let pt = out.point.expect("point");
+    let vals: HashMap<Var, Rat> = pt.iter().map(|(v, r)| (*v, r.as_rat().expect("rational").clone())).collect();
+    assert_eq!(m.eval(&|v| vals.get(&v).cloned()), Some(true));
+    // A forced irrational last coordinate: x = 1, y^2 = 2.
+    let out = qe("ex x, y: x = 1 and y^2 = 2*x and y > 0");
+    let pt = out.point.expect("point");
+    let y = &pt[1].1;
+    assert!(!y.is_rational());
+    assert_eq!(y.sign_of(&UPoly::new(vec![Rat::from_i64(-2), Rat::zero(), Rat::one()])), qeplan::arith::Sign::Zero);
+    // A false all: a counterexample that falsifies the matrix.
+    let out = qe("all x, y: x + y = 1 ==> x*y < 1/4");
+    assert_eq!(out.result, Formula::False);
+    let pt = out.point.expect("counterexample");
+    let vals: HashMap<Var, Rat> = pt.iter().map(|(v, r)| (*v, r.as_rat().expect("rational").clone())).collect();
+    assert_eq!(f("x + y = 1 ==> x*y < 1/4").eval(&|v| vals.get(&v).cloned()), Some(false));
+    // True all / false ex: no point.
+    assert!(qe("ex x, y: x^2 + y^2 < 0").point.is_none());
+    assert!(qe("all x, y: x^2 + y^2 >= 0").point.is_none());
+}
+
+#[test]
+fn generic_mode_reports_assumptions() {
+    let out = qe_with("ex x: a*x + b = 0", &QeOptions { generic: true, answers: true, ..QeOptions::default() });
+    assert_eq!(out.result, Formula::True);
+    assert_eq!(out.assumptions.len(), 1);
+    assert_eq!(out.assumptions[0].to_string(), "a <> 0");
+    assert_eq!(out.answers.len(), 1);
+    assert_eq!(out.answers[0].values[0].1.to_string(), "-b/a");
+    check_semantics("ex x: a*x + b = 0 and x > c", &QeOptions { generic: true, ..QeOptions::default() }, 81, 200);
+    // A pivot mentioning a variable of the block is never assumed.
+    let out = qe_with("ex x, y: x*y = 1", &QeOptions { generic: true, ..QeOptions::default() });
+    assert!(out.assumptions.is_empty(), "{:?}", out.assumptions);
+    assert_eq!(out.result, Formula::True);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Errors and budgets
+
+#[test]
+fn invalid_method_names_the_field() {
+    let e = api::qe(&QeRequest { formula: "ex x: x > 0".into(), budget: None, method: Some("cad".into()), answer: false, generic: false })
+        .unwrap_err();
+    assert_eq!(e.code, "invalid_input");
+    assert_eq!(e.field.as_deref(), Some("method"));
+    assert!(e.message.contains("cad"), "{}", e.message);
+    assert!(e.hint.as_deref().unwrap().contains("auto") && e.hint.as_deref().unwrap().contains("vs"));
+    let ok = api::qe(&QeRequest { formula: "ex x: a*x + b = 0".into(), budget: None, method: Some("vs".into()), answer: true, generic: true })
+        .unwrap();
+    assert_eq!(ok.result, "true");
+    assert_eq!(ok.assumptions, ["a <> 0"]);
+    assert_eq!(ok.answers[0].values[0].value, "-b/a");
+}
+
+#[test]
+fn degree_three_needs_cad_with_a_hint() {
+    let e = eliminate(&f("ex x: x^3 + a*x + 1 = 0 and x > b"), &QeOptions::default(), &Budget::unlimited()).unwrap_err();
+    match e {
+        Error::Unsupported { what, alternative } => {
+            assert!(what.contains("needs CAD") && what.contains("`x`") && what.contains("degree 3"), "{what}");
+            assert!(alternative.is_some());
+        }
+        other => panic!("{other}"),
+    }
+    // Closed in one variable: the exact decision finishes it whatever the degree.
+    assert_eq!(qe("ex x, y: x^5 - 3*x + 1 = 0 and y = x + 1 and y > 1").result, Formula::True);
+}
+
+#[test]
+fn budget_errors_name_the_stage() {
+    let s = "ex x, y: x + y = a and x^2 + b*x + c <= 0 and y > d";
+    assert!(eliminate(&f(s), &QeOptions::default(), &Budget::new(10_000_000)).is_ok());
+    assert!(matches!(eliminate(&f(s), &QeOptions::default(), &Budget::new(1)), Err(Error::Budget(_))));
+    for steps in [1u64, 10, 100, 1000] {
+        match eliminate(&f(s), &QeOptions::default(), &Budget::new(steps)) {
+            Err(Error::Budget(b)) => assert!(!b.stage.is_empty()),
+            Err(e) => panic!("budget {steps}: {e}"),
+            Ok(_) => {}
+        }
+    }
+    let e = api::qe(&QeRequest { formula: "ex x: a*x^2 + b*x + c = 0".into(), budget: Some(5), method: None, answer: false, generic: false })
+        .unwrap_err();
+    assert_eq!(e.code, "budget_exceeded");
+    assert!(e.stage.is_some());
+}
+
+#[test]
+fn quantifier_free_input_is_simplified() {
+    let out = qe("x > 0 and x > 0 or false");
+    assert_eq!(out.result.to_string(), "x > 0");
+    assert!(out.point.is_none() && out.answers.is_empty());
+}
