@@ -86,7 +86,10 @@ fn bad_input_exits_2_with_one_line() {
         (vec!["roots", "x/y"], "division"),
         (vec!["roots", "x*y"], "variables"),
         (vec!["roots", "0"], "zero polynomial"),
-        (vec!["qe", "ex x: x > y"], "unsupported"),
+        (vec!["qe", "ex x: x^3 + y*x + 1 = 0 and x > 0"], "needs CAD"),
+        (vec!["qe", "--method", "cad", "ex x: x > 0"], "method"),
+        (vec!["qe", "--method"], "--method"),
+        (vec!["roots", "--answer", "x"], "--answer"),
         (vec!["frobnicate"], "unknown command"),
         (vec!["roots", "--digits", "many", "x"], "--digits"),
     ] {
@@ -135,4 +138,41 @@ fn hostile_input_never_panics() {
     }
     let o = run(&["qe", "-"], Some(&[0xff, 0xfe]));
     assert!(stderr(&o).contains("UTF-8"));
+}
+
+#[test]
+fn qe_with_parameters_answers_and_assumptions() {
+    let o = run(&["qe", "ex x: x > y"], None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(stdout(&o).trim(), "true");
+    let o = run(&["qe", "--answer", "ex x: a*x + b = 0 and x > 0"], None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = stdout(&o);
+    let lines: Vec<&str> = out.lines().collect();
+    assert!(lines[0].contains("a*b < 0"), "{out}");
+    assert!(lines[1..].iter().all(|l| l.starts_with("answer: if ")), "{out}");
+    assert!(out.contains("x = -b/a"), "{out}");
+    let o = run(&["qe", "--generic", "--answer", "--method", "vs", "ex x: a*x + b = 0"], None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(stdout(&o), "true\nanswer: if true: x = -b/a\nassuming: a <> 0\n");
+}
+
+#[test]
+fn qe_json_point_and_answers() {
+    let o = run(&["qe", "--json", "--answer", "ex x, y: x + y = 1 and x - y = 0"], None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["result"], "true");
+    assert_eq!(v["truth"], true);
+    assert_eq!(v["witness"], serde_json::Value::Null);
+    assert_eq!(v["point"][0]["variable"], "x");
+    assert_eq!(v["point"][0]["exact"], "1/2");
+    assert_eq!(v["point"][1]["exact"], "1/2");
+    assert_eq!(v["answers"][0]["guard"], "true");
+    assert!(v["method"].as_str().unwrap().contains("linear equations (2 variables)"), "{v}");
+    let o = run(&["qe", "--json", "ex x: a*x^2 + b*x + c = 0"], None);
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["truth"], serde_json::Value::Null);
+    assert_eq!(v["point"], serde_json::Value::Null);
+    assert!(v["result"].as_str().unwrap().contains("4*a*c - b^2"), "{v}");
 }
