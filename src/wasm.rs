@@ -55,13 +55,17 @@ pub fn roots(request: JsValue) -> Result<JsValue, JsValue> {
     to_js(&api::roots(&request).map_err(|e| to_js_error(&e))?)
 }
 
-/// Decides a formula by quantifier elimination.
+/// Eliminates quantifiers (decides a closed formula).
 ///
-/// Given `{formula: string, budget?: number}`, returns
-/// `{result, truth, witness: {variable, kind, exact, approx} | null, method, steps}`.
+/// Given `{formula: string, method?: "auto" | "vs", answer?: boolean, generic?: boolean,
+/// budget?: number}`, returns `{result, truth, witness: {variable, kind, exact, interval, approx}
+/// | null, answers: [{guard, values: [{variable, value}]}], assumptions: [string],
+/// point: [{variable, exact, approx}] | null, method, steps}` (the same JSON as `qeplan qe
+/// --json`).
 ///
 /// # Errors
-/// Throws an error object (see the module header).
+/// Throws an error object (see the module header); an unknown `method` is `invalid_input` with
+/// `field: "method"`.
 #[wasm_bindgen]
 pub fn qe(request: JsValue) -> Result<JsValue, JsValue> {
     install_panic_hook();

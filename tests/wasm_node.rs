@@ -230,3 +230,34 @@ fn verify_and_formula_round_trip() {
     let e = error_of(qeplan::wasm::formula, json!({ "problem": worked_example(), "form": "13" }));
     assert_eq!(e["field"], json!("form"));
 }
+
+#[wasm_bindgen_test]
+fn qe_with_parameters_answers_point_and_generic() {
+    let reply = qe_ok("ex x: a*x^2 + b*x + c = 0");
+    assert_eq!(reply["truth"], Value::Null, "{reply}");
+    assert_eq!(reply["point"], Value::Null, "{reply}");
+    assert!(reply["result"].as_str().unwrap().contains("4*a*c - b^2"), "{reply}");
+    assert_eq!(reply["answers"], json!([]), "{reply}");
+    let reply = call(qeplan::wasm::qe, json!({ "formula": "ex x, y: x + y = 1 and x - y = 0", "answer": true }))
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(reply["truth"], json!(true), "{reply}");
+    assert_eq!(reply["point"][0]["exact"], json!("1/2"), "{reply}");
+    assert_eq!(reply["answers"][0]["values"][0]["variable"], json!("x"), "{reply}");
+    let reply = call(qeplan::wasm::qe, json!({ "formula": "ex x: a*x + b = 0", "answer": true, "generic": true, "method": "vs" }))
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(reply["result"], json!("true"), "{reply}");
+    assert_eq!(reply["assumptions"], json!(["a <> 0"]), "{reply}");
+    assert_eq!(reply["answers"][0]["values"][0]["value"], json!("-b/a"), "{reply}");
+}
+
+#[wasm_bindgen_test]
+fn qe_bad_method_and_needs_cad() {
+    let e = error_of(qeplan::wasm::qe, json!({ "formula": "ex x: x > 0", "method": "cad" }));
+    assert_eq!(e["code"], json!("invalid_input"), "{e}");
+    assert_eq!(e["field"], json!("method"), "{e}");
+    let e = error_of(qeplan::wasm::qe, json!({ "formula": "ex x: x > 0", "answer": "yes" }));
+    assert_eq!(e["code"], json!("invalid_input"), "{e}");
+    let e = error_of(qeplan::wasm::qe, json!({ "formula": "ex x: x^3 + a*x + 1 = 0 and x > 0" }));
+    assert_eq!(e["code"], json!("unsupported"), "{e}");
+    assert!(e["message"].as_str().unwrap().contains("needs CAD"), "{e}");
+}
