@@ -704,3 +704,112 @@ impl fmt::Display for TestValue {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::arith::Sign;
+
+    fn konst(n: i64, d: i64) -> MPoly {
+        MPoly::constant(Rat::frac(n, d))
+    }
+
+    /// The sqrt-free forms of `P + Q sqrt C rel 0` against the exact sign of the real number.
+    #[test]
+    fn sqrt_relations_match_exact_signs() {
+        let b = Budget::unlimited();
+        let radicands = [(0, 1), (1, 1), (2, 1), (4, 1), (9, 4), (3, 1), (1, 2)];
+        for pn in -3..=3 {
+            for qn in -3..=3 {
+                for &(cn, cd) in &radicands {
+                    let c = Rat::frac(cn, cd);
+                    let root = Real::sqrt_of_rat(&c).unwrap();
+                    // The sign of P + Q X at X = sqrt(C).
+                    let sign = root.sign_of(&UPoly::new(vec![Rat::from_i64(pn), Rat::from_i64(qn)]));
+                    for rel in Rel::ALL {
+                        let f = sqrt_rel(&konst(pn, 1), &konst(qn, 1), &konst(cn, cd), rel, &b).unwrap();
+                        let want = if rel.holds(sign) { Formula::True } else { Formula::False };
+                        assert_eq!(f, want, "{pn} + {qn}*sqrt({c}) {rel} 0");
+                    }
+                }
+            }
+        }
+    }
+
+    /// `p rel 0` at `e ± epsilon` against the lowest non-zero coefficient of `p(e ± t)`, and at
+    /// `∓infinity` against the leading coefficient.
+    #[test]
+    fn infinitesimals_match_taylor_expansions() {
+        let b = Budget::unlimited();
+        let x = Var::new("x");
+        let es = [Rat::frac(-1, 1), Rat::zero(), Rat::frac(1, 2), Rat::from_i64(2)];
+        // Products of three factors: roots of every multiplicity up to 3 at the test points.
+        let factors = [vec![1, -2], vec![0, 1], vec![-1, 2], vec![1, 1], vec![-2, 1], vec![1, 0, 1], vec![-3]];
+        let mut polys = Vec::new();
+        for (i, f) in factors.iter().enumerate() {
+            for g in &factors[i..] {
+                for h in &factors[i..] {
+                    polys.push(&(&UPoly::from_i64s(f) * &UPoly::from_i64s(g)) * &UPoly::from_i64s(h));
+                }
+            }
+        }
+        for u in &polys {
+            let p = MPoly::from_upoly(u, x);
+            for e in &es {
+                for minus in [false, true] {
+                    // p(e ± t) = sum c_k t^k: near t = 0+ the sign is that of the lowest c_k != 0.
+                    let shifted = u.shift(e);
+                    let shifted = if minus { shifted.scale_var(&Rat::from_i64(-1)) } else { shifted };
+                    let sign = shifted.coeffs().iter().find(|c| !c.is_zero()).map_or(Sign::Zero, |c| c.sign());
+                    let t = RootTerm::rational(MPoly::constant(e.clone()), MPoly::one());
+                    let tv = if minus { TestValue::MinusEpsilon(t) } else { TestValue::PlusEpsilon(t) };
+                    for rel in Rel::ALL {
+                        let f = subst_atom(&p, rel, x, &tv, &b).unwrap();
+                        let want = if rel.holds(sign) { Formula::True } else { Formula::False };
+                        assert_eq!(f, want, "({u}) {rel} 0 at {tv}");
+                    }
+                }
+            }
+            let n = u.degree().unwrap_or(0);
+            let lead = u.lc().sign();
+            let minus_sign = if n % 2 == 1 { -lead } else { lead };
+            for rel in Rel::ALL {
+                let want = |s: Sign| if rel.holds(s) { Formula::True } else { Formula::False };
+                assert_eq!(subst_atom(&p, rel, x, &TestValue::MinusInfinity, &b).unwrap(), want(minus_sign), "{u} at -inf");
+                assert_eq!(subst_atom(&p, rel, x, &TestValue::PlusInfinity, &b).unwrap(), want(lead), "{u} at +inf");
+            }
+        }
+    }
+
+    #[test]
+    fn root_terms_are_normalised() {
+        // sqrt(9/4) is taken out; a constant denominator of a rational term is divided out.
+        let t = RootTerm::make(konst(1, 1), konst(2, 1), konst(9, 4), konst(2, 1));
+        assert_eq!(t, RootTerm { a: konst(2, 1), b: MPoly::zero(), c: MPoly::zero(), d: MPoly::one() });
+        let t = RootTerm::make(konst(1, 1), konst(1, 1), konst(2, 1), konst(2, 1));
+        assert_eq!((t.c.clone(), t.d.clone()), (konst(2, 1), konst(2, 1)), "an irrational root is kept");
+        assert_eq!(t.to_string(), "(1 + sqrt(2))/2");
+        let y = MPoly::var(Var::new("y"));
+        let t = RootTerm::make(MPoly::zero(), -&y, y.clone(), konst(1, 1));
+        assert_eq!(t.to_string(), "-y*sqrt(y)");
+    }
+
+    #[test]
+    fn negation_normal_form_keeps_the_meaning() {
+        let b = Budget::unlimited();
+        let phi = crate::logic::parse_formula("not ((x < 1 ==> y = 0) <==> not (x + y >= 2 or x*y <> 1))", &b).unwrap();
+        let n = nnf(&phi, true).unwrap();
+        let neg = nnf(&phi, false).unwrap();
+        for v in [&n, &neg] {
+            assert!(v.atoms().len() >= 4);
+            assert!(!format!("{v}").contains("not") && !format!("{v}").contains("==>"), "{v}");
+        }
+        for xi in -3..=3 {
+            for yi in -3..=3 {
+                let val = |v: Var| Some(Rat::from_i64(if v.name() == "x" { xi } else { yi }));
+                assert_eq!(n.eval(&val), phi.eval(&val));
+                assert_eq!(neg.eval(&val), phi.eval(&val).map(|t| !t));
+            }
+        }
+    }
+}
