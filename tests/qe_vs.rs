@@ -279,6 +279,8 @@ fn degree_reduction() {
         ("x^4 - a*x^2 = 0", "true"),
         ("x^4 + a*x^2 + b < 0 and x^2 > 1", "(1 + a + b < 0) or (a < -2 and a^2 - 4*b > 0)"),
         ("x^3 < a", "true"),
+        // x^2 > -1/(a - 2): the witness sqrt(-(a - 2)^3)/(a - 2)^2 + epsilon is positive for a < 2.
+        ("(a - 2)*x^2 + 1 < 0", "a < 2"),
     ] {
         let phi = f(s);
         let red = eliminate_exists_reduced(v("x"), &phi, &mut plain(), &Budget::unlimited()).unwrap();
@@ -292,7 +294,7 @@ fn degree_reduction() {
                 check_point(v("x"), &phi, ds, &pt, true);
             }
         }
-        if ["x^2 - a = 0", "x^2 < a", "x^2 > a", "x^3 < a"].contains(&s) {
+        if ["x^2 - a = 0", "x^2 < a", "x^2 > a", "x^3 < a", "(a - 2)*x^2 + 1 < 0"].contains(&s) {
             assert!(conv.is_ok(), "{s}: {conv:?}");
         }
     }

@@ -569,9 +569,11 @@ fn root_of_value(t: &TestValue, g: u32, budget: &Budget) -> Result<Option<TestVa
         if g != 2 {
             return Ok(None);
         }
-        // sqrt(A/D) = sqrt(A D)/D, and A D >= 0 wherever A/D >= 0.
-        let ad = mul(&r.a, &r.d, budget)?;
-        Ok(Some(RootTerm::make(MPoly::zero(), MPoly::one(), ad, r.d.clone())))
+        // sqrt(A/D) = sqrt(A D^3)/D^2 (not sqrt(A D)/D, which has the sign of D), and
+        // A D^3 >= 0 wherever A/D >= 0.
+        let d2 = mul(&r.d, &r.d, budget)?;
+        let ad3 = mul(&mul(&r.a, &r.d, budget)?, &d2, budget)?;
+        Ok(Some(RootTerm::make(MPoly::zero(), MPoly::one(), ad3, d2)))
     };
     Ok(match t {
         TestValue::MinusInfinity => if g % 2 == 1 { Some(TestValue::MinusInfinity) } else { None },
