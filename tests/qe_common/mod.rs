@@ -1,0 +1,148 @@
+//! Shared by the QE golden tests (`tests/qe_golden.rs`) and the QEPCAD B differential test
+//! (`tests/qe_qepcad.rs`): reading `tests/golden/qe/*.qe` and calling the engine through the
+//! public `api::qe` entry point.
+//!
+//! # The golden format
+//! A case is a block of lines: `# name`, `input: <formula>`, `expected: <quantifier-free
+//! formula>` (or `expected: ?` until blessed), optionally `must: solve` (the engine must not
+//! report it unsupported) and `witness: yes` (a closed true `ex`: the reply must carry a point).
+//! Lines starting with `##` are comments; blank lines separate nothing in particular.
+//!
+//! # Calling the engine
+//! The request is built from JSON (`{"formula": ..., "budget": ...}`) and the reply read as
+//! JSON, so this code keeps compiling while the request and reply types grow fields.
+#![allow(dead_code)]
+
+use qeplan::api::{self, QeRequest};
+use qeplan::logic::{parse_formula, Formula};
+use qeplan::Budget;
+use std::path::{Path, PathBuf};
+
+/// One golden case.
+#[derive(Debug, Clone)]
+pub struct Case {
+    pub file: PathBuf,
+    pub name: String,
+    pub input: String,
+    /// `None` for `expected: ?`.
+    pub expected: Option<String>,
+    pub must_solve: bool,
+    pub witness: bool,
+    /// 0-based line of the `expected:` line in `file`.
+    pub expected_line: usize,
+}
+
+pub fn golden_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/qe")
+}
+
+/// Every case of every `*.qe` file, files in name order.
+pub fn load_cases() -> Vec<Case> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(golden_dir())
+        .expect("tests/golden/qe exists")
+        .map(|e| e.expect("readable directory").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "qe"))
+        .collect();
+    files.sort();
+    let mut out = Vec::new();
+    for file in files {
+        let text = std::fs::read_to_string(&file).expect("readable golden file");
+        let mut cur: Option<Case> = None;
+        let finish = |c: Option<Case>, out: &mut Vec<Case>| {
+            if let Some(c) = c {
+                assert!(!c.input.is_empty(), "{}: case {} has no input", c.file.display(), c.name);
+                out.push(c);
+            }
+        };
+        for (i, line) in text.lines().enumerate() {
+            let line = line.trim_end();
+            if line.starts_with("##") || line.trim().is_empty() {
+                continue;
+            }
+            if let Some(name) = line.strip_prefix("# ") {
+                finish(cur.take(), &mut out);
+                cur = Some(Case {
+                    file: file.clone(),
+                    name: name.trim().to_string(),
+                    input: String::new(),
+                    expected: None,
+                    must_solve: false,
+                    witness: false,
+                    expected_line: usize::MAX,
+                });
+                continue;
+            }
+            let c = cur.as_mut().unwrap_or_else(|| panic!("{}:{}: a line before the first `# name`", file.display(), i + 1));
+            let (key, value) = line.split_once(':').unwrap_or_else(|| panic!("{}:{}: expected `key: value`", file.display(), i + 1));
+            let value = value.trim();
+            match key.trim() {
+                "input" => c.input = value.to_string(),
+                "expected" => {
+                    c.expected = (value != "?").then(|| value.to_string());
+                    c.expected_line = i;
+                }
+                "must" => c.must_solve = value == "solve",
+                "witness" => c.witness = value == "yes",
+                k => panic!("{}:{}: unknown key `{k}`", file.display(), i + 1),
+            }
+        }
+        finish(cur.take(), &mut out);
+    }
+    let mut names: Vec<&str> = out.iter().map(|c| c.name.as_str()).collect();
+    names.sort();
+    names.windows(2).for_each(|w| assert_ne!(w[0], w[1], "duplicate golden case name"));
+    out
+}
+
+pub fn parse(src: &str) -> Formula {
+    parse_formula(src, &Budget::unlimited()).unwrap_or_else(|e| panic!("`{src}`: {e}"))
+}
+
+/// What the engine said about one input.
+#[derive(Debug, Clone)]
+pub enum Outcome {
+    /// The quantifier-free result and the whole reply as JSON.
+    Solved(Formula, serde_json::Value),
+    /// The engine reported `unsupported` (message).
+    Unsupported(String),
+    /// Any other error (code, message).
+    Failed(String, String),
+}
+
+/// Steps given to each golden case.
+pub const CASE_BUDGET: u64 = 2_000_000_000;
+
+/// Run `api::qe` on `formula`.
+pub fn run_engine(formula: &str, budget: u64) -> Outcome {
+    let req: QeRequest = serde_json::from_value(serde_json::json!({ "formula": formula, "budget": budget }))
+        .expect("a request with formula and budget deserializes");
+    match api::qe(&req) {
+        Ok(reply) => {
+            let v = serde_json::to_value(&reply).expect("replies serialize");
+            let text = v.get("result").and_then(|r| r.as_str()).expect("the reply has a result string").to_string();
+            let f = parse_formula(&text, &Budget::unlimited()).unwrap_or_else(|e| panic!("the engine's result `{text}` does not parse: {e}"));
+            Outcome::Solved(f, v)
+        }
+        Err(e) => {
+            let v = serde_json::to_value(&e).expect("errors serialize");
+            let code = v.get("code").and_then(|c| c.as_str()).unwrap_or("?").to_string();
+            let message = v.get("message").and_then(|c| c.as_str()).unwrap_or("?").to_string();
+            if code == "unsupported" {
+                Outcome::Unsupported(message)
+            } else {
+                Outcome::Failed(code, message)
+            }
+        }
+    }
+}
+
+/// Whether a QE engine with parameters is present: a linear formula with a free variable is
+/// eliminated (the one-variable decision alone reports it unsupported).
+pub fn engine_present() -> bool {
+    matches!(run_engine("ex x: x + a = 0 and x > 0", 10_000_000), Outcome::Solved(..))
+}
+
+/// Whether the reply carries a witness point (the one-variable `witness` or the QE `point`).
+pub fn reply_has_point(v: &serde_json::Value) -> bool {
+    ["witness", "point"].iter().any(|k| v.get(*k).is_some_and(|p| !p.is_null() && p.as_array().map_or(true, |a| !a.is_empty())))
+}

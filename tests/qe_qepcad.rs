@@ -1,0 +1,265 @@
+//! Differential test against QEPCAD B: every golden case (`tests/golden/qe/*.qe`) whose input
+//! is prenex is eliminated by QEPCAD B (`qepcad +N20000000`, input from `logic::to_qepcad`, with
+//! a timeout), QEPCAD's answer is translated to the qeplan grammar, and z3 (the Python module)
+//! proves it equivalent to the golden expected result and to the engine's result:
+//! `(assert (not (= ours theirs)))` must be `unsat`. Both sides are also compared exactly at
+//! random rational points (no solver needed for that part).
+//!
+//! Skips with a printed message when `qepcad` or z3 is not installed; counts every skipped
+//! case. `QEPLAN_QEPCAD_TIMEOUT` (seconds, default 20) bounds each QEPCAD run.
+
+mod common;
+mod qe_common;
+
+use common::Gen;
+use qe_common::{load_cases, parse, run_engine, Outcome, CASE_BUDGET};
+use qeplan::arith::Rat;
+use qeplan::logic::{to_qepcad, to_smtlib_script, Formula};
+use qeplan::poly::Var;
+use std::collections::HashMap;
+use std::io::{Read, Write};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// Cases with more variables than this are left to `bench/qe/run.sh` (QEPCAD B takes too long).
+const MAX_VARS: usize = 8;
+
+/// Run `program args` with `input` on stdin; `None` if it cannot be started, `Some(Err(()))` on
+/// timeout (the child is killed), else its standard output.
+fn run_with_timeout(program: &str, args: &[&str], input: &str, timeout: Duration) -> Option<Result<String, ()>> {
+    let mut child =
+        Command::new(program).args(args).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::null()).spawn().ok()?;
+    child.stdin.take()?.write_all(input.as_bytes()).ok()?;
+    let mut stdout = child.stdout.take()?;
+    let reader = std::thread::spawn(move || {
+        let mut s = String::new();
+        let _ = stdout.read_to_string(&mut s);
+        s
+    });
+    let start = Instant::now();
+    loop {
+        match child.try_wait() {
+            Ok(Some(_)) => break,
+            Ok(None) if start.elapsed() < timeout => std::thread::sleep(Duration::from_millis(5)),
+            _ => {
+                let _ = child.kill();
+                let _ = child.wait();
+                return Some(Err(()));
+            }
+        }
+    }
+    Some(Ok(reader.join().unwrap_or_default()))
+}
+
+/// The QEPCAD B input for a prenex formula: free variables first (by name), then the
+/// quantified ones outermost first. `None` if the formula is not prenex.
+fn qepcad_input(f: &Formula) -> Option<String> {
+    let free = f.free_vars();
+    let mut order: Vec<&str> = free.iter().map(|v| v.name()).collect();
+    let mut walk = f;
+    while let Formula::Exists(vs, body) | Formula::Forall(vs, body) = walk {
+        order.extend(vs.iter().map(|v| v.name()));
+        walk = body;
+    }
+    if !walk.is_quantifier_free() || order.len() != f.all_vars().len() {
+        return None;
+    }
+    Some(format!("[ golden ]\n({})\n{}\n{}.\nfinish\n", order.join(","), free.len(), to_qepcad(f)))
+}
+
+/// QEPCAD B's answer (the text after "An equivalent quantifier-free formula:").
+fn qepcad_answer(out: &str) -> Option<String> {
+    let rest = out.split("An equivalent quantifier-free formula:").nth(1)?;
+    let end = rest.find("=====").unwrap_or(rest.len());
+    Some(rest[..end].split_whitespace().collect::<Vec<_>>().join(" "))
+}
+
+/// QEPCAD B's formula syntax in the qeplan grammar: `/\` and, `\/` or, `~` not, `/=` `<>`,
+/// `[ ]` parentheses, `TRUE`/`FALSE`, and juxtaposition as `*`.
+fn translate(q: &str) -> Result<String, String> {
+    let mut toks: Vec<String> = Vec::new();
+    let cs: Vec<char> = q.chars().collect();
+    let mut i = 0;
+    while i < cs.len() {
+        let c = cs[i];
+        if c.is_whitespace() {
+            i += 1;
+            continue;
+        }
+        if c.is_ascii_alphanumeric() || c == '_' {
+            let s = i;
+            while i < cs.len() && (cs[i].is_ascii_alphanumeric() || cs[i] == '_') {
+                i += 1;
+            }
+            toks.push(cs[s..i].iter().collect());
+            continue;
+        }
+        let rest: String = cs[i..cs.len().min(i + 4)].iter().collect();
+        let op = ["<==>", "==>", "<==", "/\\", "\\/", "/=", "<=", ">=", "=", "<", ">", "+", "-", "^", "[", "]", "(", ")", "~"]
+            .into_iter()
+            .find(|o| rest.starts_with(o))
+            .ok_or_else(|| format!("unexpected `{c}` in QEPCAD output `{q}`"))?;
+        toks.push(op.to_string());
+        i += op.len();
+    }
+    let word = |t: &str| t.chars().next().is_some_and(|c| c.is_ascii_alphanumeric() || c == '_');
+    let mut out = String::new();
+    let mut prev: Option<&str> = None;
+    for t in &toks {
+        if let Some(p) = prev {
+            let p_operand = (word(p) && !matches!(p, "TRUE" | "FALSE")) || p == ")";
+            let t_operand = (word(t) && !matches!(t.as_str(), "TRUE" | "FALSE")) || t == "(";
+            if p_operand && t_operand {
+                out.push_str(" *");
+            }
+        }
+        out.push(' ');
+        out.push_str(match t.as_str() {
+            "/\\" => "and",
+            "\\/" => "or",
+            "~" => "not",
+            "/=" => "<>",
+            "[" => "(",
+            "]" => ")",
+            "TRUE" => "true",
+            "FALSE" => "false",
+            s => s,
+        });
+        prev = Some(t);
+    }
+    if toks.iter().any(|t| t.starts_with('_')) {
+        return Err(format!("QEPCAD answered with root expressions: `{q}`"));
+    }
+    Ok(out.trim().to_string())
+}
+
+fn z3_available() -> bool {
+    Command::new("python3").args(["-c", "import z3"]).stdout(Stdio::null()).stderr(Stdio::null()).status().is_ok_and(|s| s.success())
+}
+
+/// z3's verdict on the satisfiability of `f` (quantifier-free): `sat`, `unsat` or `unknown`.
+fn z3_check(f: &Formula) -> String {
+    let script = to_smtlib_script(f);
+    let py = "import sys, z3\ns = z3.Solver()\ns.set('timeout', 20000)\ns.add(z3.parse_smt2_string(sys.stdin.read()))\nprint(s.check())";
+    match run_with_timeout("python3", &["-c", py], &script, Duration::from_secs(60)) {
+        Some(Ok(out)) => out.trim().to_string(),
+        Some(Err(())) => "timeout".into(),
+        None => "not run".into(),
+    }
+}
+
+fn not_equiv(a: &Formula, b: &Formula) -> Formula {
+    Formula::Not(Box::new(Formula::Equiv(Box::new(a.clone()), Box::new(b.clone()))))
+}
+
+/// Exact comparison at random rational points; the first point where they differ.
+fn differ_at(a: &Formula, b: &Formula, vars: &[Var], g: &mut Gen) -> Option<String> {
+    for _ in 0..40 {
+        let pt: HashMap<Var, Rat> = vars
+            .iter()
+            .map(|&v| (v, if g.chance(1, 3) { Rat::from_i64(g.range(-2, 2)) } else { g.rat() }))
+            .collect();
+        let ev = |f: &Formula| f.eval(&|v| pt.get(&v).cloned());
+        if ev(a) != ev(b) {
+            let mut s: Vec<String> = pt.iter().map(|(v, x)| format!("{v} = {x}")).collect();
+            s.sort();
+            return Some(s.join(", "));
+        }
+    }
+    None
+}
+
+#[test]
+fn golden_cases_agree_with_qepcad() {
+    let timeout = Duration::from_secs(std::env::var("QEPLAN_QEPCAD_TIMEOUT").ok().and_then(|s| s.parse().ok()).unwrap_or(20));
+    if run_with_timeout("qepcad", &["+N2000000"], "[ probe ]\n(x)\n0\n(Ex)[ x = 0 ].\nfinish\n", Duration::from_secs(20)).is_none() {
+        eprintln!("qe_qepcad: SKIPPED: qepcad is not installed (scripts/setup.sh installs it)");
+        return;
+    }
+    let z3 = z3_available();
+    if !z3 {
+        eprintln!("qe_qepcad: z3 (python3 module z3-solver) is not installed: equivalence is checked at random points only");
+    }
+    let mut g = Gen::new("qe_qepcad", 0x0051_CAD0);
+    let (mut compared, mut proved) = (0, 0);
+    let mut skipped: Vec<String> = Vec::new();
+    let mut problems: Vec<String> = Vec::new();
+    for c in load_cases() {
+        let input = parse(&c.input);
+        if input.all_vars().len() > MAX_VARS {
+            skipped.push(format!("{}: {} variables (left to bench/qe/run.sh)", c.name, input.all_vars().len()));
+            continue;
+        }
+        let Some(qin) = qepcad_input(&input) else {
+            skipped.push(format!("{}: not prenex", c.name));
+            continue;
+        };
+        let theirs = match run_with_timeout("qepcad", &["+N20000000"], &qin, timeout) {
+            Some(Ok(out)) => match qepcad_answer(&out).map(|a| translate(&a)) {
+                Some(Ok(t)) => parse(&t),
+                Some(Err(e)) => {
+                    skipped.push(format!("{}: {e}", c.name));
+                    continue;
+                }
+                None => {
+                    problems.push(format!("{}: no answer from QEPCAD B on\n{qin}\n{out}", c.name));
+                    continue;
+                }
+            },
+            Some(Err(())) => {
+                skipped.push(format!("{}: QEPCAD B timed out after {timeout:?}", c.name));
+                continue;
+            }
+            None => {
+                problems.push(format!("{}: qepcad could not be run", c.name));
+                continue;
+            }
+        };
+        let mut sides: Vec<(&str, Formula)> = Vec::new();
+        if let Some(e) = &c.expected {
+            sides.push(("expected", parse(e)));
+        }
+        match run_engine(&c.input, CASE_BUDGET) {
+            Outcome::Solved(r, _) => sides.push(("engine", r)),
+            Outcome::Unsupported(m) => skipped.push(format!("{}: engine side skipped: {m}", c.name)),
+            Outcome::Failed(code, m) => skipped.push(format!("{}: engine side skipped: {code}: {m}", c.name)),
+        }
+        let free = input.free_vars();
+        for (side, ours) in sides {
+            compared += 1;
+            if let Some(pt) = differ_at(&ours, &theirs, &free, &mut g) {
+                problems.push(format!("{} ({side}): `{ours}` and QEPCAD's `{theirs}` differ at {pt}", c.name));
+                continue;
+            }
+            if z3 {
+                match z3_check(&not_equiv(&ours, &theirs)).as_str() {
+                    "unsat" => proved += 1,
+                    "sat" => problems.push(format!("{} ({side}): z3 finds `{ours}` and QEPCAD's `{theirs}` not equivalent", c.name)),
+                    other => skipped.push(format!("{} ({side}): z3 said {other}", c.name)),
+                }
+            }
+        }
+    }
+    eprintln!("qe_qepcad: {compared} comparisons with QEPCAD B, {proved} proved equivalent by z3; {} skipped:", skipped.len());
+    for s in &skipped {
+        eprintln!("  skipped {s}");
+    }
+    assert!(compared >= 25, "too few cases compared with QEPCAD B: {compared}");
+    assert!(problems.is_empty(), "{} problems:\n{}", problems.len(), problems.join("\n"));
+}
+
+#[test]
+fn qepcad_syntax_translates() {
+    let table = [
+        ("4 a c - b^2 <= 0 /\\ [ c = 0 \\/ a /= 0 \\/ 4 a c - b^2 < 0 ]", "4*a*c - b^2 <= 0 and (c = 0 or a <> 0 or 4*a*c - b^2 < 0)"),
+        ("TRUE", "true"),
+        ("FALSE", "false"),
+        ("~[ x y^2 z > 0 ]", "not (x*y^2*z > 0)"),
+        ("a - 1 > 0", "a - 1 > 0"),
+    ];
+    for (q, want) in table {
+        let got = translate(q).unwrap();
+        assert_eq!(parse(&got), parse(want), "{q} -> {got}");
+    }
+    assert!(translate("_root_1 x^2 - a = 0").is_err());
+}
