@@ -168,7 +168,11 @@ fn cmd_qe(args: &[String]) -> ExitCode {
             if o.answer {
                 for a in &r.answers {
                     let vals: Vec<String> = a.values.iter().map(|v| format!("{} = {}", v.variable, v.value)).collect();
-                    println!("answer: if {}: {}", a.guard, vals.join(", "));
+                    if vals.is_empty() {
+                        println!("answer: if {} (no witness terms: see --json's method)", a.guard);
+                    } else {
+                        println!("answer: if {}: {}", a.guard, vals.join(", "));
+                    }
                 }
                 if let Some(pt) = &r.point {
                     let vals: Vec<String> = pt

@@ -267,6 +267,8 @@ fn more_one_quantifier_classics() {
         "ex x: a*x^2 <= b and x > c",
         "all x: x > a ==> x^2 > b",
         "ex x: (x - a)*(x - b) < 0 and x > 0",
+        "ex x: x^4 + a*x^2 + b = 0",
+        "all x: x^6 - a*x^3 + b > 0",
     ]
     .iter()
     .enumerate()
@@ -274,6 +276,13 @@ fn more_one_quantifier_classics() {
         check_semantics(s, &QeOptions::default(), 40 + i as u64, 200);
         check_semantics(s, &QeOptions { method: Method::Vs, ..QeOptions::default() }, 50 + i as u64, 100);
     }
+}
+
+#[test]
+fn degree_reduction_answers_say_what_they_omit() {
+    let out = qe_with("ex x: x^4 + a*x^2 + b = 0", &answers_opts());
+    assert!(out.method.contains("the answers omit `x`"), "{}", out.method);
+    assert!(out.answers.iter().all(|a| a.values.is_empty()));
 }
 
 #[test]

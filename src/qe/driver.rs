@@ -361,16 +361,40 @@ impl Driver<'_> {
                 continue;
             }
             // Virtual substitution on the variable of least degree (degree reduction may
-            // still handle a variable of higher degree: those are tried in turn).
+            // still handle a variable of higher degree: those are tried in turn). Answers need
+            // root-term witnesses; without them (or when degree reduction leaves a root of a root
+            // term) the reduced elimination is used and the value is left out.
             let mut found = None;
             for x in vs_candidates(&phi, &present) {
+                let high = phi.atoms().iter().any(|a| a.poly.degree_in(x) > 2);
                 let mut ctx = VsContext { generic: self.opts.generic, params: self.params.clone(), assumptions: Vec::new() };
-                match vs::eliminate_exists(x, &phi, &mut ctx, budget) {
-                    Ok(cases) => {
+                if track {
+                    match vs::eliminate_exists(x, &phi, &mut ctx, budget) {
+                        Ok(cases) => {
+                            let cases = cases.into_iter().map(|(f, t)| (f, Some(t))).collect::<Vec<_>>();
+                            found = Some((x, cases, ctx.assumptions));
+                            break;
+                        }
+                        Err(Error::Unsupported { .. }) if high => {}
+                        Err(e) => return Err(e),
+                    }
+                }
+                match vs::eliminate_exists_reduced(x, &phi, &mut ctx, budget) {
+                    Ok(red) => {
+                        if track && red.power > 1 {
+                            let root = match red.power {
+                                2 => "square root".to_string(),
+                                3 => "cube root".to_string(),
+                                g => format!("{g}-th root"),
+                            };
+                            self.notes.push(format!("the answers omit `{x}`: after degree reduction its witness is a {root} of a root term"));
+                        }
+                        let keep = red.power == 1;
+                        let cases = red.disjuncts.into_iter().map(|(f, t)| (f, if keep { Some(t) } else { None })).collect();
                         found = Some((x, cases, ctx.assumptions));
                         break;
                     }
-                    Err(Error::Unsupported { .. }) if phi.atoms().iter().any(|a| a.poly.degree_in(x) > 2) => {}
+                    Err(Error::Unsupported { .. }) if high => {}
                     Err(e) => return Err(e),
                 }
             }
@@ -384,7 +408,7 @@ impl Driver<'_> {
             let rest: Vec<Var> = present.iter().copied().filter(|&v| v != x).collect();
             for (psi, tv) in cases.into_iter().rev() {
                 let mut v2 = vals.clone();
-                if track {
+                if let (true, Some(tv)) = (track, tv) {
                     v2.push((x, tv));
                 }
                 work.push((psi, rest.clone(), v2));
