@@ -330,7 +330,8 @@ fn formula_9_with_t_free() {
     assert!(out.method.starts_with("linear equations"), "{}", out.method);
     // Generic mode assumes the pivots non-zero instead.
     let g = qe_with(&free_t, &QeOptions { generic: true, ..QeOptions::default() });
-    assert!(!g.assumptions.is_empty());
+    // Normalised and deduplicated: the pivots t^3 and t^6 both give t <> 0.
+    assert_eq!(g.assumptions.iter().map(|a| a.to_string()).collect::<Vec<_>>(), ["t <> 0"]);
     for a in &g.assumptions {
         assert_eq!(a.free_vars(), vec![Var::new("t")], "{a}");
         assert_eq!(a.eval(&|_| Some(Rat::zero())), Some(false), "assumption {a} should exclude t = 0");

@@ -158,9 +158,11 @@ fn malformed_requests_are_errors_not_panics() {
 }
 
 #[wasm_bindgen_test]
-fn two_variables_are_unsupported() {
-    let e = error_of(qeplan::wasm::qe, json!({ "formula": "all x: ex y: x < y" }));
-    assert_eq!(e["code"], json!("unsupported"), "{e}");
+fn two_variables_are_eliminated() {
+    let reply = qe_ok("all x: ex y: x < y");
+    assert_eq!(reply["result"], json!("true"), "{reply}");
+    assert_eq!(reply["truth"], json!(true), "{reply}");
+    assert_eq!(reply["witness"], Value::Null, "{reply}");
 }
 
 #[wasm_bindgen_test]

@@ -152,14 +152,40 @@ pub fn eliminate(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOut
                 Quantifier::Exists => (matrix.clone(), presolved_eqs.clone()),
                 Quantifier::Forall => (nnf(&matrix.clone().not()), Vec::new()),
             };
-            match d.point(&vars, &m, &presolved, &eqs, &outer_vars)? {
-                Ok(pt) => point = Some(pt),
-                Err(why) => d.notes.push(format!("no witness point: {why}")),
+            match d.point(&vars, &m, &presolved, &eqs, &outer_vars) {
+                Ok(Ok(pt)) => point = Some(pt),
+                Ok(Err(why)) => d.notes.push(format!("no witness point: {why}")),
+                // The result stands; only the point's sub-eliminations hit a limit.
+                Err(Error::Unsupported { what, .. }) => d.notes.push(format!("no witness point: {what}")),
+                Err(e) => return Err(e),
             }
         }
     }
     let method = d.method(point.is_some());
-    Ok(QeOutput { result, answers, assumptions: d.assumptions, point, method })
+    let assumptions = normalize_assumptions(&d.assumptions, budget)?;
+    Ok(QeOutput { result, answers, assumptions, point, method })
+}
+
+/// The assumptions as normalised atoms (`-1/3*t^3 <> 0` is `t <> 0`), without repeats.
+fn normalize_assumptions(raw: &[Formula], budget: &Budget) -> Result<Vec<Formula>> {
+    let mut out: Vec<Formula> = Vec::new();
+    for a in raw {
+        let n = match a {
+            Formula::Atom(atom) => super::simplify::normalize_atom(atom, budget)?,
+            other => other.clone(),
+        };
+        let parts = match n {
+            Formula::And(v) => v,
+            Formula::True => Vec::new(),
+            other => vec![other],
+        };
+        for p in parts {
+            if !out.contains(&p) {
+                out.push(p);
+            }
+        }
+    }
+    Ok(out)
 }
 
 /// A closed formula in at most one variable: the exact one-variable decision.
