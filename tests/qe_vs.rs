@@ -419,7 +419,7 @@ fn coef(g: &mut Gen) -> MPoly {
         0..=2 => MPoly::zero(),
         3 | 4 => k(g),
         5 => MPoly::constant(g.rat()),
-        6 => &MPoly::var(v(g.pick(&["a", "b"]))) + &k(g),
+        6 => &MPoly::var(v(if g.chance(1, 2) { "a" } else { "b" })) + &k(g),
         7 => &MPoly::var(v("a")).scale(&Rat::from_i64(g.range(-2, 2))) + &MPoly::var(v("b")),
         8 => &(&MPoly::var(v("a")) * &MPoly::var(v("b"))) + &k(g),
         _ => &MPoly::var(v("a")).pow(2) - &MPoly::var(v("b")),
