@@ -360,6 +360,17 @@ fn a_tiny_budget_runs_out_cleanly() {
 }
 
 #[test]
+fn wide_formulas_with_repeats_stay_cheap() {
+    // 20000 copies of two atoms: repeats are merged in linear time, before any substitution.
+    let atoms: Vec<Formula> = (0..20000).map(|i| if i % 2 == 0 { f("x > a") } else { f("x < b") }).collect();
+    let phi = Formula::And(atoms);
+    let ds = eliminate_exists(v("x"), &phi, &mut plain(), &Budget::new(1_000_000)).unwrap();
+    for pt in grid(&["a", "b"], &small_vals()) {
+        assert_eq!(disjunction(&ds).eval(&at(&pt)), f("a < b").eval(&at(&pt)), "at {pt:?}");
+    }
+}
+
+#[test]
 fn substitute_test_values_directly() {
     let b = Budget::unlimited();
     let x = v("x");

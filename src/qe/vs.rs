@@ -50,6 +50,7 @@ use crate::budget::Budget;
 use crate::error::{Error, Result};
 use crate::logic::{Atom, Formula};
 use crate::poly::{MPoly, Monomial, UPoly, Var};
+use std::collections::{HashMap, HashSet};
 use std::fmt;
 
 const STAGE: &str = "virtual substitution";
@@ -130,7 +131,10 @@ pub fn eliminate_exists_reduced(x: Var, phi: &Formula, ctx: &mut VsContext, budg
         phi
     };
     // Step 3: the degree check.
-    let atoms: Vec<Atom> = phi.atoms().into_iter().cloned().collect();
+    let atoms: Vec<Atom> = {
+        let mut seen = HashSet::new();
+        phi.atoms().into_iter().filter(|a| seen.insert(*a)).cloned().collect()
+    };
     for a in &atoms {
         let d = a.poly.degree_in(x);
         if d > 2 {
@@ -142,6 +146,8 @@ pub fn eliminate_exists_reduced(x: Var, phi: &Formula, ctx: &mut VsContext, budg
     }
     // Step 4: the elimination set, equal values merged.
     let mut set: Vec<(TestValue, Vec<Formula>)> = vec![(TestValue::MinusInfinity, vec![Formula::True])];
+    let mut index: HashMap<TestValue, usize> = HashMap::new();
+    index.insert(TestValue::MinusInfinity, 0);
     for a in &atoms {
         budget.spend(STAGE, 1 + a.poly.len() as u64)?;
         if a.poly.degree_in(x) == 0 {
@@ -149,13 +155,18 @@ pub fn eliminate_exists_reduced(x: Var, phi: &Formula, ctx: &mut VsContext, budg
         }
         for (guard, root) in atom_roots(&a.poly, x, ctx, budget)? {
             let value = if a.rel.is_weak() { TestValue::Term(root) } else { TestValue::PlusEpsilon(root) };
-            match set.iter_mut().find(|(v, _)| *v == value) {
-                Some((_, gs)) => {
+            match index.get(&value) {
+                Some(&i) => {
+                    // At most three guards per value and atom polynomial: a short list.
+                    let gs = &mut set[i].1;
                     if !gs.contains(&guard) {
                         gs.push(guard)
                     }
                 }
-                None => set.push((value, vec![guard])),
+                None => {
+                    index.insert(value.clone(), set.len());
+                    set.push((value, vec![guard]));
+                }
             }
         }
     }
@@ -264,14 +275,11 @@ fn or_dedup(v: Vec<Formula>) -> Formula {
     }
 }
 
+/// The formulas without repeats, in first-occurrence order (linear time: a wide conjunction
+/// must not cost quadratically many comparisons).
 fn dedup(parts: Vec<Formula>) -> Vec<Formula> {
-    let mut out: Vec<Formula> = Vec::with_capacity(parts.len());
-    for p in parts {
-        if !out.contains(&p) {
-            out.push(p);
-        }
-    }
-    out
+    let mut seen: HashSet<Formula> = HashSet::with_capacity(parts.len());
+    parts.into_iter().filter(|p| seen.insert(p.clone())).collect()
 }
 
 /// The gcd of the exponents of `x` in the formula's atoms (1 if `x` does not occur).
