@@ -534,3 +534,63 @@ fn random_formulas_agree_with_the_one_variable_decision() {
         }
     }
 }
+
+/// `substitute` of random root terms (and their infinitesimal shifts) into random atoms of
+/// degree up to 4, against the exact sign of the atom at the exact value of the term.
+#[test]
+fn substitution_agrees_with_exact_evaluation() {
+    let mut g = Gen::new("substitution_agrees_with_exact_evaluation", 0x5EED_0002);
+    let x = v("x");
+    let b = Budget::unlimited();
+    let (mut checked, mut irrational) = (0usize, 0usize);
+    for case in 0..cases(300) {
+        let mut poly = MPoly::zero();
+        for k in 0..=g.below(5) as u32 {
+            poly = &poly + &(&MPoly::var(x).pow(k) * &coef(&mut g));
+        }
+        if g.chance(1, 4) {
+            poly = &poly * &poly;
+        }
+        let rel = *g.pick(&Rel::ALL);
+        let phi = Formula::atom(poly.clone(), rel);
+        let term = RootTerm {
+            a: coef(&mut g),
+            b: if g.chance(1, 4) { MPoly::zero() } else { coef(&mut g) },
+            c: &coef(&mut g).pow(if g.chance(1, 3) { 2 } else { 1 }) + &coef(&mut g),
+            d: if g.chance(1, 3) { MPoly::one() } else { coef(&mut g) },
+        };
+        let values = [
+            TestValue::Term(term.clone()),
+            TestValue::PlusEpsilon(term.clone()),
+            TestValue::MinusEpsilon(term.clone()),
+            TestValue::MinusInfinity,
+            TestValue::PlusInfinity,
+        ];
+        let subs: Vec<Formula> = values.iter().map(|t| substitute(&phi, x, t, &b).unwrap()).collect();
+        for s in &subs {
+            assert!(!s.all_vars().contains(&x), "case {case}: {x} left in {s}");
+        }
+        for _ in 0..10 {
+            let pt = random_point(&mut g, &phi);
+            let Some(e) = term.eval(&at(&pt), &b).unwrap() else { continue };
+            checked += 1;
+            irrational += usize::from(!e.is_rational());
+            let inst = instantiate(&phi, &pt);
+            let roots = atom_roots(&inst, x);
+            let next = roots.iter().find(|s| **s > e).cloned();
+            let prev = roots.iter().rev().find(|s| **s < e).cloned();
+            let expected = [
+                holds_at(&inst, x, &e),
+                holds_on(&inst, x, Some(e.clone()), next),
+                holds_on(&inst, x, prev, Some(e.clone())),
+                holds_on(&inst, x, None, roots.first().cloned()),
+                holds_on(&inst, x, roots.last().cloned(), None),
+            ];
+            for ((t, s), want) in values.iter().zip(&subs).zip(expected) {
+                assert_eq!(s.eval(&at(&pt)).unwrap(), want, "case {case}: ({phi})[x // {t}] = {s} at {pt:?}");
+            }
+        }
+    }
+    eprintln!("{checked} points checked, {irrational} at irrational values");
+    assert!(checked >= cases(300) * 3 && irrational >= cases(300) / 2, "too few defined points: {checked}, {irrational}");
+}
