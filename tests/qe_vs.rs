@@ -9,7 +9,7 @@ use qeplan::algebraic::Real;
 use qeplan::arith::{Bound, Interval, Rat, Rel};
 use qeplan::logic::{parse_formula, Atom, Formula};
 use qeplan::poly::{parse::parse_poly, MPoly, Var};
-use qeplan::qe::vs::{eliminate_exists, eliminate_exists_reduced, substitute, VsContext};
+use qeplan::qe::vs::{eliminate_exists, eliminate_exists_reduced, root_of_value, substitute, VsContext};
 use qeplan::qe::{decide_closed, decide_interval, Quantifier, RootTerm, TestValue};
 use qeplan::{Budget, Error};
 use std::collections::HashMap;
@@ -271,6 +271,16 @@ fn degree_reduction() {
         Err(Error::Unsupported { what, .. }) => assert!(what.contains("root"), "{what}"),
         other => panic!("expected the witness refusal, got {other:?}"),
     }
+    // Which values of x^g give root terms for x.
+    let b = Budget::unlimited();
+    let term = |n: &str, d: &str| TestValue::Term(RootTerm::rational(p(n), p(d)));
+    assert_eq!(root_of_value(&term("a", "1"), 1, &b).unwrap(), Some(term("a", "1")));
+    assert_eq!(root_of_value(&term("0", "1"), 4, &b).unwrap(), Some(term("0", "1")));
+    assert_eq!(root_of_value(&term("a", "1"), 3, &b).unwrap(), None);
+    assert_eq!(root_of_value(&TestValue::MinusInfinity, 3, &b).unwrap(), Some(TestValue::MinusInfinity));
+    assert_eq!(root_of_value(&TestValue::MinusInfinity, 2, &b).unwrap(), None);
+    let eps = TestValue::PlusEpsilon(RootTerm::rational(p("a"), p("b")));
+    assert_eq!(root_of_value(&eps, 2, &b).unwrap().unwrap().to_string(), "sqrt(a*b^3)/(b^2) + epsilon");
     // Rational values of x^2 give square-root witnesses for x; odd g keeps infinities.
     for (s, textbook) in [
         ("x^2 - a = 0", "a >= 0"),

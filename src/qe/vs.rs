@@ -564,9 +564,18 @@ fn lt_inf(p: &MPoly, x: Var, minus: bool, budget: &Budget) -> Result<Formula> {
 // ---------------------------------------------------------------------------------------------
 // Undoing degree reduction
 
-/// The value of `x` when `x^g` takes the test value `t` (and `x >= 0` for even `g`), if it is a
-/// quadratic root term; `x ↦ x^g` is increasing there, so infinitesimal shifts carry over.
-fn root_of_value(t: &TestValue, g: u32, budget: &Budget) -> Result<Option<TestValue>> {
+/// The test value of `x` when `x^g` takes the test value `t` (with `x >= 0` for even `g`, as
+/// [`eliminate_exists_reduced`] conjoins), if it is a quadratic root term: `-infinity` (odd
+/// `g`), `infinity`, `0`, and for `g = 2` the square root `sqrt(A D^3)/D^2` of a rational term
+/// `A/D`, each with the same infinitesimal shift (`x ↦ x^g` is increasing there). `None`
+/// otherwise (e.g. the square root of a term with a square root, or a cube root).
+///
+/// # Errors
+/// [`Error::Budget`].
+pub fn root_of_value(t: &TestValue, g: u32, budget: &Budget) -> Result<Option<TestValue>> {
+    if g == 1 {
+        return Ok(Some(t.clone()));
+    }
     let root = |r: &RootTerm| -> Result<Option<RootTerm>> {
         if !r.b.is_zero() {
             return Ok(None);
