@@ -268,7 +268,7 @@ fn degree_reduction() {
         check_point(v("x"), &phi, &red.disjuncts, &pt, false);
     }
     match eliminate_exists(v("x"), &phi, &mut plain(), &Budget::unlimited()) {
-        Err(Error::Unsupported { what, .. }) => assert!(what.contains("root"), "{what}"),
+        Err(Error::Unsupported { what, .. }) => assert!(what.contains("4th root of `a`"), "{what}"),
         other => panic!("expected the witness refusal, got {other:?}"),
     }
     // Which values of x^g give root terms for x.
@@ -343,6 +343,13 @@ fn degree_three_needs_cad() {
     match eliminate_exists(v("x"), &f("x^3 + a*x + 1 = 0 and x > 0"), &mut plain(), &Budget::unlimited()) {
         Err(Error::Unsupported { what, .. }) => {
             assert!(what.contains("needs CAD") && what.contains("degree 3"), "{what}")
+        }
+        other => panic!("expected Unsupported, got {other:?}"),
+    }
+    // The user's atom is named, also when degree reduction applies.
+    match eliminate_exists(v("x"), &f("x^6 + a*x^2 + 1 = 0"), &mut plain(), &Budget::unlimited()) {
+        Err(Error::Unsupported { what, .. }) => {
+            assert!(what.contains("x^6") && what.contains("degree 6") && what.contains("3 after"), "{what}")
         }
         other => panic!("expected Unsupported, got {other:?}"),
     }

@@ -12,9 +12,10 @@
 //!    monotone in the truth values of its atoms, which the correctness argument below needs.
 //! 2. **Degree reduction.** If every exponent of `x` is divisible by `g > 1`, `x^g` is renamed
 //!    `x` (and `x >= 0` conjoined when `g` is even, since then `x^g` takes exactly the values
-//!    `>= 0`). The test values are then values of `x^g`; [`eliminate_exists`] turns them back
-//!    into values of `x` where that is a quadratic root term ([`eliminate_exists_reduced`] gives
-//!    them as they are).
+//!    `>= 0`). The test values are then values of `x^g`: [`eliminate_exists_reduced`] gives them
+//!    as they are, [`eliminate_exists`] turns them into values of `x` ([`root_of_value`]) and
+//!    refuses when one is not a quadratic root term (`ex x: x^4 = a` has the witness `a^(1/4)`).
+//!    An atom of degree above 2 after reduction is refused as needing CAD.
 //! 3. **Elimination set.** The set `{x : phi}` is a finite union of intervals whose ends are
 //!    roots of atom polynomials `a2 x^2 + a1 x + a0` (not identically zero in `x`). If it is not
 //!    empty it is unbounded below (test `-infinity`), or its infimum `r` is a root of some atom;
@@ -97,11 +98,13 @@ pub fn eliminate_exists(x: Var, phi: &Formula, ctx: &mut VsContext, budget: &Bud
     let mut out = Vec::with_capacity(red.disjuncts.len());
     for (f, t) in red.disjuncts {
         let Some(v) = root_of_value(&t, red.power, budget)? else {
+            let which = match red.power {
+                2 => "square root".to_string(),
+                3 => "cube root".to_string(),
+                g => format!("{g}th root"),
+            };
             return Err(Error::unsupported(
-                format!(
-                    "the witness for `{x}` in `ex {x}: {phi}` is a {}-th root of `{t}`, which is not a quadratic root term",
-                    red.power
-                ),
+                format!("the witness for `{x}` is the {which} of `{t}`, which is not a quadratic root term"),
                 Some(format!("eliminate_exists_reduced gives the elimination with test values for {x}^{}", red.power)),
             ));
         };
@@ -118,8 +121,18 @@ pub fn eliminate_exists(x: Var, phi: &Formula, ctx: &mut VsContext, budget: &Bud
 pub fn eliminate_exists_reduced(x: Var, phi: &Formula, ctx: &mut VsContext, budget: &Budget) -> Result<Reduced> {
     // Step 1: negation normal form.
     let phi = nnf(phi, true)?;
-    // Step 2: degree reduction.
+    // Step 2: degree reduction; step 3: the degree check (on the user's atoms).
     let g = reduction_degree(&phi, x);
+    for a in phi.atoms() {
+        let d = a.poly.degree_in(x);
+        if d / g > 2 {
+            let after = if g > 1 { format!(" ({} after degree reduction by {g})", d / g) } else { String::new() };
+            return Err(Error::unsupported(
+                format!("needs CAD: `{a}` has degree {d} in {x}{after}"),
+                Some("virtual substitution handles variables of degree at most 2".to_string()),
+            ));
+        }
+    }
     let phi = if g > 1 {
         let r = phi.map_atoms(&mut |a| fold_atom(reduce_poly(&a.poly, x, g), a.rel));
         if g % 2 == 0 {
@@ -130,20 +143,10 @@ pub fn eliminate_exists_reduced(x: Var, phi: &Formula, ctx: &mut VsContext, budg
     } else {
         phi
     };
-    // Step 3: the degree check.
     let atoms: Vec<Atom> = {
         let mut seen = HashSet::new();
         phi.atoms().into_iter().filter(|a| seen.insert(*a)).cloned().collect()
     };
-    for a in &atoms {
-        let d = a.poly.degree_in(x);
-        if d > 2 {
-            return Err(Error::unsupported(
-                format!("needs CAD: `{a}` has degree {d} in {x}"),
-                Some("virtual substitution handles variables of degree at most 2".to_string()),
-            ));
-        }
-    }
     // Step 4: the elimination set, equal values merged.
     let mut set: Vec<(TestValue, Vec<Formula>)> = vec![(TestValue::MinusInfinity, vec![Formula::True])];
     let mut index: HashMap<TestValue, usize> = HashMap::new();
