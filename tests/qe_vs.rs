@@ -9,7 +9,7 @@ use qeplan::algebraic::Real;
 use qeplan::arith::{Bound, Interval, Rat, Rel};
 use qeplan::logic::{parse_formula, Atom, Formula};
 use qeplan::poly::{parse::parse_poly, MPoly, Var};
-use qeplan::qe::vs::{eliminate_exists, eliminate_exists_reduced, substitute, VsContext};
+use qeplan::qe::vs::{eliminate_exists, eliminate_exists_reduced, root_of_value, substitute, VsContext};
 use qeplan::qe::{decide_closed, decide_interval, Quantifier, RootTerm, TestValue};
 use qeplan::{Budget, Error};
 use std::collections::HashMap;
@@ -268,9 +268,19 @@ fn degree_reduction() {
         check_point(v("x"), &phi, &red.disjuncts, &pt, false);
     }
     match eliminate_exists(v("x"), &phi, &mut plain(), &Budget::unlimited()) {
-        Err(Error::Unsupported { what, .. }) => assert!(what.contains("root"), "{what}"),
+        Err(Error::Unsupported { what, .. }) => assert!(what.contains("4th root of `a`"), "{what}"),
         other => panic!("expected the witness refusal, got {other:?}"),
     }
+    // Which values of x^g give root terms for x.
+    let b = Budget::unlimited();
+    let term = |n: &str, d: &str| TestValue::Term(RootTerm::rational(p(n), p(d)));
+    assert_eq!(root_of_value(&term("a", "1"), 1, &b).unwrap(), Some(term("a", "1")));
+    assert_eq!(root_of_value(&term("0", "1"), 4, &b).unwrap(), Some(term("0", "1")));
+    assert_eq!(root_of_value(&term("a", "1"), 3, &b).unwrap(), None);
+    assert_eq!(root_of_value(&TestValue::MinusInfinity, 3, &b).unwrap(), Some(TestValue::MinusInfinity));
+    assert_eq!(root_of_value(&TestValue::MinusInfinity, 2, &b).unwrap(), None);
+    let eps = TestValue::PlusEpsilon(RootTerm::rational(p("a"), p("b")));
+    assert_eq!(root_of_value(&eps, 2, &b).unwrap().unwrap().to_string(), "sqrt(a*b^3)/(b^2) + epsilon");
     // Rational values of x^2 give square-root witnesses for x; odd g keeps infinities.
     for (s, textbook) in [
         ("x^2 - a = 0", "a >= 0"),
@@ -336,6 +346,13 @@ fn degree_three_needs_cad() {
         }
         other => panic!("expected Unsupported, got {other:?}"),
     }
+    // The user's atom is named, also when degree reduction applies.
+    match eliminate_exists(v("x"), &f("x^6 + a*x^2 + 1 = 0"), &mut plain(), &Budget::unlimited()) {
+        Err(Error::Unsupported { what, .. }) => {
+            assert!(what.contains("x^6") && what.contains("degree 6") && what.contains("3 after"), "{what}")
+        }
+        other => panic!("expected Unsupported, got {other:?}"),
+    }
     // Quantifiers inside are refused too.
     assert!(matches!(
         eliminate_exists(v("x"), &f("x > 0 and ex y: y > x"), &mut plain(), &Budget::unlimited()),
@@ -356,6 +373,17 @@ fn a_tiny_budget_runs_out_cleanly() {
             Err(Error::Budget(_)) => {}
             other => panic!("budget {steps}: expected Err(Budget), got {other:?}"),
         }
+    }
+}
+
+#[test]
+fn wide_formulas_with_repeats_stay_cheap() {
+    // 20000 copies of two atoms: repeats are merged in linear time, before any substitution.
+    let atoms: Vec<Formula> = (0..20000).map(|i| if i % 2 == 0 { f("x > a") } else { f("x < b") }).collect();
+    let phi = Formula::And(atoms);
+    let ds = eliminate_exists(v("x"), &phi, &mut plain(), &Budget::new(1_000_000)).unwrap();
+    for pt in grid(&["a", "b"], &small_vals()) {
+        assert_eq!(disjunction(&ds).eval(&at(&pt)), f("a < b").eval(&at(&pt)), "at {pt:?}");
     }
 }
 
@@ -419,7 +447,7 @@ fn coef(g: &mut Gen) -> MPoly {
         0..=2 => MPoly::zero(),
         3 | 4 => k(g),
         5 => MPoly::constant(g.rat()),
-        6 => &MPoly::var(v(*g.pick(&["a", "b"]))) + &k(g),
+        6 => &MPoly::var(v(if g.chance(1, 2) { "a" } else { "b" })) + &k(g),
         7 => &MPoly::var(v("a")).scale(&Rat::from_i64(g.range(-2, 2))) + &MPoly::var(v("b")),
         8 => &(&MPoly::var(v("a")) * &MPoly::var(v("b"))) + &k(g),
         _ => &MPoly::var(v("a")).pow(2) - &MPoly::var(v("b")),
@@ -522,4 +550,64 @@ fn random_formulas_agree_with_the_one_variable_decision() {
             }
         }
     }
+}
+
+/// `substitute` of random root terms (and their infinitesimal shifts) into random atoms of
+/// degree up to 4, against the exact sign of the atom at the exact value of the term.
+#[test]
+fn substitution_agrees_with_exact_evaluation() {
+    let mut g = Gen::new("substitution_agrees_with_exact_evaluation", 0x5EED_0002);
+    let x = v("x");
+    let b = Budget::unlimited();
+    let (mut checked, mut irrational) = (0usize, 0usize);
+    for case in 0..cases(300) {
+        let mut poly = MPoly::zero();
+        for k in 0..=g.below(5) as u32 {
+            poly = &poly + &(&MPoly::var(x).pow(k) * &coef(&mut g));
+        }
+        if g.chance(1, 4) {
+            poly = &poly * &poly;
+        }
+        let rel = *g.pick(&Rel::ALL);
+        let phi = Formula::atom(poly.clone(), rel);
+        let term = RootTerm {
+            a: coef(&mut g),
+            b: if g.chance(1, 4) { MPoly::zero() } else { coef(&mut g) },
+            c: &coef(&mut g).pow(if g.chance(1, 3) { 2 } else { 1 }) + &coef(&mut g),
+            d: if g.chance(1, 3) { MPoly::one() } else { coef(&mut g) },
+        };
+        let values = [
+            TestValue::Term(term.clone()),
+            TestValue::PlusEpsilon(term.clone()),
+            TestValue::MinusEpsilon(term.clone()),
+            TestValue::MinusInfinity,
+            TestValue::PlusInfinity,
+        ];
+        let subs: Vec<Formula> = values.iter().map(|t| substitute(&phi, x, t, &b).unwrap()).collect();
+        for s in &subs {
+            assert!(!s.all_vars().contains(&x), "case {case}: {x} left in {s}");
+        }
+        for _ in 0..10 {
+            let pt = random_point(&mut g, &phi);
+            let Some(e) = term.eval(&at(&pt), &b).unwrap() else { continue };
+            checked += 1;
+            irrational += usize::from(!e.is_rational());
+            let inst = instantiate(&phi, &pt);
+            let roots = atom_roots(&inst, x);
+            let next = roots.iter().find(|s| **s > e).cloned();
+            let prev = roots.iter().rev().find(|s| **s < e).cloned();
+            let expected = [
+                holds_at(&inst, x, &e),
+                holds_on(&inst, x, Some(e.clone()), next),
+                holds_on(&inst, x, prev, Some(e.clone())),
+                holds_on(&inst, x, None, roots.first().cloned()),
+                holds_on(&inst, x, roots.last().cloned(), None),
+            ];
+            for ((t, s), want) in values.iter().zip(&subs).zip(expected) {
+                assert_eq!(s.eval(&at(&pt)).unwrap(), want, "case {case}: ({phi})[x // {t}] = {s} at {pt:?}");
+            }
+        }
+    }
+    eprintln!("{checked} points checked, {irrational} at irrational values");
+    assert!(checked >= cases(300) * 3 && irrational >= cases(300) / 2, "too few defined points: {checked}, {irrational}");
 }

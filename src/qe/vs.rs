@@ -12,9 +12,10 @@
 //!    monotone in the truth values of its atoms, which the correctness argument below needs.
 //! 2. **Degree reduction.** If every exponent of `x` is divisible by `g > 1`, `x^g` is renamed
 //!    `x` (and `x >= 0` conjoined when `g` is even, since then `x^g` takes exactly the values
-//!    `>= 0`). The test values are then values of `x^g`; [`eliminate_exists`] turns them back
-//!    into values of `x` where that is a quadratic root term ([`eliminate_exists_reduced`] gives
-//!    them as they are).
+//!    `>= 0`). The test values are then values of `x^g`: [`eliminate_exists_reduced`] gives them
+//!    as they are, [`eliminate_exists`] turns them into values of `x` ([`root_of_value`]) and
+//!    refuses when one is not a quadratic root term (`ex x: x^4 = a` has the witness `a^(1/4)`).
+//!    An atom of degree above 2 after reduction is refused as needing CAD.
 //! 3. **Elimination set.** The set `{x : phi}` is a finite union of intervals whose ends are
 //!    roots of atom polynomials `a2 x^2 + a1 x + a0` (not identically zero in `x`). If it is not
 //!    empty it is unbounded below (test `-infinity`), or its infimum `r` is a root of some atom;
@@ -50,6 +51,7 @@ use crate::budget::Budget;
 use crate::error::{Error, Result};
 use crate::logic::{Atom, Formula};
 use crate::poly::{MPoly, Monomial, UPoly, Var};
+use std::collections::{HashMap, HashSet};
 use std::fmt;
 
 const STAGE: &str = "virtual substitution";
@@ -96,11 +98,13 @@ pub fn eliminate_exists(x: Var, phi: &Formula, ctx: &mut VsContext, budget: &Bud
     let mut out = Vec::with_capacity(red.disjuncts.len());
     for (f, t) in red.disjuncts {
         let Some(v) = root_of_value(&t, red.power, budget)? else {
+            let which = match red.power {
+                2 => "square root".to_string(),
+                3 => "cube root".to_string(),
+                g => format!("{g}th root"),
+            };
             return Err(Error::unsupported(
-                format!(
-                    "the witness for `{x}` in `ex {x}: {phi}` is a {}-th root of `{t}`, which is not a quadratic root term",
-                    red.power
-                ),
+                format!("the witness for `{x}` is the {which} of `{t}`, which is not a quadratic root term"),
                 Some(format!("eliminate_exists_reduced gives the elimination with test values for {x}^{}", red.power)),
             ));
         };
@@ -117,8 +121,18 @@ pub fn eliminate_exists(x: Var, phi: &Formula, ctx: &mut VsContext, budget: &Bud
 pub fn eliminate_exists_reduced(x: Var, phi: &Formula, ctx: &mut VsContext, budget: &Budget) -> Result<Reduced> {
     // Step 1: negation normal form.
     let phi = nnf(phi, true)?;
-    // Step 2: degree reduction.
+    // Step 2: degree reduction; step 3: the degree check (on the user's atoms).
     let g = reduction_degree(&phi, x);
+    for a in phi.atoms() {
+        let d = a.poly.degree_in(x);
+        if d / g > 2 {
+            let after = if g > 1 { format!(" ({} after degree reduction by {g})", d / g) } else { String::new() };
+            return Err(Error::unsupported(
+                format!("needs CAD: `{a}` has degree {d} in {x}{after}"),
+                Some("virtual substitution handles variables of degree at most 2".to_string()),
+            ));
+        }
+    }
     let phi = if g > 1 {
         let r = phi.map_atoms(&mut |a| fold_atom(reduce_poly(&a.poly, x, g), a.rel));
         if g % 2 == 0 {
@@ -129,19 +143,14 @@ pub fn eliminate_exists_reduced(x: Var, phi: &Formula, ctx: &mut VsContext, budg
     } else {
         phi
     };
-    // Step 3: the degree check.
-    let atoms: Vec<Atom> = phi.atoms().into_iter().cloned().collect();
-    for a in &atoms {
-        let d = a.poly.degree_in(x);
-        if d > 2 {
-            return Err(Error::unsupported(
-                format!("needs CAD: `{a}` has degree {d} in {x}"),
-                Some("virtual substitution handles variables of degree at most 2".to_string()),
-            ));
-        }
-    }
+    let atoms: Vec<Atom> = {
+        let mut seen = HashSet::new();
+        phi.atoms().into_iter().filter(|a| seen.insert(*a)).cloned().collect()
+    };
     // Step 4: the elimination set, equal values merged.
     let mut set: Vec<(TestValue, Vec<Formula>)> = vec![(TestValue::MinusInfinity, vec![Formula::True])];
+    let mut index: HashMap<TestValue, usize> = HashMap::new();
+    index.insert(TestValue::MinusInfinity, 0);
     for a in &atoms {
         budget.spend(STAGE, 1 + a.poly.len() as u64)?;
         if a.poly.degree_in(x) == 0 {
@@ -149,13 +158,18 @@ pub fn eliminate_exists_reduced(x: Var, phi: &Formula, ctx: &mut VsContext, budg
         }
         for (guard, root) in atom_roots(&a.poly, x, ctx, budget)? {
             let value = if a.rel.is_weak() { TestValue::Term(root) } else { TestValue::PlusEpsilon(root) };
-            match set.iter_mut().find(|(v, _)| *v == value) {
-                Some((_, gs)) => {
+            match index.get(&value) {
+                Some(&i) => {
+                    // At most three guards per value and atom polynomial: a short list.
+                    let gs = &mut set[i].1;
                     if !gs.contains(&guard) {
                         gs.push(guard)
                     }
                 }
-                None => set.push((value, vec![guard])),
+                None => {
+                    index.insert(value.clone(), set.len());
+                    set.push((value, vec![guard]));
+                }
             }
         }
     }
@@ -264,14 +278,11 @@ fn or_dedup(v: Vec<Formula>) -> Formula {
     }
 }
 
+/// The formulas without repeats, in first-occurrence order (linear time: a wide conjunction
+/// must not cost quadratically many comparisons).
 fn dedup(parts: Vec<Formula>) -> Vec<Formula> {
-    let mut out: Vec<Formula> = Vec::with_capacity(parts.len());
-    for p in parts {
-        if !out.contains(&p) {
-            out.push(p);
-        }
-    }
-    out
+    let mut seen: HashSet<Formula> = HashSet::with_capacity(parts.len());
+    parts.into_iter().filter(|p| seen.insert(p.clone())).collect()
 }
 
 /// The gcd of the exponents of `x` in the formula's atoms (1 if `x` does not occur).
@@ -556,9 +567,18 @@ fn lt_inf(p: &MPoly, x: Var, minus: bool, budget: &Budget) -> Result<Formula> {
 // ---------------------------------------------------------------------------------------------
 // Undoing degree reduction
 
-/// The value of `x` when `x^g` takes the test value `t` (and `x >= 0` for even `g`), if it is a
-/// quadratic root term; `x ↦ x^g` is increasing there, so infinitesimal shifts carry over.
-fn root_of_value(t: &TestValue, g: u32, budget: &Budget) -> Result<Option<TestValue>> {
+/// The test value of `x` when `x^g` takes the test value `t` (with `x >= 0` for even `g`, as
+/// [`eliminate_exists_reduced`] conjoins), if it is a quadratic root term: `-infinity` (odd
+/// `g`), `infinity`, `0`, and for `g = 2` the square root `sqrt(A D^3)/D^2` of a rational term
+/// `A/D`, each with the same infinitesimal shift (`x ↦ x^g` is increasing there). `None`
+/// otherwise (e.g. the square root of a term with a square root, or a cube root).
+///
+/// # Errors
+/// [`Error::Budget`].
+pub fn root_of_value(t: &TestValue, g: u32, budget: &Budget) -> Result<Option<TestValue>> {
+    if g == 1 {
+        return Ok(Some(t.clone()));
+    }
     let root = |r: &RootTerm| -> Result<Option<RootTerm>> {
         if !r.b.is_zero() {
             return Ok(None);
