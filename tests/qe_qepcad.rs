@@ -12,9 +12,9 @@ mod common;
 mod qe_common;
 
 use common::Gen;
-use qe_common::{load_cases, parse, run_engine, Outcome, CASE_BUDGET};
+use qe_common::{load_cases, parse, qepcad_input, run_engine, Outcome, CASE_BUDGET};
 use qeplan::arith::Rat;
-use qeplan::logic::{to_qepcad, to_smtlib_script, Formula};
+use qeplan::logic::{to_smtlib_script, Formula};
 use qeplan::poly::Var;
 use std::collections::HashMap;
 use std::io::{Read, Write};
@@ -49,22 +49,6 @@ fn run_with_timeout(program: &str, args: &[&str], input: &str, timeout: Duration
         }
     }
     Some(Ok(reader.join().unwrap_or_default()))
-}
-
-/// The QEPCAD B input for a prenex formula: free variables first (by name), then the
-/// quantified ones outermost first. `None` if the formula is not prenex.
-fn qepcad_input(f: &Formula) -> Option<String> {
-    let free = f.free_vars();
-    let mut order: Vec<&str> = free.iter().map(|v| v.name()).collect();
-    let mut walk = f;
-    while let Formula::Exists(vs, body) | Formula::Forall(vs, body) = walk {
-        order.extend(vs.iter().map(|v| v.name()));
-        walk = body;
-    }
-    if !walk.is_quantifier_free() || order.len() != f.all_vars().len() {
-        return None;
-    }
-    Some(format!("[ golden ]\n({})\n{}\n{}.\nfinish\n", order.join(","), free.len(), to_qepcad(f)))
 }
 
 /// QEPCAD B's answer (the text after "An equivalent quantifier-free formula:").

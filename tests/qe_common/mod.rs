@@ -14,7 +14,7 @@
 #![allow(dead_code)]
 
 use qeplan::api::{self, QeRequest};
-use qeplan::logic::{parse_formula, Formula};
+use qeplan::logic::{parse_formula, to_qepcad, Formula};
 use qeplan::Budget;
 use std::path::{Path, PathBuf};
 
@@ -112,11 +112,15 @@ pub enum Outcome {
 /// Steps given to each golden case.
 pub const CASE_BUDGET: u64 = 2_000_000_000;
 
+/// The request `{"formula": formula, "budget": budget}`.
+pub fn request(formula: &str, budget: u64) -> QeRequest {
+    serde_json::from_value(serde_json::json!({ "formula": formula, "budget": budget }))
+        .expect("a request with formula and budget deserializes")
+}
+
 /// Run `api::qe` on `formula`.
 pub fn run_engine(formula: &str, budget: u64) -> Outcome {
-    let req: QeRequest = serde_json::from_value(serde_json::json!({ "formula": formula, "budget": budget }))
-        .expect("a request with formula and budget deserializes");
-    match api::qe(&req) {
+    match api::qe(&request(formula, budget)) {
         Ok(reply) => {
             let v = serde_json::to_value(&reply).expect("replies serialize");
             let text = v.get("result").and_then(|r| r.as_str()).expect("the reply has a result string").to_string();
@@ -145,4 +149,20 @@ pub fn engine_present() -> bool {
 /// Whether the reply carries a witness point (the one-variable `witness` or the QE `point`).
 pub fn reply_has_point(v: &serde_json::Value) -> bool {
     ["witness", "point"].iter().any(|k| v.get(*k).is_some_and(|p| !p.is_null() && p.as_array().map_or(true, |a| !a.is_empty())))
+}
+
+/// The QEPCAD B input for a prenex formula: free variables first (by name), then the
+/// quantified ones outermost first. `None` if the formula is not prenex.
+pub fn qepcad_input(f: &Formula) -> Option<String> {
+    let free = f.free_vars();
+    let mut order: Vec<&str> = free.iter().map(|v| v.name()).collect();
+    let mut walk = f;
+    while let Formula::Exists(vs, body) | Formula::Forall(vs, body) = walk {
+        order.extend(vs.iter().map(|v| v.name()));
+        walk = body;
+    }
+    if !walk.is_quantifier_free() || order.len() != f.all_vars().len() {
+        return None;
+    }
+    Some(format!("[ golden ]\n({})\n{}\n{}.\nfinish\n", order.join(","), free.len(), to_qepcad(f)))
 }
