@@ -281,8 +281,12 @@ fn more_one_quantifier_classics() {
 #[test]
 fn degree_reduction_answers_say_what_they_omit() {
     let out = qe_with("ex x: x^4 + a*x^2 + b = 0", &answers_opts());
-    assert!(out.method.contains("the answers omit `x`"), "{}", out.method);
-    assert!(out.answers.iter().all(|a| a.values.is_empty()));
+    assert!(out.method.contains("some answers omit `x`"), "{}", out.method);
+    assert!(out.answers.iter().any(|a| a.values.is_empty()));
+    // The values that are given (x = 0 where b = 0) are witnesses.
+    let given = out.answers.iter().filter(|a| !a.values.is_empty()).count();
+    assert!(given > 0);
+    check_answers("x^4 + a*x^2 + b = 0", &out, &[Var::new("a"), Var::new("b")], 91);
 }
 
 #[test]

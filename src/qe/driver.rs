@@ -407,16 +407,27 @@ impl Driver<'_> {
                 }
                 match vs::eliminate_exists_reduced(x, &phi, &mut ctx, budget) {
                     Ok(red) => {
-                        if track && red.power > 1 {
+                        let mut cases = Vec::with_capacity(red.disjuncts.len());
+                        let mut omitted = false;
+                        for (f, t) in red.disjuncts {
+                            let v = if red.power == 1 {
+                                Some(t)
+                            } else if track {
+                                vs::root_of_value(&t, red.power, budget)?
+                            } else {
+                                None
+                            };
+                            omitted |= track && v.is_none();
+                            cases.push((f, v));
+                        }
+                        if omitted {
                             let root = match red.power {
                                 2 => "square root".to_string(),
                                 3 => "cube root".to_string(),
                                 g => format!("{g}-th root"),
                             };
-                            self.notes.push(format!("the answers omit `{x}`: after degree reduction its witness is a {root} of a root term"));
+                            self.notes.push(format!("some answers omit `{x}`: after degree reduction its witness is a {root} that is not a root term"));
                         }
-                        let keep = red.power == 1;
-                        let cases = red.disjuncts.into_iter().map(|(f, t)| (f, if keep { Some(t) } else { None })).collect();
                         found = Some((x, cases, ctx.assumptions));
                         break;
                     }
