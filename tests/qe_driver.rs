@@ -510,6 +510,19 @@ fn witness_points_are_exact_and_verified() {
     let y = &pt[1].1;
     assert!(!y.is_rational());
     assert_eq!(y.sign_of(&UPoly::new(vec![Rat::from_i64(-2), Rat::zero(), Rat::one()])), qeplan::arith::Sign::Zero);
+    // x is forced irrational: it is chosen last, y rational first.
+    let out = qe("ex x, y: x^2 = 2 and x + y > 5");
+    let pt = out.point.expect("point");
+    assert_eq!(pt.iter().map(|(v, _)| v.name()).collect::<Vec<_>>(), ["x", "y"]);
+    let (x, y) = (&pt[0].1, pt[1].1.as_rat().expect("y rational").clone());
+    assert_eq!(x.sign_of(&UPoly::new(vec![Rat::from_i64(-2), Rat::zero(), Rat::one()])), qeplan::arith::Sign::Zero);
+    let shifted = UPoly::new(vec![y - Rat::from_i64(5), Rat::one()]);
+    assert_eq!(x.sign_of(&shifted), qeplan::arith::Sign::Positive);
+    // Two irrational coordinates: no point, and the method says why.
+    let out = qe("ex x, y: x^2 = 2 and y^2 = 3");
+    assert_eq!(out.result, Formula::True);
+    assert!(out.point.is_none());
+    assert!(out.method.contains("no witness point") && out.method.contains("irrational"), "{}", out.method);
     // A false all: a counterexample that falsifies the matrix.
     let out = qe("all x, y: x + y = 1 ==> x*y < 1/4");
     assert_eq!(out.result, Formula::False);

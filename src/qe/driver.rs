@@ -465,6 +465,34 @@ impl Driver<'_> {
         eqs: &[Formula],
         order: &[Var],
     ) -> Result<std::result::Result<Vec<(Var, Real)>, String>> {
+        // A variable forced to an irrational value is moved last and the choice redone (the
+        // last variable may be algebraic): at most one try per variable.
+        let mut vs = vars.to_vec();
+        let mut why = String::new();
+        for _ in 0..vars.len().max(1) {
+            match self.point_in_order(&vs, m, presolved, eqs, order)? {
+                Ok(pt) => return Ok(Ok(pt)),
+                Err((Some(y), w)) if vs.last() != Some(&y) => {
+                    vs.retain(|&v| v != y);
+                    vs.push(y);
+                    why = w;
+                }
+                Err((_, w)) => return Ok(Err(w)),
+            }
+        }
+        Ok(Err(why))
+    }
+
+    /// [`Self::point`] with the variables chosen in the order `vars`; a failure names the
+    /// variable forced to an irrational value, if that was the reason.
+    fn point_in_order(
+        &mut self,
+        vars: &[Var],
+        m: &Formula,
+        presolved: &[(Var, RootTerm)],
+        eqs: &[Formula],
+        order: &[Var],
+    ) -> Result<std::result::Result<Vec<(Var, Real)>, (Option<Var>, String)>> {
         let budget = self.budget;
         let mut rats: BTreeMap<Var, Rat> = BTreeMap::new();
         let mut last: Option<(Var, Real)> = None;
@@ -480,7 +508,7 @@ impl Driver<'_> {
                 simplify(&Formula::or(ds.into_iter().map(|(g, _)| g).collect()), budget)?
             };
             let Some(r) = pick_cell(y, &psi, budget)? else {
-                return Ok(Err(format!("no value of `{y}` was found (internal inconsistency)")));
+                return Ok(Err((None, format!("no value of `{y}` was found (internal inconsistency)"))));
             };
             match r.as_rat() {
                 Some(q) => {
@@ -488,9 +516,12 @@ impl Driver<'_> {
                 }
                 None if inner.is_empty() => last = Some((y, r)),
                 None => {
-                    return Ok(Err(format!(
-                        "`{y}` must take an irrational algebraic value ({}) and substituting algebraic values into the remaining variables is not implemented",
-                        r.to_decimal(20)
+                    return Ok(Err((
+                        Some(y),
+                        format!(
+                            "`{y}` must take an irrational algebraic value ({}) and substituting algebraic values into the remaining variables is not implemented",
+                            r.to_decimal(20)
+                        ),
                     )))
                 }
             }
@@ -502,9 +533,12 @@ impl Driver<'_> {
                     rats.insert(*x, n / dn);
                 }
                 _ => {
-                    return Ok(Err(format!(
-                        "`{x}` is given by an equation in the irrational value of `{}`, and rational-function values at algebraic numbers are not implemented",
-                        last.as_ref().map_or("?", |(v, _)| v.name())
+                    return Ok(Err((
+                        None,
+                        format!(
+                            "`{x}` is given by an equation in the irrational value of `{}`, and rational-function values at algebraic numbers are not implemented",
+                            last.as_ref().map_or("?", |(v, _)| v.name())
+                        ),
                     )))
                 }
             }
@@ -518,7 +552,7 @@ impl Driver<'_> {
             Some((y, r)) => holds_at(&subst_rats(&full, &rats), *y, r, budget)?,
         };
         if !ok {
-            return Ok(Err("the computed point failed exact verification (a bug; please report it)".to_string()));
+            return Ok(Err((None, "the computed point failed exact verification (a bug; please report it)".to_string())));
         }
         let mut pt = Vec::with_capacity(order.len());
         for &v in order {
