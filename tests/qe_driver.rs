@@ -342,6 +342,42 @@ fn formula_9_with_t_free() {
     }
 }
 
+fn paper_formula(form: &str) -> String {
+    let scene = include_str!("../examples/scenes/worked-example.json");
+    api::formula(&api::FormulaRequest {
+        problem: serde_json::from_str(scene).unwrap(),
+        form: form.into(),
+        syntax: None,
+        segment: None,
+        pattern: None,
+        budget: None,
+    })
+    .unwrap()
+    .text
+}
+
+/// Formula (10) of the worked example (ex t and the coefficients: all s in [0, t]: bounds) is
+/// closed and true; the witness point, substituted into the input, leaves a formula in `s`
+/// alone that the one-variable decision confirms.
+#[test]
+fn formula_10_is_decided_with_a_checked_witness() {
+    let text = paper_formula("10");
+    let input = f(text.trim());
+    let t0 = std::time::Instant::now();
+    let out = eliminate(&input, &QeOptions::default(), &Budget::new(2_000_000_000)).unwrap();
+    eprintln!("formula (10): {:?}, method: {}", t0.elapsed(), out.method);
+    assert_eq!(out.result, Formula::True);
+    let pt = out.point.expect("a witness point");
+    let vals: HashMap<Var, Rat> = pt.iter().map(|(v, r)| (*v, r.as_rat().expect("rational witness").clone())).collect();
+    let Formula::Exists(vs, body) = &input else { panic!("{input}") };
+    assert_eq!(vs.len(), vals.len());
+    let rest = instantiate(body, &vals);
+    assert_eq!(rest.all_vars(), vec![Var::new("s")]);
+    assert!(decide_closed(&rest, &Budget::unlimited()).unwrap().truth, "the point does not satisfy {rest}");
+    // The duration is positive.
+    assert!(vals[&Var::new("t")].is_positive());
+}
+
 /// The Problem 3 segment formula: the linear coefficient variables go first (across the inner
 /// `all s`), and what is left needs CAD.
 #[test]
