@@ -13,7 +13,7 @@ use qeplan::api::{self, QeRequest};
 use qeplan::arith::{Interval, Rat, Rel};
 use qeplan::logic::{parse_formula, Atom, Formula};
 use qeplan::poly::{MPoly, UPoly, Var};
-use qeplan::qe::lineq::{subst_atom, linear_coeffs};
+use qeplan::qe::lineq::{bareiss_det, div_exact, linear_coeffs, subst_atom};
 use qeplan::qe::normal::{nnf, prenex, rename_apart};
 use qeplan::qe::onevar::decompose;
 use qeplan::qe::{decide_closed, eliminate, Method, QeOptions, QeOutput, Quantifier, TestValue};
@@ -237,6 +237,105 @@ fn parametric_pivots_split_cases() {
         let one = instantiate(&f("ex x: a*x + x - b = 1 and x >= 0"), &pt);
         let want = decide_closed(&one, &Budget::unlimited()).unwrap().truth;
         assert_eq!(out.result.eval(&|v| pt.get(&v).cloned()), Some(want), "{} at {pt:?}", out.result);
+    }
+}
+
+fn random_poly(g: &mut Gen, vars: &[Var]) -> MPoly {
+    let mut p = MPoly::zero();
+    for _ in 0..g.range(0, 3) {
+        let mut t = MPoly::constant(Rat::from_i64(g.range(-3, 3)));
+        for &v in vars {
+            if g.chance(1, 3) {
+                t = &t * &MPoly::var(v).pow(g.range(1, 2) as u32);
+            }
+        }
+        p = &p + &t;
+    }
+    p
+}
+
+#[test]
+fn bareiss_determinants_match_cofactor_expansion() {
+    fn cofactor(m: &[Vec<MPoly>]) -> MPoly {
+        if m.len() == 1 {
+            return m[0][0].clone();
+        }
+        let mut d = MPoly::zero();
+        for j in 0..m.len() {
+            let minor: Vec<Vec<MPoly>> = m[1..].iter().map(|r| r.iter().enumerate().filter(|&(k, _)| k != j).map(|(_, x)| x.clone()).collect()).collect();
+            let t = &m[0][j] * &cofactor(&minor);
+            d = if j % 2 == 0 { &d + &t } else { &d - &t };
+        }
+        d
+    }
+    let mut g = Gen::new("bareiss", 17);
+    let vars = [Var::new("a"), Var::new("b"), Var::new("c")];
+    for _ in 0..cases(60) {
+        let n = g.range(1, 4) as usize;
+        let m: Vec<Vec<MPoly>> = (0..n).map(|_| (0..n).map(|_| random_poly(&mut g, &vars)).collect()).collect();
+        let want = cofactor(&m);
+        let got = bareiss_det(m.clone(), &Budget::unlimited()).unwrap();
+        assert_eq!(got, want, "{m:?}");
+    }
+    // Exact division: products divide back, non-multiples do not.
+    for _ in 0..cases(60) {
+        let (p, q) = (random_poly(&mut g, &vars), random_poly(&mut g, &vars));
+        if q.is_zero() {
+            continue;
+        }
+        assert_eq!(div_exact(&(&p * &q), &q, &Budget::unlimited()).unwrap(), Some(p.clone()));
+    }
+    let a = MPoly::var(vars[0]);
+    assert_eq!(div_exact(&(&a + &MPoly::one()), &a, &Budget::unlimited()).unwrap(), None);
+}
+
+#[test]
+fn square_parametric_system_by_cramer() {
+    let s = "ex x, y: a*x + b*y = c and d*x + e*y = f and x > 0";
+    let out = qe_with(s, &answers_opts());
+    let names = ["a", "b", "c", "d", "e", "f"].map(Var::new);
+    let mut g = Gen::new("cramer", 18);
+    for _ in 0..cases(300) {
+        let pt = random_point(&mut g, &names);
+        let r = |n: &str| pt[&Var::new(n)].clone();
+        let det = r("a") * r("e") - r("b") * r("d");
+        let want = if !det.is_zero() {
+            ((r("c") * r("e") - r("b") * r("f")) / det).is_positive()
+        } else {
+            // Singular: the instantiated system has constant coefficients (another path).
+            let inst = instantiate(&f(s), &pt);
+            eliminate(&inst, &QeOptions::default(), &Budget::unlimited()).unwrap().result == Formula::True
+        };
+        assert_eq!(out.result.eval(&|v| pt.get(&v).cloned()), Some(want), "{} at {pt:?}", out.result);
+    }
+    // The non-singular answer is Cramer's rule.
+    let cramer = out.answers.iter().find(|a| a.guard.to_string().contains("a*e - b*d <> 0")).expect("the generic case");
+    let shown: Vec<String> = cramer.values.iter().map(|(v, t)| format!("{v} = {t}")).collect();
+    assert!(shown.contains(&"x = (-b*f + c*e)/(a*e - b*d)".to_string()), "{shown:?}");
+    check_answers("a*x + b*y = c and d*x + e*y = f and x > 0", &out, &names, 19);
+    // Generic: one assumption, the determinant.
+    let gen = qe_with(s, &QeOptions { generic: true, ..QeOptions::default() });
+    assert_eq!(gen.assumptions.iter().map(|a| a.to_string()).collect::<Vec<_>>(), ["a*e - b*d <> 0"]);
+    // Three unknowns against the one-variable decision after solving two by hand is too
+    // indirect; check the 3x3 result at random points where the determinant is non-zero.
+    let s3 = "ex x, y, z: a*x + y + z = 1 and x + b*y + z = 2 and x + y + c*z = 3 and z > 0";
+    let out3 = qe(s3);
+    for _ in 0..cases(200) {
+        let pt = random_point(&mut g, &names[..3]);
+        let (a, b, c) = (pt[&names[0]].clone(), pt[&names[1]].clone(), pt[&names[2]].clone());
+        let one = Rat::one();
+        let det3 = |m: [[Rat; 3]; 3]| {
+            m[0][0].clone() * (m[1][1].clone() * m[2][2].clone() - m[1][2].clone() * m[2][1].clone())
+                - m[0][1].clone() * (m[1][0].clone() * m[2][2].clone() - m[1][2].clone() * m[2][0].clone())
+                + m[0][2].clone() * (m[1][0].clone() * m[2][1].clone() - m[1][1].clone() * m[2][0].clone())
+        };
+        let d = det3([[a.clone(), one.clone(), one.clone()], [one.clone(), b.clone(), one.clone()], [one.clone(), one.clone(), c.clone()]]);
+        if d.is_zero() {
+            continue;
+        }
+        let dz = det3([[a, one.clone(), Rat::from_i64(1)], [one.clone(), b, Rat::from_i64(2)], [one.clone(), one, Rat::from_i64(3)]]);
+        let want = (dz / d).is_positive();
+        assert_eq!(out3.result.eval(&|v| pt.get(&v).cloned()), Some(want), "{} at {pt:?}", out3.result);
     }
 }
 
@@ -480,17 +579,29 @@ fn check_answers(matrix: &str, out: &QeOutput, params: &[Var], seed: u64) -> usi
                         }
                     }
                     TestValue::PlusEpsilon(t) | TestValue::MinusEpsilon(t) => {
-                        assert!(last, "this check handles infinitesimals for the last variable only");
                         let r = t.eval(&look, &Budget::unlimited()).unwrap().expect("defined");
-                        ok = true_next_to(&rest, *v, Some(&r), matches!(tv, TestValue::PlusEpsilon(_)));
+                        let plus = matches!(tv, TestValue::PlusEpsilon(_));
+                        if last {
+                            ok = true_next_to(&rest, *v, Some(&r), plus);
+                        } else {
+                            // An earlier variable: a concrete tiny shift (the answer holds on a
+                            // whole interval next to the term, so any small enough one works).
+                            let q = r.as_rat().expect("rational term for a non-last variable").clone();
+                            let delta = Rat::new(qeplan::arith::Int::one(), qeplan::arith::Int::from(10u32).pow(30));
+                            vals.insert(*v, if plus { q + delta } else { q - delta });
+                        }
                     }
                     TestValue::MinusInfinity | TestValue::PlusInfinity => {
-                        assert!(last);
-                        ok = true_next_to(&rest, *v, None, matches!(tv, TestValue::MinusInfinity));
+                        if last {
+                            ok = true_next_to(&rest, *v, None, matches!(tv, TestValue::MinusInfinity));
+                        } else {
+                            let big = Rat::from_int(qeplan::arith::Int::from(10u32).pow(30));
+                            vals.insert(*v, if matches!(tv, TestValue::PlusInfinity) { big } else { -big });
+                        }
                     }
                 }
             }
-            if a.values.iter().all(|(_, tv)| matches!(tv, TestValue::Term(_))) {
+            if vals.len() == pt.len() + n {
                 let full = instantiate(&m, &vals);
                 if let Some(b) = full.eval(&|_| None) {
                     ok = b;

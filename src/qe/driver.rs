@@ -263,7 +263,8 @@ fn fold_constants(f: &Formula) -> Formula {
 }
 
 /// A disjunct with the variables still to eliminate and the values found so far.
-type Item = (Formula, Vec<Var>, Vec<(Var, TestValue)>);
+/// The flag: a square system was split off as degenerate above (solve equation by equation).
+type Item = (Formula, Vec<Var>, Vec<(Var, TestValue)>, bool);
 
 struct Driver<'a> {
     opts: &'a QeOptions,
@@ -323,9 +324,9 @@ impl Driver<'_> {
     /// variables in order of elimination (when `track`).
     fn exists(&mut self, vars: &[Var], phi: &Formula, track: bool) -> Result<Vec<(Formula, Vec<(Var, TestValue)>)>> {
         let budget = self.budget;
-        let mut work: Vec<Item> = vec![(phi.clone(), vars.to_vec(), Vec::new())];
+        let mut work: Vec<Item> = vec![(phi.clone(), vars.to_vec(), Vec::new(), false)];
         let mut out = Vec::new();
-        while let Some((phi, rem, mut vals)) = work.pop() {
+        while let Some((phi, rem, mut vals, no_system)) = work.pop() {
             budget.spend("quantifier elimination", 1)?;
             let phi = simplify(&phi, budget)?;
             if phi == Formula::False {
@@ -343,7 +344,7 @@ impl Driver<'_> {
             }
             if let Formula::Or(ds) = &phi {
                 for d in ds.iter().rev() {
-                    work.push((d.clone(), present.clone(), vals.clone()));
+                    work.push((d.clone(), present.clone(), vals.clone(), no_system));
                 }
                 continue;
             }
@@ -365,6 +366,31 @@ impl Driver<'_> {
                 }
                 continue;
             }
+            // A square parametric linear system (when no equation has a constant pivot):
+            // Cramer with Bareiss determinants.
+            let constant_pivot = lineq::find_equation(&phi, Search { vars: &present, avoid: &[], parametric: false }).is_some();
+            if !no_system && !constant_pivot {
+                if let Some(step) = lineq::solve_system(&phi, &present, self.opts.generic, &self.params, budget)? {
+                    for (x, _) in &step.values {
+                        self.count("linear equations", *x);
+                    }
+                    if let Some(a) = step.assumption {
+                        if !self.assumptions.contains(&a) {
+                            self.assumptions.push(a);
+                        }
+                    }
+                    let rest: Vec<Var> = present.iter().copied().filter(|v| step.values.iter().all(|(x, _)| x != v)).collect();
+                    let mut solved_vals = vals.clone();
+                    if track {
+                        solved_vals.extend(step.values.iter().map(|(x, t)| (*x, TestValue::Term(t.clone()))));
+                    }
+                    if let Some(dg) = step.degenerate {
+                        work.push((dg, present.clone(), vals, true));
+                    }
+                    work.push((step.solved, rest, solved_vals, no_system));
+                    continue;
+                }
+            }
             // A linear equation.
             let s = Search { vars: &present, avoid: &[], parametric: true };
             if let Some(eq) = lineq::find_equation(&phi, s) {
@@ -381,9 +407,9 @@ impl Driver<'_> {
                     solved_vals.push((eq.var, TestValue::Term(step.value.clone())));
                 }
                 if let Some(dg) = step.degenerate {
-                    work.push((dg, present.clone(), vals));
+                    work.push((dg, present.clone(), vals, no_system));
                 }
-                work.push((step.solved, rest, solved_vals));
+                work.push((step.solved, rest, solved_vals, no_system));
                 continue;
             }
             // Virtual substitution on the variable of least degree (degree reduction may
@@ -448,7 +474,7 @@ impl Driver<'_> {
                 if let (true, Some(tv)) = (track, tv) {
                     v2.push((x, tv));
                 }
-                work.push((psi, rest.clone(), v2));
+                work.push((psi, rest.clone(), v2, no_system));
             }
         }
         Ok(out)

@@ -13,10 +13,13 @@
 //! orderings: `d^k p(n/d) = sum_i p_i n^i d^(k-i)` is a polynomial, and the atom's truth is the
 //! same wherever `d <> 0`.
 //!
-//! Several linear equations in several variables are solved by applying this step repeatedly,
-//! always preferring an equation with a constant coefficient (the driver does so): that is
-//! Gaussian elimination by exact substitution, with each non-constant pivot's non-degeneracy
-//! condition explicit (a case split, or a generic assumption).
+//! Several linear equations in several variables: a *square* system with some non-constant
+//! coefficient ([`solve_system`]) is solved at once by Cramer's rule, the determinants computed
+//! by Bareiss' fraction-free elimination over `Q[parameters]` (every division exact, constant
+//! pivots preferred), with the one non-degeneracy condition `det <> 0` explicit (a case split
+//! whose degenerate branch `det = 0` goes equation by equation, or a generic assumption).
+//! Otherwise this step is applied repeatedly, preferring an equation with a constant
+//! coefficient (the driver does so): Gaussian elimination by exact substitution.
 
 use crate::arith::Rel;
 use crate::budget::Budget;
@@ -228,4 +231,272 @@ pub fn eliminate_by(phi: &Formula, eq: &Equation, generic: bool, params: &[Var],
         degenerate: Some(Formula::and(deg)),
         assumption: None,
     })
+}
+
+// ---------------------------------------------------------------------------------------------
+// Square systems with parametric coefficients: Bareiss and Cramer
+
+/// Largest square system solved at once (larger ones go equation by equation).
+pub const MAX_SYSTEM: usize = 8;
+
+/// A square linear system among the top-level conjuncts, solved by Cramer's rule with
+/// fraction-free (Bareiss) determinants: `x_i = nums[i] / det`.
+#[derive(Debug, Clone)]
+pub struct SystemStep {
+    /// The solved variables with their values `nums[i] / det`.
+    pub values: Vec<(Var, RootTerm)>,
+    /// The determinant (non-constant: a constant one is left to [`eliminate_by`]).
+    pub det: MPoly,
+    /// `det <> 0 and phi[x_i := nums[i]/det]` (without the guard under a generic assumption).
+    pub solved: Formula,
+    /// `det = 0 and phi`, in which the variables are still to be eliminated (equation by
+    /// equation); `None` under a generic assumption.
+    pub degenerate: Option<Formula>,
+    /// The generic assumption `det <> 0`, if one was made.
+    pub assumption: Option<Formula>,
+}
+
+/// The square systems's rows: the top-level equations of total degree 1 in `vars` with
+/// coefficients free of `vars`, if there are `n >= 2` of them in exactly `n` of the variables,
+/// `n <= MAX_SYSTEM`, and some coefficient is not constant. Returns the conjunct indices, the
+/// variables, the coefficient rows and the right-hand sides (`sum_j A_ij x_j = rhs_i`).
+#[allow(clippy::type_complexity)]
+fn square_system(phi: &Formula, vars: &[Var]) -> Option<(Vec<usize>, Vec<Var>, Vec<Vec<MPoly>>, Vec<MPoly>)> {
+    let mut rows: Vec<(usize, Vec<(Var, MPoly)>, MPoly)> = Vec::new();
+    for (index, c) in conjuncts(phi).into_iter().enumerate() {
+        let Formula::Atom(atom) = c else { continue };
+        if atom.rel != Rel::Eq {
+            continue;
+        }
+        let mut coeffs = Vec::new();
+        let mut rest = atom.poly.clone();
+        let mut linear = true;
+        for &x in vars {
+            match atom.poly.degree_in(x) {
+                0 => {}
+                1 => {
+                    let (a, _) = linear_coeffs(&rest, x).expect("degree 1");
+                    if vars.iter().any(|&y| a.contains_var(y)) {
+                        linear = false;
+                        break;
+                    }
+                    rest = &rest - &(&a * &MPoly::var(x));
+                    coeffs.push((x, a));
+                }
+                _ => {
+                    linear = false;
+                    break;
+                }
+            }
+        }
+        if linear && !coeffs.is_empty() && vars.iter().all(|&y| !rest.contains_var(y)) {
+            rows.push((index, coeffs, -&rest));
+        }
+    }
+    let mut used: Vec<Var> = Vec::new();
+    for (_, cs, _) in &rows {
+        for (x, _) in cs {
+            if !used.contains(x) {
+                used.push(*x);
+            }
+        }
+    }
+    let n = rows.len();
+    if n < 2 || n != used.len() || n > MAX_SYSTEM {
+        return None;
+    }
+    if rows.iter().all(|(_, cs, _)| cs.iter().all(|(_, a)| a.as_constant().is_some())) {
+        return None;
+    }
+    let matrix: Vec<Vec<MPoly>> = rows
+        .iter()
+        .map(|(_, cs, _)| used.iter().map(|x| cs.iter().find(|(y, _)| y == x).map_or_else(MPoly::zero, |(_, a)| a.clone())).collect())
+        .collect();
+    let rhs = rows.iter().map(|(_, _, r)| r.clone()).collect();
+    Some((rows.iter().map(|r| r.0).collect(), used, matrix, rhs))
+}
+
+/// Graded lexicographic comparison of monomials (total degree, then exponents in variable
+/// order): a monomial order, so the largest term leads in exact division.
+fn grlex(a: &crate::poly::Monomial, b: &crate::poly::Monomial) -> std::cmp::Ordering {
+    a.degree().cmp(&b.degree()).then_with(|| {
+        let (pa, pb) = (a.pairs(), b.pairs());
+        let (mut i, mut j) = (0, 0);
+        loop {
+            match (pa.get(i), pb.get(j)) {
+                (None, None) => return std::cmp::Ordering::Equal,
+                (Some(_), None) => return std::cmp::Ordering::Greater,
+                (None, Some(_)) => return std::cmp::Ordering::Less,
+                (Some(&(va, ea)), Some(&(vb, eb))) => {
+                    if va == vb {
+                        if ea != eb {
+                            return ea.cmp(&eb);
+                        }
+                        i += 1;
+                        j += 1;
+                    } else if va < vb {
+                        // a has the smaller variable, b lacks it.
+                        return std::cmp::Ordering::Greater;
+                    } else {
+                        return std::cmp::Ordering::Less;
+                    }
+                }
+            }
+        }
+    })
+}
+
+fn lead(p: &MPoly) -> Option<(crate::poly::Monomial, crate::arith::Rat)> {
+    p.terms().max_by(|x, y| grlex(x.0, y.0)).map(|(m, c)| (m.clone(), c.clone()))
+}
+
+/// `p / d` when `d` divides `p` exactly (`None` otherwise).
+///
+/// # Errors
+/// [`crate::Error::Budget`] in stage "linear equations" / "polynomial product".
+pub fn div_exact(p: &MPoly, d: &MPoly, budget: &Budget) -> Result<Option<MPoly>> {
+    let Some((dm, dc)) = lead(d) else { return Ok(None) };
+    let mut q = MPoly::zero();
+    let mut r = p.clone();
+    while let Some((rm, rc)) = lead(&r) {
+        budget.spend("linear equations", 1 + d.len() as u64)?;
+        let mut pairs = Vec::new();
+        for &(v, e) in rm.pairs() {
+            let f = dm.pairs().iter().find(|&&(w, _)| w == v).map_or(0, |&(_, k)| k);
+            if f > e {
+                return Ok(None);
+            }
+            pairs.push((v, e - f));
+        }
+        if dm.pairs().iter().any(|&(v, _)| rm.pairs().iter().all(|&(w, _)| w != v)) {
+            return Ok(None);
+        }
+        let t = MPoly::term(&rc / &dc, crate::poly::Monomial::from_pairs(&pairs));
+        r = &r - &t.mul_budgeted(d, budget)?;
+        q = &q + &t;
+    }
+    Ok(Some(q))
+}
+
+/// The determinant by Bareiss' fraction-free elimination (every division exact), rows swapped
+/// to a non-zero pivot, preferring constant pivots.
+///
+/// # Errors
+/// [`crate::Error::Budget`].
+pub fn bareiss_det(mut m: Vec<Vec<MPoly>>, budget: &Budget) -> Result<MPoly> {
+    let n = m.len();
+    let mut negate = false;
+    let mut prev = MPoly::one();
+    for k in 0..n {
+        // Pivot: a constant non-zero entry of column k if any, else any non-zero one.
+        let pick = (k..n)
+            .find(|&r| m[r][k].as_constant().is_some_and(|c| !c.is_zero()))
+            .or_else(|| (k..n).find(|&r| !m[r][k].is_zero()));
+        let Some(r) = pick else { return Ok(MPoly::zero()) };
+        if r != k {
+            m.swap(r, k);
+            negate = !negate;
+        }
+        if k + 1 == n {
+            break;
+        }
+        for i in k + 1..n {
+            for j in k + 1..n {
+                let num = &m[i][j].mul_budgeted(&m[k][k], budget)? - &m[i][k].mul_budgeted(&m[k][j], budget)?;
+                m[i][j] = div_exact(&num, &prev, budget)?.ok_or_else(|| {
+                    crate::Error::unsupported("internal: a Bareiss division was not exact (a bug; please report it)", None)
+                })?;
+            }
+            m[i][k] = MPoly::zero();
+        }
+        prev = m[k][k].clone();
+    }
+    let d = m[n - 1][n - 1].clone();
+    Ok(if negate { -d } else { d })
+}
+
+/// `p rel 0` with `x_i := nums[i] / den` for all `i` at once, cleared of `den` by
+/// `den^(k + k mod 2)` (`k` the total degree in the `x_i`; `den^k` for `=` and `<>`).
+fn subst_common(atom: &Atom, xs: &[Var], nums: &[MPoly], den: &MPoly, budget: &Budget) -> Result<Atom> {
+    let k = atom.poly.terms().map(|(m, _)| xs.iter().map(|&x| m.degree_in(x)).sum::<u32>()).max().unwrap_or(0);
+    if k == 0 {
+        return Ok(atom.clone());
+    }
+    let mut den_pows = vec![MPoly::one()];
+    for i in 1..=k as usize {
+        let next = den_pows[i - 1].mul_budgeted(den, budget)?;
+        den_pows.push(next);
+    }
+    let mut q = MPoly::zero();
+    for (m, c) in atom.poly.terms() {
+        let mut t = MPoly::term(c.clone(), xs.iter().fold(m.clone(), |acc, &x| acc.without(x)));
+        let mut e = 0;
+        for (i, &x) in xs.iter().enumerate() {
+            let d = m.degree_in(x);
+            if d > 0 {
+                t = t.mul_budgeted(&nums[i].pow_budgeted(d, budget)?, budget)?;
+                e += d;
+            }
+        }
+        t = t.mul_budgeted(&den_pows[(k - e) as usize], budget)?;
+        q = &q + &t;
+    }
+    if k % 2 == 1 && !matches!(atom.rel, Rel::Eq | Rel::Ne) {
+        q = q.mul_budgeted(den, budget)?;
+    }
+    Ok(Atom::new(q, atom.rel))
+}
+
+/// Solve a square parametric linear system of `ex vars: phi` at once (see [`SystemStep`]);
+/// `None` when `phi` has none (see `square_system`) or its determinant vanishes identically.
+///
+/// # Errors
+/// [`crate::Error::Budget`].
+pub fn solve_system(phi: &Formula, vars: &[Var], generic: bool, params: &[Var], budget: &Budget) -> Result<Option<SystemStep>> {
+    let Some((_, xs, a, rhs)) = square_system(phi, vars) else { return Ok(None) };
+    budget.spend("linear equations", (xs.len() * xs.len()) as u64)?;
+    let det = bareiss_det(a.clone(), budget)?;
+    if det.is_zero() || det.as_constant().is_some() {
+        // Singular (go equation by equation), or constant pivots suffice.
+        return Ok(None);
+    }
+    let mut nums = Vec::with_capacity(xs.len());
+    for i in 0..xs.len() {
+        let mut ai = a.clone();
+        for (r, row) in ai.iter_mut().enumerate() {
+            row[i] = rhs[r].clone();
+        }
+        nums.push(bareiss_det(ai, budget)?);
+    }
+    let mut err = None;
+    let solved_phi = phi.map_atoms(&mut |atom: &Atom| {
+        if err.is_some() {
+            return Formula::True;
+        }
+        match subst_common(atom, &xs, &nums, &det, budget) {
+            Ok(s) => match s.poly.as_constant() {
+                Some(c) => if s.rel.holds(c.sign()) { Formula::True } else { Formula::False },
+                None => Formula::Atom(s),
+            },
+            Err(e) => {
+                err = Some(e);
+                Formula::True
+            }
+        }
+    });
+    if let Some(e) = err {
+        return Err(e);
+    }
+    let values = xs.iter().zip(&nums).map(|(&x, n)| (x, RootTerm::rational(n.clone(), det.clone()))).collect();
+    let nonzero = Formula::atom(det.clone(), Rel::Ne);
+    if generic && det.vars().iter().all(|v| params.contains(v)) {
+        return Ok(Some(SystemStep { values, det, solved: solved_phi, degenerate: None, assumption: Some(nonzero) }));
+    }
+    Ok(Some(SystemStep {
+        values,
+        solved: Formula::and(vec![nonzero, solved_phi]),
+        degenerate: Some(Formula::and(vec![Formula::atom(det.clone(), Rel::Eq), phi.clone()])),
+        det,
+        assumption: None,
+    }))
 }
