@@ -64,6 +64,15 @@ fn hand_cases() {
         ("x > 0 or (x <= 0 and y > 0)", "x > 0 or y > 0"),
         ("x > 0 and (x > 0 or y > 0)", "x > 0"),
         ("(a > 0 or b > 0) and (a > 0 or b > 0 or c > 0)", "a > 0 or b > 0"),
+        ("x^2 + y^2 <= 0", "x = 0 and y = 0"),
+        ("x^2 + y^4 > 0", "x <> 0 or y <> 0"),
+        ("a^2 + 1 <= 0", "false"),
+        ("(x^2 + 1)*y > 0", "y > 0"),
+        ("a > 0 and a^2 - a > 0", "a - 1 > 0"),
+        ("a <= 0 or a^2 - a <= 0", "a - 1 <= 0"),
+        ("a = 0 and a*b + c > 0", "a = 0 and c > 0"),
+        ("a <> 0 or 2*a*b*c - b^3 <= 0", "a <> 0 or b >= 0"),
+        ("2*a = 1 and (a*b > 1 or b < 0)", "2*a - 1 = 0 and (b - 2 > 0 or b < 0)"),
         ("x > 0 <==> x > 0", "true"),
         ("x > 0 <==> true", "x > 0"),
         ("x > 0 <==> false", "x <= 0"),
@@ -71,7 +80,7 @@ fn hand_cases() {
         ("ex x: y > 0", "y > 0"),
         ("not ex x: x^2 + y < 0", "all x: x^2 + y >= 0"),
         ("ex x: x^2 >= 0", "true"),
-        ("y > 0 and ex x: x*y > 0 and y > 0", "y > 0 and ex x: x*y > 0"),
+        ("y > 0 and ex x: x*y > 0 and y > 0", "y > 0 and ex x: x > 0"),
     ];
     let mut bad = Vec::new();
     for (input, want) in table {
@@ -154,6 +163,12 @@ impl FGen {
         for _ in 0..3 {
             let p = self.small_poly();
             self.pool.push(p);
+        }
+        // Often a variable minus a constant, so that atoms fix variables to values.
+        if self.g.chance(1, 2) {
+            let v = *self.g.pick(&self.vars);
+            let c = MPoly::constant(Rat::from_i64(self.g.range(-1, 1)));
+            self.pool[0] = &MPoly::var(v) - &c;
         }
     }
     fn poly(&mut self) -> MPoly {

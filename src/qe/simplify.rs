@@ -119,6 +119,32 @@ pub fn normalize_atom(a: &Atom, budget: &Budget) -> Result<Formula> {
         }))
         .canonical_associate()
     };
+    // A trivial square sum (every exponent even, every coefficient positive) is positive
+    // definite with a constant term and semidefinite without: it vanishes exactly where every
+    // monomial does.
+    if let Some(definite) = square_sum(&q) {
+        let rel = if lex_lc_sign(p) != lex_lc_sign(&q) { a.rel.flip() } else { a.rel };
+        let monomials = content.len() + q.len();
+        if definite && content.is_empty() {
+            return Ok(constant(rel.holds(Sign::Positive)));
+        }
+        if content.is_empty() && monomials <= 8 {
+            // q >= 0, and q = 0 iff in every monomial some variable is 0.
+            let zero = || {
+                Formula::and(
+                    q.terms()
+                        .map(|(m, _)| Formula::or(m.pairs().iter().map(|&(v, _)| Formula::atom(MPoly::var(v), Rel::Eq)).collect()))
+                        .collect(),
+                )
+            };
+            return Ok(match rel {
+                Rel::Ge => Formula::True,
+                Rel::Lt => Formula::False,
+                Rel::Eq | Rel::Le => zero(),
+                Rel::Ne | Rel::Gt => zero().not_pushed(),
+            });
+        }
+    }
     // Square-free decomposition of the rest, under a local budget.
     let mut factors: Vec<(MPoly, u32)> = Vec::new();
     if q.as_constant().is_none() {
@@ -138,6 +164,14 @@ pub fn normalize_atom(a: &Atom, budget: &Budget) -> Result<Formula> {
     let mut odd = MPoly::one();
     let mut even: Vec<MPoly> = Vec::new();
     for (f, m) in &factors {
+        match square_sum(f) {
+            Some(true) => continue, // positive everywhere: no influence on the sign
+            Some(false) => {
+                even.push(f.clone()); // >= 0, zero on a set: like a square
+                continue;
+            }
+            None => {}
+        }
         if m % 2 == 1 {
             odd = odd.mul_budgeted(f, budget)?;
         } else {
@@ -161,6 +195,41 @@ pub fn normalize_atom(a: &Atom, budget: &Budget) -> Result<Formula> {
         Rel::Le | Rel::Ge => Formula::or(std::iter::once(odd_atom(rel)).chain(even.iter().map(eq)).collect()),
     };
     Ok(out)
+}
+
+/// For a polynomial whose exponents are all even and coefficients all positive:
+/// `Some(true)` if it has a constant term (then it is positive everywhere), `Some(false)`
+/// otherwise (non-negative, zero where every monomial is). `None` for any other polynomial.
+fn square_sum(p: &MPoly) -> Option<bool> {
+    if p.as_constant().is_some() {
+        return None;
+    }
+    let mut constant_term = false;
+    for (m, c) in p.terms() {
+        if !c.is_positive() || m.pairs().iter().any(|&(_, e)| e % 2 == 1) {
+            return None;
+        }
+        constant_term |= m.is_one();
+    }
+    Some(constant_term)
+}
+
+trait NotPushed {
+    fn not_pushed(self) -> Formula;
+}
+
+impl NotPushed for Formula {
+    /// The negation of an and/or of atoms, pushed to the atoms.
+    fn not_pushed(self) -> Formula {
+        match self {
+            Formula::True => Formula::False,
+            Formula::False => Formula::True,
+            Formula::Atom(a) => Formula::Atom(a.negate()),
+            Formula::And(v) => Formula::or(v.into_iter().map(NotPushed::not_pushed).collect()),
+            Formula::Or(v) => Formula::and(v.into_iter().map(NotPushed::not_pushed).collect()),
+            f => f.not(),
+        }
+    }
 }
 
 fn constant(b: bool) -> Formula {
@@ -258,6 +327,20 @@ impl RSet {
     fn from_rel(t: Rat, rel: Rel) -> RSet {
         let ins = vec![rel.holds(Sign::Negative), rel.holds(Sign::Zero), rel.holds(Sign::Positive)];
         RSet { pts: vec![t], ins }.normalized()
+    }
+    /// `t` if the set is `{t}`.
+    fn single_point(&self) -> Option<Rat> {
+        (self.pts.len() == 1 && self.ins == [false, true, false]).then(|| self.pts[0].clone())
+    }
+    /// `+1` if the set lies in `(0, inf)`, `-1` if in `(-inf, 0)`, else 0.
+    fn strict_sign(&self) -> i32 {
+        if self.subset_of(&RSet::from_rel(Rat::zero(), Rel::Gt)) {
+            1
+        } else if self.subset_of(&RSet::from_rel(Rat::zero(), Rel::Lt)) {
+            -1
+        } else {
+            0
+        }
     }
     fn is_empty(&self) -> bool {
         self.ins.iter().all(|b| !b)
@@ -446,7 +529,7 @@ impl Simp<'_> {
             Formula::False => constant(neg),
             Formula::Not(g) => self.simp(g, !neg, know)?,
             Formula::Atom(a) => {
-                let a = if neg { a.negate() } else { a.clone() };
+                let a = subst_known(if neg { a.negate() } else { a.clone() }, know);
                 let g = self.atom(&a)?;
                 match g {
                     Formula::Atom(_) => self.junction(Op::And, vec![(&g, false)], know)?,
@@ -545,12 +628,46 @@ impl Simp<'_> {
         let mut pending: Vec<Formula> = Vec::new();
         for (f, neg) in flat {
             if let Formula::Atom(a) = f {
-                let a = if neg { a.negate() } else { a.clone() };
+                let a = subst_known(if neg { a.negate() } else { a.clone() }, know);
                 pending.push(self.atom(&a)?);
             } else if matches!(f, Formula::True | Formula::False) {
                 pending.push(if neg { f.clone().not() } else { f.clone() });
             } else {
                 rest.push((f, neg));
+            }
+        }
+        // Sibling atoms fixing a variable (`v = t` in a conjunction, `v <> t` in a disjunction,
+        // where the other members may assume `v = t`) substitute it in the other atoms.
+        let fix_rel = if op == Op::And { Rel::Eq } else { Rel::Ne };
+        let mut fixed: Vec<(Var, Rat, usize)> = Vec::new();
+        for (i, g) in pending.iter().enumerate() {
+            if let Formula::Atom(a) = g {
+                if a.rel == fix_rel && a.poly.total_degree() == 1 && a.poly.vars().len() == 1 {
+                    let v = a.poly.vars()[0];
+                    if fixed.iter().all(|(w, _, _)| *w != v) {
+                        let cs = a.poly.coeffs_in(v);
+                        fixed.push((v, -(&cs[0].constant_term() / &cs[1].constant_term()), i));
+                    }
+                }
+            }
+        }
+        if !fixed.is_empty() {
+            for i in 0..pending.len() {
+                if fixed.iter().any(|&(_, _, j)| j == i) {
+                    continue;
+                }
+                let g = &pending[i];
+                if !g.atoms().iter().any(|a| fixed.iter().any(|(v, _, _)| a.poly.contains_var(*v))) {
+                    continue;
+                }
+                let sub = g.map_atoms(&mut |a: &Atom| {
+                    let mut p = a.poly.clone();
+                    for (v, t, _) in &fixed {
+                        p = p.subst_rat(*v, t);
+                    }
+                    Formula::atom(p, a.rel)
+                });
+                pending[i] = self.simp(&sub, false, &Know::new())?;
             }
         }
         // Absorb the atoms; `add` returns false when the junction is decided.
@@ -600,6 +717,47 @@ impl Simp<'_> {
                 return Ok(absorbing);
             }
         }
+        // A key of known strict sign that divides a sign condition's key is divided out:
+        // `a > 0 and a^2 - a > 0` is `a > 0 and a - 1 > 0`.
+        let mut ctx = know.clone();
+        for (n, s) in groups.values() {
+            let s = if op == Op::And { s.clone() } else { s.complement() };
+            let e = ctx.entry(n.clone()).or_insert_with(RSet::full);
+            *e = e.meet(&s);
+        }
+        let mut signs: Vec<(MPoly, i32)> =
+            ctx.iter().map(|(m, s)| (m.clone(), s.strict_sign())).filter(|(_, sg)| *sg != 0).collect();
+        signs.sort_by_key(|(m, _)| m.to_string());
+        loop {
+            let mut change = None;
+            'find: for (k, (n, s)) in &groups {
+                if s.pts.len() != 1 || !s.pts[0].is_zero() || n.total_degree() < 2 {
+                    continue;
+                }
+                for (m, sg) in &signs {
+                    self.budget.spend(STAGE, (n.len() + m.len()) as u64)?;
+                    if m == n || m.total_degree() >= n.total_degree() || m.vars().iter().any(|&v| !n.contains_var(v)) {
+                        continue;
+                    }
+                    if let Some(r) = n.exact_div(m) {
+                        change = Some((k.clone(), r, *sg));
+                        break 'find;
+                    }
+                }
+            }
+            let Some((k, r, sg)) = change else { break };
+            let (_, s) = groups.remove(&k).expect("the group just found");
+            let rc = r.canonical_associate();
+            let mut ins = s.ins.clone();
+            if (sg < 0) != (lex_lc_sign(&r) != lex_lc_sign(&rc)) {
+                ins.reverse();
+            }
+            let g = set_formula(&rc, &RSet { pts: vec![Rat::zero()], ins }.normalized(), op == Op::And);
+            let g = self.simp(&g, false, &Know::new())?;
+            if decided(&mut groups, &mut others, g) {
+                return Ok(absorbing);
+            }
+        }
         // Atom groups against the outer knowledge, then back to formulas.
         let mut members: Vec<Formula> = Vec::new();
         for (n, s) in groups.values() {
@@ -631,10 +789,26 @@ impl Simp<'_> {
             if (op == Op::And && s.is_full()) || (op == Op::Or && s.is_empty()) {
                 continue;
             }
-            // The shorter of the two descriptions, the connective's own on a tie.
-            let own = set_formula(n, s, op == Op::And);
-            let dual = set_formula(n, s, op != Op::And);
-            let g = if dual.atoms().len() < own.atoms().len() { dual } else { own };
+            // The shortest description, the connective's own on a tie: of the set itself, and
+            // where the outer knowledge K holds, of the sets that agree with it on K.
+            let mut cands = vec![s.clone()];
+            if let Some(k) = know.get(n) {
+                cands.push(s.join(&k.complement()));
+                cands.push(s.meet(k));
+            }
+            let mut g: Option<Formula> = None;
+            for c in &cands {
+                if c.is_empty() || c.is_full() {
+                    continue;
+                }
+                for conj in [op == Op::And, op != Op::And] {
+                    let f = set_formula(n, c, conj);
+                    if g.as_ref().map_or(true, |b| f.atoms().len() < b.atoms().len()) {
+                        g = Some(f);
+                    }
+                }
+            }
+            let g = g.expect("the set itself is neither empty nor full");
             match g {
                 Formula::And(v) if op == Op::And => members.extend(v),
                 Formula::Or(v) if op == Op::Or => members.extend(v),
@@ -674,6 +848,12 @@ impl Simp<'_> {
         }
         let out: Vec<Formula> =
             keyed.into_iter().zip(drop).filter(|(_, d)| !d).map(|((_, f), _)| f).collect();
+        // Common members of dual members are factored out:
+        // `(A and X) or (A and Y)` is `A and (X or Y)`, then simplified again.
+        if let Some(f) = factor_common(op, &out) {
+            self.budget.spend(STAGE, out.len() as u64)?;
+            return self.simp(&f, false, know);
+        }
         Ok(match (op, out.len()) {
             (Op::And, 0) => Formula::True,
             (Op::Or, 0) => Formula::False,
@@ -682,6 +862,62 @@ impl Simp<'_> {
             (Op::Or, _) => Formula::Or(out),
         })
     }
+}
+
+/// `(A and X) or (A and Y) or Z` as `(A and (X or Y)) or Z` (dually for a conjunction of
+/// disjunctions), for the member `A` shared by the most dual members (at least two); `None`
+/// if no member is shared.
+fn factor_common(op: Op, members: &[Formula]) -> Option<Formula> {
+    fn dual_of(op: Op, f: &Formula) -> Option<&Vec<Formula>> {
+        match (op, f) {
+            (Op::Or, Formula::And(v)) | (Op::And, Formula::Or(v)) => Some(v),
+            _ => None,
+        }
+    }
+    let dual = |f| dual_of(op, f);
+    let duals: Vec<(usize, &Vec<Formula>)> = members.iter().enumerate().filter_map(|(i, f)| dual(f).map(|v| (i, v))).collect();
+    if duals.len() < 2 {
+        return None;
+    }
+    // The member shared by the most dual members (first in order on a tie).
+    let mut best: Option<(&Formula, usize)> = None;
+    for (_, v) in &duals {
+        for a in v.iter() {
+            let n = duals.iter().filter(|(_, w)| w.contains(a)).count();
+            if n >= 2 && best.map_or(true, |(_, m)| n > m) {
+                best = Some((a, n));
+            }
+        }
+    }
+    let (a, _) = best?;
+    let group: Vec<usize> = duals.iter().filter(|(_, w)| w.contains(a)).map(|(i, _)| *i).collect();
+    // Members common to the whole group.
+    let common: Vec<Formula> =
+        dual(&members[group[0]])?.iter().filter(|c| group.iter().all(|&i| dual(&members[i]).is_some_and(|w| w.contains(c)))).cloned().collect();
+    let rests: Vec<Formula> = group
+        .iter()
+        .map(|&i| {
+            let rest: Vec<Formula> = dual(&members[i]).into_iter().flatten().filter(|c| !common.contains(c)).cloned().collect();
+            if op == Op::Or { Formula::and(rest) } else { Formula::or(rest) }
+        })
+        .collect();
+    let inner = if op == Op::Or { Formula::or(rests) } else { Formula::and(rests) };
+    let factored = if op == Op::Or { Formula::and([common, vec![inner]].concat()) } else { Formula::or([common, vec![inner]].concat()) };
+    let mut out: Vec<Formula> = members.iter().enumerate().filter(|(i, _)| !group.contains(i)).map(|(_, f)| f.clone()).collect();
+    out.push(factored);
+    Some(if op == Op::Or { Formula::or(out) } else { Formula::and(out) })
+}
+
+/// The atom with the variables that the knowledge fixes to a value replaced by it.
+fn subst_known(mut a: Atom, know: &Know) -> Atom {
+    if !know.is_empty() {
+        for v in a.poly.vars() {
+            if let Some(t) = know.get(&MPoly::var(v)).and_then(RSet::single_point) {
+                a.poly = a.poly.subst_rat(v, &t);
+            }
+        }
+    }
+    a
 }
 
 /// Whether `f` is quantifier-free with few atoms (so expanding an equivalence is cheap).
