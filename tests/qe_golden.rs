@@ -272,11 +272,10 @@ fn golden_cases() {
     for u in &t.failed {
         eprintln!("  error {u}");
     }
-    if bless && t.problems.is_empty() && !t.blessed.is_empty() {
+    // Each blessed case passed its own semantic checks; other cases' problems still fail below.
+    if bless && !t.blessed.is_empty() {
         write_blessed(&t.blessed);
-        eprintln!("blessed {} cases", t.blessed.len());
-    } else if bless && !t.blessed.is_empty() {
-        eprintln!("not blessing: fix the problems first");
+        eprintln!("blessed {} cases: {}", t.blessed.len(), t.blessed.iter().map(|(c, _)| c.name.as_str()).collect::<Vec<_>>().join(", "));
     }
     assert!(t.problems.is_empty(), "{} problems:\n{}", t.problems.len(), t.problems.join("\n"));
 }
