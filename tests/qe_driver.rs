@@ -478,7 +478,7 @@ fn formula_10_is_decided_with_a_checked_witness() {
 }
 
 /// The Problem 3 segment formula: the linear coefficient variables go first (across the inner
-/// `all s`), and what is left needs CAD.
+/// `all s`), `s` by virtual substitution, and what is left (the duration `t`) needs CAD.
 #[test]
 fn segment_formula_eliminates_linear_variables_then_needs_cad() {
     let scene = include_str!("../examples/scenes/worked-example.json");
@@ -497,11 +497,13 @@ fn segment_formula_eliminates_linear_variables_then_needs_cad() {
     eprintln!("segment formula: {:?} until the CAD refusal", t0.elapsed());
     match &e {
         Error::Unsupported { what, alternative } => {
-            assert!(what.contains("needs CAD") && what.contains("`s`"), "{what}");
+            // s goes by virtual substitution (simplification factors s^2 out of the velocity
+            // bounds); the final time t is left, of degree 4.
+            assert!(what.contains("needs CAD") && what.contains("`t`"), "{what}");
             for v in ["x0", "vx0", "y0", "vy0", "vx", "vy"] {
                 assert!(!what.contains(&format!("`{v}`")) && !what.contains(&format!(" {v},")), "{what}");
             }
-            assert!(alternative.as_deref().unwrap_or("").contains('s'));
+            assert!(alternative.as_deref().unwrap_or("").contains("`t`"));
         }
         other => panic!("expected needs CAD, got {other}"),
     }

@@ -266,6 +266,12 @@ fn fold_constants(f: &Formula) -> Formula {
 /// The flag: a square system was split off as degenerate above (solve equation by equation).
 type Item = (Formula, Vec<Var>, Vec<(Var, TestValue)>, bool);
 
+/// Values of eliminated variables, in order of elimination.
+type Values = Vec<(Var, TestValue)>;
+
+/// A witness point, or why none: the variable forced to an irrational value, if that is why.
+type PointTry = std::result::Result<Vec<(Var, Real)>, (Option<Var>, String)>;
+
 struct Driver<'a> {
     opts: &'a QeOptions,
     /// The free variables of the input (what generic assumptions may mention).
@@ -322,7 +328,7 @@ impl Driver<'_> {
 
     /// `ex vars: phi` (quantifier-free `phi`) as disjuncts, each with the values of the
     /// variables in order of elimination (when `track`).
-    fn exists(&mut self, vars: &[Var], phi: &Formula, track: bool) -> Result<Vec<(Formula, Vec<(Var, TestValue)>)>> {
+    fn exists(&mut self, vars: &[Var], phi: &Formula, track: bool) -> Result<Vec<(Formula, Values)>> {
         let budget = self.budget;
         let mut work: Vec<Item> = vec![(phi.clone(), vars.to_vec(), Vec::new(), false)];
         let mut out = Vec::new();
@@ -518,7 +524,7 @@ impl Driver<'_> {
         presolved: &[(Var, RootTerm)],
         eqs: &[Formula],
         order: &[Var],
-    ) -> Result<std::result::Result<Vec<(Var, Real)>, (Option<Var>, String)>> {
+    ) -> Result<PointTry> {
         let budget = self.budget;
         let mut rats: BTreeMap<Var, Rat> = BTreeMap::new();
         let mut last: Option<(Var, Real)> = None;
@@ -685,13 +691,11 @@ fn pick_cell(y: Var, phi: &Formula, budget: &Budget) -> Result<Option<Real>> {
     for c in cells {
         budget.spend("sign evaluation", 1)?;
         let s = c.sample();
-        if s.is_rational() || irrational.is_none() {
-            if holds_at(phi, y, &s, budget)? {
-                if s.is_rational() {
-                    return Ok(Some(s));
-                }
-                irrational = Some(s);
+        if (s.is_rational() || irrational.is_none()) && holds_at(phi, y, &s, budget)? {
+            if s.is_rational() {
+                return Ok(Some(s));
             }
+            irrational = Some(s);
         }
     }
     Ok(irrational)

@@ -174,7 +174,7 @@ pub fn find_equation(phi: &Formula, s: Search<'_>) -> Option<Equation> {
                 continue;
             }
             let key = (!constant, a.len(), s.vars.len() - pos, atom.poly.len());
-            if best.as_ref().is_none_or(|(k, _)| key < *k) {
+            if best.as_ref().map_or(true, |(k, _)| key < *k) {
                 best = Some((key, Equation { index, var: x, a, b }));
             }
         }
