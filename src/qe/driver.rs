@@ -13,14 +13,21 @@
 //!    the coefficient variables of the paper's segment formula before its `all s`).
 //! 4. Blocks innermost first. `all X: phi` is `not ex X: not phi`. An `ex` block works on a list
 //!    of disjuncts, each with the variables still to eliminate: a disjunction is split (`ex`
-//!    distributes over `or`); a linear equation (lineq: constant pivot, else case split or
-//!    generic assumption) eliminates its variable; a disjunct closed in one remaining variable is
-//!    decided by the one-variable decision (method `auto`); otherwise the variable of least
-//!    degree (then fewest atoms) goes to virtual substitution, which needs degree at most 2.
+//!    distributes over `or`); a disjunct closed in one remaining variable is decided by the
+//!    one-variable decision (method `auto`); a linear equation with a constant pivot eliminates
+//!    its variable exactly; else a square parametric linear system is solved at once by Cramer's
+//!    rule with Bareiss determinants (one condition `det <> 0`: a case split whose degenerate
+//!    branch goes equation by equation, or a generic assumption); else a linear equation with a
+//!    parametric pivot (case split or generic assumption); otherwise the variable of least
+//!    degree (then fewest atoms) goes to virtual substitution, which needs degree at most 2
+//!    after degree reduction (higher-degree variables are tried in turn).
 //!    Every intermediate formula is simplified ([`super::simplify::simplify`]).
-//! 5. Answers (outermost block, when it is `ex`): per final disjunct its guard and the values of
-//!    the block's variables, listed in reverse order of elimination, so each value mentions only
-//!    the free variables and the variables listed before it.
+//! 5. Answers (outermost block, when it is `ex`; none when it is `all`): per final disjunct its
+//!    guard and the values of the block's variables, listed in reverse order of elimination, so
+//!    each value mentions only the free variables and the variables listed before it (this
+//!    dependency order can differ from the block's written order). A value that is no root term
+//!    (an algebraic number of degree above 2 from the one-variable decision, or a root of a root
+//!    term after degree reduction) is left out and `method` says so.
 //! 6. Witness point (closed formulas: a true `ex` block, or a false `all` block as a
 //!    counterexample): variables outermost first; for `y_i`, the formula
 //!    `ex y_(i+1) ... y_k: M` with the values already chosen substituted is eliminated to a
