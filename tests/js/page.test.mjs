@@ -1,0 +1,209 @@
+// node --test tests/js/  — the page's pure modules: rationals and fractions, coordinate
+// transforms, URL state, obstacle formulas (polygon included) and the region evaluator.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { add, fromNumber, parseRat, rat, snap, toDecimal, toNumber, toText } from '../../www/js/rational.js';
+import { decimalOf, fractionParts, shortAlgebraic, stateAt, trajectoryCsv, trajectoryJson, trajectoryView, verdictWords } from '../../www/js/format.js';
+import { fit, gridStep, makeView, pan, toScreen, toWorld, zoomAt } from '../../www/js/view.js';
+import { decodeFragment, encodeFragment, parseProblemText, safeCopy } from '../../www/js/state.js';
+import { boxFormula, diskFormula, ellipseFormula, halfPlaneFormula, lineThrough, linearText, polygonFormula, polygonProblem, triangulate } from '../../www/js/shapes.js';
+import { boundarySegments, compileRegion, rasterize } from '../../www/js/region.js';
+import { SCENES } from '../../www/js/scenes.js';
+
+const R = (s) => parseRat(s);
+const P = (...xs) => xs.map((p) => p.map(R));
+
+test('rationals parse, normalise and print exactly', () => {
+  assert.equal(toText(R('51/16')), '51/16');
+  assert.equal(toText(R('0.75')), '3/4');
+  assert.equal(toText(R('-6/4')), '-3/2');
+  assert.equal(toText(R('4/-8')), '-1/2');
+  assert.equal(toText(R(' 7 ')), '7');
+  assert.equal(toText(R('1.5/2')), '3/4');
+  for (const bad of ['', '1/0', 'x', '1e3', '--1', '1/2/3', '0x10', null, {}]) assert.equal(parseRat(bad), null, String(bad));
+  assert.equal(toText(add(R('1/3'), R('1/6'))), '1/2');
+  assert.equal(toNumber(R('51/16')), 3.1875);
+  assert.equal(toText(fromNumber(0.3333, 12n)), '1/3');
+  assert.equal(toText(snap(3.2, R('1/4'))), '13/4');
+  assert.equal(toText(snap(-0.1, R('1/2'))), '0');
+  assert.equal(toDecimal(R('1/3'), 4), '0.3333');
+  assert.equal(toDecimal(R('-2/3'), 3), '-0.667');
+  assert.equal(toDecimal(R('5'), 3), '5');
+  assert.equal(toDecimal(R('-1/10000'), 2), '0');
+  assert.throws(() => rat(1, 0), RangeError);
+});
+
+test('fractions and decimals for display', () => {
+  assert.deepEqual(fractionParts('51/16'), { kind: 'fraction', sign: '', num: '51', den: '16' });
+  assert.deepEqual(fractionParts('-3/2'), { kind: 'fraction', sign: '−', num: '3', den: '2' });
+  assert.deepEqual(fractionParts('4'), { kind: 'integer', text: '4' });
+  assert.equal(fractionParts('sqrt(6)').kind, 'algebraic');
+  assert.equal(fractionParts(undefined).kind, 'algebraic');
+  assert.equal(decimalOf('49/20'), '2.45');
+  assert.equal(decimalOf('sqrt(6)', '2.449489742783'), '≈ 2.44949');
+  assert.equal(decimalOf('root(x^2-2, (1, 2))', '~1.41421356'), '≈ 1.414214');
+  assert.match(shortAlgebraic(`root(x^2 - 2, (${'1'.repeat(80)}, 2))`), /^root\(x\^2 - 2, \(…\)\)$/);
+  assert.deepEqual(verdictWords({ feasible: false, reason: 'infeasible: segment 0 meets the disk' }), { verdict: 'infeasible', words: 'Segment 0 meets the disk' });
+  assert.equal(verdictWords({ feasible: null, reason: 'unknown: no candidate' }).verdict, 'unknown');
+  assert.equal(verdictWords(null).verdict, 'unknown');
+});
+
+test('trajectory view, sampling and exports', () => {
+  // The paper's numbers, segment 0: x = 1 + 2t^3 - 3/2 t^4 on [0, 1].
+  const segs = SCENES.find((s) => s.name === 'worked-example-paper-numbers').problem.trajectory.segments;
+  const v = trajectoryView(segs);
+  assert.equal(v.total, 3);
+  assert.deepEqual(v.segments[0].vel[0], [0, 0, 6, -6]);
+  assert.deepEqual(v.segments[0].acc[0], [0, 12, -18]);
+  const s = stateAt(v, 1);
+  assert.equal(s.segment, 0);
+  assert.ok(Math.abs(s.pos[0] - 1.5) < 1e-12 && Math.abs(s.pos[1] - 0.5) < 1e-12);
+  assert.equal(stateAt(v, 99).t, 3);
+  const csv = trajectoryCsv(segs, ['x', 'y'], 2).trim().split('\n');
+  assert.equal(csv[0], 'segment,t,x,y,vx,vy,ax,ay');
+  assert.equal(csv.length, 1 + 3 + 2 + 2);
+  assert.equal(csv[1], '0,0,1,1,0,0,0,0');
+  const back = JSON.parse(trajectoryJson(segs));
+  assert.equal(back.segments.length, 3);
+  assert.deepEqual(back.segments[0].position, segs[0].position);
+  assert.deepEqual(trajectoryView([{ duration: null }]).segments, [null]);
+});
+
+test('coordinate transforms round-trip; zoom keeps the point under the cursor', () => {
+  const v = makeView(800, 600, 2, 3, 50);
+  assert.deepEqual(toScreen(v, 2, 3), [400, 300]);
+  assert.deepEqual(toScreen(v, 3, 4), [450, 250]);
+  const [x, y] = toWorld(v, 123, 456);
+  const [sx, sy] = toScreen(v, x, y);
+  assert.ok(Math.abs(sx - 123) < 1e-9 && Math.abs(sy - 456) < 1e-9);
+  const z = zoomAt(v, 100, 100, 2);
+  assert.equal(z.scale, 100);
+  const before = toWorld(v, 100, 100), after = toWorld(z, 100, 100);
+  assert.ok(Math.abs(before[0] - after[0]) < 1e-9 && Math.abs(before[1] - after[1]) < 1e-9);
+  assert.equal(zoomAt(v, 0, 0, 1e9).scale, 20000);
+  const p = pan(v, 50, 0);
+  assert.equal(p.cx, 1);
+  const f = fit(v, [0, 0, 4, 4], 30);
+  assert.equal(f.cx, 2);
+  assert.equal(f.scale, (600 - 60) / 4);
+  assert.equal(gridStep(50), 1);
+  assert.equal(gridStep(500), 0.1);
+  assert.equal(gridStep(10), 5);
+});
+
+test('URL fragment round trip, for every example scene', () => {
+  for (const s of SCENES) {
+    const hash = encodeFragment(s.problem, { embed: true, hide: [0], solve: true });
+    assert.match(hash, /^#scene=[A-Za-z0-9_-]+&embed=1&solve=1&hide=0$/);
+    const back = decodeFragment(hash);
+    assert.deepEqual(back.problem, s.problem, s.name);
+    assert.equal(back.embed, true);
+    assert.deepEqual(back.hide, [0]);
+  }
+  const unicode = { version: 1, obstacles: [{ name: 'Hindernis ü → ∞ <b>', region: 'x < 1' }] };
+  assert.deepEqual(decodeFragment(encodeFragment(unicode)).problem, unicode);
+  assert.deepEqual(decodeFragment(''), { problem: null, embed: false, solve: false, hide: [] });
+});
+
+test('hostile fragments and files are refused or defused, never thrown', () => {
+  const b64 = (t) => Buffer.from(t).toString('base64url');
+  for (const hash of ['#scene=%%%', '#scene=!!', `#scene=${b64('not json')}`, `#scene=${b64('[1,2]')}`, `#scene=${b64('"str"')}`,
+    `#scene=${b64('null')}`, `#scene=${Buffer.from([0xff, 0xfe]).toString('base64url')}`, `#scene=${'A'.repeat(300000)}`,
+    `#scene=${b64('['.repeat(100) + ']'.repeat(100))}`]) {
+    const r = decodeFragment(hash);
+    assert.equal(r.problem, null, hash.slice(0, 40));
+    assert.equal(typeof r.error, 'string', hash.slice(0, 40));
+  }
+  const deep = decodeFragment(`#scene=${b64(`{"a":${'{"a":'.repeat(60)}1${'}'.repeat(60)}}`)}`);
+  assert.match(deep.error, /nested too deeply/);
+  const evil = decodeFragment(`#scene=${b64('{"__proto__": {"polluted": 1}, "constructor": {"prototype": {"x": 1}}, "version": 1}')}`);
+  assert.deepEqual(evil.problem, { version: 1 });
+  assert.equal({}.polluted, undefined);
+  assert.deepEqual(decodeFragment('#hide=1,x,-2,3&embed=0').hide, [1, 3]);
+  assert.equal(parseProblemText('{"a": 1e999}').problem.a, null);
+  assert.match(parseProblemText('{').error, /not JSON/);
+  assert.match(parseProblemText('[]').error, /object/);
+  assert.throws(() => safeCopy(Array.from({ length: 30000 }, () => 1)), RangeError);
+});
+
+test('obstacle tools write exact formulas', () => {
+  assert.equal(diskFormula(P(['2', '2'])[0], R('1')), '(x - 2)^2 + (y - 2)^2 <= 1');
+  assert.equal(diskFormula(P(['0', '-1/2'])[0], R('3/2'), false), 'x^2 + (y + 1/2)^2 < 9/4');
+  assert.equal(boxFormula(P(['3', '1'])[0], P(['1', '2'])[0]), '1 <= x <= 3 and 1 <= y <= 2');
+  assert.equal(ellipseFormula(P(['1', '0'])[0], R('2'), R('1/2')), '1/4*(x - 1)^2 + 4*y^2 <= 1');
+  assert.deepEqual(lineThrough(...P(['0', '0'], ['1', '1'])), [-1n, 1n, 0n]);
+  assert.equal(linearText([-1n, 1n, 0n]), '-x + y');
+  assert.equal(halfPlaneFormula(...P(['0', '1/2'], ['2', '1/2'])), 'y - 1/2 >= 0'.replace('y - 1/2', '2*y - 1'));
+  assert.throws(() => diskFormula(P(['0', '0'])[0], R('0')), RangeError);
+  assert.throws(() => boxFormula(P(['0', '0'])[0], P(['0', '1'])[0]), RangeError);
+});
+
+test('polygons: simple-polygon checks and the formula agrees with point-in-polygon', () => {
+  assert.match(polygonProblem(P(['0', '0'], ['1', '0'])), /at least 3/);
+  assert.match(polygonProblem(P(['0', '0'], ['2', '2'], ['2', '0'], ['0', '2'])), /cross/);
+  assert.match(polygonProblem(P(['0', '0'], ['1', '0'], ['0', '0'], ['0', '1'])), /same point/);
+  assert.match(polygonProblem(P(['0', '0'], ['1', '0'], ['2', '0'])), /area|overlap/);
+  assert.equal(polygonFormula(P(['0', '0'], ['2', '0'], ['0', '2'])), 'y >= 0 and -x - y + 2 >= 0 and x >= 0');
+  // An L shape (non-convex), clockwise on purpose.
+  const L = P(['0', '0'], ['0', '3'], ['1', '3'], ['1', '1'], ['3', '1'], ['3', '0']);
+  assert.equal(triangulate(L.slice().reverse()).length, 4);
+  const inL = (x, y) => x >= 0 && y >= 0 && x <= 3 && y <= 3 && (x <= 1 || y <= 1);
+  const onEdge = (x, y) => inL(x, y) && (x === 0 || y === 0 || x === 3 || y === 3 || (x === 1 && y >= 1) || (y === 1 && x >= 1));
+  for (const closed of [true, false]) {
+    const c = compileRegion(polygonFormula(L, closed));
+    assert.equal(c.error, undefined);
+    for (let i = -2; i <= 14; i++) {
+      for (let j = -2; j <= 14; j++) {
+        const x = i / 4, y = j / 4;
+        const want = closed ? inL(x, y) : inL(x, y) && !onEdge(x, y);
+        assert.equal(c.test({ x, y }), want, `${closed ? 'closed' : 'open'} at (${x}, ${y})`);
+      }
+    }
+  }
+});
+
+test('region evaluator: values, closedness, errors with columns', () => {
+  const d = compileRegion('(x-2)^2 + (y-2)^2 <= 1');
+  assert.equal(d.closedness, 'closed');
+  assert.equal(d.test({ x: 2, y: 3 }), true);
+  assert.equal(d.test({ x: 3, y: 3 }), false);
+  const o = compileRegion('(x-1)^2 + (y-1)^2 < 1');
+  assert.equal(o.closedness, 'open');
+  assert.equal(o.test({ x: 1, y: 0 }), false);
+  assert.equal(compileRegion('not (x < 0)').closedness, 'closed');
+  assert.equal(compileRegion('x < 0 or y >= 1').closedness, 'mixed');
+  assert.equal(compileRegion('0 <= x <= 1 and -x^2 = -1/4 or x >= 0.75').test({ x: 0.5, y: 0 }), true);
+  assert.equal(compileRegion('-x^2 >= -1').test({ x: 0.5 }), true); // -x^2 is -(x^2)
+  assert.equal(compileRegion('x >= 0 ==> y >= 0').test({ x: 1, y: -1 }), false);
+  assert.equal(compileRegion('(x >= 0) <==> (y >= 0)').test({ x: -1, y: -1 }), true);
+  assert.equal(compileRegion('(x + 1)^2 / 4 <= 1').test({ x: 0.9, y: 0 }), true);
+  assert.equal(compileRegion('z >= 0', ['x', 'y', 'z']).test({ x: 0, y: 0, z: 1 }), true);
+  const cases = [
+    ['x +* 1 > 0', 4, 5, /unexpected `\*`/],
+    ['x > 0 and', 10, 11, /end of input/],
+    ['w > 0', 1, 2, /unknown variable `w`/],
+    ['x / y > 0', 5, 6, /constant/],
+    ['x^2^3 > 0', 4, 5, /second/],
+    ['ex x: x > 0', 1, 3, /quantifier-free/],
+    ['x > 0 $', 7, 8, /unexpected character/],
+    ['x + 1', 6, 7, /expected a relation/],
+  ];
+  for (const [src, col, end, re] of cases) {
+    const { error } = compileRegion(src);
+    assert.ok(error, src);
+    assert.equal(error.column, col, `${src}: column`);
+    assert.equal(error.end_column, end, `${src}: end`);
+    assert.match(error.message, re, src);
+  }
+  assert.equal(compileRegion('x > 0 and\n  y ?').error.line, 2);
+  assert.ok(compileRegion('('.repeat(500) + 'x' + ')'.repeat(500) + ' > 0').error);
+  assert.ok(compileRegion(42).error);
+});
+
+test('rasterize and boundary segments', () => {
+  const { test: t } = compileRegion('x >= 2');
+  const g = rasterize(t, 4, 2, (i, j) => [i, j]);
+  assert.deepEqual([...g], [0, 0, 1, 1, 0, 0, 1, 1]);
+  const segs = boundarySegments(g, 4, 2);
+  assert.deepEqual(segs.map((s) => s.slice(0, 4)), [[2, 0, 2, 1], [2, 1, 2, 2]]);
+});
