@@ -1,45 +1,60 @@
-// The page: one input, Solve and Cancel, a result area. All text reaches the DOM through
-// textContent; nothing the user typed is ever parsed as HTML.
+// The page: a scene editor around the workspace canvas, solving in the worker, the results, the
+// files, and the QE console. All user text (names, formulas, files, fragments) reaches the DOM
+// through textContent or input values only; nothing is ever parsed as HTML.
 import { SolverClient } from './client.js';
-import { CODES, caretLines, describePlan, describeQe, describeRoots, describeVerify, formatApiError, formatMs } from './protocol.js';
+import { CODES, caretLines, formatApiError, formatMs } from './protocol.js';
 import { SCENES } from './scenes.js';
-
-const EXAMPLES = {
-  qe: [
-    'all t: 0 <= t <= 1 ==> t^2 - t + 1/4 >= 0',
-    'all t: 0 <= t <= 1 ==> t^2 - t + 1/4 > 0',
-    'ex x: x^3 - 2 = 0',
-    'ex x: x^2 + 1 < 0',
-  ],
-  roots: ['x^3 - 2', 'x^2 - 2', '(x - 1)^2 * (x + 3)', 'x^5 - x - 1'],
-};
-const LABELS = { qe: 'Formula', roots: 'Polynomial in one variable', plan: 'Problem file (JSON)', verify: 'Problem file with a "trajectory" (JSON)' };
-const PROBLEM_OPS = ['plan', 'verify'];
-const sceneText = (op) => JSON.stringify(SCENES.find((s) => s.op === op).problem, null, 2);
+import { parseRat, sub, toNumber, toText } from './rational.js';
+import { compileRegion } from './region.js';
+import { boxFormula, diskFormula, ellipseFormula, halfPlaneFormula, polygonFormula } from './shapes.js';
+import { approxNumber, decimalOf, fractionParts, shortAlgebraic, stateAt, trajectoryCsv, trajectoryJson, trajectoryView, verdictWords } from './format.js';
+import { decodeFragment, encodeFragment, parseProblemText } from './state.js';
+import { PALETTE, Workspace } from './ui/workspace.js';
+import { drawPlots } from './ui/plot.js';
 
 const $ = (id) => document.getElementById(id);
-const form = $('solve-form');
-const op = $('op');
-const input = $('formula');
-const problemBox = $('problem');
-problemBox.value = sceneText('plan');
-const solveButton = $('solve');
-const cancelButton = $('cancel');
-const status = $('status');
-const output = $('output');
+const el = (tag, props = {}, ...children) => {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(props)) {
+    if (k === 'text') e.textContent = v;
+    else if (k === 'class') e.className = v;
+    else if (k.startsWith('on')) e.addEventListener(k.slice(2), v);
+    else if (k.startsWith('aria') || k.startsWith('data') || k === 'role' || k === 'for' || k === 'title' || k === 'type' || k === 'value' || k === 'placeholder') e.setAttribute(k.replace(/[A-Z]/g, (c) => `-${c.toLowerCase()}`), v);
+    else e[k] = v;
+  }
+  for (const c of children) if (c !== null && c !== undefined) e.append(c);
+  return e;
+};
 
+// ----- state ---------------------------------------------------------------------------------
+let problem = structuredClone(SCENES[0].problem);
+let hidden = new Set();
+let tool = 'select';
+let selected = -1;
+let result = null; // {op, reply, view}
 let ready = false;
-let busy = false;
-const lastInput = { qe: input.value, roots: EXAMPLES.roots[0], plan: sceneText('plan'), verify: sceneText('verify') };
-let shownOp = op.value;
-let seq = 0;
+const embed = decodeFragment(location.hash).embed;
+if (embed) document.body.dataset.embed = '1';
 
+const dimension = () => (Number.isInteger(problem.dimension) ? problem.dimension : Array.isArray(problem.start?.position) ? problem.start.position.length : 2);
+const variables = () => (Array.isArray(problem.variables) ? problem.variables.map(String) : ['x', 'y', 'z'].slice(0, dimension()));
+const pointList = () => [problem.start, ...(Array.isArray(problem.waypoints) ? problem.waypoints : []), problem.goal];
+
+// ----- the solver ----------------------------------------------------------------------------
+const status = $('status');
+let pendingAfterReady = true;
+let inflight = null; // {kind, t0}
+let queued = null; // 'live' | 'full'
+let solveSeq = 0;
+let busyTimer = 0;
 const client = new SolverClient({
   onState(state, detail) {
     ready = state === 'ready';
     if (state === 'ready') {
-      status.textContent = `ready · qeplan ${detail.version} · loaded in ${formatMs(detail.ms)}`;
+      status.textContent = `ready · qeplan ${detail.version}`;
+      if (!document.body.dataset.readyMs) document.body.dataset.readyMs = String(Math.round(performance.now()));
       document.body.dataset.ready = '1';
+      if (pendingAfterReady) { pendingAfterReady = false; requestSolve('full'); }
     } else if (state === 'loading') {
       status.textContent = 'loading the solver…';
     } else {
@@ -50,154 +65,806 @@ const client = new SolverClient({
 });
 
 function updateButtons() {
-  solveButton.disabled = !ready || busy;
-  cancelButton.disabled = !busy;
+  $('solve').disabled = !ready;
+  $('cancel').disabled = !inflight;
 }
 
-function clearOutput(state) {
-  output.dataset.state = state;
-  delete output.dataset.truth;
-  $('result').textContent = '';
-  $('details').replaceChildren();
-  for (const id of ['caret', 'message', 'hint']) {
-    $(id).hidden = true;
-    $(id).replaceChildren();
+function busyStatus() {
+  if (!inflight) { status.dataset.busy = '0'; return; }
+  status.dataset.busy = '1';
+  status.textContent = `solving… ${formatMs(performance.now() - inflight.t0)}`;
+}
+
+/** Asks for a solve; a request made while one runs waits for it (latest wins; a full solve outranks a live one). */
+function requestSolve(kind) {
+  if (!ready) { pendingAfterReady = true; return; }
+  if (inflight) { queued = queued === 'full' || kind === 'full' ? 'full' : 'live'; return; }
+  runSolve(kind);
+}
+
+async function runSolve(kind) {
+  const op = problem.trajectory ? 'verify' : kind === 'live' ? 'planLive' : 'plan';
+  const request = { problem: structuredClone(problem) };
+  const budget = $('budget').value.trim();
+  if (budget) {
+    const b = Number(budget);
+    if (Number.isSafeInteger(b) && b > 0) request.budget = b;
   }
-  $('timing').textContent = '';
-}
-
-function showResult({ headline, details }, truth) {
-  $('result').textContent = headline;
-  if (typeof truth === 'boolean') output.dataset.truth = String(truth);
-  $('details').replaceChildren(...details.map((text) => {
-    const li = document.createElement('li');
-    li.textContent = text;
-    return li;
-  }));
-}
-
-function showError(error, source) {
-  const e = error.apiError ?? { code: CODES.internalError, message: String(error) };
-  $('result').textContent = e.code === CODES.cancelled ? 'cancelled' : e.code.replace(/_/g, ' ');
-  $('message').textContent = formatApiError(e, { hint: false });
-  $('message').hidden = false;
-  if (typeof e.hint === 'string' && e.hint) {
-    $('hint').textContent = `hint: ${e.hint}`;
-    $('hint').hidden = false;
-  }
-  const caret = caretLines(fieldText(source, e.field) ?? source, e);
-  if (caret) {
-    const marker = document.createElement('span');
-    marker.className = 'marker';
-    marker.textContent = caret.marker;
-    $('caret').replaceChildren(document.createTextNode(`${caret.line}\n`), marker);
-    $('caret').hidden = false;
-  }
-}
-
-/** For a problem file, the text of the field an error points into (e.g. obstacles[0].region). */
-function fieldText(source, field) {
-  if (!PROBLEM_OPS.includes(op.value) || typeof field !== 'string') return null;
-  try {
-    let v = JSON.parse(source);
-    for (const part of field.split('.')) {
-      const m = /^([A-Za-z_]+)((?:\[\d+\])*)$/.exec(part);
-      if (!m) return null;
-      v = v?.[m[1]];
-      for (const idx of m[2].matchAll(/\[(\d+)\]/g)) v = v?.[Number(idx[1])];
-    }
-    return typeof v === 'string' ? v : '';
-  } catch {
-    return '';
-  }
-}
-
-async function solve() {
-  if (!ready || busy) return;
-  const task = op.value;
-  const source = PROBLEM_OPS.includes(task) ? problemBox.value : input.value;
-  const request = task === 'qe' ? { formula: source } : task === 'roots' ? { poly: source } : { problem: source };
-  const mine = ++seq;
-  busy = true;
-  updateButtons();
-  clearOutput('busy');
-  $('result').textContent = 'solving…';
+  const mine = ++solveSeq;
   const t0 = performance.now();
+  inflight = { kind, t0 };
+  updateButtons();
+  clearInterval(busyTimer);
+  busyTimer = setInterval(busyStatus, 100);
+  if (kind === 'full') setVerdict('busy', 'solving…', '');
   try {
-    const { result, ms } = await client.request(task, request);
-    if (mine !== seq) return;
-    clearOutput('done');
-    if (task === 'qe') showResult(describeQe(result), result.truth);
-    else if (task === 'roots') showResult(describeRoots(result));
-    else if (task === 'plan') showResult(describePlan(result), result.feasible === null ? undefined : result.feasible);
-    else showResult(describeVerify(result), result.ok);
-    $('timing').textContent = `solved in ${formatMs(ms)} (round trip ${formatMs(performance.now() - t0)})`;
+    const { result: reply, ms } = await client.request(op, request);
+    showResult(op, reply, request.problem);
+    const total = performance.now() - t0;
+    document.body.dataset.solveToPlotMs = total.toFixed(2);
+    $('verdict-time').textContent = `${reply.live ? 'live preview, ' : ''}solved in ${formatMs(ms)} · to the plot ${formatMs(total)}`;
+    status.textContent = `ready · last solve ${formatMs(total)}`;
   } catch (error) {
-    if (mine !== seq) return;
-    clearOutput(error.code === CODES.cancelled ? 'cancelled' : 'error');
-    showError(error, source);
-    $('timing').textContent = `after ${formatMs(performance.now() - t0)}`;
+    showError(error);
+    $('verdict-time').textContent = `after ${formatMs(performance.now() - t0)}`;
+    status.textContent = error.code === CODES.cancelled ? 'cancelled · the solver was restarted' : 'ready';
   } finally {
-    if (mine === seq) {
-      busy = false;
-      updateButtons();
-      output.dataset.seq = String(mine);
-    }
+    clearInterval(busyTimer);
+    inflight = null;
+    status.dataset.busy = '0';
+    document.body.dataset.solveSeq = String(mine);
+    updateButtons();
+    const next = queued;
+    queued = null;
+    if (next) requestSolve(next);
   }
 }
 
-function fillExamples() {
-  const box = $('examples');
-  const problemTask = PROBLEM_OPS.includes(op.value);
-  input.hidden = problemTask;
-  problemBox.hidden = !problemTask;
-  $('input-label').htmlFor = problemTask ? 'problem' : 'formula';
-  if (problemTask) {
-    box.replaceChildren(...SCENES.map((scene) => {
-      const b = document.createElement('button');
-      b.type = 'button';
-      b.textContent = scene.label;
-      b.title = `load examples/scenes/${scene.name}.json`;
-      b.addEventListener('click', () => {
-        if (op.value !== scene.op) {
-          lastInput[op.value] = problemBox.value;
-          op.value = scene.op;
-          shownOp = scene.op;
-          fillExamples();
-        }
-        problemBox.value = JSON.stringify(scene.problem, null, 2);
-        problemBox.focus();
-      });
-      return b;
-    }));
-    $('input-label').textContent = LABELS[op.value];
+// ----- results -------------------------------------------------------------------------------
+function setVerdict(kind, word, reason) {
+  $('verdict').dataset.verdict = kind;
+  $('verdict-word').textContent = word;
+  $('verdict-reason').textContent = reason;
+  for (const id of ['verdict-caret', 'verdict-hint']) { $(id).hidden = true; $(id).replaceChildren(); }
+}
+
+function showError(error) {
+  const e = error.apiError ?? { code: CODES.internalError, message: String(error) };
+  const word = e.code === CODES.cancelled ? 'cancelled' : e.code === 'budget_exceeded' ? 'budget exceeded' : e.code.replace(/_/g, ' ');
+  setVerdict(e.code === CODES.cancelled ? 'unknown' : 'error', word, formatApiError(e, { hint: false }));
+  if (typeof e.hint === 'string' && e.hint) { $('verdict-hint').textContent = `hint: ${e.hint}`; $('verdict-hint').hidden = false; }
+  const source = fieldText(e.field);
+  if (source !== null) {
+    const c = caretLines(source, e);
+    if (c) {
+      $('verdict-caret').replaceChildren(document.createTextNode(`${c.line}\n`), el('span', { class: 'marker', text: c.marker }));
+      $('verdict-caret').hidden = false;
+    }
+  }
+  const m = /^obstacles\[(\d+)\]\.region$/.exec(e.field ?? '');
+  if (m) showRegionError(Number(m[1]), e);
+  if (e.field === 'workspace') showSourceError($('workspace-error'), problem.workspace ?? '', e);
+}
+
+function fieldText(field) {
+  if (typeof field !== 'string' || !field) return null;
+  let v = problem;
+  for (const part of field.split('.')) {
+    const m = /^([A-Za-z_]+)((?:\[\d+\])*)$/.exec(part);
+    if (!m) return null;
+    v = v?.[m[1]];
+    for (const idx of m[2].matchAll(/\[(\d+)\]/g)) v = v?.[Number(idx[1])];
+  }
+  return typeof v === 'string' ? v : null;
+}
+
+const parsePos = (pos) => (Array.isArray(pos) ? pos.map((p) => approxNumber(String(p))) : null);
+
+function showResult(op, reply, sentProblem) {
+  let view, decisions, contact = null, marks = [];
+  if (op === 'verify') {
+    view = trajectoryView(sentProblem.trajectory?.segments);
+    decisions = view.segments.map((_, i) => ((reply.violations ?? []).some((v) => v.segment === i && v.time) ? 'infeasible' : 'feasible'));
+    marks = (reply.violations ?? []).map((v) => parsePos(v.position)).filter(Boolean);
+    const n = (reply.violations ?? []).length;
+    const first = reply.violations?.[0];
+    setVerdict(reply.ok ? 'feasible' : 'infeasible', reply.ok ? 'certified' : `${n} violation${n === 1 ? '' : 's'}`,
+      reply.ok ? 'The trajectory meets every condition of the problem, checked exactly for all times.' : `The trajectory breaks the problem's conditions. First: ${first?.message ?? ''}`);
+  } else {
+    view = trajectoryView(reply.segments);
+    decisions = (reply.segments ?? []).map((s) => s.decision ?? 'none');
+    const inf = reply.infeasibility;
+    if (inf?.first_contact?.position) contact = parsePos(inf.first_contact.position);
+    const { verdict, words } = verdictWords(reply);
+    setVerdict(verdict, verdict, words);
+  }
+  result = { op, reply, view, problem: sentProblem };
+  ws.setResult({ segments: view.segments, decisions, contact, marks });
+  if (ws.frame) { cancelAnimationFrame(ws.frame); ws.frame = 0; }
+  ws.draw();
+  setupAnimation();
+  renderPlots();
+  renderTable();
+  for (const id of ['export-traj', 'export-csv', 'copy-result']) $(id).disabled = false;
+  $('export-traj').disabled = $('export-csv').disabled = view.segments.every((s) => !s);
+}
+
+function bounds() {
+  const f = (b) => (Array.isArray(b) ? b.map((ax) => (Array.isArray(ax) ? ax.map((v) => approxNumber(String(v))) : null)) : []);
+  return { vel: f(problem.velocity_bounds), acc: f(problem.acceleration_bounds) };
+}
+
+let animTime = 0;
+function renderPlots() {
+  drawPlots($('plot'), result?.view, { bounds: bounds(), names: variables(), time: result ? animTime : null });
+}
+
+function exactCell(exact, approx) {
+  const parts = fractionParts(exact);
+  const main = parts.kind === 'fraction'
+    ? el('span', { class: 'exact', ariaLabel: `${parts.sign ? 'minus ' : ''}${parts.num} over ${parts.den}` }, parts.sign, el('span', { class: 'frac-v', ariaHidden: 'true' }, el('span', { text: parts.num }), el('span', { text: parts.den })))
+    : el('span', { class: 'exact', text: shortAlgebraic(parts.text, 40), title: String(exact ?? '') });
+  const dec = decimalOf(exact, approx);
+  return el('td', {}, main, dec && dec !== String(exact) ? el('span', { class: 'dec', text: dec }) : null);
+}
+
+function copyButton(label, text) {
+  const b = el('button', { type: 'button', class: 'icon', text: label, ariaLabel: `copy ${label === 'copy' ? '' : label}`.trim() });
+  b.addEventListener('click', () => copyText(typeof text === 'function' ? text() : text, b));
+  return b;
+}
+
+function renderTable() {
+  const body = $('segments').querySelector('tbody');
+  body.replaceChildren();
+  const list = $('violations');
+  list.replaceChildren();
+  if (!result) return;
+  const names = variables();
+  const segs = result.op === 'verify' ? result.problem.trajectory?.segments ?? [] : result.reply.segments ?? [];
+  const pts = pointList();
+  segs.forEach((s, i) => {
+    const from = s.from ?? pts[i]?.position ?? [];
+    const to = s.to ?? pts[i + 1]?.position ?? [];
+    const lines = [];
+    for (const [k, label] of [['position', 'position'], ['velocity', 'velocity'], ['input', 'input']]) {
+      if (Array.isArray(s[k])) s[k].forEach((c, a) => lines.push(`${label} ${names[a] ?? a}: [${c.join(', ')}]`));
+    }
+    const coefText = lines.join('\n');
+    const ps = s.parameter_set;
+    const det = el('details', {}, el('summary', { text: 'coefficients (lowest degree first, local time)' }),
+      el('pre', { text: coefText }), copyButton('copy', coefText),
+      ps ? el('p', { text: `parameter set (${ps.exact ? 'exact' : 'not exact'}): ${ps.variables ?? ''}` }) : null,
+      ps ? el('pre', { text: ps.formula }) : null, ps ? copyButton('copy', ps.formula) : null,
+      s.reason ? el('p', { text: s.reason }) : null);
+    const pattern = result.op === 'verify' ? `${s.pattern ?? ''} (actual ${result.reply.patterns?.[i] ?? '?'})` : s.pattern ?? '';
+    body.append(el('tr', { dataDecision: s.decision ?? '' },
+      el('td', { text: String(i) }),
+      el('td', { text: `(${from.join(', ')}) → (${to.join(', ')})` }),
+      el('td', { text: s.decision ?? (result.reply.ok ? 'certified' : '—') }),
+      el('td', { class: 'exact', text: pattern }),
+      exactCell(s.duration, s.duration_approx),
+      s.min_duration ? exactCell(s.min_duration.exact, s.min_duration.approx) : el('td', { text: '—' }),
+      el('td', {}, det)));
+  });
+  const items = result.op === 'verify' ? result.reply.violations ?? [] : result.reply.infeasibility ? [result.reply.infeasibility] : [];
+  for (const v of items) {
+    const t = v.global_time ?? v.time ?? v.first_contact?.time;
+    const when = t ? ` — at t ≈ ${t.approx}` : '';
+    const worst = v.worst ? ` — worst ${v.worst.exact}` : '';
+    list.append(el('li', { text: `${v.constraint}: ${v.message}${when}${worst}` }));
+  }
+  if (result.reply.why_no_duration_fixes_it) list.append(el('li', { text: result.reply.why_no_duration_fixes_it }));
+}
+
+// ----- animation -----------------------------------------------------------------------------
+let playing = false;
+let lastFrame = 0;
+function setupAnimation() {
+  const total = result?.view?.total ?? 0;
+  $('play').disabled = $('time').disabled = !(total > 0);
+  animTime = Math.min(animTime, total);
+  updateRobot();
+}
+function updateRobot() {
+  const total = result?.view?.total ?? 0;
+  if (!(total > 0)) { ws.setRobot(null); $('time-out').textContent = 't = 0'; return; }
+  const s = stateAt(result.view, animTime);
+  ws.setRobot(s);
+  $('time').value = String(Math.round((animTime / total) * 1000));
+  const names = variables();
+  $('time-out').textContent = `t ≈ ${animTime.toFixed(2)} · ${s.pos.map((p, a) => `${names[a]} ≈ ${p.toFixed(2)}`).join(', ')}`;
+  renderPlots();
+}
+function tick(now) {
+  if (!playing) return;
+  const total = result?.view?.total ?? 0;
+  const speed = total / Math.min(Math.max(total, 3), 8); // trajectory seconds per wall second
+  animTime += ((now - lastFrame) / 1000) * speed;
+  lastFrame = now;
+  if (animTime >= total) { animTime = total; setPlaying(false); }
+  updateRobot();
+  if (playing) requestAnimationFrame(tick);
+}
+function setPlaying(on) {
+  playing = on;
+  $('play').textContent = on ? '❚❚' : '▶';
+  $('play').setAttribute('aria-label', on ? 'pause' : 'play');
+  if (on) {
+    if (animTime >= (result?.view?.total ?? 0)) animTime = 0;
+    lastFrame = performance.now();
+    requestAnimationFrame(tick);
+  }
+}
+$('play').addEventListener('click', () => setPlaying(!playing));
+$('time').addEventListener('input', () => {
+  setPlaying(false);
+  animTime = (Number($('time').value) / 1000) * (result?.view?.total ?? 0);
+  updateRobot();
+});
+
+// ----- the canvas ----------------------------------------------------------------------------
+const TOOLS = [
+  ['select', 'Move / pan', 'drag a point to move it; drag elsewhere to pan; wheel zooms'],
+  ['waypoint', 'Waypoint', 'click to add a waypoint on the nearest segment; drag to move'],
+  ['disk', 'Disk', 'press at the centre, drag to the radius'],
+  ['box', 'Box', 'drag from one corner to the opposite one'],
+  ['ellipse', 'Ellipse', 'press at the centre, drag to a corner of its bounding box'],
+  ['halfplane', 'Half-plane', 'drag along the boundary line; the obstacle is on the left of the drag'],
+  ['polygon', 'Polygon', 'click the corners; click the first corner, double-click or press Enter to close'],
+];
+function renderTools() {
+  const box = $('tools');
+  box.replaceChildren(...TOOLS.map(([id, label, hint]) => el('button', {
+    type: 'button', role: 'radio', ariaChecked: String(id === tool), dataTool: id, text: label, title: hint, tabIndex: id === tool ? 0 : -1,
+    onclick: () => setTool(id),
+  })));
+}
+function setTool(id) {
+  tool = id;
+  for (const b of $('tools').children) { b.setAttribute('aria-checked', String(b.dataset.tool === id)); b.tabIndex = b.dataset.tool === id ? 0 : -1; }
+  $('tool-hint').textContent = TOOLS.find((t) => t[0] === id)[2];
+  ws.poly = [];
+  ws.render();
+}
+$('tools').addEventListener('keydown', (e) => {
+  const i = TOOLS.findIndex((t) => t[0] === tool);
+  const d = e.key === 'ArrowRight' || e.key === 'ArrowDown' ? 1 : e.key === 'ArrowLeft' || e.key === 'ArrowUp' ? -1 : 0;
+  if (!d) return;
+  e.preventDefault();
+  setTool(TOOLS[(i + d + TOOLS.length) % TOOLS.length][0]);
+  $('tools').querySelector('[aria-checked=true]').focus();
+});
+
+const snapStep = () => parseRat($('snap').value) ?? parseRat('1/4');
+
+const ws = new Workspace($('workspace'), {
+  problem: () => problem,
+  variables,
+  hidden: () => hidden,
+  tool: () => tool,
+  snapStep,
+  closed: () => $('closed').checked,
+  zSlice: () => (dimension() > 2 ? (ws?.robot?.pos?.[2] ?? approxNumber(String(problem.start?.position?.[2] ?? '0'))) : 0),
+  movePoint(i, q, phase) {
+    if (q) {
+      const list = pointList();
+      const pt = list[i];
+      if (!pt) return;
+      const pos = Array.isArray(pt.position) ? [...pt.position] : [];
+      pos[0] = toText(q[0]);
+      if (dimension() > 1) pos[1] = toText(q[1]);
+      pt.position = pos;
+      updatePointRow(i);
+    }
+    edited(phase === 'drag' ? 'live' : 'full', phase === 'key' ? 150 : 0);
+  },
+  addPoint(seg, q) {
+    const pos = [toText(q[0])];
+    if (dimension() > 1) pos.push(toText(q[1]));
+    for (let a = 2; a < dimension(); a++) pos.push(String(pointList()[seg]?.position?.[a] ?? '0'));
+    problem.waypoints = Array.isArray(problem.waypoints) ? problem.waypoints : [];
+    problem.waypoints.splice(seg, 0, { position: pos });
+    renderPoints();
+    edited('live', 0);
+    return seg + 1;
+  },
+  removePoint(i) { removePoint(i); },
+  select(i) { selected = i; markSelected(); },
+  addObstacle(kind, shape) { addShape(kind, shape); },
+  cursor(text) { $('cursor').textContent = text; },
+  hint(text) { $('tool-hint').textContent = text; },
+});
+
+function addShape(kind, shape) {
+  const closed = $('closed').checked;
+  let region;
+  try {
+    if (kind === 'disk') {
+      const r = Math.hypot(toNumber(sub(shape.b[0], shape.a[0])), toNumber(sub(shape.b[1], shape.a[1])));
+      const step = snapStep();
+      const rr = parseRat(toText({ n: BigInt(Math.max(1, Math.round(r / toNumber(step)))) * step.n, d: step.d }));
+      region = diskFormula(shape.a, rr, closed);
+    } else if (kind === 'box') region = boxFormula(shape.a, shape.b, closed);
+    else if (kind === 'ellipse') {
+      const abs = (r) => (r.n < 0n ? parseRat(toText({ n: -r.n, d: r.d })) : r);
+      region = ellipseFormula(shape.a, abs(sub(shape.b[0], shape.a[0])), abs(sub(shape.b[1], shape.a[1])), closed);
+    } else if (kind === 'halfplane') region = halfPlaneFormula(shape.a, shape.b, closed);
+    else if (kind === 'polygon') region = polygonFormula(shape.points, closed);
+  } catch (e) {
+    $('tool-hint').textContent = `no obstacle: ${e.message}`;
     return;
   }
-  box.replaceChildren(...EXAMPLES[op.value].map((text) => {
-    const b = document.createElement('button');
-    b.type = 'button';
-    b.textContent = text;
-    b.title = 'use this example';
-    b.addEventListener('click', () => {
-      input.value = text;
-      input.focus();
-    });
-    return b;
-  }));
-  $('input-label').textContent = LABELS[op.value];
+  const vars = variables();
+  if (vars[0] !== 'x' || vars[1] !== 'y') region = region.replace(/\bx\b/g, '\u0000').replace(/\by\b/g, vars[1]).replace(/\u0000/g, vars[0]);
+  problem.obstacles = Array.isArray(problem.obstacles) ? problem.obstacles : [];
+  const n = problem.obstacles.filter((o) => String(o?.name ?? '').startsWith(kind)).length + 1;
+  problem.obstacles.push({ name: `${kind} ${n}`, region });
+  $('tool-hint').textContent = `added ${kind} ${n}: ${region}`;
+  renderObstacles();
+  ws.invalidateRegions();
+  edited('full', 0);
 }
 
-form.addEventListener('submit', (event) => {
-  event.preventDefault();
-  solve();
+// ----- editing -------------------------------------------------------------------------------
+let editTimer = 0;
+/** The scene changed: redraw, update the link, and (live mode) re-solve. */
+function edited(kind, delay) {
+  ws.render();
+  clearTimeout(editTimer);
+  if (!$('live').checked) return;
+  if (delay === 0) requestSolve(kind);
+  else editTimer = setTimeout(() => requestSolve(kind), delay);
+}
+
+function pointName(i, n) { return i === 0 ? 'start' : i === n - 1 ? 'goal' : `waypoint ${i}`; }
+
+function renderPoints() {
+  const list = pointList();
+  const n = list.length;
+  const names = variables();
+  $('points').replaceChildren(...list.map((pt, i) => {
+    const inputs = names.map((v, a) => {
+      const input = el('input', { type: 'text', value: String(pt?.position?.[a] ?? ''), ariaLabel: `${pointName(i, n)} ${v}`, spellcheck: false, dataAxis: String(a) });
+      input.addEventListener('input', () => {
+        const r = parseRat(input.value);
+        input.setAttribute('aria-invalid', String(!r));
+        if (!r) return;
+        const p = pointList()[i];
+        p.position = Array.isArray(p.position) ? [...p.position] : [];
+        p.position[a] = toText(r);
+        edited('full', 250);
+      });
+      return el('label', { class: 'check' }, el('span', { text: v, ariaHidden: 'true' }), input);
+    });
+    const wp = i > 0 && i < n - 1;
+    const move = (d) => () => {
+      const w = problem.waypoints;
+      const j = i - 1 + d;
+      [w[i - 1], w[j]] = [w[j], w[i - 1]];
+      renderPoints();
+      $('points').children[i + d]?.querySelector(`[data-move="${d}"]`)?.focus();
+      edited('full', 0);
+    };
+    return el('li', { ariaCurrent: String(i === selected) },
+      el('span', { class: 'name', text: pointName(i, n) }), ...inputs,
+      wp ? el('button', { type: 'button', class: 'icon', text: '↑', ariaLabel: `move ${pointName(i, n)} earlier`, disabled: i === 1, dataMove: '-1', onclick: move(-1) }) : null,
+      wp ? el('button', { type: 'button', class: 'icon', text: '↓', ariaLabel: `move ${pointName(i, n)} later`, disabled: i === n - 2, dataMove: '1', onclick: move(1) }) : null,
+      wp ? el('button', { type: 'button', class: 'icon', text: '✕', ariaLabel: `delete ${pointName(i, n)}`, onclick: () => removePoint(i) }) : null,
+      el('button', { type: 'button', class: 'icon', text: '◎', ariaLabel: `select ${pointName(i, n)} on the canvas`, onclick: () => { ws.select(i); $('workspace').focus(); } }));
+  }));
+}
+function updatePointRow(i) {
+  const row = $('points').children[i];
+  if (!row) return renderPoints();
+  const pos = pointList()[i]?.position ?? [];
+  for (const input of row.querySelectorAll('input[data-axis]')) input.value = String(pos[Number(input.dataset.axis)] ?? '');
+}
+function markSelected() {
+  [...$('points').children].forEach((li, i) => li.setAttribute('aria-current', String(i === selected)));
+}
+function removePoint(i) {
+  const n = pointList().length;
+  if (i <= 0 || i >= n - 1) return;
+  problem.waypoints.splice(i - 1, 1);
+  if (problem.waypoints.length === 0) delete problem.waypoints;
+  renderPoints();
+  edited('full', 0);
+}
+$('add-point').addEventListener('click', () => {
+  const list = pointList();
+  const a = list[list.length - 2]?.position ?? [], b = list[list.length - 1]?.position ?? [];
+  const mid = a.map((x, k) => {
+    const p = parseRat(String(x)), q = parseRat(String(b[k] ?? x));
+    return p && q ? toText(parseRat(`${toText({ n: p.n * q.d + q.n * p.d, d: 2n * p.d * q.d })}`)) : String(x);
+  });
+  problem.waypoints = Array.isArray(problem.waypoints) ? problem.waypoints : [];
+  problem.waypoints.push({ position: mid });
+  renderPoints();
+  $('points').children[list.length - 1]?.querySelector('input')?.focus();
+  edited('full', 0);
 });
-cancelButton.addEventListener('click', () => client.cancel());
-op.addEventListener('change', () => {
-  lastInput[shownOp] = PROBLEM_OPS.includes(shownOp) ? problemBox.value : input.value;
-  shownOp = op.value;
-  if (PROBLEM_OPS.includes(op.value)) problemBox.value = lastInput[op.value];
-  else input.value = lastInput[op.value];
-  fillExamples();
-  clearOutput('idle');
+
+function showSourceError(box, source, error) {
+  if (!error) { box.hidden = true; box.replaceChildren(); return; }
+  box.replaceChildren();
+  const lines = String(source).split(/\r\n|\r|\n/);
+  if (Number.isInteger(error.column)) {
+    const chars = Array.from(lines[(error.line ?? 1) - 1] ?? '');
+    const start = Math.min(error.column, chars.length + 1) - 1;
+    const end = Math.max(start + 1, Math.min((error.end_column ?? error.column + 1) - 1, chars.length + 1));
+    const marked = chars.slice(start, end).join('') || ' ';
+    box.append(chars.slice(0, start).join(''), el('mark', { text: marked }), chars.slice(end).join(''));
+  }
+  box.append(el('span', { class: 'msg', text: formatApiError(error) }));
+  box.hidden = false;
+}
+function showRegionError(i, error) {
+  const row = $('obstacles').children[i];
+  if (row) showSourceError(row.querySelector('.src-error'), problem.obstacles[i]?.region ?? '', error);
+}
+
+function renderObstacles() {
+  const obs = Array.isArray(problem.obstacles) ? problem.obstacles : [];
+  $('obstacles').replaceChildren(...obs.map((o, i) => {
+    const name = el('input', { type: 'text', class: 'oname', value: String(o?.name ?? ''), ariaLabel: `obstacle ${i + 1} name`, spellcheck: false });
+    name.addEventListener('input', () => { problem.obstacles[i].name = name.value; edited('full', 400); });
+    const region = el('input', { type: 'text', class: 'region', value: String(o?.region ?? ''), ariaLabel: `obstacle ${i + 1} region formula`, spellcheck: false });
+    const err = el('div', { class: 'src-error', role: 'alert' });
+    err.hidden = true;
+    const kind = el('span', { class: 'kind' });
+    const check = () => {
+      const c = compileRegion(region.value, variables());
+      showSourceError(err, region.value, c.error);
+      region.setAttribute('aria-invalid', String(Boolean(c.error)));
+      kind.textContent = c.error ? 'error' : c.closedness === 'closed' ? 'closed (solid)' : c.closedness === 'open' ? 'open (dashed)' : 'mixed';
+    };
+    check();
+    region.addEventListener('input', () => { problem.obstacles[i].region = region.value; check(); ws.invalidateRegions(); edited('full', 300); });
+    const hide = el('input', { type: 'checkbox', checked: hidden.has(i), ariaLabel: `hide obstacle ${i + 1} (it is still checked)` });
+    hide.addEventListener('change', () => { if (hide.checked) hidden.add(i); else hidden.delete(i); ws.invalidateRegions(); });
+    const del = el('button', { type: 'button', class: 'icon', text: '✕', ariaLabel: `delete obstacle ${i + 1}` });
+    del.addEventListener('click', () => {
+      problem.obstacles.splice(i, 1);
+      if (problem.obstacles.length === 0) delete problem.obstacles;
+      hidden = new Set([...hidden].filter((h) => h !== i).map((h) => (h > i ? h - 1 : h)));
+      renderObstacles(); ws.invalidateRegions(); edited('full', 0);
+    });
+    return el('li', {},
+      el('div', { class: 'row' }, el('span', { class: 'swatch', ariaHidden: 'true' }), name, kind,
+        el('label', { class: 'check' }, hide, el('span', { text: 'hide' })), del),
+      region, err);
+  }));
+  // Swatch colours through the CSSOM (no inline style attribute, which the CSP would refuse).
+  [...$('obstacles').querySelectorAll('.swatch')].forEach((s, i) => { s.style.background = PALETTE[i % PALETTE.length]; });
+}
+$('add-obstacle').addEventListener('click', () => {
+  problem.obstacles = Array.isArray(problem.obstacles) ? problem.obstacles : [];
+  problem.obstacles.push({ name: `obstacle ${problem.obstacles.length + 1}`, region: '(x - 1)^2 + (y - 1)^2 <= 1/4' });
+  renderObstacles();
+  $('obstacles').lastElementChild?.querySelector('.region')?.focus();
+  ws.invalidateRegions();
+  edited('full', 0);
 });
-fillExamples();
+$('workspace-formula').addEventListener('input', () => {
+  const text = $('workspace-formula').value;
+  if (text.trim()) problem.workspace = text; else delete problem.workspace;
+  const c = text.trim() ? compileRegion(text, variables()) : {};
+  showSourceError($('workspace-error'), text, c.error);
+  ws.invalidateRegions();
+  edited('full', 300);
+});
+
+// ----- settings ------------------------------------------------------------------------------
+function renderSettings() {
+  $('integrators').value = String(problem.integrators ?? 2);
+  const deg = $('input-degree');
+  deg.replaceChildren(el('option', { value: '', text: '(default)' }), ...Array.from({ length: 9 }, (_, k) => el('option', { value: String(k), text: String(k) })));
+  deg.value = problem.input_degree === undefined ? '' : String(problem.input_degree);
+  $('initial-acceleration').value = problem.initial_acceleration ?? '';
+  const names = variables();
+  const rows = [];
+  for (const [key, label] of [['velocity_bounds', 'v'], ['acceleration_bounds', 'a']]) {
+    names.forEach((v, a) => {
+      const b = Array.isArray(problem[key]) ? problem[key][a] : null;
+      const mk = (k, what) => {
+        const input = el('input', { type: 'text', value: Array.isArray(b) ? String(b[k]) : '', ariaLabel: `${label === 'v' ? 'velocity' : 'acceleration'} ${what} bound on ${v}`, placeholder: what, spellcheck: false, dataKey: key, dataAxis: String(a), dataSide: String(k) });
+        input.addEventListener('input', () => readBounds(key));
+        return input;
+      };
+      rows.push(el('div', { class: 'bound-row' }, el('span', { text: `${label} ${v}` }), mk(0, 'lower'), mk(1, 'upper')));
+    });
+  }
+  $('bounds').replaceChildren(...rows);
+  const fixed = Array.isArray(problem.durations);
+  $('durations-mode').value = fixed ? 'fixed' : 'free';
+  $('durations').hidden = !fixed;
+  $('durations').value = fixed ? problem.durations.map((d) => (d === null ? '' : String(d))).join(', ') : '';
+  $('workspace-formula').value = typeof problem.workspace === 'string' ? problem.workspace : '';
+  showSourceError($('workspace-error'), '', null);
+}
+function readBounds(key) {
+  const names = variables();
+  const out = [];
+  let any = false;
+  for (let a = 0; a < names.length; a++) {
+    const [lo, hi] = [0, 1].map((k) => $('bounds').querySelector(`[data-key="${key}"][data-axis="${a}"][data-side="${k}"]`));
+    const l = lo.value.trim(), h = hi.value.trim();
+    const rl = parseRat(l), rh = parseRat(h);
+    const bad = (l || h) && !(rl && rh);
+    lo.setAttribute('aria-invalid', String(Boolean(bad && !rl)));
+    hi.setAttribute('aria-invalid', String(Boolean(bad && !rh)));
+    if (bad) return;
+    if (rl && rh) { out.push([toText(rl), toText(rh)]); any = true; } else out.push(null);
+  }
+  if (any) problem[key] = out; else delete problem[key];
+  edited('full', 300);
+}
+$('integrators').addEventListener('change', () => { problem.integrators = Number($('integrators').value); edited('full', 0); });
+$('input-degree').addEventListener('change', () => {
+  const v = $('input-degree').value;
+  if (v === '') delete problem.input_degree; else problem.input_degree = Number(v);
+  edited('full', 0);
+});
+$('initial-acceleration').addEventListener('change', () => {
+  const v = $('initial-acceleration').value;
+  if (v) problem.initial_acceleration = v; else delete problem.initial_acceleration;
+  edited('full', 0);
+});
+function readDurations() {
+  if ($('durations-mode').value === 'free') { delete problem.durations; $('durations').hidden = true; edited('full', 0); return; }
+  $('durations').hidden = false;
+  const segs = pointList().length - 1;
+  const parts = $('durations').value.split(',').map((s) => s.trim());
+  const out = Array.from({ length: segs }, (_, i) => { const r = parseRat(parts[i] ?? ''); return r ? toText(r) : null; });
+  $('durations').setAttribute('aria-invalid', String(parts.some((p) => p && !parseRat(p))));
+  problem.durations = out;
+  edited('full', 300);
+}
+$('durations-mode').addEventListener('change', readDurations);
+$('durations').addEventListener('input', readDurations);
+
+// ----- loading scenes ------------------------------------------------------------------------
+function setProblem(p, { solve = true, hide = [] } = {}) {
+  problem = p;
+  hidden = new Set(hide);
+  selected = -1;
+  result = null;
+  animTime = 0;
+  setPlaying(false);
+  ws.setResult(null);
+  ws.setRobot(null);
+  renderPoints(); renderObstacles(); renderSettings();
+  renderTable(); renderPlots();
+  setVerdict('none', 'not solved yet', '');
+  $('verdict-time').textContent = '';
+  for (const id of ['export-traj', 'export-csv', 'copy-result']) $(id).disabled = true;
+  ws.invalidateRegions();
+  ws.fitScene();
+  $('formula-texts').replaceChildren();
+  if (solve) requestSolve('full');
+}
+
+const examples = $('examples');
+examples.replaceChildren(el('option', { value: '', text: '(your scene)' }), ...SCENES.map((s) => el('option', { value: s.name, text: s.label })));
+examples.addEventListener('change', () => {
+  const s = SCENES.find((x) => x.name === examples.value);
+  if (s) setProblem(structuredClone(s.problem));
+});
+
+function loadFragment() {
+  const f = decodeFragment(location.hash);
+  if (f.error) {
+    setVerdict('error', 'bad link', f.error);
+    return false;
+  }
+  if (f.problem) {
+    examples.value = '';
+    setProblem(f.problem, { hide: f.hide });
+    return true;
+  }
+  return false;
+}
+window.addEventListener('hashchange', loadFragment);
+
+// ----- files ---------------------------------------------------------------------------------
+function download(name, text, type = 'application/json') {
+  const url = URL.createObjectURL(new Blob([text], { type }));
+  const a = el('a', { href: url, download: name });
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 1000);
+}
+async function copyText(text, button) {
+  let ok = false;
+  try {
+    await navigator.clipboard.writeText(text);
+    ok = true;
+  } catch {
+    const t = el('textarea', { value: text });
+    t.value = text;
+    document.body.append(t);
+    t.select();
+    try { ok = document.execCommand('copy'); } catch { ok = false; }
+    t.remove();
+  }
+  if (button) {
+    const old = button.textContent;
+    button.textContent = ok ? 'copied' : 'copy failed';
+    setTimeout(() => { button.textContent = old; }, 1200);
+  }
+  return ok;
+}
+$('import').addEventListener('click', () => $('import-file').click());
+$('import-file').addEventListener('change', async () => {
+  const file = $('import-file').files?.[0];
+  if (!file) return;
+  const parsed = parseProblemText(await file.text());
+  $('import-file').value = '';
+  if (parsed.error) { setVerdict('error', 'import failed', `${file.name}: ${parsed.error}`); return; }
+  examples.value = '';
+  setProblem(parsed.problem);
+  status.textContent = `imported ${file.name}`;
+});
+$('export').addEventListener('click', () => download('scene.json', `${JSON.stringify(problem, null, 2)}\n`));
+$('share').addEventListener('click', async () => {
+  const url = `${location.href.split('#')[0]}${encodeFragment(problem, { hide: [...hidden] })}`;
+  history.replaceState(null, '', url);
+  const ok = await copyText(url, $('share'));
+  status.textContent = ok ? 'the link is copied (and in the address bar)' : 'the link is in the address bar';
+});
+$('export-traj').addEventListener('click', () => {
+  const segs = result?.op === 'verify' ? result.problem.trajectory?.segments : result?.reply?.segments;
+  download('trajectory.json', trajectoryJson(segs));
+});
+$('export-csv').addEventListener('click', () => {
+  const segs = result?.op === 'verify' ? result.problem.trajectory?.segments : result?.reply?.segments;
+  download('trajectory.csv', trajectoryCsv(segs, variables()), 'text/csv');
+});
+$('copy-result').addEventListener('click', () => copyText(JSON.stringify(result?.reply ?? null, null, 2), $('copy-result')));
+
+// ----- formulas view -------------------------------------------------------------------------
+$('show-formulas').addEventListener('click', async () => {
+  const box = $('formula-texts');
+  box.replaceChildren(el('p', { class: 'hint', text: 'asking the solver…' }));
+  const form = $('form').value;
+  const segment = Math.max(0, Number($('form-segment').value) || 0);
+  const out = [];
+  for (const syntax of ['qeplan', 'qepcad', 'smtlib']) {
+    try {
+      const { result: r } = await client.request('formula', { problem: structuredClone(problem), form, syntax, segment });
+      $('form-description').textContent = r.description;
+      const actions = [copyButton('copy', r.text)];
+      if (syntax === 'qeplan') actions.push(el('button', { type: 'button', class: 'icon', text: 'open in the QE console', onclick: () => { $('qe-input').value = r.text.trim(); selectTab('qe'); $('qe-input').focus(); } }));
+      out.push(el('div', { class: 'formula-text' }, el('h3', {}, el('span', { text: syntax }), ...actions), el('pre', { text: r.text, dataSyntax: syntax })));
+    } catch (error) {
+      out.push(el('p', { class: 'hint', text: `${syntax}: ${formatApiError(error.apiError ?? error)}` }));
+    }
+  }
+  box.replaceChildren(...out);
+});
+
+// ----- tabs and the QE console ---------------------------------------------------------------
+function selectTab(which) {
+  for (const [t, p] of [['tab-scene', 'panel-scene'], ['tab-qe', 'panel-qe']]) {
+    const on = (which === 'qe') === (t === 'tab-qe');
+    $(t).setAttribute('aria-selected', String(on));
+    $(t).tabIndex = on ? 0 : -1;
+    $(p).hidden = !on;
+  }
+  if (which === 'scene') { ws.sizeToBox(); ws.render(); renderPlots(); }
+}
+$('tab-scene').addEventListener('click', () => selectTab('scene'));
+$('tab-qe').addEventListener('click', () => selectTab('qe'));
+for (const t of ['tab-scene', 'tab-qe']) $(t).addEventListener('keydown', (e) => {
+  if (e.key === 'ArrowRight' || e.key === 'ArrowLeft') { const to = t === 'tab-scene' ? 'qe' : 'scene'; selectTab(to); $(to === 'qe' ? 'tab-qe' : 'tab-scene').focus(); e.preventDefault(); }
+});
+
+let qeExtras = null; // null: not known yet; true / false: whether this build takes method/answer/generic
+async function decideQe() {
+  const out = $('qe-output');
+  const source = $('qe-input').value;
+  $('qe-caret').hidden = true;
+  out.dataset.state = 'busy';
+  delete out.dataset.truth;
+  out.replaceChildren(el('p', { class: 'qe-result', text: 'deciding…' }));
+  const base = { formula: source };
+  const extras = { method: $('qe-method').value, answer: $('qe-answer').checked, generic: $('qe-generic').checked };
+  const t0 = performance.now();
+  let note = null;
+  try {
+    let reply;
+    if (qeExtras !== false) {
+      try {
+        reply = await client.request('qe', { ...base, ...extras });
+        qeExtras = true;
+      } catch (error) {
+        const e = error.apiError ?? {};
+        if (e.code === 'invalid_input' && /unknown field/.test(e.message ?? '')) {
+          qeExtras = false;
+        } else throw error;
+      }
+    }
+    if (!reply) {
+      reply = (await client.request('qe', base));
+      if (extras.method !== 'auto' || extras.answer || extras.generic) note = 'this solver build does not take method, answer or generic yet: decided with its defaults';
+    }
+    showQe(reply.result, reply.ms ?? null, performance.now() - t0, note);
+  } catch (error) {
+    showQeError(error, source, performance.now() - t0);
+  }
+}
+function showQe(r, ms, wall, note) {
+  const out = $('qe-output');
+  out.dataset.state = 'done';
+  if (typeof r.truth === 'boolean') out.dataset.truth = String(r.truth);
+  const items = [];
+  const w = r.witness;
+  if (w) items.push(`${w.kind}: ${w.variable} = ${w.exact}${w.approx && w.approx !== w.exact ? ` (≈ ${w.approx})` : ''}`);
+  for (const a of r.answers ?? []) items.push(`answer: if ${a.guard ?? 'true'}: ${(a.values ?? []).map((v) => `${v.variable} = ${v.value}`).join(', ')}`);
+  for (const a of r.assumptions ?? []) items.push(`assuming ${a}`);
+  if (Array.isArray(r.point)) items.push(`point: ${r.point.map((p) => `${p.variable} = ${p.exact}${p.approx ? ` (≈ ${p.approx})` : ''}`).join(', ')}`);
+  items.push(`method: ${r.method}`);
+  if (r.steps !== undefined) items.push(`${r.steps} steps`);
+  out.replaceChildren(
+    el('p', { class: 'qe-result', text: String(r.result) }),
+    el('ul', {}, ...items.map((t) => el('li', { text: t }))),
+    note ? el('p', { class: 'hint', text: note }) : null,
+    el('p', { class: 'timing', text: `decided in ${formatMs(wall)}` }),
+    copyButton('copy', String(r.result)));
+}
+function showQeError(error, source, wall) {
+  const out = $('qe-output');
+  const e = error.apiError ?? { code: CODES.internalError, message: String(error) };
+  out.dataset.state = 'error';
+  const head = e.code === 'unsupported' ? 'not decided by this release' : e.code.replace(/_/g, ' ');
+  out.replaceChildren(el('p', { class: 'qe-result', text: head }), el('p', { text: formatApiError(e, { hint: false }) }),
+    e.hint ? el('p', { class: 'hint', text: `hint: ${e.hint}` }) : null,
+    e.code === 'unsupported' ? el('p', { class: 'hint', text: 'This release decides closed formulas in one variable; formulas with parameters or several variables (like the paper\'s) will be decided once quantifier elimination with parameters lands.' }) : null,
+    el('p', { class: 'timing', text: `after ${formatMs(wall)}` }));
+  const c = caretLines(source, e);
+  if (c) {
+    $('qe-caret').replaceChildren(document.createTextNode(`${c.line}\n`), el('span', { class: 'marker', text: c.marker }));
+    $('qe-caret').hidden = false;
+  }
+}
+$('qe-form').addEventListener('submit', (e) => { e.preventDefault(); decideQe(); });
+$('qe-input').addEventListener('keydown', (e) => { if (e.key === 'Enter' && (e.ctrlKey || e.metaKey)) { e.preventDefault(); decideQe(); } });
+for (const b of $('qe-form').querySelectorAll('[data-example]')) b.addEventListener('click', () => { $('qe-input').value = b.dataset.example; $('qe-input').focus(); });
+for (const b of $('qe-form').querySelectorAll('[data-form]')) b.addEventListener('click', async () => {
+  try {
+    const { result: r } = await client.request('formula', { problem: structuredClone(problem), form: b.dataset.form, syntax: 'qeplan' });
+    $('qe-input').value = r.text.trim();
+    $('qe-status').textContent = `formula (${b.dataset.form}) of the current scene: ${r.description}`;
+  } catch (error) {
+    $('qe-status').textContent = formatApiError(error.apiError ?? error);
+  }
+});
+
+// ----- buttons and keys ----------------------------------------------------------------------
+$('solve').addEventListener('click', () => requestSolve('full'));
+$('cancel').addEventListener('click', () => { queued = null; client.cancel(); });
+$('live').addEventListener('change', () => { if ($('live').checked) requestSolve('full'); });
+$('zoom-in').addEventListener('click', () => ws.zoom(1.25));
+$('zoom-out').addEventListener('click', () => ws.zoom(0.8));
+$('fit').addEventListener('click', () => ws.fitScene());
+document.addEventListener('keydown', (e) => {
+  if (e.defaultPrevented) return;
+  if (e.key === 'Enter' && (e.ctrlKey || e.metaKey) && !$('panel-scene').hidden) { e.preventDefault(); requestSolve('full'); }
+  if (e.key === 'Escape' && inflight) { e.preventDefault(); queued = null; client.cancel(); }
+});
+
+// Embedded: tell the parent page our height (a number only).
+if (embed && window.parent !== window) {
+  new ResizeObserver(() => window.parent.postMessage({ qeplanHeight: document.documentElement.scrollHeight }, '*')).observe(document.body);
+}
+
+// ----- start ---------------------------------------------------------------------------------
+renderTools();
+setTool('select');
+if (!loadFragment()) {
+  examples.value = SCENES[0].name;
+  setProblem(structuredClone(SCENES[0].problem));
+}
+window.addEventListener('resize', () => renderPlots());

@@ -9,7 +9,8 @@
 // `error` is always ApiError-shaped: {code, message, line?, column?, end_column?, field?, hint?,
 // stage?}, with stable snake_case codes; the ones made on the JS side are listed in CODES.
 
-export const OPS = Object.freeze(['qe', 'roots', 'plan', 'verify']);
+// planLive is the worker's own: plan segment by segment with a cache (split.js), for live dragging.
+export const OPS = Object.freeze(['qe', 'roots', 'plan', 'verify', 'formula', 'planLive']);
 
 /** Error codes produced on the JS side (the solver's own codes come from the Rust api). */
 export const CODES = Object.freeze({

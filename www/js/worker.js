@@ -1,10 +1,29 @@
 // The module worker that owns the wasm solver; the only code that imports ../pkg/qeplan.js.
 // Messages are described in protocol.js. Solving is synchronous inside this worker, so requests
 // are answered one at a time in arrival order, and the page stays responsive throughout.
-import init, { plan, qe, roots, verify, version } from '../pkg/qeplan.js';
+import init, { formula, plan, qe, roots, verify, version } from '../pkg/qeplan.js';
 import { CODES, apiError, checkRequest, makeReply, toApiError } from './protocol.js';
+import { joinPlans, splitProblem } from './split.js';
 
-const handlers = { qe, roots, plan, verify };
+// Single-segment plans by their problem's JSON, for live re-solving (split.js); bounded.
+const liveCache = new Map();
+const LIVE_CACHE_MAX = 4000;
+function planLive(request) {
+  const problem = typeof request.problem === 'string' ? JSON.parse(request.problem) : request.problem;
+  const parts = splitProblem(problem).map((sub) => {
+    const key = JSON.stringify(sub);
+    let hit = liveCache.get(key);
+    if (!hit) {
+      hit = plan({ problem: sub, ...(request.budget ? { budget: request.budget } : {}) });
+      if (liveCache.size >= LIVE_CACHE_MAX) liveCache.delete(liveCache.keys().next().value);
+      liveCache.set(key, hit);
+    }
+    return hit;
+  });
+  return joinPlans(parts);
+}
+
+const handlers = { qe, roots, plan, verify, formula, planLive };
 
 // The Rust panic hook writes "qeplan panicked: ..." to console.error just before the module
 // aborts with a RuntimeError; keep the last such message so the reply can say what went wrong.

@@ -1,0 +1,102 @@
+// Plots of position, velocity and acceleration against time (one panel each, one colour per
+// axis), with the bounds drawn dashed, segment boundaries and the animation's current time.
+// Float drawing of the exact coefficients; nothing here decides.
+import { evalPoly } from '../format.js';
+
+const AXIS_COLORS = ['#2457a6', '#c2410c', '#047857'];
+
+/** Draws `view` (format.trajectoryView) on `canvas`; `bounds` = {vel: [[lo, hi] | null], acc: [...]} as floats. */
+export function drawPlots(canvas, view, { bounds = {}, names = ['x', 'y', 'z'], time = null } = {}) {
+  const dpr = window.devicePixelRatio || 1;
+  const r = canvas.getBoundingClientRect();
+  const W = Math.max(100, Math.round(r.width)), H = Math.max(100, Math.round(r.height));
+  if (canvas.width !== Math.round(W * dpr) || canvas.height !== Math.round(H * dpr)) {
+    canvas.width = Math.round(W * dpr);
+    canvas.height = Math.round(H * dpr);
+  }
+  const ctx = canvas.getContext('2d');
+  ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+  ctx.clearRect(0, 0, W, H);
+  ctx.font = '11px system-ui, sans-serif';
+  const live = (view?.segments ?? []).filter(Boolean);
+  if (live.length === 0) {
+    ctx.fillStyle = '#6b7280';
+    ctx.fillText('solve a scene to plot its trajectory', 12, 20);
+    return;
+  }
+  const total = view.total;
+  const panels = [['position', 'pos', null], ['velocity', 'vel', bounds.vel], ['acceleration', 'acc', bounds.acc]];
+  const left = 46, right = 10, gap = 18, top = 6;
+  const ph = (H - top - gap * panels.length) / panels.length;
+  const dim = live[0].pos.length;
+  panels.forEach(([title, key, bnd], p) => {
+    const y0 = top + p * (ph + gap);
+    // Sample every axis on every segment.
+    const series = [];
+    let lo = Infinity, hi = -Infinity;
+    for (let a = 0; a < dim; a++) {
+      const pts = [];
+      for (const s of live) {
+        const n = 60;
+        for (let k = 0; k <= n; k++) {
+          const t = (s.T * k) / n;
+          const v = evalPoly(s[key][a] ?? [], t);
+          pts.push([s.t0 + t, v]);
+          lo = Math.min(lo, v); hi = Math.max(hi, v);
+        }
+      }
+      series.push(pts);
+    }
+    const bvals = [];
+    (bnd ?? []).forEach((b) => { if (b) for (const v of b) if (Number.isFinite(v)) bvals.push(v); });
+    for (const v of bvals) { lo = Math.min(lo, v); hi = Math.max(hi, v); }
+    if (!(hi > lo)) { hi = lo + 1; lo -= 1; }
+    const pad = (hi - lo) * 0.08;
+    lo -= pad; hi += pad;
+    const X = (t) => left + ((W - left - right) * t) / total;
+    const Y = (v) => y0 + ph - ((v - lo) / (hi - lo)) * ph;
+    ctx.strokeStyle = '#d4d8dc'; ctx.lineWidth = 1;
+    ctx.strokeRect(left + 0.5, y0 + 0.5, W - left - right, ph);
+    ctx.fillStyle = '#374151';
+    ctx.fillText(title, left + 4, y0 + 12);
+    ctx.fillStyle = '#6b7280';
+    ctx.fillText(fmt(hi), 2, y0 + 10);
+    ctx.fillText(fmt(lo), 2, y0 + ph);
+    if (lo < 0 && hi > 0) { ctx.strokeStyle = '#9ca3af'; ctx.beginPath(); ctx.moveTo(left, Y(0)); ctx.lineTo(W - right, Y(0)); ctx.stroke(); }
+    // Segment boundaries.
+    ctx.strokeStyle = '#e5e7eb';
+    for (const s of live) { ctx.beginPath(); ctx.moveTo(X(s.t0), y0); ctx.lineTo(X(s.t0), y0 + ph); ctx.stroke(); }
+    // Bounds.
+    ctx.setLineDash([5, 4]);
+    (bnd ?? []).forEach((b, a) => {
+      if (!b) return;
+      ctx.strokeStyle = AXIS_COLORS[a % 3];
+      for (const v of b) if (Number.isFinite(v)) { ctx.beginPath(); ctx.moveTo(left, Y(v)); ctx.lineTo(W - right, Y(v)); ctx.stroke(); }
+    });
+    ctx.setLineDash([]);
+    series.forEach((pts, a) => {
+      ctx.strokeStyle = AXIS_COLORS[a % 3]; ctx.lineWidth = 1.8;
+      ctx.beginPath();
+      pts.forEach(([t, v], k) => (k ? ctx.lineTo(X(t), Y(v)) : ctx.moveTo(X(t), Y(v))));
+      ctx.stroke();
+      ctx.lineWidth = 1;
+      ctx.fillStyle = AXIS_COLORS[a % 3];
+      ctx.fillText(names[a] ?? `q${a}`, W - right - 12 * (dim - a), y0 + 12);
+    });
+    if (time !== null) {
+      ctx.strokeStyle = '#111827';
+      ctx.beginPath(); ctx.moveTo(X(time), y0); ctx.lineTo(X(time), y0 + ph); ctx.stroke();
+    }
+    if (p === panels.length - 1) {
+      ctx.fillStyle = '#6b7280';
+      ctx.fillText('0', left, y0 + ph + 12);
+      ctx.fillText(`t = ${fmt(total)}`, W - right - 60, y0 + ph + 12);
+    }
+  });
+}
+
+function fmt(v) {
+  if (!Number.isFinite(v)) return '';
+  const a = Math.abs(v);
+  return a !== 0 && (a < 1e-3 || a >= 1e5) ? v.toExponential(2) : String(Number(v.toPrecision(3)));
+}
