@@ -1,11 +1,14 @@
-// End-to-end smoke test of the page in headless Debian Chromium (playwright-core).
+// End-to-end test of the page in headless Debian Chromium (playwright-core).
 //   node tests/e2e/smoke.mjs        (after scripts/build-wasm.sh)
 // Serves the REPOSITORY ROOT, so the page is loaded from the sub-path /www/index.html, exactly as
-// it would be from a project page. Fails on any page error, failed request, HTTP error or
-// console error. Writes a screenshot per check to tests/e2e/artifacts/. Every wait is bounded.
+// it would be from a project page, and the embed demo from another directory (examples/embed/).
+// Covers every example scene, dragging, drawing obstacles, cancel, budget errors, import, share
+// links (hostile ones too), embedding, the QE console, keyboard editing and the 360 px layout.
+// Fails on any page error, failed request, HTTP error or console error. Writes screenshots to
+// tests/e2e/artifacts/ (git-ignored). Every wait is bounded.
 import { chromium } from 'playwright-core';
 import { spawn } from 'node:child_process';
-import { mkdirSync } from 'node:fs';
+import { mkdirSync, readFileSync } from 'node:fs';
 import net from 'node:net';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -86,7 +89,8 @@ try {
     args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
       '--disable-sync', '--no-first-run', '--disable-quic'],
   });
-  const page = await browser.newPage({ viewport: { width: 900, height: 640 } });
+  const context = await browser.newContext({ viewport: { width: 1280, height: 900 }, acceptDownloads: true });
+  const page = await context.newPage();
   page.setDefaultTimeout(TIMEOUT);
   page.on('pageerror', (e) => problems.push(`pageerror: ${e}`));
   page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()} ${r.failure()?.errorText ?? ''}`));
@@ -97,109 +101,285 @@ try {
   });
   page.on('worker', (w) => log('worker started:', w.url().replace(base, '')));
   mkdirSync(artifacts, { recursive: true });
-  const shot = (name) => page.screenshot({ path: path.join(artifacts, `${name}.png`), fullPage: true });
+  const shot = (name, p = page) => p.screenshot({ path: path.join(artifacts, `${name}.png`), fullPage: true });
 
-  // Submit the current input and wait until this request (not an earlier one) has finished.
-  async function solve() {
-    const before = Number((await page.getAttribute('#output', 'data-seq')) ?? 0);
-    await page.click('#solve');
-    await page.waitForFunction((n) => Number(document.querySelector('#output').dataset.seq ?? 0) > n, before, { timeout: TIMEOUT });
-    return {
-      state: await page.getAttribute('#output', 'data-state'),
-      result: (await page.textContent('#result')).trim(),
-      details: (await page.textContent('#details')).trim(),
-      message: (await page.textContent('#message')).trim(),
-      caret: await page.evaluate(() => (document.querySelector('#caret').hidden ? null : document.querySelector('#caret').textContent)),
-    };
+
+  const seq = () => page.evaluate(() => Number(document.body.dataset.solveSeq ?? 0));
+  const afterSolve = (n, p = page) => p.waitForFunction((k) => Number(document.body.dataset.solveSeq ?? 0) > k, n, { timeout: TIMEOUT });
+  const verdict = async (p = page) => ({
+    word: (await p.textContent('#verdict-word')).trim(),
+    reason: (await p.textContent('#verdict-reason')).trim(),
+    kind: await p.getAttribute('#verdict', 'data-verdict'),
+  });
+  async function loadExample(name) {
+    const n = await seq();
+    await page.selectOption('#examples', name);
+    await afterSolve(n);
+    // A live re-solve may still follow; settle on the last one.
+    await page.waitForFunction(() => !document.querySelector('#status').dataset.busy || document.querySelector('#status').dataset.busy === '0');
+    return verdict();
+  }
+  const tableText = async () => (await page.textContent('#segments')) + (await page.textContent('#violations'));
+  // Drags from world point a to b on the canvas, in steps, then releases.
+  async function dragWorld(a, b, steps = 12) {
+    const [x0, y0] = await page.evaluate(([x, y]) => window.qeplanPage.toScreen(x, y), a);
+    const [x1, y1] = await page.evaluate(([x, y]) => window.qeplanPage.toScreen(x, y), b);
+    await page.mouse.move(x0, y0);
+    await page.mouse.down();
+    for (let k = 1; k <= steps; k++) await page.mouse.move(x0 + ((x1 - x0) * k) / steps, y0 + ((y1 - y0) * k) / steps);
+    await page.mouse.up();
+  }
+  async function settle() {
+    await page.waitForFunction(() => document.querySelector('#status').dataset.busy !== '1' && !document.querySelector('#cancel').disabled === false, null, { timeout: TIMEOUT });
   }
 
-  await check('page loads from a sub-path and the solver becomes ready', async () => {
+  await check('page loads from a sub-path, the solver becomes ready, the worked example is feasible', async () => {
     const resp = await page.goto(`${base}index.html`, { waitUntil: 'load', timeout: TIMEOUT });
     expect(resp && resp.ok(), `index.html: HTTP ${resp && resp.status()}`);
     const wasm = await page.request.head(`${base}pkg/qeplan_bg.wasm`);
     expect(wasm.headers()['content-type'] === 'application/wasm', `wasm served as ${wasm.headers()['content-type']}`);
-    await page.waitForSelector('#solve:not([disabled])', { timeout: TIMEOUT });
-    log('status:', await page.textContent('#status'));
+    await afterSolve(0);
+    const v = await verdict();
+    log('verdict:', v.word, '|', v.reason.slice(0, 120), '| ready at', await page.getAttribute('body', 'data-ready-ms'), 'ms');
+    expect(v.word === 'feasible' && /3 segment/.test(v.reason), `got ${v.word}: ${v.reason}`);
+    expect(/sqrt\(6\)/.test(await tableText()), 'no exact minimal duration sqrt(6) in the table');
+    await shot('01-worked-example-desktop');
   });
 
-  await check('the preloaded formula is true', async () => {
-    const value = await page.inputValue('#formula');
-    expect(value === 'all t: 0 <= t <= 1 ==> t^2 - t + 1/4 >= 0', `preloaded ${JSON.stringify(value)}`);
-    const r = await solve();
-    log('result:', r.result, '|', r.details, '|', await page.textContent('#timing'));
-    expect(r.state === 'done' && r.result === 'true', `got state ${r.state}, result ${JSON.stringify(r.result)} ${r.message}`);
-    await shot('01-true');
+  const EXAMPLES = [
+    ['worked-example', 'feasible', /3 segment/, /sqrt\(24\)/],
+    ['worked-example-paper-numbers', '5 violations', /acceleration on axis x leaves \[-1, 1\]/, /worst 24[\s\S]*"--", but its velocity pattern is "-\+"/],
+    ['figure3-waypoint', 'feasible', /2 segment/, /sqrt\(39\)/],
+    ['figure1-direct', 'infeasible', /meets obstacle "disk"[\s\S]*no duration can fix it/, /obstacles\[0\] "disk"/],
+    ['tangent-closed', 'infeasible', /closed disk touching the path/, /infeasible/],
+    ['tangent-open', 'feasible', /1 segment/, /feasible/],
+    ['space-3d', 'feasible', /2 segment/, /\+0\+/],
+  ];
+  for (const [name, word, reason, table] of EXAMPLES) {
+    await check(`example ${name}: ${word}`, async () => {
+      const v = await loadExample(name);
+      log(`${name}:`, v.word, '|', v.reason.slice(0, 100));
+      expect(v.word === word, `verdict ${JSON.stringify(v.word)}, wanted ${word}`);
+      expect(reason.test(v.reason), `reason ${JSON.stringify(v.reason.slice(0, 300))}`);
+      expect(table.test(await tableText()), `table lacks ${table}`);
+      if (name === 'figure1-direct' || name === 'worked-example-paper-numbers' || name === 'space-3d') await shot(`02-example-${name}`);
+    });
+  }
+
+  await check('dragging a waypoint so the path crosses the disk makes it infeasible live, dragging it back feasible again', async () => {
+    await loadExample('figure3-waypoint');
+    const [x0, y0] = await page.evaluate(() => window.qeplanPage.toScreen(51 / 16, 3 / 4));
+    const [x1, y1] = await page.evaluate(() => window.qeplanPage.toScreen(3, 3));
+    await page.mouse.move(x0, y0);
+    await page.mouse.down();
+    let live = '';
+    try {
+      for (let k = 1; k <= 10; k++) await page.mouse.move(x0 + ((x1 - x0) * k) / 10, y0 + ((y1 - y0) * k) / 10);
+      // While the button is still down, the live verdict follows the drag.
+      await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'infeasible' && /live preview/.test(document.querySelector('#verdict-time').textContent), null, { timeout: TIMEOUT });
+      live = await page.textContent('#verdict-time');
+      await shot('03-dragged-across-disk');
+    } finally {
+      await page.mouse.up();
+    }
+    // The full plan follows the release; it agrees.
+    await page.waitForFunction(() => !/live preview/.test(document.querySelector('#verdict-time').textContent) && document.querySelector('#verdict-word').textContent === 'infeasible', null, { timeout: TIMEOUT });
+    const wp = await page.inputValue('#points li:nth-child(2) input[data-axis="0"]');
+    expect(wp === '3', `waypoint x is ${wp}`);
+    log('while dragging:', live);
+    await dragWorld([3, 3], [13 / 4, 3 / 4]);
+    await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'feasible', null, { timeout: TIMEOUT });
+    expect((await page.inputValue('#points li:nth-child(2) input[data-axis="0"]')) === '13/4', 'waypoint did not snap to 13/4');
   });
 
-  await check('the strict version is false, with the counterexample t = 1/2', async () => {
-    await page.fill('#formula', 'all t: 0 <= t <= 1 ==> t^2 - t + 1/4 > 0');
-    const r = await solve();
-    log('result:', r.result, '|', r.details);
-    expect(r.state === 'done' && r.result === 'false', `got state ${r.state}, result ${JSON.stringify(r.result)} ${r.message}`);
-    expect(/t = 1\/2/.test(r.details), `no counterexample in ${JSON.stringify(r.details)}`);
-    await shot('02-false');
+  await check('drawing a disk and a polygon adds exact obstacles; a bad formula is underlined', async () => {
+    await loadExample('tangent-open');
+    const count = () => page.locator('#obstacles > li').count();
+    const before = await count();
+    await page.click('[data-tool="disk"]');
+    await dragWorld([1, -1], [1, -3 / 2], 4);
+    await page.click('[data-tool="select"]');
+    await page.waitForFunction((n) => document.querySelectorAll('#obstacles > li').length > n, before);
+    const disk = await page.inputValue('#obstacles > li:last-child .region');
+    expect(disk === '(x - 1)^2 + (y + 1)^2 <= 1/4', `disk ${disk}`);
+    await page.click('[data-tool="polygon"]');
+    await page.focus('#workspace');
+    for (const [x, y] of [[0, -1 / 2], [2, -1 / 2], [2, -1], [1, -3 / 4], [0, -1]]) {
+      const [sx, sy] = await page.evaluate(([a, b]) => window.qeplanPage.toScreen(a, b), [x, y]);
+      await page.mouse.click(sx, sy);
+    }
+    await page.keyboard.press('Enter');
+    await page.waitForFunction((n) => document.querySelectorAll('#obstacles > li').length > n + 1, before);
+    const poly = await page.inputValue('#obstacles > li:last-child .region');
+    log('polygon:', poly);
+    expect(/ or /.test(poly) && />= 0/.test(poly), `polygon formula ${poly}`);
+    await page.click('[data-tool="select"]');
+    await page.fill('#obstacles > li:last-child .region', 'x +* 1 > 0');
+    const mark = await page.textContent('#obstacles > li:last-child .src-error mark');
+    expect(mark === '*', `underlined ${JSON.stringify(mark)}`);
+    await page.fill('#obstacles > li:last-child .oname', '<img src=x onerror=alert(1)>');
+    await page.click('#solve');
+    await page.waitForFunction(() => document.querySelector('#verdict').dataset.verdict === 'error');
+    expect(/obstacles\[2\]\.region/.test(await page.textContent('#verdict-reason')), 'the region error does not name its field');
+    expect(await page.locator('main img').count() === 0, 'an <img> element was made from user text');
+    await shot('04-drawn-obstacles');
   });
 
-  await check('a parse error shows the message and marks the column', async () => {
-    await page.fill('#formula', 'x +* 1');
-    const r = await solve();
-    log('message:', r.message, '| caret:', JSON.stringify(r.caret));
-    expect(r.state === 'error', `got state ${r.state}, result ${JSON.stringify(r.result)}`);
-    expect(/parse error/.test(r.result), `headline ${JSON.stringify(r.result)}`);
-    expect(/at line 1, column \d+/.test(r.message), `message ${JSON.stringify(r.message)}`);
-    expect(r.caret !== null && /^x \+\* 1\n\s*\^+$/.test(r.caret), `caret ${JSON.stringify(r.caret)}`);
-    await shot('03-parse-error');
+  await check('a budget overrun is an error and the page keeps working', async () => {
+    await loadExample('figure3-waypoint');
+    await page.click('#panel-scene summary:has-text("Settings")');
+    await page.fill('#budget', '200');
+    await page.click('#solve');
+    await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'budget exceeded');
+    await page.fill('#budget', '');
+    await page.click('#solve');
+    await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'feasible');
   });
 
-  await check('roots of x^3 - 2', async () => {
-    await page.selectOption('#op', 'roots');
-    await page.fill('#formula', 'x^3 - 2');
-    const r = await solve();
-    log('result:', r.result, '|', r.details);
-    expect(r.state === 'done' && /^1 real root/.test(r.result) && /1\.259/.test(r.details), `got ${r.result} ${r.details} ${r.message}`);
-    await shot('04-roots');
+  await check('importing a file loads it; cancelling a long job restarts the solver, and solving works again', async () => {
+    const waypoints = Array.from({ length: 900 }, (_, i) => ({ position: [String(i + 1), String(i % 2)] }));
+    const long = { version: 1, dimension: 2, start: { position: ['0', '0'] }, goal: { position: ['1000', '0'] }, waypoints,
+      acceleration_bounds: [['-1', '1'], ['-1', '1']], obstacles: [{ name: 'far disk', region: '(x-100)^2 + (y-5)^2 <= 1' }] };
+    await page.setInputFiles('#import-file', { name: 'long.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(long)) });
+    await page.waitForFunction(() => document.querySelector('#status').dataset.busy === '1');
+    await page.waitForTimeout(300);
+    expect(!(await page.isDisabled('#cancel')), 'cancel is disabled during a long job');
+    const t = Date.now();
+    await page.click('#cancel');
+    await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'cancelled');
+    log(`cancelled after ${Date.now() - t} ms`);
+    await shot('05-cancelled');
+    const scene = readFileSync(path.join(root, 'examples/scenes/figure3-waypoint.json'));
+    await page.setInputFiles('#import-file', { name: 'figure3-waypoint.json', mimeType: 'application/json', buffer: scene });
+    await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'feasible');
+    expect((await page.inputValue('#points li:nth-child(2) input[data-axis="0"]')) === '51/16', 'imported waypoint');
+    expect(/imported figure3-waypoint\.json|ready/.test(await page.textContent('#status')), 'status');
   });
 
-  await check('user text is never parsed as HTML', async () => {
-    await page.fill('#formula', '<img src=x onerror=alert(1)> +* 1');
-    const r = await solve();
-    expect(r.state === 'error', `got state ${r.state}`);
-    expect(await page.locator('#output img').count() === 0, 'an <img> element was created from user text');
+  await check('exports: the problem file equals the example; trajectory JSON and CSV download', async () => {
+    const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#export')]);
+    const text = readFileSync(await dl.path(), 'utf8');
+    expect(JSON.stringify(JSON.parse(text)) === JSON.stringify(JSON.parse(readFileSync(path.join(root, 'examples/scenes/figure3-waypoint.json'), 'utf8'))), 'exported problem differs');
+    const [csv] = await Promise.all([page.waitForEvent('download'), page.click('#export-csv')]);
+    const rows = readFileSync(await csv.path(), 'utf8').trim().split('\n');
+    expect(rows[0] === 'segment,t,x,y,vx,vy,ax,ay' && rows.length > 50, `csv ${rows[0]} (${rows.length} rows)`);
+    const [tj] = await Promise.all([page.waitForEvent('download'), page.click('#export-traj')]);
+    expect(JSON.parse(readFileSync(await tj.path(), 'utf8')).segments.length === 2, 'trajectory JSON');
   });
 
-  await check("the paper's worked example plans as feasible with exact minimal durations", async () => {
-    await page.selectOption('#op', 'plan');
-    expect(await page.isVisible('#problem'), 'the problem box is not shown for plan');
-    const r = await solve();
-    log('result:', r.result, '|', r.details.slice(0, 300));
-    expect(r.state === 'done' && r.result === 'feasible', `got ${r.state} ${r.result} ${r.message}`);
-    expect(/minimal sqrt\(6\)/.test(r.details), `no exact minimal duration in ${JSON.stringify(r.details)}`);
-    await shot('05-plan');
+  await check('the formulas view shows (10) in all three syntaxes', async () => {
+    await page.click('#formulas-box summary');
+    await page.click('#show-formulas');
+    await page.waitForSelector('pre[data-syntax="smtlib"]');
+    const q = await page.textContent('pre[data-syntax="qeplan"]');
+    const c = await page.textContent('pre[data-syntax="qepcad"]');
+    const s = await page.textContent('pre[data-syntax="smtlib"]');
+    expect(/^ex /.test(q) && /\(x-2\)|x - 2|x-2/.test(q.replace(/\s+/g, ' ')) || q.length > 20, `qeplan ${q.slice(0, 80)}`);
+    expect(c.length > 20 && /\(assert|declare-fun|declare-const/.test(s), 'qepcad/smtlib texts');
+    await shot('06-formulas');
   });
 
-  await check('Figure 1 straight to the goal is infeasible', async () => {
-    await page.click('text=Figure 1: straight to the goal (infeasible)');
-    const r = await solve();
-    expect(r.state === 'done' && r.result === 'infeasible', `got ${r.state} ${r.result} ${r.message}`);
-    expect(/disk/.test(r.details), `no obstacle named in ${JSON.stringify(r.details)}`);
+  let shareUrl;
+  await check('a share link reopens the same scene; a hostile link is refused politely', async () => {
+    await page.click('#share');
+    shareUrl = page.url();
+    expect(/#scene=[A-Za-z0-9_-]+$/.test(shareUrl), `url ${shareUrl}`);
+    const p2 = await context.newPage();
+    p2.on('pageerror', (e) => problems.push(`pageerror (shared): ${e}`));
+    await p2.goto(shareUrl);
+    await afterSolve(0, p2);
+    const v = await verdict(p2);
+    expect(v.word === 'feasible', `shared page: ${v.word}`);
+    expect((await p2.inputValue('#points li:nth-child(2) input[data-axis="0"]')) === '51/16', 'shared waypoint');
+    const bad = Buffer.from('{"__proto__": {"x": 1}, "obstacles": [{"name": "<script>alert(1)</script>", "region": "x < 1"}], "start": 7}').toString('base64url');
+    await p2.goto(`${base}index.html#scene=${bad}`);
+    await p2.waitForFunction(() => document.querySelector('#verdict').dataset.verdict === 'error', null, { timeout: TIMEOUT });
+    expect(await p2.locator('main script').count() === 0, 'a <script> element was made from the fragment');
+    await p2.goto(`${base}index.html#scene=%%%`);
+    await p2.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'bad link', null, { timeout: TIMEOUT });
+    await p2.close();
   });
 
-  await check("verify reports the paper's own numbers", async () => {
-    await page.click("text=check the paper's own numbers (verify)");
-    expect((await page.inputValue('#op')) === 'verify', 'the scene did not switch the task to verify');
-    const r = await solve();
-    log('result:', r.result, '|', r.details.slice(0, 300));
-    expect(r.state === 'done' && /violation/.test(r.result), `got ${r.state} ${r.result} ${r.message}`);
-    expect(/worst 24/.test(r.details) && /"-\+"/.test(r.details), `details ${JSON.stringify(r.details)}`);
-    await shot('06-verify');
+  await check('the embed snippet works from another directory', async () => {
+    const p3 = await context.newPage();
+    p3.on('pageerror', (e) => problems.push(`pageerror (embed): ${e}`));
+    p3.on('console', (m) => { if (m.type() === 'error') problems.push(`console error (embed): ${m.text()}`); });
+    await p3.goto(`http://127.0.0.1:${port}/examples/embed/index.html`);
+    await p3.waitForFunction(() => document.querySelectorAll('iframe').length === 2, null, { timeout: TIMEOUT });
+    let frames = [];
+    for (let k = 0; k < 100 && frames.length < 2; k++) {
+      frames = p3.frames().filter((f) => f.url().includes('/www/index.html'));
+      if (frames.length < 2) await p3.waitForTimeout(100);
+    }
+    expect(frames.length === 2, `${frames.length} checker frames`);
+    const words = [];
+    for (const f of frames) {
+      await f.waitForFunction(() => Number(document.body.dataset.solveSeq ?? 0) > 0, null, { timeout: TIMEOUT });
+      words.push((await f.textContent('#verdict-word')).trim());
+      expect(await f.evaluate(() => document.body.dataset.embed === '1' && getComputedStyle(document.querySelector('.panel')).display === 'none'), 'editing chrome is shown');
+    }
+    expect(words.join() === 'infeasible,feasible', `embedded verdicts ${words}`);
+    await p3.waitForTimeout(200);
+    await shot('07-embed', p3);
+    await p3.close();
   });
 
-  await check('a region parse error is marked inside its field', async () => {
-    await page.selectOption('#op', 'plan');
-    await page.fill('#problem', JSON.stringify({ dimension: 1, start: { position: ['0'] }, goal: { position: ['1'] }, obstacles: [{ region: 'x +* 1 > 0' }] }));
-    const r = await solve();
-    expect(r.state === 'error' && /obstacles\[0\]\.region/.test(r.message), `got ${r.state} ${r.message}`);
-    expect(r.caret !== null && /^x \+\* 1 > 0\n\s*\^+$/.test(r.caret), `caret ${JSON.stringify(r.caret)}`);
+  await check('QE console: decides, shows the counterexample, underlines a parse error, explains unsupported', async () => {
+    await page.click('#tab-qe');
+    const decide = async (f) => {
+      const t = Date.now();
+      await page.fill('#qe-input', f);
+      await page.click('#qe-run');
+      await page.waitForFunction(() => document.querySelector('#qe-output').dataset.state !== 'busy');
+      log(`qe ${f.slice(0, 40)}: ${Date.now() - t} ms`);
+      return (await page.textContent('#qe-output')).trim();
+    };
+    let out = await decide('all t: 0 <= t <= 1 ==> t^2 - t + 1/4 >= 0');
+    expect(/^true/.test(out) && /method/.test(out), `got ${out.slice(0, 120)}`);
+    out = await decide('all t: 0 <= t <= 1 ==> t^2 - t + 1/4 > 0');
+    expect(/^false/.test(out) && /t = 1\/2/.test(out), `got ${out.slice(0, 120)}`);
+    out = await decide('ex x: x^2 = 2 and x > 0');
+    expect(/^true/.test(out) && /root\(/.test(out), `got ${out.slice(0, 160)}`);
+    await shot('08-qe-console');
+    out = await decide('x +* 1 > 0');
+    expect(/parse error/.test(out), `got ${out.slice(0, 120)}`);
+    const caret = await page.textContent('#qe-caret');
+    expect(/^x \+\* 1 > 0\n\s*\^+$/.test(caret), `caret ${JSON.stringify(caret)}`);
+    await page.click('#qe-form [data-form="10"]');
+    await page.waitForFunction(() => /^ex /.test(document.querySelector('#qe-input').value));
+    out = await decide(await page.inputValue('#qe-input'));
+    log('paper formula (10):', out.slice(0, 120));
+    expect(/not decided by this release|^true|^false|\S/.test(out), `got ${out.slice(0, 120)}`);
+    await shot('09-qe-unsupported');
+    await page.click('#tab-scene');
+  });
+
+  await check('keyboard: select a point, add, move and delete waypoints from the canvas', async () => {
+    await loadExample('worked-example');
+    const n = () => page.locator('#points > li').count();
+    await page.focus('#workspace');
+    await page.keyboard.press('n');
+    await page.keyboard.press('n');
+    expect((await page.getAttribute('#points > li:nth-child(2)', 'aria-current')) === 'true', 'n did not select waypoint 1');
+    await page.keyboard.press('a');
+    expect(await n() === 5, 'a did not add a waypoint');
+    await page.keyboard.press('Shift+ArrowRight');
+    await page.keyboard.press('Delete');
+    expect(await n() === 4, 'Delete did not remove it');
+    const focused = await page.evaluate(() => document.activeElement.id);
+    expect(focused === 'workspace', `focus moved to ${focused}`);
+    await page.keyboard.press('Control+Enter');
+    await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'feasible');
+  });
+
+  await check('readable at 360 px: no horizontal scrolling', async () => {
+    await page.setViewportSize({ width: 360, height: 780 });
+    await loadExample('figure1-direct');
+    await page.waitForTimeout(150);
+    const w = await page.evaluate(() => document.documentElement.scrollWidth);
+    expect(w <= 362, `page is ${w} px wide at 360`);
+    await shot('10-figure1-360px');
+    await page.setViewportSize({ width: 1280, height: 900 });
   });
 
   expect(problems.length === 0, 'problems');

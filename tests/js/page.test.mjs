@@ -46,6 +46,8 @@ test('fractions and decimals for display', () => {
   assert.deepEqual(verdictWords({ feasible: false, reason: 'infeasible: segment 0 meets the disk' }), { verdict: 'infeasible', words: 'Segment 0 meets the disk' });
   assert.equal(verdictWords({ feasible: null, reason: 'unknown: no candidate' }).verdict, 'unknown');
   assert.equal(verdictWords(null).verdict, 'unknown');
+  assert.equal(verdictWords({ feasible: false, reason: 'infeasible: at s = root(2*x^2 - 1, (51535560800360308737/72057594037927936, 12883890200090077/18014398509481984)) of it; t = root(x^2 - 2, (1, 3/2))' }).words,
+    'At s = root(2*x^2 - 1, (…)) of it; t = root(x^2 - 2, (1, 3/2))');
 });
 
 test('trajectory view, sampling and exports', () => {
@@ -205,7 +207,14 @@ test('rasterize and boundary segments', () => {
   const g = rasterize(t, 4, 2, (i, j) => [i, j]);
   assert.deepEqual([...g], [0, 0, 1, 1, 0, 0, 1, 1]);
   const segs = boundarySegments(g, 4, 2);
-  assert.deepEqual(segs.map((s) => s.slice(0, 4)), [[2, 0, 2, 1], [2, 1, 2, 2]]);
+  assert.deepEqual(segs.map((s) => s.slice(0, 4)), [[1.5, 0, 1.5, 1]]);
+  const disk = compileRegion('x^2 + y^2 <= 4').test;
+  const g2 = rasterize(disk, 9, 9, (i, j) => [i - 4.5, j - 4.5]);
+  const s2 = boundarySegments(g2, 9, 9);
+  // A closed loop: every segment end is shared by exactly two segments.
+  const ends = new Map();
+  for (const [a, b, c, d] of s2) for (const k of [`${a},${b}`, `${c},${d}`]) ends.set(k, (ends.get(k) ?? 0) + 1);
+  assert.ok(s2.length >= 8 && [...ends.values()].every((n) => n === 2));
 });
 
 test('live re-solve: a problem splits into its segments and the plans join back', async () => {

@@ -117,11 +117,16 @@ export function trajectoryJson(segments) {
   return `${JSON.stringify({ segments: segs }, null, 2)}\n`;
 }
 
+/** Shortens the long isolating intervals of algebraic numbers in a text: root(P, (a, b)) -> root(P, (…)). */
+export function tidyNumbers(text) {
+  return String(text ?? '').replace(/\((-?\d+(?:\/\d+)?), (-?\d+(?:\/\d+)?)\)\)/g, (m, a, b) => (a.length + b.length > 24 ? '(…))' : m));
+}
+
 /** The reason of a verdict in words, without the machine prefix ("infeasible: ..."). */
 export function verdictWords(reply) {
   if (!reply || typeof reply !== 'object') return { verdict: 'unknown', words: '' };
   const verdict = reply.feasible === true ? 'feasible' : reply.feasible === false ? 'infeasible' : 'unknown';
   const reason = String(reply.reason ?? '');
-  const words = reason.replace(/^(feasible|infeasible|unknown):\s*/, '');
+  const words = tidyNumbers(reason.replace(/^(feasible|infeasible|unknown):\s*/, ''));
   return { verdict, words: words.charAt(0).toUpperCase() + words.slice(1) };
 }

@@ -7,7 +7,7 @@ import { SCENES } from './scenes.js';
 import { parseRat, sub, toNumber, toText } from './rational.js';
 import { compileRegion } from './region.js';
 import { boxFormula, diskFormula, ellipseFormula, halfPlaneFormula, polygonFormula } from './shapes.js';
-import { approxNumber, decimalOf, fractionParts, shortAlgebraic, stateAt, trajectoryCsv, trajectoryJson, trajectoryView, verdictWords } from './format.js';
+import { approxNumber, decimalOf, fractionParts, shortAlgebraic, stateAt, tidyNumbers, trajectoryCsv, trajectoryJson, trajectoryView, verdictWords } from './format.js';
 import { decodeFragment, encodeFragment, parseProblemText } from './state.js';
 import { PALETTE, Workspace } from './ui/workspace.js';
 import { drawPlots } from './ui/plot.js';
@@ -169,7 +169,7 @@ function showResult(op, reply, sentProblem) {
     const n = (reply.violations ?? []).length;
     const first = reply.violations?.[0];
     setVerdict(reply.ok ? 'feasible' : 'infeasible', reply.ok ? 'certified' : `${n} violation${n === 1 ? '' : 's'}`,
-      reply.ok ? 'The trajectory meets every condition of the problem, checked exactly for all times.' : `The trajectory breaks the problem's conditions. First: ${first?.message ?? ''}`);
+      reply.ok ? 'The trajectory meets every condition of the problem, checked exactly for all times.' : `The trajectory breaks the problem's conditions. First: ${tidyNumbers(first?.message ?? '')}`);
   } else {
     view = trajectoryView(reply.segments);
     decisions = (reply.segments ?? []).map((s) => s.decision ?? 'none');
@@ -241,7 +241,7 @@ function renderTable() {
     body.append(el('tr', { dataDecision: s.decision ?? '' },
       el('td', { text: String(i) }),
       el('td', { text: `(${from.join(', ')}) → (${to.join(', ')})` }),
-      el('td', { text: s.decision ?? (result.reply.ok ? 'certified' : '—') }),
+      el('td', { text: s.decision ?? ((result.reply.violations ?? []).some((v) => v.segment === i) ? 'violations' : 'checks hold') }),
       el('td', { class: 'exact', text: pattern }),
       exactCell(s.duration, s.duration_approx),
       s.min_duration ? exactCell(s.min_duration.exact, s.min_duration.approx) : el('td', { text: '—' }),
@@ -252,7 +252,7 @@ function renderTable() {
     const t = v.global_time ?? v.time ?? v.first_contact?.time;
     const when = t ? ` — at t ≈ ${t.approx}` : '';
     const worst = v.worst ? ` — worst ${v.worst.exact}` : '';
-    list.append(el('li', { text: `${v.constraint}: ${v.message}${when}${worst}` }));
+    list.append(el('li', { text: tidyNumbers(`${v.constraint}: ${v.message}${when}${worst}`) }));
   }
   if (result.reply.why_no_duration_fixes_it) list.append(el('li', { text: result.reply.why_no_duration_fixes_it }));
 }
@@ -266,7 +266,12 @@ function setupAnimation() {
   animTime = Math.min(animTime, total);
   updateRobot();
 }
+function updateSlice() {
+  $('slice').hidden = dimension() < 3;
+  if (dimension() >= 3) $('slice').textContent = `3-D scene: the canvas shows the ${variables()[0]}–${variables()[1]} plane; regions are cut at ${variables()[2]} ≈ ${ws.host.zSlice().toFixed(2)} (the robot's height)`;
+}
 function updateRobot() {
+  updateSlice();
   const total = result?.view?.total ?? 0;
   if (!(total > 0)) { ws.setRobot(null); $('time-out').textContent = 't = 0'; return; }
   const s = stateAt(result.view, animTime);
@@ -629,6 +634,7 @@ function setProblem(p, { solve = true, hide = [] } = {}) {
   problem = p;
   hidden = new Set(hide);
   selected = -1;
+  ws.selected = -1;
   result = null;
   animTime = 0;
   setPlaying(false);
@@ -641,6 +647,7 @@ function setProblem(p, { solve = true, hide = [] } = {}) {
   for (const id of ['export-traj', 'export-csv', 'copy-result']) $(id).disabled = true;
   ws.invalidateRegions();
   ws.fitScene();
+  updateSlice();
   $('formula-texts').replaceChildren();
   if (solve) requestSolve('full');
 }
@@ -807,22 +814,22 @@ function showQe(r, ms, wall, note) {
   if (Array.isArray(r.point)) items.push(`point: ${r.point.map((p) => `${p.variable} = ${p.exact}${p.approx ? ` (≈ ${p.approx})` : ''}`).join(', ')}`);
   items.push(`method: ${r.method}`);
   if (r.steps !== undefined) items.push(`${r.steps} steps`);
-  out.replaceChildren(
+  out.replaceChildren(...[
     el('p', { class: 'qe-result', text: String(r.result) }),
     el('ul', {}, ...items.map((t) => el('li', { text: t }))),
     note ? el('p', { class: 'hint', text: note }) : null,
     el('p', { class: 'timing', text: `decided in ${formatMs(wall)}` }),
-    copyButton('copy', String(r.result)));
+    copyButton('copy', String(r.result))].filter(Boolean));
 }
 function showQeError(error, source, wall) {
   const out = $('qe-output');
   const e = error.apiError ?? { code: CODES.internalError, message: String(error) };
   out.dataset.state = 'error';
   const head = e.code === 'unsupported' ? 'not decided by this release' : e.code.replace(/_/g, ' ');
-  out.replaceChildren(el('p', { class: 'qe-result', text: head }), el('p', { text: formatApiError(e, { hint: false }) }),
+  out.replaceChildren(...[el('p', { class: 'qe-result', text: head }), el('p', { text: formatApiError(e, { hint: false }) }),
     e.hint ? el('p', { class: 'hint', text: `hint: ${e.hint}` }) : null,
     e.code === 'unsupported' ? el('p', { class: 'hint', text: 'This release decides closed formulas in one variable; formulas with parameters or several variables (like the paper\'s) will be decided once quantifier elimination with parameters lands.' }) : null,
-    el('p', { class: 'timing', text: `after ${formatMs(wall)}` }));
+    el('p', { class: 'timing', text: `after ${formatMs(wall)}` })].filter(Boolean));
   const c = caretLines(source, e);
   if (c) {
     $('qe-caret').replaceChildren(document.createTextNode(`${c.line}\n`), el('span', { class: 'marker', text: c.marker }));
@@ -859,6 +866,11 @@ document.addEventListener('keydown', (e) => {
 if (embed && window.parent !== window) {
   new ResizeObserver(() => window.parent.postMessage({ qeplanHeight: document.documentElement.scrollHeight }, '*')).observe(document.body);
 }
+
+// A read-only hook for the end-to-end tests and the benchmark: world to CSS pixels of the canvas.
+window.qeplanPage = Object.freeze({
+  toScreen: (x, y) => { const r = $('workspace').getBoundingClientRect(); const v = ws.view; return [r.left + v.width / 2 + (x - v.cx) * v.scale, r.top + v.height / 2 - (y - v.cy) * v.scale]; },
+});
 
 // ----- start ---------------------------------------------------------------------------------
 renderTools();

@@ -287,16 +287,31 @@ export function rasterize(test, cols, rows, toWorld, extra = {}) {
 }
 
 /**
- * Boundary segments of a rasterised region (between cells that differ), in grid units:
- * [[x0, y0, x1, y1], ...]. Each carries its cell index sum so callers can dash open boundaries.
+ * The boundary of a rasterised region by marching squares over the cell centres: segments
+ * [u0, v0, u1, v1, parity] in centre-grid units (cell (i, j)'s centre is (i, j)), joining the
+ * midpoints between samples that differ. `parity` (i + j of the square) lets callers dash open
+ * boundaries.
  */
 export function boundarySegments(grid, cols, rows) {
   const segs = [];
-  for (let j = 0; j < rows; j++) {
-    for (let i = 0; i < cols; i++) {
-      const v = grid[j * cols + i];
-      if (i + 1 < cols && grid[j * cols + i + 1] !== v) segs.push([i + 1, j, i + 1, j + 1, i + j]);
-      if (j + 1 < rows && grid[(j + 1) * cols + i] !== v) segs.push([i, j + 1, i + 1, j + 1, i + j]);
+  for (let j = 0; j + 1 < rows; j++) {
+    for (let i = 0; i + 1 < cols; i++) {
+      const a = grid[j * cols + i], b = grid[j * cols + i + 1], c = grid[(j + 1) * cols + i + 1], d = grid[(j + 1) * cols + i];
+      const k = a * 8 + b * 4 + c * 2 + d;
+      if (k === 0 || k === 15) continue;
+      const T = [i + 0.5, j], R = [i + 1, j + 0.5], B = [i + 0.5, j + 1], L = [i, j + 0.5];
+      const put = (p, q) => segs.push([p[0], p[1], q[0], q[1], i + j]);
+      switch (k) {
+        case 1: case 14: put(L, B); break;
+        case 2: case 13: put(B, R); break;
+        case 3: case 12: put(L, R); break;
+        case 4: case 11: put(T, R); break;
+        case 6: case 9: put(T, B); break;
+        case 7: case 8: put(L, T); break;
+        case 5: put(L, T); put(B, R); break;
+        case 10: put(T, R); put(L, B); break;
+        default: break;
+      }
     }
   }
   return segs;

@@ -10,11 +10,22 @@ const liveCache = new Map();
 const LIVE_CACHE_MAX = 4000;
 function planLive(request) {
   const problem = typeof request.problem === 'string' ? JSON.parse(request.problem) : request.problem;
-  const parts = splitProblem(problem).map((sub) => {
+  const subs = splitProblem(problem);
+  // A sub-problem's start and goal are the whole problem's points i and i + 1: errors name those.
+  const pointName = (i) => (i === 0 ? 'start' : i === subs.length ? 'goal' : `waypoints[${i - 1}]`);
+  const parts = subs.map((sub, i) => {
     const key = JSON.stringify(sub);
     let hit = liveCache.get(key);
     if (!hit) {
-      hit = plan({ problem: sub, ...(request.budget ? { budget: request.budget } : {}) });
+      try {
+        hit = plan({ problem: sub, ...(request.budget ? { budget: request.budget } : {}) });
+      } catch (err) {
+        if (err && typeof err.field === 'string') {
+          const rename = (t) => String(t).replace(/^start\b/, pointName(i)).replace(/^goal\b/, pointName(i + 1));
+          throw { ...err, field: rename(err.field), message: rename(err.message) };
+        }
+        throw err;
+      }
       if (liveCache.size >= LIVE_CACHE_MAX) liveCache.delete(liveCache.keys().next().value);
       liveCache.set(key, hit);
     }

@@ -8,7 +8,7 @@ import { approxNumber, evalPoly } from '../format.js';
 import { fit, gridStep, makeView, pan, toScreen, toWorld, visibleBox, zoomAt } from '../view.js';
 
 export const PALETTE = ['#c2410c', '#7c3aed', '#0e7490', '#be123c', '#4d7c0f', '#a16207', '#1d4ed8', '#9d174d', '#047857', '#6b21a8'];
-const CELL = 3; // CSS pixels per region sample
+const CELL = 2; // CSS pixels per region sample
 const HIT = 11;
 const SEG_COLORS = { feasible: '#1f7a3a', infeasible: '#a3291f', unknown: '#8a5a00', none: '#2457a6' };
 
@@ -135,7 +135,7 @@ export class Workspace {
     const { image, cols, rows, outlines } = this.regionCache;
     const { ctx } = this;
     if (image) {
-      ctx.imageSmoothingEnabled = false;
+      ctx.imageSmoothingEnabled = true;
       ctx.drawImage(image, 0, 0, cols * CELL, rows * CELL);
     }
     ctx.lineWidth = 2;
@@ -144,7 +144,7 @@ export class Workspace {
       ctx.beginPath();
       for (const [a, b, c, d, parity] of o.segs) {
         if (o.closedness === 'open' && (parity >> 1) % 2 === 1) continue; // dashed: every other pair of cells
-        ctx.moveTo(a * CELL, b * CELL); ctx.lineTo(c * CELL, d * CELL);
+        ctx.moveTo((a + 0.5) * CELL, (b + 0.5) * CELL); ctx.lineTo((c + 0.5) * CELL, (d + 0.5) * CELL);
       }
       ctx.stroke();
     }
