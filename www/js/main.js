@@ -102,6 +102,7 @@ async function runSolve(kind) {
     showResult(op, reply, request.problem);
     const total = performance.now() - t0;
     document.body.dataset.solveToPlotMs = total.toFixed(2);
+    if (!document.body.dataset.firstVerdictMs) document.body.dataset.firstVerdictMs = String(Math.round(performance.now()));
     $('verdict-time').textContent = `${reply.live ? 'live preview, ' : ''}solved in ${formatMs(ms)} · to the plot ${formatMs(total)}`;
     status.textContent = `ready · last solve ${formatMs(total)}`;
   } catch (error) {
@@ -161,6 +162,13 @@ function fieldText(field) {
 const parsePos = (pos) => (Array.isArray(pos) ? pos.map((p) => approxNumber(String(p))) : null);
 
 function showResult(op, reply, sentProblem) {
+  const t0 = performance.now();
+  showResultInner(op, reply, sentProblem);
+  ws.stats.results++;
+  ws.stats.resultMs += performance.now() - t0;
+}
+
+function showResultInner(op, reply, sentProblem) {
   let view, decisions, contact = null, marks = [];
   if (op === 'verify') {
     view = trajectoryView(sentProblem.trajectory?.segments);
@@ -182,9 +190,11 @@ function showResult(op, reply, sentProblem) {
   ws.setResult({ segments: view.segments, decisions, contact, marks });
   if (ws.frame) { cancelAnimationFrame(ws.frame); ws.frame = 0; }
   ws.draw();
-  setupAnimation();
-  renderPlots();
-  renderTable();
+  // While dragging, the plots and the table wait for the full plan that follows the release.
+  if (!reply.live) {
+    setupAnimation();
+    renderTable();
+  }
   for (const id of ['export-traj', 'export-csv', 'copy-result']) $(id).disabled = false;
   $('export-traj').disabled = $('export-csv').disabled = view.segments.every((s) => !s);
 }
@@ -869,6 +879,7 @@ if (embed && window.parent !== window) {
 
 // A read-only hook for the end-to-end tests and the benchmark: world to CSS pixels of the canvas.
 window.qeplanPage = Object.freeze({
+  stats: () => ({ ...ws.stats }),
   toScreen: (x, y) => { const r = $('workspace').getBoundingClientRect(); const v = ws.view; return [r.left + v.width / 2 + (x - v.cx) * v.scale, r.top + v.height / 2 - (y - v.cy) * v.scale]; },
 });
 

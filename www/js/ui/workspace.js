@@ -34,6 +34,7 @@ export class Workspace {
     this.robot = null;
     this.regionCache = null;
     this.frame = 0;
+    this.stats = { regionBuilds: 0, lastRegionMs: 0, draws: 0, drawMs: 0, resultMs: 0, results: 0 };
     this.sizeToBox();
     new ResizeObserver(() => { this.sizeToBox(); this.render(); }).observe(canvas);
     this.attach();
@@ -89,6 +90,13 @@ export class Workspace {
 
   // ----- drawing -----------------------------------------------------------------------------
   draw() {
+    const t0 = performance.now();
+    this.drawInner();
+    this.stats.draws++;
+    this.stats.drawMs += performance.now() - t0;
+  }
+
+  drawInner() {
     const { ctx, view: v, dpr } = this;
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     ctx.clearRect(0, 0, v.width, v.height);
@@ -131,7 +139,12 @@ export class Workspace {
 
   drawRegions() {
     const key = this.regionKey();
-    if (!this.regionCache || this.regionCache.key !== key) this.regionCache = this.buildRegions(key);
+    if (!this.regionCache || this.regionCache.key !== key) {
+      const t0 = performance.now();
+      this.regionCache = this.buildRegions(key);
+      this.stats.regionBuilds++;
+      this.stats.lastRegionMs = performance.now() - t0;
+    }
     const { image, cols, rows, outlines } = this.regionCache;
     const { ctx } = this;
     if (image) {
@@ -361,7 +374,7 @@ export class Workspace {
       const tool = this.host.tool();
       const q = this.snapped(sx, sy);
       const hit = this.hit(sx, sy);
-      c.setPointerCapture(e.pointerId);
+      try { c.setPointerCapture(e.pointerId); } catch { /* a synthetic pointer has nothing to capture */ }
       if ((tool === 'select' || tool === 'waypoint') && hit >= 0) {
         this.select(hit);
         this.drag = { kind: 'point', index: hit, moved: false };
