@@ -101,7 +101,7 @@ try {
   });
   page.on('worker', (w) => log('worker started:', w.url().replace(base, '')));
   mkdirSync(artifacts, { recursive: true });
-  const shot = (name, p = page) => p.screenshot({ path: path.join(artifacts, `${name}.png`), fullPage: true });
+  const shot = (name, p = page, fullPage = true) => p.screenshot({ path: path.join(artifacts, `${name}.png`), fullPage });
 
 
   const seq = () => page.evaluate(() => Number(document.body.dataset.solveSeq ?? 0));
@@ -248,7 +248,7 @@ try {
     await page.click('#cancel');
     await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'cancelled');
     log(`cancelled after ${Date.now() - t} ms`);
-    await shot('05-cancelled');
+    await shot('05-cancelled', page, false); // 900 waypoints: the full page is very long
     const scene = readFileSync(path.join(root, 'examples/scenes/figure3-waypoint.json'));
     await page.setInputFiles('#import-file', { name: 'figure3-waypoint.json', mimeType: 'application/json', buffer: scene });
     await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'feasible');

@@ -187,6 +187,8 @@ function showResultInner(op, reply, sentProblem) {
     setVerdict(verdict, verdict, words);
   }
   result = { op, reply, view, problem: sentProblem };
+  // A live preview leaves the plots and the table of the last full solve: say so.
+  $('results').dataset.stale = reply.live ? '1' : '0';
   ws.setResult({ segments: view.segments, decisions, contact, marks });
   if (ws.frame) { cancelAnimationFrame(ws.frame); ws.frame = 0; }
   ws.draw();

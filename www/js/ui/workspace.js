@@ -116,18 +116,19 @@ export class Workspace {
     ctx.lineWidth = 1;
     ctx.font = '11px system-ui, sans-serif';
     ctx.fillStyle = '#6b7280';
-    const label = (n) => String(Number(n.toPrecision(10)));
-    for (let gx = Math.ceil(x0 / step) * step; gx <= x1; gx += step) {
-      const [sx] = toScreen(v, gx, 0);
-      ctx.strokeStyle = Math.abs(gx) < step / 2 ? '#4b5563' : '#e5e7eb';
+    // Lines at k * step for integer k, so labels carry no accumulated rounding.
+    const label = (k) => String(Number((k * step).toPrecision(12)));
+    for (let k = Math.ceil(x0 / step); k * step <= x1; k++) {
+      const [sx] = toScreen(v, k * step, 0);
+      ctx.strokeStyle = k === 0 ? '#4b5563' : '#e5e7eb';
       ctx.beginPath(); ctx.moveTo(Math.round(sx) + 0.5, 0); ctx.lineTo(Math.round(sx) + 0.5, v.height); ctx.stroke();
-      ctx.fillText(label(gx), sx + 2, v.height - 4);
+      ctx.fillText(label(k), sx + 2, v.height - 4);
     }
-    for (let gy = Math.ceil(y0 / step) * step; gy <= y1; gy += step) {
-      const [, sy] = toScreen(v, 0, gy);
-      ctx.strokeStyle = Math.abs(gy) < step / 2 ? '#4b5563' : '#e5e7eb';
+    for (let k = Math.ceil(y0 / step); k * step <= y1; k++) {
+      const [, sy] = toScreen(v, 0, k * step);
+      ctx.strokeStyle = k === 0 ? '#4b5563' : '#e5e7eb';
       ctx.beginPath(); ctx.moveTo(0, Math.round(sy) + 0.5); ctx.lineTo(v.width, Math.round(sy) + 0.5); ctx.stroke();
-      ctx.fillText(label(gy), 3, sy - 3);
+      ctx.fillText(label(k), 3, sy - 3);
     }
   }
 
