@@ -225,9 +225,32 @@ try {
     await shot('04-drawn-obstacles');
   });
 
+  await check('settings: velocity bounds change the minimal durations; a fixed short duration is infeasible; the animation plays', async () => {
+    await loadExample('worked-example');
+    await page.evaluate(() => { document.querySelector('#panel-scene .panel details:nth-of-type(3)').open = true; });
+    for (const [axis, side, v] of [[0, 0, '-1/10'], [0, 1, '1/10'], [1, 0, '-1/10'], [1, 1, '1/10']]) {
+      await page.fill(`[data-key="velocity_bounds"][data-axis="${axis}"][data-side="${side}"]`, v);
+    }
+    await page.waitForFunction(() => /80\/9/.test(document.querySelector('#segments').textContent), null, { timeout: TIMEOUT });
+    expect(/320\/9/.test(await tableText()), 'minimal duration 320/9 missing');
+    await page.selectOption('#durations-mode', 'fixed');
+    await page.fill('#durations', '1, , ');
+    await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'infeasible', null, { timeout: TIMEOUT });
+    const v = await verdict();
+    expect(/fixed duration 1 is below the minimal duration/.test(v.reason), `reason ${v.reason}`);
+    await page.selectOption('#durations-mode', 'free');
+    await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'feasible', null, { timeout: TIMEOUT });
+    await page.click('#play');
+    await page.waitForFunction(() => Number(document.querySelector('#time').value) > 50, null, { timeout: TIMEOUT });
+    await page.click('#play');
+    expect(/t ≈ [1-9]/.test(await page.textContent('#time-out')), `time ${await page.textContent('#time-out')}`);
+    await page.fill('#time', '500');
+    await shot('04b-settings-animation');
+  });
+
   await check('a budget overrun is an error and the page keeps working', async () => {
     await loadExample('figure3-waypoint');
-    await page.click('#panel-scene summary:has-text("Settings")');
+    await page.evaluate(() => { document.querySelector('#panel-scene .panel details:nth-of-type(3)').open = true; });
     await page.fill('#budget', '200');
     await page.click('#solve');
     await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'budget exceeded');

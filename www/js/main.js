@@ -214,7 +214,8 @@ function renderPlots() {
 function exactCell(exact, approx) {
   const parts = fractionParts(exact);
   const main = parts.kind === 'fraction'
-    ? el('span', { class: 'exact', ariaLabel: `${parts.sign ? 'minus ' : ''}${parts.num} over ${parts.den}` }, parts.sign, el('span', { class: 'frac-v', ariaHidden: 'true' }, el('span', { text: parts.num }), el('span', { text: parts.den })))
+    // Drawn stacked; the hidden slash keeps "51/16" for copying and for screen readers.
+    ? el('span', { class: 'exact' }, parts.sign, el('span', { class: 'frac-v' }, el('span', { text: parts.num }), el('span', { class: 'slash', text: '/' }), el('span', { text: parts.den })))
     : el('span', { class: 'exact', text: shortAlgebraic(parts.text, 40), title: String(exact ?? '') });
   const dec = decimalOf(exact, approx);
   return el('td', {}, main, dec && dec !== String(exact) ? el('span', { class: 'dec', text: dec }) : null);

@@ -107,6 +107,17 @@ export class Workspace {
     this.drawPath();
     this.drawDraft();
     this.drawMarkers();
+    this.drawRobot();
+  }
+
+  drawRobot() {
+    const { ctx, view: v } = this;
+    if (this.robot) {
+      const [sx, sy] = toScreen(v, this.robot.pos[0], this.robot.pos.length > 1 ? this.robot.pos[1] : 0);
+      ctx.fillStyle = '#111827';
+      ctx.beginPath(); ctx.arc(sx, sy, 6, 0, 2 * Math.PI); ctx.fill();
+      ctx.strokeStyle = '#fff'; ctx.lineWidth = 2; ctx.stroke();
+    }
   }
 
   drawGrid() {
@@ -253,12 +264,6 @@ export class Workspace {
       this.cross(res.contact, '#a3291f', 6);
       ctx.fillStyle = '#a3291f'; ctx.font = 'bold 12px system-ui, sans-serif';
       ctx.fillText('first contact', sx + 12, sy - 10);
-    }
-    if (this.robot) {
-      const [sx, sy] = toScreen(v, this.robot.pos[0], this.robot.pos.length > 1 ? this.robot.pos[1] : 0);
-      ctx.fillStyle = '#111827';
-      ctx.beginPath(); ctx.arc(sx, sy, 6, 0, 2 * Math.PI); ctx.fill();
-      ctx.strokeStyle = '#fff'; ctx.lineWidth = 2; ctx.stroke();
     }
   }
 
