@@ -202,6 +202,21 @@ try {
     await page.waitForFunction((n) => document.querySelectorAll('#obstacles > li').length > n, before);
     const disk = await page.inputValue('#obstacles > li:last-child .region');
     expect(disk === '(x - 1)^2 + (y + 1)^2 <= 1/4', `disk ${disk}`);
+    await page.click('[data-tool="ellipse"]');
+    await dragWorld([3, -1], [7 / 2, -5 / 4], 4);
+    await page.waitForFunction((n) => document.querySelectorAll('#obstacles > li').length > n + 1, before);
+    const ellipse = await page.inputValue('#obstacles > li:last-child .region');
+    expect(ellipse === '1/16*(x - 3)^2 + 1/4*(y + 1)^2 <= 1/64', `ellipse ${ellipse}`);
+    await page.click('[data-tool="halfplane"]');
+    await page.uncheck('#closed');
+    await dragWorld([-1, 1], [3, 1], 4);
+    await page.waitForFunction((n) => document.querySelectorAll('#obstacles > li').length > n + 2, before);
+    const half = await page.inputValue('#obstacles > li:last-child .region');
+    expect(half === 'y - 1 > 0', `half-plane ${half}`);
+    expect((await page.textContent('#obstacles > li:last-child .kind')) === 'open (dashed)', 'the half-plane is not drawn as open');
+    await page.check('#closed');
+    // Delete the two, so the polygon below is the last one again.
+    for (let k = 0; k < 2; k++) await page.click('#obstacles > li:last-child button[aria-label^="delete"]');
     await page.click('[data-tool="polygon"]');
     await page.focus('#workspace');
     for (const [x, y] of [[0, -1 / 2], [2, -1 / 2], [2, -1], [1, -3 / 4], [0, -1]]) {
@@ -329,12 +344,14 @@ try {
     p3.on('console', (m) => { if (m.type() === 'error') problems.push(`console error (embed): ${m.text()}`); });
     await p3.goto(`http://127.0.0.1:${port}/examples/embed/index.html`);
     await p3.waitForFunction(() => document.querySelectorAll('iframe').length === 2, null, { timeout: TIMEOUT });
-    let frames = [];
-    for (let k = 0; k < 100 && frames.length < 2; k++) {
-      frames = p3.frames().filter((f) => f.url().includes('/www/index.html'));
-      if (frames.length < 2) await p3.waitForTimeout(100);
+    // In document order: Figure 1 first, then Figure 3.
+    const frames = [];
+    for (const handle of await p3.$$('iframe')) {
+      let f = await handle.contentFrame();
+      for (let k = 0; k < 100 && !(f && f.url().includes('/www/index.html')); k++) { await p3.waitForTimeout(100); f = await handle.contentFrame(); }
+      frames.push(f);
     }
-    expect(frames.length === 2, `${frames.length} checker frames`);
+    expect(frames.length === 2 && frames.every((f) => f && f.url().includes('/www/index.html#scene=')), 'checker frames did not load');
     const words = [];
     for (const f of frames) {
       await f.waitForFunction(() => Number(document.body.dataset.solveSeq ?? 0) > 0, null, { timeout: TIMEOUT });

@@ -437,10 +437,13 @@ function edited(kind, delay) {
 
 function pointName(i, n) { return i === 0 ? 'start' : i === n - 1 ? 'goal' : `waypoint ${i}`; }
 
+// Huge scenes (the format allows 10000 waypoints) list the first rows only, so the page stays quick.
+const MAX_ROWS = 150;
 function renderPoints() {
-  const list = pointList();
-  const n = list.length;
+  const all = pointList();
+  const n = all.length;
   const names = variables();
+  const list = n > MAX_ROWS ? all.slice(0, MAX_ROWS) : all;
   $('points').replaceChildren(...list.map((pt, i) => {
     const inputs = names.map((v, a) => {
       const input = el('input', { type: 'text', value: String(pt?.position?.[a] ?? ''), ariaLabel: `${pointName(i, n)} ${v}`, spellcheck: false, dataAxis: String(a) });
@@ -471,10 +474,11 @@ function renderPoints() {
       wp ? el('button', { type: 'button', class: 'icon', text: '✕', ariaLabel: `delete ${pointName(i, n)}`, onclick: () => removePoint(i) }) : null,
       el('button', { type: 'button', class: 'icon', text: '◎', ariaLabel: `select ${pointName(i, n)} on the canvas`, onclick: () => { ws.select(i); $('workspace').focus(); } }));
   }));
+  if (n > MAX_ROWS) $('points').append(el('li', { class: 'hint', text: `… and ${n - MAX_ROWS} more points up to the goal, not listed (select them on the canvas with N and P, or edit the file)` }));
 }
 function updatePointRow(i) {
   const row = $('points').children[i];
-  if (!row) return renderPoints();
+  if (!row || i >= MAX_ROWS) return;
   const pos = pointList()[i]?.position ?? [];
   for (const input of row.querySelectorAll('input[data-axis]')) input.value = String(pos[Number(input.dataset.axis)] ?? '');
 }
