@@ -239,3 +239,32 @@ test('live re-solve: a problem splits into its segments and the plans join back'
   assert.equal(bad.infeasibility.segment, 1);
   assert.equal(bad.live, true);
 });
+
+test('QE console: the new request fields are sent only to a build that takes them', async () => {
+  const { decideWith, qeDetails, DEFAULT_EXTRAS } = await import('../../www/js/qe.js');
+  const unknown = { apiError: { code: 'invalid_input', message: 'unknown field `method`, expected `formula` or `budget`', field: 'method' } };
+  const sent = [];
+  const old = async (req) => { sent.push(req); if ('method' in req) throw unknown; return { result: 'true' }; };
+  const state = { extras: null };
+  let out = await decideWith(old, 'ex x: x > 0', { ...DEFAULT_EXTRAS }, state);
+  assert.equal(out.reply.result, 'true');
+  assert.equal(out.note, null);
+  assert.equal(state.extras, false);
+  assert.deepEqual(sent, [{ formula: 'ex x: x > 0', method: 'auto', answer: false, generic: false }, { formula: 'ex x: x > 0' }]);
+  out = await decideWith(old, 'ex x: x > 0', { method: 'vs', answer: true, generic: false }, state);
+  assert.equal(sent.length, 3, 'a known-old build gets one request');
+  assert.match(out.note, /does not take method/);
+  const fresh = { extras: null };
+  const calls = [];
+  out = await decideWith(async (req) => { calls.push(req); return { result: 'x > 0', answers: [] }; }, 'ex y: x < y', { method: 'vs', answer: true, generic: true }, fresh);
+  assert.equal(fresh.extras, true);
+  assert.deepEqual(calls, [{ formula: 'ex y: x < y', method: 'vs', answer: true, generic: true }]);
+  // Other errors are not retried.
+  await assert.rejects(decideWith(async () => { throw { apiError: { code: 'parse_error', message: 'unexpected' } }; }, 'x +', DEFAULT_EXTRAS, { extras: null }), (e) => e.apiError.code === 'parse_error');
+  assert.deepEqual(qeDetails({ result: 'a > 0', witness: null, answers: [{ guard: 'a > 0', values: [{ variable: 'x', value: 'root(x^2 - a, 2)' }] }],
+    assumptions: ['a <> 0'], point: [{ variable: 'x', exact: '1/2', approx: '0.5' }], method: 'vs', steps: 12 }),
+  ['answer when a > 0: x = root(x^2 - a, 2)', 'assuming a <> 0', 'point: x = 1/2 (≈ 0.5)', 'method: vs', '12 steps']);
+  assert.deepEqual(qeDetails({ result: 'false', witness: { kind: 'counterexample', variable: 't', exact: '1/2', approx: '0.5' }, method: 'one-variable', steps: 3, point: null }),
+    ['counterexample: t = 1/2 (≈ 0.5)', 'method: one-variable', '3 steps']);
+  assert.deepEqual(qeDetails(null), []);
+});

@@ -9,6 +9,7 @@ import { compileRegion } from './region.js';
 import { boxFormula, diskFormula, ellipseFormula, halfPlaneFormula, polygonFormula } from './shapes.js';
 import { approxNumber, decimalOf, fractionParts, shortAlgebraic, stateAt, tidyNumbers, trajectoryCsv, trajectoryJson, trajectoryView, verdictWords } from './format.js';
 import { decodeFragment, encodeFragment, parseProblemText } from './state.js';
+import { decideWith, qeDetails } from './qe.js';
 import { PALETTE, Workspace } from './ui/workspace.js';
 import { drawPlots } from './ui/plot.js';
 
@@ -785,7 +786,7 @@ for (const t of ['tab-scene', 'tab-qe']) $(t).addEventListener('keydown', (e) =>
   if (e.key === 'ArrowRight' || e.key === 'ArrowLeft') { const to = t === 'tab-scene' ? 'qe' : 'scene'; selectTab(to); $(to === 'qe' ? 'tab-qe' : 'tab-scene').focus(); e.preventDefault(); }
 });
 
-let qeExtras = null; // null: not known yet; true / false: whether this build takes method/answer/generic
+const qeState = { extras: null }; // whether this solver build takes method / answer / generic (qe.js)
 async function decideQe() {
   const out = $('qe-output');
   const source = $('qe-input').value;
@@ -793,47 +794,22 @@ async function decideQe() {
   out.dataset.state = 'busy';
   delete out.dataset.truth;
   out.replaceChildren(el('p', { class: 'qe-result', text: 'deciding…' }));
-  const base = { formula: source };
   const extras = { method: $('qe-method').value, answer: $('qe-answer').checked, generic: $('qe-generic').checked };
   const t0 = performance.now();
-  let note = null;
   try {
-    let reply;
-    if (qeExtras !== false) {
-      try {
-        reply = await client.request('qe', { ...base, ...extras });
-        qeExtras = true;
-      } catch (error) {
-        const e = error.apiError ?? {};
-        if (e.code === 'invalid_input' && /unknown field/.test(e.message ?? '')) {
-          qeExtras = false;
-        } else throw error;
-      }
-    }
-    if (!reply) {
-      reply = (await client.request('qe', base));
-      if (extras.method !== 'auto' || extras.answer || extras.generic) note = 'this solver build does not take method, answer or generic yet: decided with its defaults';
-    }
-    showQe(reply.result, reply.ms ?? null, performance.now() - t0, note);
+    const { reply, note } = await decideWith(async (request) => (await client.request('qe', request)).result, source, extras, qeState);
+    showQe(reply, performance.now() - t0, note);
   } catch (error) {
     showQeError(error, source, performance.now() - t0);
   }
 }
-function showQe(r, ms, wall, note) {
+function showQe(r, wall, note) {
   const out = $('qe-output');
   out.dataset.state = 'done';
   if (typeof r.truth === 'boolean') out.dataset.truth = String(r.truth);
-  const items = [];
-  const w = r.witness;
-  if (w) items.push(`${w.kind}: ${w.variable} = ${w.exact}${w.approx && w.approx !== w.exact ? ` (≈ ${w.approx})` : ''}`);
-  for (const a of r.answers ?? []) items.push(`answer: if ${a.guard ?? 'true'}: ${(a.values ?? []).map((v) => `${v.variable} = ${v.value}`).join(', ')}`);
-  for (const a of r.assumptions ?? []) items.push(`assuming ${a}`);
-  if (Array.isArray(r.point)) items.push(`point: ${r.point.map((p) => `${p.variable} = ${p.exact}${p.approx ? ` (≈ ${p.approx})` : ''}`).join(', ')}`);
-  items.push(`method: ${r.method}`);
-  if (r.steps !== undefined) items.push(`${r.steps} steps`);
   out.replaceChildren(...[
     el('p', { class: 'qe-result', text: String(r.result) }),
-    el('ul', {}, ...items.map((t) => el('li', { text: t }))),
+    el('ul', {}, ...qeDetails(r).map((t) => el('li', { text: t }))),
     note ? el('p', { class: 'hint', text: note }) : null,
     el('p', { class: 'timing', text: `decided in ${formatMs(wall)}` }),
     copyButton('copy', String(r.result))].filter(Boolean));
