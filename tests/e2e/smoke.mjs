@@ -410,6 +410,12 @@ try {
     expect(focused === 'workspace', `focus moved to ${focused}`);
     await page.keyboard.press('Control+Enter');
     await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'feasible');
+    // Reorder with the list's buttons: waypoint 1 after waypoint 2.
+    await page.click('#points > li:nth-child(2) button[aria-label="move waypoint 1 later"]');
+    const order = await page.evaluate(() => [...document.querySelectorAll('#points > li input[data-axis="0"]')].map((i) => i.value).join(' '));
+    expect(order === '1 19/12 3/2 3/2', `order after moving: ${order}`);
+    const focusedAfter = await page.evaluate(() => document.activeElement.getAttribute('aria-label'));
+    expect(focusedAfter === 'move waypoint 2 earlier', `focus after reordering: ${focusedAfter}`);
   });
 
   await check('readable at 360 px: no horizontal scrolling', async () => {

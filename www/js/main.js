@@ -289,7 +289,8 @@ function updateRobot() {
   const total = result?.view?.total ?? 0;
   if (!(total > 0)) { ws.setRobot(null); $('time-out').textContent = 't = 0'; return; }
   const s = stateAt(result.view, animTime);
-  ws.setRobot(s);
+  // At t = 0 the robot would hide the start marker: it appears once the animation runs or is scrubbed.
+  ws.setRobot(animTime > 0 || playing ? s : null);
   $('time').value = String(Math.round((animTime / total) * 1000));
   const names = variables();
   $('time-out').textContent = `t ≈ ${animTime.toFixed(2)} · ${s.pos.map((p, a) => `${names[a]} ≈ ${p.toFixed(2)}`).join(', ')}`;
@@ -465,7 +466,9 @@ function renderPoints() {
       const j = i - 1 + d;
       [w[i - 1], w[j]] = [w[j], w[i - 1]];
       renderPoints();
-      $('points').children[i + d]?.querySelector(`[data-move="${d}"]`)?.focus();
+      // Keep the keyboard on the moved point: the same arrow if it can go on, else the other one.
+      const row = $('points').children[i + d];
+      (row?.querySelector(`[data-move="${d}"]:not(:disabled)`) ?? row?.querySelector('[data-move]:not(:disabled)'))?.focus();
       edited('full', 0);
     };
     return el('li', { ariaCurrent: String(i === selected) },
