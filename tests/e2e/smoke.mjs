@@ -263,6 +263,15 @@ try {
     await shot('04b-settings-animation');
   });
 
+  await check('an unknown verdict is shown as unknown, with the reason', async () => {
+    const scene = { version: 1, dimension: 2, integrators: 2, input_degree: 2, start: { position: ['0', '0'], velocity: ['1', '0'] }, goal: { position: ['2', '0'] },
+      acceleration_bounds: [['-1/10', '1/10'], ['-1/10', '1/10']], obstacles: [{ name: 'd', region: '(x-1)^2+(y-1/2)^2<=1/4' }] };
+    await page.setInputFiles('#import-file', { name: 'moving-start.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(scene)) });
+    await page.waitForFunction(() => document.querySelector('#verdict').dataset.verdict === 'unknown', null, { timeout: TIMEOUT });
+    const v = await verdict();
+    expect(v.word === 'unknown' && /not a proof of infeasibility/.test(v.reason), `got ${v.word}: ${v.reason}`);
+  });
+
   await check('a budget overrun is an error and the page keeps working', async () => {
     await loadExample('figure3-waypoint');
     await page.evaluate(() => { document.querySelector('#panel-scene .panel details:nth-of-type(3)').open = true; });

@@ -4,7 +4,7 @@
 import { SolverClient } from './client.js';
 import { CODES, caretLines, formatApiError, formatMs } from './protocol.js';
 import { SCENES } from './scenes.js';
-import { parseRat, sub, toNumber, toText } from './rational.js';
+import { add, mul, neg, parseRat, rat, sub, toNumber, toText } from './rational.js';
 import { compileRegion } from './region.js';
 import { boxFormula, diskFormula, ellipseFormula, halfPlaneFormula, polygonFormula } from './shapes.js';
 import { approxNumber, decimalOf, fractionParts, shortAlgebraic, stateAt, tidyNumbers, trajectoryCsv, trajectoryJson, trajectoryView, verdictWords } from './format.js';
@@ -403,11 +403,11 @@ function addShape(kind, shape) {
     if (kind === 'disk') {
       const r = Math.hypot(toNumber(sub(shape.b[0], shape.a[0])), toNumber(sub(shape.b[1], shape.a[1])));
       const step = snapStep();
-      const rr = parseRat(toText({ n: BigInt(Math.max(1, Math.round(r / toNumber(step)))) * step.n, d: step.d }));
+      const rr = mul(rat(Math.max(1, Math.round(r / toNumber(step)))), step); // the radius, on the snap grid
       region = diskFormula(shape.a, rr, closed);
     } else if (kind === 'box') region = boxFormula(shape.a, shape.b, closed);
     else if (kind === 'ellipse') {
-      const abs = (r) => (r.n < 0n ? parseRat(toText({ n: -r.n, d: r.d })) : r);
+      const abs = (r) => (r.n < 0n ? neg(r) : r);
       region = ellipseFormula(shape.a, abs(sub(shape.b[0], shape.a[0])), abs(sub(shape.b[1], shape.a[1])), closed);
     } else if (kind === 'halfplane') region = halfPlaneFormula(shape.a, shape.b, closed);
     else if (kind === 'polygon') region = polygonFormula(shape.points, closed);
@@ -502,7 +502,7 @@ $('add-point').addEventListener('click', () => {
   const a = list[list.length - 2]?.position ?? [], b = list[list.length - 1]?.position ?? [];
   const mid = a.map((x, k) => {
     const p = parseRat(String(x)), q = parseRat(String(b[k] ?? x));
-    return p && q ? toText(parseRat(`${toText({ n: p.n * q.d + q.n * p.d, d: 2n * p.d * q.d })}`)) : String(x);
+    return p && q ? toText(mul(add(p, q), rat(1, 2))) : String(x);
   });
   problem.waypoints = Array.isArray(problem.waypoints) ? problem.waypoints : [];
   problem.waypoints.push({ position: mid });
