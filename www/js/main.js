@@ -472,7 +472,8 @@ function renderPoints() {
       edited('full', 0);
     };
     return el('li', { ariaCurrent: String(i === selected) },
-      el('span', { class: 'name', text: pointName(i, n) }), ...inputs,
+      // Short visible names (the canvas numbers waypoints the same way); the controls' labels say them in full.
+      el('span', { class: 'name', text: i === 0 ? 'start' : i === n - 1 ? 'goal' : `#${i}`, title: pointName(i, n) }), ...inputs,
       wp ? el('button', { type: 'button', class: 'icon', text: '↑', ariaLabel: `move ${pointName(i, n)} earlier`, disabled: i === 1, dataMove: '-1', onclick: move(-1) }) : null,
       wp ? el('button', { type: 'button', class: 'icon', text: '↓', ariaLabel: `move ${pointName(i, n)} later`, disabled: i === n - 2, dataMove: '1', onclick: move(1) }) : null,
       wp ? el('button', { type: 'button', class: 'icon', text: '✕', ariaLabel: `delete ${pointName(i, n)}`, onclick: () => removePoint(i) }) : null,

@@ -143,39 +143,60 @@ export class Workspace {
     }
   }
 
-  regionKey() {
+  /** What the regions depend on besides the view. */
+  contentKey() {
     const p = this.host.problem();
-    const v = this.view;
-    return JSON.stringify([v.cx, v.cy, v.scale, v.width, v.height, p.workspace ?? null, (p.obstacles ?? []).map((o) => o?.region), [...this.host.hidden()], this.host.zSlice(), this.host.variables()]);
+    return JSON.stringify([p.workspace ?? null, (p.obstacles ?? []).map((o) => o?.region), [...this.host.hidden()], this.host.zSlice(), this.host.variables()]);
   }
 
   drawRegions() {
-    const key = this.regionKey();
-    if (!this.regionCache || this.regionCache.key !== key) {
+    const v = this.view;
+    const content = this.contentKey();
+    const viewKey = [v.cx, v.cy, v.scale, v.width, v.height].join();
+    const c = this.regionCache;
+    if (c && c.content === content && c.viewKey !== viewKey && c.view.width === v.width && c.view.height === v.height) {
+      // Panning or zooming: move the last picture along now, rasterise again once the view rests
+      // (a raster of ten obstacles takes a few hundred ms on a slow machine).
+      clearTimeout(this.rebuildTimer);
+      this.rebuildTimer = setTimeout(() => { this.regionCache = null; this.render(); }, 150);
+      this.paintRegions(c, c.view);
+      return;
+    }
+    if (!c || c.content !== content || c.viewKey !== viewKey) {
       const t0 = performance.now();
-      this.regionCache = this.buildRegions(key);
+      this.regionCache = { ...this.buildRegions(), content, viewKey, view: { ...v } };
       this.stats.regionBuilds++;
       this.stats.lastRegionMs = performance.now() - t0;
     }
-    const { image, cols, rows, outlines } = this.regionCache;
-    const { ctx } = this;
+    this.paintRegions(this.regionCache, v);
+  }
+
+  /** Paints a region raster made for view `from` into the current view. */
+  paintRegions({ image, cols, rows, outlines }, from) {
+    const { ctx, view: v, dpr } = this;
+    // The raster's pixel (0, 0) is the world point toWorld(from, 0, 0); it lands at toScreen(v, ...).
+    const f = v.scale / from.scale;
+    const [wx, wy] = toWorld(from, 0, 0);
+    const [ox, oy] = toScreen(v, wx, wy);
+    ctx.setTransform(dpr * f, 0, 0, dpr * f, dpr * ox, dpr * oy);
     if (image) {
       ctx.imageSmoothingEnabled = true;
       ctx.drawImage(image, 0, 0, cols * CELL, rows * CELL);
     }
-    ctx.lineWidth = 2;
+    ctx.lineWidth = 2 / f;
     for (const o of outlines) {
       ctx.strokeStyle = o.color;
       ctx.beginPath();
-      for (const [a, b, c, d, parity] of o.segs) {
+      for (const [a, b, c2, d, parity] of o.segs) {
         if (o.closedness === 'open' && (parity >> 1) % 2 === 1) continue; // dashed: every other pair of cells
-        ctx.moveTo((a + 0.5) * CELL, (b + 0.5) * CELL); ctx.lineTo((c + 0.5) * CELL, (d + 0.5) * CELL);
+        ctx.moveTo((a + 0.5) * CELL, (b + 0.5) * CELL); ctx.lineTo((c2 + 0.5) * CELL, (d + 0.5) * CELL);
       }
       ctx.stroke();
     }
+    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
   }
 
-  buildRegions(key) {
+  buildRegions() {
     const p = this.host.problem();
     const vars = this.host.variables();
     const hidden = this.host.hidden();
@@ -201,7 +222,7 @@ export class Workspace {
       if (c.error) return;
       layers.push({ grid: rasterize(wrap(c.test), cols, rows, toW, extra), color: PALETTE[i % PALETTE.length], alpha: 0.3, closedness: c.closedness });
     });
-    if (layers.length === 0) return { key, image: null, cols, rows, outlines: [] };
+    if (layers.length === 0) return { image: null, cols, rows, outlines: [] };
     const image = new OffscreenCanvas(cols, rows);
     const g = image.getContext('2d');
     const data = g.createImageData(cols, rows);
@@ -219,7 +240,7 @@ export class Workspace {
     }
     g.putImageData(data, 0, 0);
     const outlines = layers.map((L) => ({ color: L.color, closedness: L.closedness, segs: boundarySegments(L.grid, cols, rows) }));
-    return { key, image, cols, rows, outlines };
+    return { image, cols, rows, outlines };
   }
 
   drawPath() {
