@@ -38,7 +38,10 @@ export class SolverClient {
   }
 
   spawn() {
-    const worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
+    // The first client adopts the worker boot.js started early, if the page has one.
+    const boot = globalThis.qeplanBootWorker;
+    const worker = boot ? boot.worker : new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
+    const early = boot ? boot.adopt() : [];
     this.worker = worker;
     this.loaded = false;
     this.onState('loading');
@@ -66,6 +69,7 @@ export class SolverClient {
     };
     worker.onerror = crash('failed');
     worker.onmessageerror = crash('sent a message that could not be read');
+    for (const event of early) worker[`on${event.type}`]?.(event);
   }
 
   replace() {

@@ -160,7 +160,8 @@ function fieldText(field) {
   return typeof v === 'string' ? v : null;
 }
 
-const parsePos = (pos) => (Array.isArray(pos) ? pos.map((p) => approxNumber(String(p))) : null);
+// A position as the canvas draws it: [x, y], with y = 0 in 1-D.
+const parsePos = (pos) => (Array.isArray(pos) && pos.length ? [approxNumber(String(pos[0])), pos.length > 1 ? approxNumber(String(pos[1])) : 0] : null);
 
 function showResult(op, reply, sentProblem) {
   const t0 = performance.now();
