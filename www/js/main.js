@@ -98,28 +98,36 @@ async function runSolve(kind) {
   clearInterval(busyTimer);
   busyTimer = setInterval(busyStatus, 100);
   if (kind === 'full') setVerdict('busy', 'solving…', '');
+  let answer = null;
+  let failure = null;
   try {
-    const { result: reply, ms } = await client.request(op, request);
+    answer = await client.request(op, request);
+  } catch (error) {
+    failure = error;
+  }
+  clearInterval(busyTimer);
+  inflight = null;
+  status.dataset.busy = '0';
+  // Start the next solve (latest wins) before drawing this one, so the worker computes while
+  // the page draws: that is what keeps a drag at tens of verdicts per second.
+  const next = queued;
+  queued = null;
+  if (next) requestSolve(next);
+  if (failure) {
+    showError(failure);
+    $('verdict-time').textContent = `after ${formatMs(performance.now() - t0)}`;
+    if (!inflight) status.textContent = failure.code === CODES.cancelled ? 'cancelled · the solver was restarted' : 'ready';
+  } else {
+    const { result: reply, ms } = answer;
     showResult(op, reply, request.problem);
     const total = performance.now() - t0;
     document.body.dataset.solveToPlotMs = total.toFixed(2);
     if (!document.body.dataset.firstVerdictMs) document.body.dataset.firstVerdictMs = String(Math.round(performance.now()));
     $('verdict-time').textContent = `${reply.live ? 'live preview, ' : ''}solved in ${formatMs(ms)} · to the plot ${formatMs(total)}`;
-    status.textContent = `ready · last solve ${formatMs(total)}`;
-  } catch (error) {
-    showError(error);
-    $('verdict-time').textContent = `after ${formatMs(performance.now() - t0)}`;
-    status.textContent = error.code === CODES.cancelled ? 'cancelled · the solver was restarted' : 'ready';
-  } finally {
-    clearInterval(busyTimer);
-    inflight = null;
-    status.dataset.busy = '0';
-    document.body.dataset.solveSeq = String(mine);
-    updateButtons();
-    const next = queued;
-    queued = null;
-    if (next) requestSolve(next);
+    if (!inflight) status.textContent = `ready · last solve ${formatMs(total)}`;
   }
+  document.body.dataset.solveSeq = String(mine);
+  updateButtons();
 }
 
 // ----- results -------------------------------------------------------------------------------
