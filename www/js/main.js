@@ -140,6 +140,7 @@ function setVerdict(kind, word, reason) {
 
 function showError(error) {
   const e = error.apiError ?? { code: CODES.internalError, message: String(error) };
+  $('results').dataset.stale = result ? '1' : '0'; // the plots and table are of the last good solve
   const word = e.code === CODES.cancelled ? 'cancelled' : e.code === 'budget_exceeded' ? 'budget exceeded' : e.code.replace(/_/g, ' ');
   setVerdict(e.code === CODES.cancelled ? 'unknown' : 'error', word, formatApiError(e, { hint: false }));
   if (typeof e.hint === 'string' && e.hint) { $('verdict-hint').textContent = `hint: ${e.hint}`; $('verdict-hint').hidden = false; }
