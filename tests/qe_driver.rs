@@ -754,3 +754,25 @@ fn quantifier_free_input_is_simplified() {
     assert_eq!(out.result.to_string(), "x > 0");
     assert!(out.point.is_none() && out.answers.is_empty());
 }
+
+/// Regression: generic QE assumed `a <> 0` but kept the branch `a = 0 and b = 0 and c = 0`, and
+/// its answer, which contradict the assumption (REDLOG's rlgqe drops them).
+#[test]
+fn generic_results_drop_branches_that_contradict_the_assumptions() {
+    let s = "ex x: a*x^2 + b*x + c = 0";
+    let opts = QeOptions { generic: true, answers: true, ..QeOptions::default() };
+    check_semantics(s, &opts, 77, 300);
+    let out = qe_with(s, &opts);
+    assert_eq!(out.assumptions, vec![f("a <> 0")]);
+    assert_eq!(out.result, f("4*a*c - b^2 <= 0"), "{}", out.result);
+    assert!(!out.answers.is_empty());
+    for a in &out.answers {
+        let g = a.guard.to_string();
+        assert!(!g.contains("a = 0"), "answer guard {g} contradicts a <> 0");
+        assert!(a.values.iter().all(|(_, v)| !matches!(v, TestValue::MinusInfinity)), "{g}");
+    }
+    // The same with a linear coefficient: only the a <> 0 branch survives.
+    let out = qe_with("ex x: a*x + b = 0 and c*x + d > 0", &opts);
+    assert!(!out.result.to_string().contains("a = 0"), "{}", out.result);
+    check_semantics("ex x: a*x + b = 0 and c*x + d > 0", &opts, 78, 300);
+}

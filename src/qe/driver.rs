@@ -170,7 +170,56 @@ pub fn eliminate(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOut
     }
     let method = d.method(point.is_some());
     let assumptions = normalize_assumptions(&d.assumptions, budget)?;
+    // Generic mode: the result only has to hold where the assumptions do, so a branch that
+    // contradicts one (`a = 0` under `a <> 0`) goes, and an assumed `a <> 0` is true.
+    let (result, answers) = if assumptions.is_empty() {
+        (result, answers)
+    } else {
+        let result = under_assumptions(&result, &assumptions, budget)?;
+        let mut kept = Vec::with_capacity(answers.len());
+        for a in answers {
+            let guard = under_assumptions(&a.guard, &assumptions, budget)?;
+            if guard != Formula::False {
+                kept.push(Answer { guard, ..a });
+            }
+        }
+        (result, kept)
+    };
     Ok(QeOutput { result, answers, assumptions, point, method })
+}
+
+/// `f` with every atom decided by the (normalised, `p <> 0`) assumptions replaced by its truth
+/// value, simplified. Sound where the assumptions hold, which is all generic QE promises.
+fn under_assumptions(f: &Formula, assumptions: &[Formula], budget: &Budget) -> Result<Formula> {
+    let assumed: Vec<&MPoly> = assumptions
+        .iter()
+        .filter_map(|a| match a {
+            Formula::Atom(atom) if atom.rel == Rel::Ne => Some(&atom.poly),
+            _ => None,
+        })
+        .collect();
+    let mut failed = None;
+    let g = f.map_atoms(&mut |atom| {
+        let n = match super::simplify::normalize_atom(atom, budget) {
+            Ok(n) => n,
+            Err(e) => {
+                failed.get_or_insert(e);
+                return Formula::Atom(atom.clone());
+            }
+        };
+        match &n {
+            Formula::Atom(na) if assumed.contains(&&na.poly) => match na.rel {
+                Rel::Ne => Formula::True,
+                Rel::Eq => Formula::False,
+                _ => n,
+            },
+            _ => n,
+        }
+    });
+    if let Some(e) = failed {
+        return Err(e);
+    }
+    simplify(&g, budget)
 }
 
 /// The assumptions as normalised atoms (`-1/3*t^3 <> 0` is `t <> 0`), without repeats.

@@ -391,6 +391,16 @@ try {
     out = await decide('ex x: x^2 = 2 and x > 0');
     expect(/^true/.test(out) && /root\(/.test(out), `got ${out.slice(0, 160)}`);
     await shot('08-qe-console');
+    // Parameters: virtual substitution gives the condition on a, b, c and the witness terms.
+    await page.check('#qe-answer');
+    out = await decide('ex x: a*x^2 + b*x + c = 0');
+    expect(/b\^2/.test(out) && /sqrt\(/.test(out) && /virtual substitution/.test(out), `got ${out.slice(0, 200)}`);
+    await page.check('#qe-generic');
+    out = await decide('ex x: a*x^2 + b*x + c = 0');
+    expect(/a <> 0/.test(out) && !/a = 0/.test(out), `generic: got ${out.slice(0, 200)}`);
+    await page.uncheck('#qe-generic');
+    await page.uncheck('#qe-answer');
+    await shot('08b-qe-parametric');
     out = await decide('x +* 1 > 0');
     expect(/parse error/.test(out), `got ${out.slice(0, 120)}`);
     const caret = await page.textContent('#qe-caret');
