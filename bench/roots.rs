@@ -7,7 +7,7 @@
 //! * `api`: the whole request as the CLI and the page see it, text in, reply out:
 //!   `api::roots(&RootsRequest { poly, digits: Some(20), budget: Some(u64::MAX) })` for a "roots"
 //!   case (parse, isolate, refine every irrational root to 10^-22, decimal approximations), or
-//!   `api::qe(&QeRequest { formula, budget: Some(u64::MAX) })` for a "decide" case;
+//!   `api::qe(&QeRequest { formula, budget: Some(u64::MAX), .. })` for a "decide" case;
 //! * `isolate` ("roots" cases only): `roots::isolate(&UPoly, &Budget)` on the parsed polynomial
 //!   (isolating intervals only, the same work as SymPy's `Poly.intervals()`).
 //!
@@ -161,7 +161,7 @@ fn main() {
                 }
             }
             "decide" => {
-                let req = QeRequest { formula: text.clone(), budget: Some(u64::MAX) };
+                let req = QeRequest { formula: text.clone(), budget: Some(u64::MAX), ..QeRequest::default() };
                 let want = expect["truth"].as_bool();
                 let mut ok = true;
                 match api::qe(&req) {

@@ -57,7 +57,7 @@ pub struct RootInfo {
 }
 
 /// `qe`: quantifier elimination (a closed formula is decided).
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct QeRequest {
     pub formula: String,
