@@ -14,6 +14,10 @@
 //! `x^2*y > 0` is `y > 0 and x <> 0`, `x^2 >= 0` is `true`, `(x - y)^2 = 0` is `x - y = 0`.
 //! The square-free decomposition runs under a small local budget; when that runs out only the
 //! monomial content is used (the steps spent are charged to the caller's budget either way).
+//! A *trivial square sum* (every exponent even, every coefficient positive) is positive with a
+//! constant term and otherwise zero exactly where every monomial is: `a^2 + 1 <= 0` is `false`,
+//! `x^2 + y^2 <= 0` is `x = 0 and y = 0`, and such factors drop out of the parity
+//! (`(x^2 + 1)*y > 0` is `y > 0`).
 //!
 //! # Connectives
 //! `not` is pushed into atoms (and through quantifiers, which turns `ex` into `all`),
@@ -29,9 +33,20 @@
 //! *knowledge* when its other members are simplified (and the negated atoms of a disjunction for
 //! its other members): an atom implied by the knowledge becomes `true`, one contradicting it
 //! `false` (`x > 0 and (x < 0 or y > 0)` is `x > 0 and y > 0`), also inside quantifiers for
-//! polynomials free of the bound variables. Absorption removes
+//! polynomials free of the bound variables. Knowledge also
+//! * fixes variables: a sibling `v = t` (or `v <> t` in a disjunction) substitutes `t` for `v` in
+//!   the other members (`a = 0 and a*b + c > 0` is `a = 0 and c > 0`);
+//! * divides out known strict signs: `a > 0 and a^2 - a > 0` is `a > 0 and a - 1 > 0`, then
+//!   merged to `a - 1 > 0`;
+//! * lets a set be described relative to what is known: of the set itself, its union with the
+//!   complement of the knowledge and its intersection with it, the shortest description wins
+//!   (`a = 0 or (4*a - 1 <= 0 and a <> 0)` is `4*a - 1 <= 0`).
+//!
+//! Absorption removes
 //! `A or B` next to `A` in a conjunction, and a disjunction whose disjuncts include those of
-//! another member (duals likewise). Members are sorted by (kind, degree, printed text).
+//! another member (duals likewise); a member shared by several dual members is factored out
+//! (`(A and X) or (A and Y)` is `A and (X or Y)`). Members are sorted by (kind, degree, printed
+//! text).
 //! Finally the whole pass repeats until nothing changes (at most [`MAX_ROUNDS`] rounds), so the
 //! result is a fixed point in practice: `simplify(simplify(f)) == simplify(f)`.
 //!
