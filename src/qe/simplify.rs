@@ -65,6 +65,9 @@ const STAGE: &str = "simplification";
 /// The most rounds of the whole pass [`simplify`] runs before returning.
 pub const MAX_ROUNDS: usize = 8;
 
+/// Junctions with more members than this are not searched for common factors.
+const MAX_FACTOR_MEMBERS: usize = 32;
+
 /// Steps the square-free decomposition of one atom may take before only its monomial content is
 /// used.
 const SQFREE_STEPS: u64 = 200_000;
@@ -891,7 +894,8 @@ fn factor_common(op: Op, members: &[Formula]) -> Option<Formula> {
     }
     let dual = |f| dual_of(op, f);
     let duals: Vec<(usize, &Vec<Formula>)> = members.iter().enumerate().filter_map(|(i, f)| dual(f).map(|v| (i, v))).collect();
-    if duals.len() < 2 {
+    // Each factoring re-simplifies the junction: only for small ones (quadratic otherwise).
+    if duals.len() < 2 || members.len() > MAX_FACTOR_MEMBERS {
         return None;
     }
     // The member shared by the most dual members (first in order on a tie).
