@@ -670,11 +670,11 @@ impl Simp<'_> {
             }
         }
         if !fixed.is_empty() {
-            for i in 0..pending.len() {
+            for (i, slot) in pending.iter_mut().enumerate() {
                 if fixed.iter().any(|&(_, _, j)| j == i) {
                     continue;
                 }
-                let g = &pending[i];
+                let g = &*slot;
                 if !g.atoms().iter().any(|a| fixed.iter().any(|(v, _, _)| a.poly.contains_var(*v))) {
                     continue;
                 }
@@ -685,7 +685,7 @@ impl Simp<'_> {
                     }
                     Formula::atom(p, a.rel)
                 });
-                pending[i] = self.simp(&sub, false, &Know::new())?;
+                *slot = self.simp(&sub, false, &Know::new())?;
             }
         }
         // Absorb the atoms; `add` returns false when the junction is decided.
