@@ -122,7 +122,7 @@ fn main() {
             }
         }
         let req = request(&c.input, CASE_BUDGET);
-        let (best, reps) = time_it(|| api::qe(&req));
+        let (best, reps) = time_it(|| api::qe(&req).is_ok());
         let ms = best.as_secs_f64() * 1e3;
         eprintln!("{:<40} {:>12.4} ms  ({reps} runs)  {status}", c.name, ms);
         println!("{}", json!({"name": c.name, "side": "native", "status": status, "ms": ms, "reps": reps, "result": result}));
