@@ -13,7 +13,6 @@
 # Exit status: 1 if the native side's result disagrees with a golden expected result, 0 otherwise.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-[ -d "$HOME/.cargo/bin" ] && case ":$PATH:" in *":$HOME/.cargo/bin:"*) ;; *) PATH="$HOME/.cargo/bin:$PATH" ;; esac
 t0=$SECONDS
 step() { printf '==> [%4ss] %s\n' "$((SECONDS - t0))" "$*" >&2; }
 out=bench/out
@@ -26,10 +25,9 @@ step "cargo bench --bench qe --no-run"
 cargo bench --bench qe --no-run 2>&1 | grep -v '^\s*$' | tail -3 >&2
 
 if [ "${SKIP_WASM:-0}" != 1 ]; then
+  # The wasm-bindgen CLI: the one scripts/setup.sh puts in .tools/bin, else one on PATH.
   wb=""
-  for cand in .tools/bin/wasm-bindgen "${XDG_CACHE_HOME:-$HOME/.cache}/wasm-bindgen-cli/$(awk '$0=="name = \"wasm-bindgen\"" {getline; gsub(/version = |"/, ""); print; exit}' Cargo.lock)/bin/wasm-bindgen"; do
-    [ -x "$cand" ] && { wb=$cand; break; }
-  done
+  if [ -x .tools/bin/wasm-bindgen ]; then wb=.tools/bin/wasm-bindgen; elif command -v wasm-bindgen >/dev/null; then wb=$(command -v wasm-bindgen); fi
   if [ -x scripts/build-wasm.sh ] && [ -x .tools/bin/wasm-bindgen ] && [ -x node_modules/.bin/wasm-opt ]; then
     step "scripts/build-wasm.sh --node"
     scripts/build-wasm.sh --node >&2
