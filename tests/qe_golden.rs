@@ -192,7 +192,12 @@ fn check_case(c: &Case, engine: bool, bless: bool, g: &mut Gen, t: &mut Tally) {
                 t.problems.push(format!("{}: a closed true `ex` but the reply has no witness point", c.name));
                 ok = false;
             }
-            let ours = simplify(r, &b).expect("simplify").to_string();
+            let once = simplify(r, &b).expect("simplify");
+            let twice = simplify(&once, &b).expect("simplify");
+            if twice != once {
+                t.problems.push(format!("{}: simplify is not idempotent on `{r}`: `{once}`, then `{twice}`", c.name));
+            }
+            let ours = once.to_string();
             match &expected {
                 Some(e) => {
                     let want = simplify(e, &b).expect("simplify").to_string();
