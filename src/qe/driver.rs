@@ -13,14 +13,21 @@
 //!    the coefficient variables of the paper's segment formula before its `all s`).
 //! 4. Blocks innermost first. `all X: phi` is `not ex X: not phi`. An `ex` block works on a list
 //!    of disjuncts, each with the variables still to eliminate: a disjunction is split (`ex`
-//!    distributes over `or`); a linear equation (lineq: constant pivot, else case split or
-//!    generic assumption) eliminates its variable; a disjunct closed in one remaining variable is
-//!    decided by the one-variable decision (method `auto`); otherwise the variable of least
-//!    degree (then fewest atoms) goes to virtual substitution, which needs degree at most 2.
+//!    distributes over `or`); a disjunct closed in one remaining variable is decided by the
+//!    one-variable decision (method `auto`); a linear equation with a constant pivot eliminates
+//!    its variable exactly; else a square parametric linear system is solved at once by Cramer's
+//!    rule with Bareiss determinants (one condition `det <> 0`: a case split whose degenerate
+//!    branch goes equation by equation, or a generic assumption); else a linear equation with a
+//!    parametric pivot (case split or generic assumption); otherwise the variable of least
+//!    degree (then fewest atoms) goes to virtual substitution, which needs degree at most 2
+//!    after degree reduction (higher-degree variables are tried in turn).
 //!    Every intermediate formula is simplified ([`super::simplify::simplify`]).
-//! 5. Answers (outermost block, when it is `ex`): per final disjunct its guard and the values of
-//!    the block's variables, listed in reverse order of elimination, so each value mentions only
-//!    the free variables and the variables listed before it.
+//! 5. Answers (outermost block, when it is `ex`; none when it is `all`): per final disjunct its
+//!    guard and the values of the block's variables, listed in reverse order of elimination, so
+//!    each value mentions only the free variables and the variables listed before it (this
+//!    dependency order can differ from the block's written order). A value that is no root term
+//!    (an algebraic number of degree above 2 from the one-variable decision, or a root of a root
+//!    term after degree reduction) is left out and `method` says so.
 //! 6. Witness point (closed formulas: a true `ex` block, or a false `all` block as a
 //!    counterexample): variables outermost first; for `y_i`, the formula
 //!    `ex y_(i+1) ... y_k: M` with the values already chosen substituted is eliminated to a
@@ -152,14 +159,40 @@ pub fn eliminate(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOut
                 Quantifier::Exists => (matrix.clone(), presolved_eqs.clone()),
                 Quantifier::Forall => (nnf(&matrix.clone().not()), Vec::new()),
             };
-            match d.point(&vars, &m, &presolved, &eqs, &outer_vars)? {
-                Ok(pt) => point = Some(pt),
-                Err(why) => d.notes.push(format!("no witness point: {why}")),
+            match d.point(&vars, &m, &presolved, &eqs, &outer_vars) {
+                Ok(Ok(pt)) => point = Some(pt),
+                Ok(Err(why)) => d.notes.push(format!("no witness point: {why}")),
+                // The result stands; only the point's sub-eliminations hit a limit.
+                Err(Error::Unsupported { what, .. }) => d.notes.push(format!("no witness point: {what}")),
+                Err(e) => return Err(e),
             }
         }
     }
     let method = d.method(point.is_some());
-    Ok(QeOutput { result, answers, assumptions: d.assumptions, point, method })
+    let assumptions = normalize_assumptions(&d.assumptions, budget)?;
+    Ok(QeOutput { result, answers, assumptions, point, method })
+}
+
+/// The assumptions as normalised atoms (`-1/3*t^3 <> 0` is `t <> 0`), without repeats.
+fn normalize_assumptions(raw: &[Formula], budget: &Budget) -> Result<Vec<Formula>> {
+    let mut out: Vec<Formula> = Vec::new();
+    for a in raw {
+        let n = match a {
+            Formula::Atom(atom) => super::simplify::normalize_atom(atom, budget)?,
+            other => other.clone(),
+        };
+        let parts = match n {
+            Formula::And(v) => v,
+            Formula::True => Vec::new(),
+            other => vec![other],
+        };
+        for p in parts {
+            if !out.contains(&p) {
+                out.push(p);
+            }
+        }
+    }
+    Ok(out)
 }
 
 /// A closed formula in at most one variable: the exact one-variable decision.
@@ -237,7 +270,14 @@ fn fold_constants(f: &Formula) -> Formula {
 }
 
 /// A disjunct with the variables still to eliminate and the values found so far.
-type Item = (Formula, Vec<Var>, Vec<(Var, TestValue)>);
+/// The flag: a square system was split off as degenerate above (solve equation by equation).
+type Item = (Formula, Vec<Var>, Vec<(Var, TestValue)>, bool);
+
+/// Values of eliminated variables, in order of elimination.
+type Values = Vec<(Var, TestValue)>;
+
+/// A witness point, or why none: the variable forced to an irrational value, if that is why.
+type PointTry = std::result::Result<Vec<(Var, Real)>, (Option<Var>, String)>;
 
 struct Driver<'a> {
     opts: &'a QeOptions,
@@ -295,11 +335,11 @@ impl Driver<'_> {
 
     /// `ex vars: phi` (quantifier-free `phi`) as disjuncts, each with the values of the
     /// variables in order of elimination (when `track`).
-    fn exists(&mut self, vars: &[Var], phi: &Formula, track: bool) -> Result<Vec<(Formula, Vec<(Var, TestValue)>)>> {
+    fn exists(&mut self, vars: &[Var], phi: &Formula, track: bool) -> Result<Vec<(Formula, Values)>> {
         let budget = self.budget;
-        let mut work: Vec<Item> = vec![(phi.clone(), vars.to_vec(), Vec::new())];
+        let mut work: Vec<Item> = vec![(phi.clone(), vars.to_vec(), Vec::new(), false)];
         let mut out = Vec::new();
-        while let Some((phi, rem, mut vals)) = work.pop() {
+        while let Some((phi, rem, mut vals, no_system)) = work.pop() {
             budget.spend("quantifier elimination", 1)?;
             let phi = simplify(&phi, budget)?;
             if phi == Formula::False {
@@ -317,7 +357,7 @@ impl Driver<'_> {
             }
             if let Formula::Or(ds) = &phi {
                 for d in ds.iter().rev() {
-                    work.push((d.clone(), present.clone(), vals.clone()));
+                    work.push((d.clone(), present.clone(), vals.clone(), no_system));
                 }
                 continue;
             }
@@ -339,6 +379,31 @@ impl Driver<'_> {
                 }
                 continue;
             }
+            // A square parametric linear system (when no equation has a constant pivot):
+            // Cramer with Bareiss determinants.
+            let constant_pivot = lineq::find_equation(&phi, Search { vars: &present, avoid: &[], parametric: false }).is_some();
+            if !no_system && !constant_pivot {
+                if let Some(step) = lineq::solve_system(&phi, &present, self.opts.generic, &self.params, budget)? {
+                    for (x, _) in &step.values {
+                        self.count("linear equations", *x);
+                    }
+                    if let Some(a) = step.assumption {
+                        if !self.assumptions.contains(&a) {
+                            self.assumptions.push(a);
+                        }
+                    }
+                    let rest: Vec<Var> = present.iter().copied().filter(|v| step.values.iter().all(|(x, _)| x != v)).collect();
+                    let mut solved_vals = vals.clone();
+                    if track {
+                        solved_vals.extend(step.values.iter().map(|(x, t)| (*x, TestValue::Term(t.clone()))));
+                    }
+                    if let Some(dg) = step.degenerate {
+                        work.push((dg, present.clone(), vals, true));
+                    }
+                    work.push((step.solved, rest, solved_vals, no_system));
+                    continue;
+                }
+            }
             // A linear equation.
             let s = Search { vars: &present, avoid: &[], parametric: true };
             if let Some(eq) = lineq::find_equation(&phi, s) {
@@ -355,22 +420,57 @@ impl Driver<'_> {
                     solved_vals.push((eq.var, TestValue::Term(step.value.clone())));
                 }
                 if let Some(dg) = step.degenerate {
-                    work.push((dg, present.clone(), vals));
+                    work.push((dg, present.clone(), vals, no_system));
                 }
-                work.push((step.solved, rest, solved_vals));
+                work.push((step.solved, rest, solved_vals, no_system));
                 continue;
             }
             // Virtual substitution on the variable of least degree (degree reduction may
-            // still handle a variable of higher degree: those are tried in turn).
+            // still handle a variable of higher degree: those are tried in turn). Answers need
+            // root-term witnesses; without them (or when degree reduction leaves a root of a root
+            // term) the reduced elimination is used and the value is left out.
             let mut found = None;
             for x in vs_candidates(&phi, &present) {
+                let high = phi.atoms().iter().any(|a| a.poly.degree_in(x) > 2);
                 let mut ctx = VsContext { generic: self.opts.generic, params: self.params.clone(), assumptions: Vec::new() };
-                match vs::eliminate_exists(x, &phi, &mut ctx, budget) {
-                    Ok(cases) => {
+                if track {
+                    match vs::eliminate_exists(x, &phi, &mut ctx, budget) {
+                        Ok(cases) => {
+                            let cases = cases.into_iter().map(|(f, t)| (f, Some(t))).collect::<Vec<_>>();
+                            found = Some((x, cases, ctx.assumptions));
+                            break;
+                        }
+                        Err(Error::Unsupported { .. }) if high => {}
+                        Err(e) => return Err(e),
+                    }
+                }
+                match vs::eliminate_exists_reduced(x, &phi, &mut ctx, budget) {
+                    Ok(red) => {
+                        let mut cases = Vec::with_capacity(red.disjuncts.len());
+                        let mut omitted = false;
+                        for (f, t) in red.disjuncts {
+                            let v = if red.power == 1 {
+                                Some(t)
+                            } else if track {
+                                vs::root_of_value(&t, red.power, budget)?
+                            } else {
+                                None
+                            };
+                            omitted |= track && v.is_none();
+                            cases.push((f, v));
+                        }
+                        if omitted {
+                            let root = match red.power {
+                                2 => "square root".to_string(),
+                                3 => "cube root".to_string(),
+                                g => format!("{g}-th root"),
+                            };
+                            self.notes.push(format!("some answers omit `{x}`: after degree reduction its witness is a {root} that is not a root term"));
+                        }
                         found = Some((x, cases, ctx.assumptions));
                         break;
                     }
-                    Err(Error::Unsupported { .. }) if phi.atoms().iter().any(|a| a.poly.degree_in(x) > 2) => {}
+                    Err(Error::Unsupported { .. }) if high => {}
                     Err(e) => return Err(e),
                 }
             }
@@ -384,10 +484,10 @@ impl Driver<'_> {
             let rest: Vec<Var> = present.iter().copied().filter(|&v| v != x).collect();
             for (psi, tv) in cases.into_iter().rev() {
                 let mut v2 = vals.clone();
-                if track {
+                if let (true, Some(tv)) = (track, tv) {
                     v2.push((x, tv));
                 }
-                work.push((psi, rest.clone(), v2));
+                work.push((psi, rest.clone(), v2, no_system));
             }
         }
         Ok(out)
@@ -404,6 +504,34 @@ impl Driver<'_> {
         eqs: &[Formula],
         order: &[Var],
     ) -> Result<std::result::Result<Vec<(Var, Real)>, String>> {
+        // A variable forced to an irrational value is moved last and the choice redone (the
+        // last variable may be algebraic): at most one try per variable.
+        let mut vs = vars.to_vec();
+        let mut why = String::new();
+        for _ in 0..vars.len().max(1) {
+            match self.point_in_order(&vs, m, presolved, eqs, order)? {
+                Ok(pt) => return Ok(Ok(pt)),
+                Err((Some(y), w)) if vs.last() != Some(&y) => {
+                    vs.retain(|&v| v != y);
+                    vs.push(y);
+                    why = w;
+                }
+                Err((_, w)) => return Ok(Err(w)),
+            }
+        }
+        Ok(Err(why))
+    }
+
+    /// [`Self::point`] with the variables chosen in the order `vars`; a failure names the
+    /// variable forced to an irrational value, if that was the reason.
+    fn point_in_order(
+        &mut self,
+        vars: &[Var],
+        m: &Formula,
+        presolved: &[(Var, RootTerm)],
+        eqs: &[Formula],
+        order: &[Var],
+    ) -> Result<PointTry> {
         let budget = self.budget;
         let mut rats: BTreeMap<Var, Rat> = BTreeMap::new();
         let mut last: Option<(Var, Real)> = None;
@@ -419,7 +547,7 @@ impl Driver<'_> {
                 simplify(&Formula::or(ds.into_iter().map(|(g, _)| g).collect()), budget)?
             };
             let Some(r) = pick_cell(y, &psi, budget)? else {
-                return Ok(Err(format!("no value of `{y}` was found (internal inconsistency)")));
+                return Ok(Err((None, format!("no value of `{y}` was found (internal inconsistency)"))));
             };
             match r.as_rat() {
                 Some(q) => {
@@ -427,9 +555,12 @@ impl Driver<'_> {
                 }
                 None if inner.is_empty() => last = Some((y, r)),
                 None => {
-                    return Ok(Err(format!(
-                        "`{y}` must take an irrational algebraic value ({}) and substituting algebraic values into the remaining variables is not implemented",
-                        r.to_decimal(20)
+                    return Ok(Err((
+                        Some(y),
+                        format!(
+                            "`{y}` must take an irrational algebraic value ({}) and substituting algebraic values into the remaining variables is not implemented",
+                            r.to_decimal(20)
+                        ),
                     )))
                 }
             }
@@ -441,9 +572,12 @@ impl Driver<'_> {
                     rats.insert(*x, n / dn);
                 }
                 _ => {
-                    return Ok(Err(format!(
-                        "`{x}` is given by an equation in the irrational value of `{}`, and rational-function values at algebraic numbers are not implemented",
-                        last.as_ref().map_or("?", |(v, _)| v.name())
+                    return Ok(Err((
+                        None,
+                        format!(
+                            "`{x}` is given by an equation in the irrational value of `{}`, and rational-function values at algebraic numbers are not implemented",
+                            last.as_ref().map_or("?", |(v, _)| v.name())
+                        ),
                     )))
                 }
             }
@@ -457,7 +591,7 @@ impl Driver<'_> {
             Some((y, r)) => holds_at(&subst_rats(&full, &rats), *y, r, budget)?,
         };
         if !ok {
-            return Ok(Err("the computed point failed exact verification (a bug; please report it)".to_string()));
+            return Ok(Err((None, "the computed point failed exact verification (a bug; please report it)".to_string())));
         }
         let mut pt = Vec::with_capacity(order.len());
         for &v in order {
@@ -564,13 +698,11 @@ fn pick_cell(y: Var, phi: &Formula, budget: &Budget) -> Result<Option<Real>> {
     for c in cells {
         budget.spend("sign evaluation", 1)?;
         let s = c.sample();
-        if s.is_rational() || irrational.is_none() {
-            if holds_at(phi, y, &s, budget)? {
-                if s.is_rational() {
-                    return Ok(Some(s));
-                }
-                irrational = Some(s);
+        if (s.is_rational() || irrational.is_none()) && holds_at(phi, y, &s, budget)? {
+            if s.is_rational() {
+                return Ok(Some(s));
             }
+            irrational = Some(s);
         }
     }
     Ok(irrational)
