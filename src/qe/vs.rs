@@ -607,6 +607,25 @@ pub fn root_of_value(t: &TestValue, g: u32, budget: &Budget) -> Result<Option<Te
 // ---------------------------------------------------------------------------------------------
 // Root terms
 
+/// `num / den` in lowest terms (`18*t^4 / t^8` is `18 / t^4`), for small polynomials: the gcd
+/// and the divisions run under a small private budget and the fraction is kept as it is when
+/// that runs out. The value is the same either way; only the printed answer gets shorter.
+fn cancel_common_factor(num: MPoly, den: MPoly) -> (MPoly, MPoly) {
+    const MAX_TERMS: usize = 64;
+    if num.len() > MAX_TERMS || den.len() > MAX_TERMS {
+        return (num, den);
+    }
+    let budget = Budget::new(200_000);
+    let Ok(g) = num.gcd_budgeted(&den, &budget) else { return (num, den) };
+    if g.as_constant().is_some() {
+        return (num, den);
+    }
+    match (super::lineq::div_exact(&num, &g, &budget), super::lineq::div_exact(&den, &g, &budget)) {
+        (Ok(Some(n)), Ok(Some(d))) => (n, d),
+        _ => (num, den),
+    }
+}
+
 impl RootTerm {
     /// The rational-function term `num / den`.
     pub fn rational(num: MPoly, den: MPoly) -> RootTerm {
@@ -626,6 +645,9 @@ impl RootTerm {
         if b.is_zero() || c.is_zero() {
             b = MPoly::zero();
             c = MPoly::zero();
+            if d.as_constant().is_none() && !a.is_zero() {
+                (a, d) = cancel_common_factor(a, d);
+            }
             if let Some(k) = d.as_constant().and_then(|k| k.recip()) {
                 a = a.scale(&k);
                 d = MPoly::one();
