@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! qeplan roots [--json] [--digits N] [--budget STEPS] POLY|-
-//! qeplan qe    [--method auto|vs] [--answer] [--generic] [--json] [--budget STEPS] [FORMULA|-]
+//! qeplan qe    [--method auto|vs] [--answer] [--generic] [--at a=1,b=-2/3] [--json] [--budget STEPS] [FORMULA|-]
 //! ```
 //! Exit status: 0 success, 2 bad input (one line `error: ...` on standard error), 3 when the
 //! work budget runs out (naming the stage), 70 for an internal error (a bug: please report it).
@@ -17,7 +17,7 @@ qeplan — exact motion-planning feasibility checker built on real quantifier el
 usage:
   qeplan roots [--json] [--digits N] [--budget STEPS] POLY|-
       all real roots of a univariate polynomial, exactly isolated
-  qeplan qe [--method auto|vs] [--answer] [--generic] [--json] [--budget STEPS] [FORMULA|-]
+  qeplan qe [--method auto|vs] [--answer] [--generic] [--at a=1,b=-2/3] [--json] [--budget STEPS] [FORMULA|-]
       eliminate quantifiers (decide a closed formula); --answer adds witness terms and an exact
       witness point, --generic assumes non-degeneracy conditions (printed) instead of case splits;
       read from standard input when - or absent
@@ -39,6 +39,8 @@ struct Opts {
     method: Option<String>,
     answer: bool,
     generic: bool,
+    /// `qe --at a=1,b=-2/3`: values for the free variables.
+    at: Option<std::collections::BTreeMap<String, String>>,
     positional: Vec<String>,
 }
 
@@ -52,7 +54,7 @@ fn parse_opts(args: &[String], allow_digits: bool) -> Result<Opts, String> {
 }
 
 fn parse_opts_for(args: &[String], allow_digits: bool, allow_qe: bool) -> Result<Opts, String> {
-    let mut o = Opts { json: false, digits: None, budget: None, method: None, answer: false, generic: false, positional: Vec::new() };
+    let mut o = Opts { json: false, digits: None, budget: None, method: None, answer: false, generic: false, at: None, positional: Vec::new() };
     let mut i = 0;
     while i < args.len() {
         let a = &args[i];
@@ -69,6 +71,17 @@ fn parse_opts_for(args: &[String], allow_digits: bool, allow_qe: bool) -> Result
             "--method" if allow_qe => o.method = Some(value("--method")?),
             "--answer" if allow_qe => o.answer = true,
             "--generic" if allow_qe => o.generic = true,
+            "--at" if allow_qe => {
+                let v = value("--at")?;
+                let mut m = std::collections::BTreeMap::new();
+                for part in v.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+                    let Some((name, val)) = part.split_once('=') else {
+                        return Err(format!("--at takes name=value pairs separated by commas (e.g. a=1,b=-2/3), not `{part}`"));
+                    };
+                    m.insert(name.trim().to_string(), val.trim().to_string());
+                }
+                o.at = Some(m);
+            }
             "--budget" => {
                 let v = value("--budget")?;
                 o.budget = Some(v.parse().map_err(|_| format!("--budget takes a natural number of steps, not `{v}`"))?);
@@ -157,7 +170,7 @@ fn cmd_qe(args: &[String]) -> ExitCode {
         Ok(p) => p,
         Err(m) => return usage_error(&m),
     };
-    let req = QeRequest { formula, budget: o.budget, method: o.method.clone(), answer: o.answer, generic: o.generic };
+    let req = QeRequest { formula, budget: o.budget, method: o.method.clone(), answer: o.answer, generic: o.generic, at: o.at.clone() };
     match api::qe(&req) {
         Ok(r) if o.json => {
             emit_json(&r);
@@ -184,6 +197,17 @@ fn cmd_qe(args: &[String]) -> ExitCode {
             }
             for a in &r.assumptions {
                 println!("assuming: {a}");
+            }
+            if let (Some(at), Some(vals)) = (&r.at, &o.at) {
+                let given: Vec<String> = vals.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+                println!("at {}: {}", given.join(", "), at.truth);
+                if let Some(pt) = &at.point {
+                    let vals: Vec<String> = pt
+                        .iter()
+                        .map(|p| if p.exact == p.approx { format!("{} = {}", p.variable, p.exact) } else { format!("{} = {} (approx {})", p.variable, p.exact, p.approx) })
+                        .collect();
+                    println!("{}: {}", if at.truth { "witness" } else { "counterexample" }, vals.join(", "));
+                }
             }
             ExitCode::SUCCESS
         }

@@ -176,3 +176,18 @@ fn qe_json_point_and_answers() {
     assert_eq!(v["point"], serde_json::Value::Null);
     assert!(v["result"].as_str().unwrap().contains("4*a*c - b^2"), "{v}");
 }
+
+#[test]
+fn qe_at_values_of_the_free_variables() {
+    let o = run(&["qe", "--at", "a=1,b=-3,c=2", "ex x: a*x^2 + b*x + c < 0"], None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("at a = 1, b = -3, c = 2: true"), "{out}");
+    assert!(out.contains("witness: x = 3/2"), "{out}");
+    let o = run(&["qe", "--at", "a=1", "ex x: a*x + b = 0"], None);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("no value for the free variable b"), "{}", stderr(&o));
+    let o = run(&["qe", "--at", "a", "ex x: a*x + b = 0"], None);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("name=value"), "{}", stderr(&o));
+}

@@ -703,13 +703,13 @@ fn generic_mode_reports_assumptions() {
 
 #[test]
 fn invalid_method_names_the_field() {
-    let e = api::qe(&QeRequest { formula: "ex x: x > 0".into(), budget: None, method: Some("cad".into()), answer: false, generic: false })
+    let e = api::qe(&QeRequest { formula: "ex x: x > 0".into(), budget: None, method: Some("cad".into()), answer: false, generic: false, at: None })
         .unwrap_err();
     assert_eq!(e.code, "invalid_input");
     assert_eq!(e.field.as_deref(), Some("method"));
     assert!(e.message.contains("cad"), "{}", e.message);
     assert!(e.hint.as_deref().unwrap().contains("auto") && e.hint.as_deref().unwrap().contains("vs"));
-    let ok = api::qe(&QeRequest { formula: "ex x: a*x + b = 0".into(), budget: None, method: Some("vs".into()), answer: true, generic: true })
+    let ok = api::qe(&QeRequest { formula: "ex x: a*x + b = 0".into(), budget: None, method: Some("vs".into()), answer: true, generic: true, at: None })
         .unwrap();
     assert_eq!(ok.result, "true");
     assert_eq!(ok.assumptions, ["a <> 0"]);
@@ -742,7 +742,7 @@ fn budget_errors_name_the_stage() {
             Ok(_) => {}
         }
     }
-    let e = api::qe(&QeRequest { formula: "ex x: a*x^2 + b*x + c = 0".into(), budget: Some(5), method: None, answer: false, generic: false })
+    let e = api::qe(&QeRequest { formula: "ex x: a*x^2 + b*x + c = 0".into(), budget: Some(5), method: None, answer: false, generic: false, at: None })
         .unwrap_err();
     assert_eq!(e.code, "budget_exceeded");
     assert!(e.stage.is_some());
@@ -775,4 +775,71 @@ fn generic_results_drop_branches_that_contradict_the_assumptions() {
     let out = qe_with("ex x: a*x + b = 0 and c*x + d > 0", &opts);
     assert!(!out.result.to_string().contains("a = 0"), "{}", out.result);
     check_semantics("ex x: a*x + b = 0 and c*x + d > 0", &opts, 78, 300);
+}
+
+/// `at`: the formula decided at given values of its free variables, with an exact witness
+/// (true `ex`) or counterexample (false `all`) that is checked here on the matrix itself.
+#[test]
+fn at_values_decide_and_give_exact_points() {
+    use std::collections::BTreeMap;
+    let unlimited = Budget::unlimited();
+    for s in [
+        "ex x: a*x^2 + b*x + c < 0",
+        "ex x: a*x + b = 0 and c*x + d > 0",
+        "all x: a*x^2 + b*x + c >= 0",
+        "ex x, y: x^2 + y^2 < a and x + y > b",
+    ] {
+        let phi = f(s);
+        let (is_ex, vars, matrix) = match &phi {
+            Formula::Exists(vs, m) => (true, vs.clone(), (**m).clone()),
+            Formula::Forall(vs, m) => (false, vs.clone(), (**m).clone()),
+            _ => unreachable!(),
+        };
+        let free = phi.free_vars();
+        let mut g = Gen::new(s, 91);
+        let mut points = 0;
+        for _ in 0..cases(40) {
+            let pt = random_point(&mut g, &free);
+            let at: BTreeMap<String, String> = pt.iter().map(|(v, r)| (v.name().to_string(), r.to_string())).collect();
+            let reply = api::qe(&QeRequest { formula: s.into(), at: Some(at), ..QeRequest::default() })
+                .unwrap_or_else(|e| panic!("{s} at {pt:?}: {e:?}"));
+            let at = reply.at.expect("an at reply");
+            let closed = instantiate(&phi, &pt);
+            let want = if vars.len() == 1 {
+                decide_closed(&closed, &unlimited).unwrap().truth
+            } else {
+                eliminate(&closed, &QeOptions::default(), &unlimited).unwrap().result == Formula::True
+            };
+            assert_eq!(at.truth, want, "{s} at {pt:?}");
+            if let Some(p) = at.point {
+                // Rational coordinates: the matrix at the point is decided by evaluation.
+                let mut full = pt.clone();
+                let mut all_rational = true;
+                for c in &p {
+                    match qeplan::poly::parse::parse_poly(&c.exact, &unlimited).ok().and_then(|q| q.as_constant()) {
+                        Some(r) => {
+                            full.insert(Var::new(&c.variable), r);
+                        }
+                        None => all_rational = false,
+                    }
+                }
+                if all_rational {
+                    let holds = matrix.eval(&|v| full.get(&v).cloned()).expect("every variable valued");
+                    assert_eq!(holds, is_ex, "{s} at {pt:?}: point {p:?}");
+                    points += 1;
+                }
+            } else {
+                assert!(is_ex != at.truth, "{s} at {pt:?}: no point for a true ex / false all ({})", at.method);
+            }
+        }
+        assert!(points > 0, "{s}: no rational point was checked");
+    }
+    // Bad values name the field.
+    let bad = |at: &[(&str, &str)]| {
+        let at = at.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+        api::qe(&QeRequest { formula: "ex x: a*x + b = 0".into(), at: Some(at), ..QeRequest::default() }).unwrap_err()
+    };
+    assert_eq!(bad(&[("a", "1")]).field.as_deref(), Some("at"));
+    assert_eq!(bad(&[("a", "1"), ("b", "2"), ("z", "3")]).field.as_deref(), Some("at.z"));
+    assert_eq!(bad(&[("a", "1"), ("b", "x+1")]).field.as_deref(), Some("at.b"));
 }

@@ -250,6 +250,12 @@ fn qe_with_parameters_answers_point_and_generic() {
     assert_eq!(reply["result"], json!("true"), "{reply}");
     assert_eq!(reply["assumptions"], json!(["a <> 0"]), "{reply}");
     assert_eq!(reply["answers"][0]["values"][0]["value"], json!("-b/a"), "{reply}");
+    let reply = call(qeplan::wasm::qe, json!({ "formula": "ex x: a*x^2 + b*x + c < 0", "at": { "a": "1", "b": "-3", "c": "2" } }))
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(reply["at"]["truth"], json!(true), "{reply}");
+    assert_eq!(reply["at"]["point"][0]["exact"], json!("3/2"), "{reply}");
+    let e = error_of(qeplan::wasm::qe, json!({ "formula": "ex x: a*x + b = 0", "at": { "a": "1" } }));
+    assert_eq!(e["field"], json!("at"), "{e}");
 }
 
 #[wasm_bindgen_test]

@@ -73,6 +73,11 @@ pub struct QeRequest {
     /// `assumptions`) instead of splitting cases.
     #[serde(default)]
     pub generic: bool,
+    /// Values (exact rationals as text, `"1/2"`) for every free variable: the reply's `at` then
+    /// says whether the formula holds there and gives an exact witness point for its outermost
+    /// block, with the answers' infinitesimals and infinities resolved to concrete numbers.
+    #[serde(default)]
+    pub at: Option<std::collections::BTreeMap<String, String>>,
 }
 
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -96,8 +101,21 @@ pub struct QeReply {
     pub point: Option<Vec<PointValue>>,
     /// Which methods were used, in words.
     pub method: String,
+    /// With `at`: the formula at those values of the free variables.
+    pub at: Option<AtReply>,
     /// Budget steps spent.
     pub steps: u64,
+}
+
+/// The formula decided at given values of its free variables.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct AtReply {
+    /// Whether it holds there.
+    pub truth: bool,
+    /// An exact witness point for the outermost `ex` block (when true), or a counterexample
+    /// for an outermost `all` block (when false); `null` when none could be given.
+    pub point: Option<Vec<PointValue>>,
+    pub method: String,
 }
 
 /// One answer: under `guard`, the variables take these values.
@@ -259,6 +277,45 @@ pub fn roots(req: &RootsRequest) -> Result<RootsReply, ApiError> {
     })
 }
 
+/// The formula with its free variables replaced by the request's `at` values; every free
+/// variable needs one, and only free variables may have one.
+fn at_values(f: &crate::logic::Formula, values: &std::collections::BTreeMap<String, String>) -> Result<crate::logic::Formula, ApiError> {
+    use crate::poly::Var;
+    let free = f.free_vars();
+    let names: Vec<&str> = free.iter().map(|v| v.name()).collect();
+    let mut map = std::collections::HashMap::new();
+    for (name, text) in values {
+        let field = format!("at.{name}");
+        let Some(&v) = free.iter().find(|v| v.name() == name.as_str()) else {
+            let known = if names.is_empty() { "the formula has none".to_string() } else { names.join(", ") };
+            return Err(ApiError::from_error(
+                &Error::invalid(&field, format!("`{name}` is not a free variable of the formula (free variables: {known})"))
+                    .with_hint("give values for free variables only"),
+                None,
+            ));
+        };
+        let budget = Budget::new(1_000_000);
+        let value = crate::poly::parse::parse_poly(text, &budget).ok().and_then(|p| p.as_constant());
+        let Some(r) = value else {
+            return Err(ApiError::from_error(
+                &Error::invalid(&field, format!("\"{text}\" is not an exact rational number"))
+                    .with_hint("write an integer, a fraction such as -3/4, or a finite decimal such as 0.25"),
+                None,
+            ));
+        };
+        map.insert(v, r);
+    }
+    let missing: Vec<&str> = free.iter().filter(|v| !map.contains_key(*v)).map(|v: &Var| v.name()).collect();
+    if !missing.is_empty() {
+        return Err(ApiError::from_error(
+            &Error::invalid("at", format!("no value for the free variable{} {}", if missing.len() == 1 { "" } else { "s" }, missing.join(", ")))
+                .with_hint("give every free variable a value, or leave `at` out"),
+            None,
+        ));
+    }
+    Ok(f.subst_free(&map))
+}
+
 /// Eliminate the quantifiers of a formula (decide it, if closed).
 ///
 /// Closed formulas in one variable use the exact one-variable decision and report its
@@ -320,7 +377,7 @@ pub fn qe(req: &QeRequest) -> Result<QeReply, ApiError> {
                 .collect(),
         })
         .collect();
-    let point = out.point.as_ref().map(|pt| {
+    let points = |pt: &Vec<(crate::poly::Var, crate::algebraic::Real)>| -> Vec<PointValue> {
         pt.iter()
             .map(|(v, r)| PointValue {
                 variable: v.name().to_string(),
@@ -328,7 +385,27 @@ pub fn qe(req: &QeRequest) -> Result<QeReply, ApiError> {
                 approx: r.to_decimal(DEFAULT_DIGITS as usize),
             })
             .collect()
-    });
+    };
+    let point = out.point.as_ref().map(points);
+    let at = match &req.at {
+        None => None,
+        Some(values) => {
+            let closed = at_values(&f, values)?;
+            let exact = QeOptions { method, answers: false, generic: false };
+            let o = eliminate(&closed, &exact, &budget).map_err(|e| ApiError::from_error(&e.in_field("at"), None))?;
+            let truth = match o.result {
+                crate::logic::Formula::True => true,
+                crate::logic::Formula::False => false,
+                ref other => {
+                    return Err(ApiError::from_error(
+                        &Error::unsupported(format!("the formula at the given values did not reduce to true or false (got `{other}`)"), None),
+                        None,
+                    ))
+                }
+            };
+            Some(AtReply { truth, point: o.point.as_ref().map(points), method: o.method })
+        }
+    };
     Ok(QeReply {
         result: out.result.to_string(),
         truth,
@@ -337,6 +414,7 @@ pub fn qe(req: &QeRequest) -> Result<QeReply, ApiError> {
         assumptions: out.assumptions.iter().map(|a| a.to_string()).collect(),
         point,
         method: out.method,
+        at,
         steps: budget.spent(),
     })
 }

@@ -225,6 +225,41 @@ impl Formula {
         }
     }
 
+    /// The formula with the *free* occurrences of the given variables replaced by rationals
+    /// (occurrences bound by a quantifier inside are left alone, so `x > 0 and ex x: x < 0`
+    /// at `x = 1` is `1 > 0 and ex x: x < 0`).
+    pub fn subst_free(&self, values: &std::collections::HashMap<Var, Rat>) -> Formula {
+        let b = |g: &Formula| Box::new(g.subst_free(values));
+        match self {
+            Formula::True => Formula::True,
+            Formula::False => Formula::False,
+            Formula::Atom(a) => {
+                let mut p = a.poly.clone();
+                for v in a.poly.vars() {
+                    if let Some(r) = values.get(&v) {
+                        p = p.subst_rat(v, r);
+                    }
+                }
+                Formula::Atom(Atom { poly: p, rel: a.rel })
+            }
+            Formula::Not(a) => Formula::Not(b(a)),
+            Formula::And(v) => Formula::And(v.iter().map(|c| c.subst_free(values)).collect()),
+            Formula::Or(v) => Formula::Or(v.iter().map(|c| c.subst_free(values)).collect()),
+            Formula::Implies(x, y) => Formula::Implies(b(x), b(y)),
+            Formula::Equiv(x, y) => Formula::Equiv(b(x), b(y)),
+            Formula::Exists(vs, x) | Formula::Forall(vs, x) => {
+                let inner: std::collections::HashMap<Var, Rat> =
+                    values.iter().filter(|(v, _)| !vs.contains(v)).map(|(v, r)| (*v, r.clone())).collect();
+                let body = Box::new(x.subst_free(&inner));
+                if matches!(self, Formula::Exists(..)) {
+                    Formula::Exists(vs.clone(), body)
+                } else {
+                    Formula::Forall(vs.clone(), body)
+                }
+            }
+        }
+    }
+
     /// Negation, lightly simplified: `not true` is `false`, `not false` is `true` and
     /// `not not a` is `a`; anything else is wrapped in `Not`.
     #[allow(clippy::should_implement_trait)]
