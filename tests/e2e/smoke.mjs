@@ -401,6 +401,20 @@ try {
     await page.uncheck('#qe-generic');
     await page.uncheck('#qe-answer');
     await shot('08b-qe-parametric');
+    // The optional "at values" field: the request's `at`, decided with an exact witness.
+    await page.fill('#qe-at', 'a = 1, b = -3, c = 2');
+    out = await decide('ex x: a*x^2 + b*x + c < 0');
+    expect(/at the given values: true, witness x = 3\/2/.test(out), `at: got ${out.slice(0, 300)}`);
+    await page.fill('#qe-at', 'a = zz');
+    out = await decide('ex x: a*x + b = 0');
+    expect(/not of the form name = number/.test(out) && await page.isVisible('#qe-at-error'), `bad at: got ${out.slice(0, 160)}`);
+    await page.fill('#qe-at', 'a = 0');
+    out = await decide('ex x: a*x + b = 0');
+    expect(/no value for the free variable b/.test(await page.textContent('#qe-at-error')), `missing at value: got ${out.slice(0, 160)}`);
+    await page.fill('#qe-at', '');
+    // Needs CAD: said so, the hint once, and no stale "this release decides closed formulas only".
+    out = await decide('ex x: x^5 + a*x + 1 = 0');
+    expect(/^needs CAD/.test(out) && out.split('give values to some parameters').length === 2 && !/closed formulas in one variable/.test(out), `needs CAD: got ${out.slice(0, 400)}`);
     out = await decide('x +* 1 > 0');
     expect(/parse error/.test(out), `got ${out.slice(0, 120)}`);
     const caret = await page.textContent('#qe-caret');

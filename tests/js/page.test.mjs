@@ -268,3 +268,21 @@ test('QE console: the new request fields are sent only to a build that takes the
     ['counterexample: t = 1/2 (≈ 0.5)', 'method: one-variable', '3 steps']);
   assert.deepEqual(qeDetails(null), []);
 });
+
+test('QE console: the "at values" field becomes the request\'s `at` map, and the reply\'s `at` is shown', async () => {
+  const { parseAtValues, qeDetails } = await import('../../www/js/qe.js');
+  assert.deepEqual(parseAtValues(''), { at: null });
+  assert.deepEqual(parseAtValues('  '), { at: null });
+  assert.deepEqual(parseAtValues('a = 1, b = 2'), { at: { a: '1', b: '2' } });
+  assert.deepEqual(parseAtValues('a=1 b=-2/3'), { at: { a: '1', b: '-2/3' } });
+  assert.deepEqual(parseAtValues('a = 0.5; c2 = 7'), { at: { a: '0.5', c2: '7' } });
+  assert.deepEqual(parseAtValues('b = 1 / 3'), { at: { b: '1/3' } });
+  assert.match(parseAtValues('a = x').error, /"a = x" is not of the form name = number/);
+  assert.match(parseAtValues('a = 1, a = 2').error, /a is given twice/);
+  assert.match(parseAtValues('__proto__ = 1, = 2').error, /"= 2"/);
+  const keys = parseAtValues('constructor = 1').at;
+  assert.deepEqual(Object.keys(keys), ['constructor']);
+  assert.deepEqual(qeDetails({ result: 'a <> 0', at: { truth: true, point: [{ variable: 'x', exact: '-2', approx: '-2' }], method: 'virtual substitution' } }),
+    ['at the given values: true, witness x = -2 (virtual substitution)']);
+  assert.deepEqual(qeDetails({ result: 'a > 0', at: { truth: false, point: null, method: '' } }), ['at the given values: false']);
+});

@@ -98,6 +98,10 @@ test('formatApiError does not repeat a position or hint the solver already wrote
   const bare = apiError('parse_error', 'empty formula', { line: 1, column: 1, hint: 'type a formula' });
   assert.equal(formatApiError(bare), 'empty formula at line 1, column 1 (hint: type a formula)');
   assert.equal(formatApiError(bare, { hint: false }), 'empty formula at line 1, column 1');
+  // `unsupported` (needs CAD) ends with its alternative in plain parentheses: the console printed it twice.
+  const cad = apiError('unsupported', 'quantifier elimination needs CAD: `x` has degree 5 (give values to some parameters)', { hint: 'give values to some parameters' });
+  assert.equal(formatApiError(cad, { hint: false }), 'quantifier elimination needs CAD: `x` has degree 5');
+  assert.equal(formatApiError(cad), 'quantifier elimination needs CAD: `x` has degree 5 (hint: give values to some parameters)');
   const staged = apiError('budget_exceeded', 'work budget of 10 steps ran out during parsing', { stage: 'parsing' });
   assert.equal(formatApiError(staged), 'work budget of 10 steps ran out during parsing');
 });

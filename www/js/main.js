@@ -9,7 +9,7 @@ import { compileRegion } from './region.js';
 import { boxFormula, diskFormula, ellipseFormula, halfPlaneFormula, polygonFormula } from './shapes.js';
 import { approxNumber, decimalOf, fractionParts, shortAlgebraic, stateAt, tidyNumbers, trajectoryCsv, trajectoryJson, trajectoryView, verdictWords } from './format.js';
 import { decodeFragment, encodeFragment, parseProblemText } from './state.js';
-import { decideWith, qeDetails } from './qe.js';
+import { decideWith, parseAtValues, qeDetails } from './qe.js';
 import { PALETTE, Workspace } from './ui/workspace.js';
 import { drawPlots } from './ui/plot.js';
 
@@ -809,6 +809,16 @@ async function decideQe() {
   delete out.dataset.truth;
   out.replaceChildren(el('p', { class: 'qe-result', text: 'deciding…' }));
   const extras = { method: $('qe-method').value, answer: $('qe-answer').checked, generic: $('qe-generic').checked };
+  const atText = $('qe-at').value;
+  const parsedAt = parseAtValues(atText);
+  $('qe-at').setAttribute('aria-invalid', String(Boolean(parsedAt.error)));
+  showSourceError($('qe-at-error'), atText, parsedAt.error ? { code: 'invalid_input', message: `at values: ${parsedAt.error}` } : null);
+  if (parsedAt.error) {
+    out.dataset.state = 'error';
+    out.replaceChildren(el('p', { class: 'qe-result', text: 'invalid input' }), el('p', { text: `at values: ${parsedAt.error}` }));
+    return;
+  }
+  if (parsedAt.at) extras.at = parsedAt.at;
   const t0 = performance.now();
   try {
     const { reply, note } = await decideWith(async (request) => (await client.request('qe', request)).result, source, extras, qeState);
@@ -832,11 +842,16 @@ function showQeError(error, source, wall) {
   const out = $('qe-output');
   const e = error.apiError ?? { code: CODES.internalError, message: String(error) };
   out.dataset.state = 'error';
-  const head = e.code === 'unsupported' ? 'not decided by this release' : e.code.replace(/_/g, ' ');
+  const head = e.code === 'unsupported' ? (/needs CAD/.test(e.message) ? 'needs CAD (not in this release)' : 'not decided by this release') : e.code.replace(/_/g, ' ');
   out.replaceChildren(...[el('p', { class: 'qe-result', text: head }), el('p', { text: formatApiError(e, { hint: false }) }),
     e.hint ? el('p', { class: 'hint', text: `hint: ${e.hint}` }) : null,
-    e.code === 'unsupported' ? el('p', { class: 'hint', text: 'This release decides closed formulas in one variable; formulas with parameters or several variables (like the paper\'s) will be decided once quantifier elimination with parameters lands.' }) : null,
     el('p', { class: 'timing', text: `after ${formatMs(wall)}` })].filter(Boolean));
+  // An error in an `at` value names the field `at` or `at.NAME`: mark the at field, not the formula.
+  if (/^at(\.|$)/.test(e.field ?? '')) {
+    $('qe-at').setAttribute('aria-invalid', 'true');
+    showSourceError($('qe-at-error'), $('qe-at').value, { ...e, line: undefined, column: undefined });
+    return;
+  }
   const c = caretLines(source, e);
   if (c) {
     $('qe-caret').replaceChildren(document.createTextNode(`${c.line}\n`), el('span', { class: 'marker', text: c.marker }));
@@ -845,7 +860,13 @@ function showQeError(error, source, wall) {
 }
 $('qe-form').addEventListener('submit', (e) => { e.preventDefault(); decideQe(); });
 $('qe-input').addEventListener('keydown', (e) => { if (e.key === 'Enter' && (e.ctrlKey || e.metaKey)) { e.preventDefault(); decideQe(); } });
-for (const b of $('qe-form').querySelectorAll('[data-example]')) b.addEventListener('click', () => { $('qe-input').value = b.dataset.example; $('qe-input').focus(); });
+for (const b of $('qe-form').querySelectorAll('[data-example]')) b.addEventListener('click', () => {
+  $('qe-input').value = b.dataset.example;
+  $('qe-at').value = b.dataset.at ?? '';
+  if (b.dataset.answer) $('qe-answer').checked = true;
+  $('qe-input').focus();
+});
+$('qe-at').addEventListener('input', () => { $('qe-at').removeAttribute('aria-invalid'); showSourceError($('qe-at-error'), '', null); });
 for (const b of $('qe-form').querySelectorAll('[data-form]')) b.addEventListener('click', async () => {
   try {
     const { result: r } = await client.request('formula', { problem: structuredClone(problem), form: b.dataset.form, syntax: 'qeplan' });

@@ -105,6 +105,8 @@ export function formatApiError(error, { hint = true } = {}) {
   let text = e.message;
   const hintSuffix = typeof e.hint === 'string' && e.hint !== '' ? ` (hint: ${e.hint})` : null;
   if (hintSuffix && text.endsWith(hintSuffix)) text = text.slice(0, -hintSuffix.length);
+  // `unsupported` messages end with their alternative in plain parentheses, which is also `hint`.
+  else if (hintSuffix && text.endsWith(` (${e.hint})`)) text = text.slice(0, -(e.hint.length + 3));
   if (Number.isInteger(e.line) && Number.isInteger(e.column)) {
     if (!text.includes(`at line ${e.line}, column ${e.column}`)) text += ` at line ${e.line}, column ${e.column}`;
   } else if (Number.isInteger(e.column)) {

@@ -4,6 +4,7 @@
 // that refusal remembers it and sends the request without them.
 
 export const DEFAULT_EXTRAS = Object.freeze({ method: 'auto', answer: false, generic: false });
+// `at` (values for the free variables) is sent only when the console's field is filled in.
 
 /**
  * Decides `formula` through `send(request) -> Promise<reply>`; `state.extras` is null (not known
@@ -24,8 +25,26 @@ export async function decideWith(send, formula, extras, state) {
     }
   }
   const reply = await send(base);
-  const asked = extras.method !== DEFAULT_EXTRAS.method || extras.answer || extras.generic;
-  return { reply, note: asked ? 'this solver build does not take method, answer or generic yet: decided with its defaults' : null };
+  const asked = extras.method !== DEFAULT_EXTRAS.method || extras.answer || extras.generic || (extras.at && Object.keys(extras.at).length > 0);
+  return { reply, note: asked ? 'this solver build does not take method, answer, generic or at values yet: decided with its defaults' : null };
+}
+
+/**
+ * The console's "at values" field, `a = 1, b = -2/3` (also `a=1 b=2`, `;` separators), as the
+ * request's `at` map {a: "1", b: "-2/3"}: {at} (null for an empty field) or {error} naming the
+ * bad part. Values stay text: the solver reads them exactly (integers, decimals, fractions).
+ */
+export function parseAtValues(text) {
+  const src = String(text ?? '').trim();
+  if (!src) return { at: null };
+  const at = {};
+  for (const part of src.split(/[,;]|\s+(?=[A-Za-z_][A-Za-z0-9_]*\s*=)/).map((p) => p.trim()).filter(Boolean)) {
+    const m = /^([A-Za-z_][A-Za-z0-9_]*)\s*=\s*([+-]?(?:\d+(?:\.\d+)?|\.\d+)(?:\s*\/\s*\d+)?)$/.exec(part);
+    if (!m) return { error: `"${part}" is not of the form name = number (like a = 1 or b = -2/3)` };
+    if (Object.hasOwn(at, m[1])) return { error: `${m[1]} is given twice` };
+    at[m[1]] = m[2].replace(/\s+/g, '');
+  }
+  return { at };
 }
 
 /** The detail lines of a qe reply (today's fields, and the new ones when present). */
@@ -39,6 +58,12 @@ export function qeDetails(r) {
   }
   for (const a of Array.isArray(r?.assumptions) ? r.assumptions : []) items.push(`assuming ${a}`);
   if (Array.isArray(r?.point)) items.push(`point: ${r.point.map((p) => `${p?.variable} = ${p?.exact}${p?.approx && p.approx !== p.exact ? ` (≈ ${p.approx})` : ''}`).join(', ')}`);
+  if (r?.at && typeof r.at === 'object' && typeof r.at.truth === 'boolean') {
+    const pt = Array.isArray(r.at.point) && r.at.point.length
+      ? `, ${r.at.truth ? 'witness' : 'counterexample'} ${r.at.point.map((p) => `${p?.variable} = ${p?.exact}${p?.approx && p.approx !== p.exact ? ` (≈ ${p.approx})` : ''}`).join(', ')}`
+      : '';
+    items.push(`at the given values: ${r.at.truth}${pt}${r.at.method ? ` (${r.at.method})` : ''}`);
+  }
   if (r?.method) items.push(`method: ${r.method}`);
   if (Number.isFinite(r?.steps)) items.push(`${r.steps} steps`);
   return items;
