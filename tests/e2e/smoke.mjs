@@ -249,7 +249,17 @@ try {
     }
     await page.waitForFunction(() => /80\/9/.test(document.querySelector('#segments').textContent), null, { timeout: TIMEOUT });
     expect(/320\/9/.test(await tableText()), 'minimal duration 320/9 missing');
+    // Half a bound is not applied, and the page says so next to the fields (it used to say nothing).
+    await page.fill('[data-key="acceleration_bounds"][data-axis="0"][data-side="1"]', '');
+    await page.waitForSelector('#settings-error:not([hidden])');
+    expect(/acceleration bounds on x: the upper bound is missing/.test(await page.textContent('#settings-error')), `settings error ${await page.textContent('#settings-error')}`);
+    const border = await page.$eval('[data-key="acceleration_bounds"][data-axis="0"][data-side="1"]', (e) => getComputedStyle(e).borderTopColor);
+    expect(border === 'rgb(163, 41, 31)', `an invalid field is not marked: border ${border}`);
+    await page.fill('[data-key="acceleration_bounds"][data-axis="0"][data-side="1"]', '1');
+    await page.waitForSelector('#settings-error', { state: 'hidden' });
     await page.selectOption('#durations-mode', 'fixed');
+    await page.fill('#durations', '1, abc, ');
+    expect(/segment 1: "abc" is not an exact number/.test(await page.textContent('#settings-error')), 'a bad duration is not named');
     await page.fill('#durations', '1, , ');
     await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'infeasible', null, { timeout: TIMEOUT });
     const v = await verdict();
@@ -279,6 +289,9 @@ try {
     await page.fill('#budget', '200');
     await page.click('#solve');
     await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'budget exceeded');
+    expect(/raise the work budget under Settings/.test(await page.textContent('#verdict-hint')), 'no advice after a budget overrun');
+    await page.fill('#budget', 'lots');
+    expect(/work budget: "lots" is not a positive whole number/.test(await page.textContent('#settings-error')), 'a bad budget is not named');
     await page.fill('#budget', '');
     await page.click('#solve');
     await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'feasible');

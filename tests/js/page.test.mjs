@@ -286,3 +286,24 @@ test('QE console: the "at values" field becomes the request\'s `at` map, and the
     ['at the given values: true, witness x = -2 (virtual substitution)']);
   assert.deepEqual(qeDetails({ result: 'a > 0', at: { truth: false, point: null, method: '' } }), ['at the given values: false']);
 });
+
+test('settings fields: an entry the page cannot use is named in words, never dropped silently', async () => {
+  const { parseBound, parseBudget, parseDurations } = await import('../../www/js/settings.js');
+  assert.deepEqual(parseDurations('3, 5/2, , 4', 4), { durations: ['3', '5/2', null, '4'], problems: [] });
+  assert.deepEqual(parseDurations('', 2), { durations: [null, null], problems: [] });
+  const bad = parseDurations('3, abc', 3);
+  assert.deepEqual(bad.durations, ['3', null, null]);
+  assert.match(bad.problems[0], /segment 1: "abc" is not an exact number.*left free/);
+  assert.match(parseDurations('1, 2, 3', 2).problems[0], /1 duration more than the 2 segments: ignored/);
+  assert.deepEqual(parseBudget(''), { budget: null });
+  assert.deepEqual(parseBudget(' 200 '), { budget: 200 });
+  assert.deepEqual(parseBudget('50_000'), { budget: 50000 });
+  for (const b of ['abc', '0', '-5', '1.5', '1e3', '99999999999999999999']) assert.match(parseBudget(b).problem, /not a positive whole number of steps; the default is used/, b);
+  assert.deepEqual(parseBound('', ' ', 'v'), { bound: null });
+  assert.deepEqual(parseBound('-1/2', '0.75', 'v'), { bound: ['-1/2', '3/4'] });
+  const half = parseBound('1', '', 'velocity bounds on x');
+  assert.equal(half.bound, null);
+  assert.match(half.problem, /^velocity bounds on x: the upper bound is missing; give both/);
+  assert.deepEqual([half.badLo, half.badHi], [false, true]);
+  assert.match(parseBound('x', '2', 'a').problem, /lower "x" is not an exact number/);
+});

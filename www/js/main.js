@@ -9,11 +9,13 @@ import { compileRegion } from './region.js';
 import { boxFormula, diskFormula, ellipseFormula, halfPlaneFormula, polygonFormula } from './shapes.js';
 import { approxNumber, decimalOf, fractionParts, shortAlgebraic, stateAt, tidyNumbers, trajectoryCsv, trajectoryJson, trajectoryView, verdictWords } from './format.js';
 import { decodeFragment, encodeFragment, parseProblemText } from './state.js';
+import { parseBound, parseBudget, parseDurations } from './settings.js';
 import { decideWith, parseAtValues, qeDetails } from './qe.js';
 import { PALETTE, Workspace } from './ui/workspace.js';
 import { drawPlots } from './ui/plot.js';
 
 const $ = (id) => document.getElementById(id);
+const DEFAULT_BUDGET = '50000000'; // the solver's default work budget (api::budget_of)
 const el = (tag, props = {}, ...children) => {
   const e = document.createElement(tag);
   for (const [k, v] of Object.entries(props)) {
@@ -86,11 +88,8 @@ function requestSolve(kind) {
 async function runSolve(kind) {
   const op = problem.trajectory ? 'verify' : kind === 'live' ? 'planLive' : 'plan';
   const request = { problem: structuredClone(problem) };
-  const budget = $('budget').value.trim();
-  if (budget) {
-    const b = Number(budget);
-    if (Number.isSafeInteger(b) && b > 0) request.budget = b;
-  }
+  const { budget } = parseBudget($('budget').value);
+  if (budget) request.budget = budget;
   const mine = ++solveSeq;
   const t0 = performance.now();
   inflight = { kind, t0 };
@@ -143,7 +142,9 @@ function showError(error) {
   $('results').dataset.stale = result ? '1' : '0'; // the plots and table are of the last good solve
   const word = e.code === CODES.cancelled ? 'cancelled' : e.code === 'budget_exceeded' ? 'budget exceeded' : e.code.replace(/_/g, ' ');
   setVerdict(e.code === CODES.cancelled ? 'unknown' : 'error', word, formatApiError(e, { hint: false }));
-  if (typeof e.hint === 'string' && e.hint) { $('verdict-hint').textContent = `hint: ${e.hint}`; $('verdict-hint').hidden = false; }
+  const hint = typeof e.hint === 'string' && e.hint ? e.hint
+    : e.code === 'budget_exceeded' ? `raise the work budget under Settings (empty: the default ${DEFAULT_BUDGET} steps), or simplify the scene` : '';
+  if (hint) { $('verdict-hint').textContent = `hint: ${hint}`; $('verdict-hint').hidden = false; }
   const source = fieldText(e.field);
   if (source !== null) {
     const c = caretLines(source, e);
@@ -619,21 +620,33 @@ function renderSettings() {
   $('durations').value = fixed ? problem.durations.map((d) => (d === null ? '' : String(d))).join(', ') : '';
   $('workspace-formula').value = typeof problem.workspace === 'string' ? problem.workspace : '';
   showSourceError($('workspace-error'), '', null);
+  $('durations').removeAttribute('aria-invalid');
+  for (const key of ['velocity_bounds', 'acceleration_bounds', 'durations']) settingsProblem(key, null);
+}
+// What cannot be used in the settings fields, by field, shown in words under them (an entry the
+// page cannot read is never silently dropped).
+const settingsProblems = new Map();
+function settingsProblem(key, text) {
+  if (text) settingsProblems.set(key, text); else settingsProblems.delete(key);
+  const box = $('settings-error');
+  box.replaceChildren(...[...settingsProblems.values()].map((t) => el('span', { class: 'msg', text: t })));
+  box.hidden = settingsProblems.size === 0;
 }
 function readBounds(key) {
   const names = variables();
   const out = [];
   let any = false;
+  let problemText = null;
   for (let a = 0; a < names.length; a++) {
     const [lo, hi] = [0, 1].map((k) => $('bounds').querySelector(`[data-key="${key}"][data-axis="${a}"][data-side="${k}"]`));
-    const l = lo.value.trim(), h = hi.value.trim();
-    const rl = parseRat(l), rh = parseRat(h);
-    const bad = (l || h) && !(rl && rh);
-    lo.setAttribute('aria-invalid', String(Boolean(bad && !rl)));
-    hi.setAttribute('aria-invalid', String(Boolean(bad && !rh)));
-    if (bad) return;
-    if (rl && rh) { out.push([toText(rl), toText(rh)]); any = true; } else out.push(null);
+    const b = parseBound(lo.value, hi.value, `${key === 'velocity_bounds' ? 'velocity' : 'acceleration'} bounds on ${names[a]}`);
+    lo.setAttribute('aria-invalid', String(Boolean(b.problem && b.badLo)));
+    hi.setAttribute('aria-invalid', String(Boolean(b.problem && b.badHi)));
+    if (b.problem) { problemText ??= b.problem; continue; }
+    if (b.bound) { out.push(b.bound); any = true; } else out.push(null);
   }
+  settingsProblem(key, problemText);
+  if (problemText) return;
   if (any) problem[key] = out; else delete problem[key];
   edited('full', 300);
 }
@@ -649,16 +662,22 @@ $('initial-acceleration').addEventListener('change', () => {
   edited('full', 0);
 });
 function readDurations() {
-  if ($('durations-mode').value === 'free') { delete problem.durations; $('durations').hidden = true; edited('full', 0); return; }
+  if ($('durations-mode').value === 'free') {
+    delete problem.durations; $('durations').hidden = true; settingsProblem('durations', null); edited('full', 0); return;
+  }
   $('durations').hidden = false;
-  const segs = pointList().length - 1;
-  const parts = $('durations').value.split(',').map((s) => s.trim());
-  const out = Array.from({ length: segs }, (_, i) => { const r = parseRat(parts[i] ?? ''); return r ? toText(r) : null; });
-  $('durations').setAttribute('aria-invalid', String(parts.some((p) => p && !parseRat(p))));
-  problem.durations = out;
+  const { durations, problems } = parseDurations($('durations').value, pointList().length - 1);
+  $('durations').setAttribute('aria-invalid', String(problems.length > 0));
+  settingsProblem('durations', problems.join('; ') || null);
+  problem.durations = durations;
   edited('full', 300);
 }
 $('durations-mode').addEventListener('change', readDurations);
+$('budget').addEventListener('input', () => {
+  const { problem: bad } = parseBudget($('budget').value);
+  $('budget').setAttribute('aria-invalid', String(Boolean(bad)));
+  settingsProblem('budget', bad ?? null);
+});
 $('durations').addEventListener('input', readDurations);
 
 // ----- loading scenes ------------------------------------------------------------------------
