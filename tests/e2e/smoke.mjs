@@ -144,6 +144,11 @@ try {
     log('verdict:', v.word, '|', v.reason.slice(0, 120), '| ready at', await page.getAttribute('body', 'data-ready-ms'), 'ms');
     expect(v.word === 'feasible' && /3 segment/.test(v.reason), `got ${v.word}: ${v.reason}`);
     expect(/sqrt\(6\)/.test(await tableText()), 'no exact minimal duration sqrt(6) in the table');
+    // The verdict is on the first screen (it used to start below the fold at 1280 x 900), and
+    // its word is also at the top of the page.
+    const fold = await page.evaluate(() => ({ bottom: document.querySelector('#verdict-word').getBoundingClientRect().bottom, h: innerHeight }));
+    expect(fold.bottom <= fold.h, `the verdict ends at ${fold.bottom} px, below the ${fold.h} px window`);
+    expect((await page.textContent('#verdict-chip')) === 'feasible' && await page.isVisible('#verdict-chip'), 'no verdict chip at the top');
     await shot('01-worked-example-desktop');
   });
 
@@ -471,6 +476,8 @@ try {
     await page.waitForTimeout(150);
     const w = await page.evaluate(() => document.documentElement.scrollWidth);
     expect(w <= 362, `page is ${w} px wide at 360`);
+    const chip = await page.evaluate(() => { const c = document.querySelector('#verdict-chip'); return { text: c.textContent, bottom: c.getBoundingClientRect().bottom, h: innerHeight }; });
+    expect(chip.text === 'infeasible' && chip.bottom <= chip.h, `at 360 px the verdict is not on the first screen: ${JSON.stringify(chip)}`);
     await shot('10-figure1-360px');
     await page.setViewportSize({ width: 1280, height: 900 });
   });

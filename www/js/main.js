@@ -133,6 +133,13 @@ async function runSolve(kind) {
 function setVerdict(kind, word, reason) {
   $('verdict').dataset.verdict = kind;
   $('verdict-word').textContent = word;
+  // The same word at the top of the page: below the canvas the banner is off the first screen on
+  // small displays. A link to the banner (its reason), not a second live region.
+  const chip = $('verdict-chip');
+  chip.dataset.verdict = kind;
+  chip.hidden = kind === 'none';
+  chip.textContent = word;
+  chip.setAttribute('aria-label', `verdict: ${word}; go to the reason`);
   $('verdict-reason').textContent = reason;
   for (const id of ['verdict-caret', 'verdict-hint']) { $(id).hidden = true; $(id).replaceChildren(); }
 }
