@@ -234,6 +234,9 @@ try {
     const poly = await page.inputValue('#obstacles > li:last-child .region');
     log('polygon:', poly);
     expect(/ or /.test(poly) && />= 0/.test(poly), `polygon formula ${poly}`);
+    // The long formula stays in the list: the hint under the canvas (which pushed the verdict down) stays short.
+    const hint = await page.textContent('#tool-hint');
+    expect(hint.length < 100 && /added polygon/.test(hint), `tool hint: ${hint}`);
     await page.click('[data-tool="select"]');
     await page.fill('#obstacles > li:last-child .region', 'x +* 1 > 0');
     const mark = await page.textContent('#obstacles > li:last-child .src-error mark');
@@ -242,6 +245,9 @@ try {
     await page.click('#solve');
     await page.waitForFunction(() => document.querySelector('#verdict').dataset.verdict === 'error');
     expect(/obstacles\[2\]\.region/.test(await page.textContent('#verdict-reason')), 'the region error does not name its field');
+    // Under an error the canvas drops the last solve's verdict colours and contact mark, and its exports.
+    expect(await page.evaluate(() => window.qeplanPage.canvasDecisions()) === null, 'the canvas still shows the previous verdict under an error');
+    expect(await page.isDisabled('#export-csv'), 'the stale trajectory can still be exported after an error');
     expect(await page.locator('main img').count() === 0, 'an <img> element was made from user text');
     await shot('04-drawn-obstacles');
   });

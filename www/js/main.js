@@ -147,6 +147,14 @@ function setVerdict(kind, word, reason) {
 function showError(error) {
   const e = error.apiError ?? { code: CODES.internalError, message: String(error) };
   $('results').dataset.stale = result ? '1' : '0'; // the plots and table are of the last good solve
+  // The canvas must not keep the last good solve's verdict colours and "first contact" mark under
+  // an error banner: the path goes back to the unsolved dashed line, and the exports (of a scene
+  // that is no longer the one shown) wait for the next good solve.
+  setPlaying(false);
+  ws.setResult(null);
+  ws.setRobot(null);
+  for (const id of ['export-traj', 'export-csv', 'copy-result']) $(id).disabled = true;
+  $('play').disabled = $('time').disabled = true;
   const word = e.code === CODES.cancelled ? 'cancelled' : e.code === 'budget_exceeded' ? 'budget exceeded' : e.code.replace(/_/g, ' ');
   setVerdict(e.code === CODES.cancelled ? 'unknown' : 'error', word, formatApiError(e, { hint: false }));
   const hint = typeof e.hint === 'string' && e.hint ? e.hint
@@ -438,7 +446,8 @@ function addShape(kind, shape) {
   problem.obstacles = Array.isArray(problem.obstacles) ? problem.obstacles : [];
   const n = problem.obstacles.filter((o) => String(o?.name ?? '').startsWith(kind)).length + 1;
   problem.obstacles.push({ name: `${kind} ${n}`, region });
-  $('tool-hint').textContent = `added ${kind} ${n}: ${region}`;
+  // A polygon's formula can be long: the hint line stays short (the list on the right has it all).
+  $('tool-hint').textContent = region.length <= 80 ? `added ${kind} ${n}: ${region}` : `added ${kind} ${n} (its exact formula is in the obstacle list)`;
   renderObstacles();
   ws.invalidateRegions();
   edited('full', 0);
@@ -924,6 +933,7 @@ if (embed && window.parent !== window) {
 // A read-only hook for the end-to-end tests and the benchmark: world to CSS pixels of the canvas.
 window.qeplanPage = Object.freeze({
   stats: () => ({ ...ws.stats }),
+  canvasDecisions: () => (ws.result ? [...ws.result.decisions] : null),
   toScreen: (x, y) => { const r = $('workspace').getBoundingClientRect(); const v = ws.view; return [r.left + v.width / 2 + (x - v.cx) * v.scale, r.top + v.height / 2 - (y - v.cy) * v.scale]; },
 });
 
