@@ -370,6 +370,15 @@ try {
     await p2.goto(`${base}index.html#scene=%%%`);
     await p2.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'bad link', null, { timeout: TIMEOUT });
     await p2.close();
+    // Opened fresh, a broken link used to be replaced by the default example, solved: "feasible".
+    const p4 = await context.newPage();
+    p4.on('pageerror', (e) => problems.push(`pageerror (broken link): ${e}`));
+    await p4.goto(`${base}index.html#scene=eyJ2ZXJzaW9uIjo`);
+    await p4.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: TIMEOUT });
+    await p4.waitForTimeout(300);
+    const broken = await verdict(p4);
+    expect(broken.word === 'bad link' && /not JSON[\s\S]*not solved yet/.test(broken.reason), `a fresh broken link shows ${broken.word}: ${broken.reason}`);
+    await p4.close();
   });
 
   await check('the embed snippet works from another directory', async () => {

@@ -726,11 +726,23 @@ examples.addEventListener('change', () => {
   if (s) setProblem(structuredClone(s.problem));
 });
 
-function loadFragment() {
+function loadFragment({ atStart = false } = {}) {
   const f = decodeFragment(location.hash);
   if (f.error) {
-    setVerdict('error', 'bad link', f.error);
-    return false;
+    if (atStart) {
+      // Not the default example solved as if nothing were wrong (a teacher's broken link used to
+      // open as "feasible"): the example is there to edit, unsolved, under the error.
+      pendingAfterReady = false;
+      examples.value = SCENES[0].name;
+      setProblem(structuredClone(SCENES[0].problem), { solve: false });
+    } else {
+      setPlaying(false);
+      ws.setResult(null);
+      ws.setRobot(null);
+    }
+    setVerdict('error', 'bad link', `${f.error}. ${atStart ? 'The paper\'s worked example is loaded instead, not solved yet: press Solve or pick an example.' : 'The scene on the page is unchanged.'}`);
+    $('verdict-time').textContent = '';
+    return true;
   }
   if (f.problem) {
     examples.value = '';
@@ -739,7 +751,7 @@ function loadFragment() {
   }
   return false;
 }
-window.addEventListener('hashchange', loadFragment);
+window.addEventListener('hashchange', () => loadFragment());
 
 // ----- files ---------------------------------------------------------------------------------
 function download(name, text, type = 'application/json') {
@@ -940,7 +952,7 @@ window.qeplanPage = Object.freeze({
 // ----- start ---------------------------------------------------------------------------------
 renderTools();
 setTool('select');
-if (!loadFragment()) {
+if (!loadFragment({ atStart: true })) {
   examples.value = SCENES[0].name;
   setProblem(structuredClone(SCENES[0].problem));
 }
