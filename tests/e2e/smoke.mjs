@@ -464,6 +464,11 @@ try {
   await check('keyboard: select a point, add, move and delete waypoints from the canvas', async () => {
     await loadExample('worked-example');
     const n = () => page.locator('#points > li').count();
+    // Reach the canvas with Tab: its focus ring must be drawn inside the clipping box.
+    await page.focus('#fit');
+    await page.keyboard.press('Tab');
+    const ring = await page.evaluate(() => { const c = document.activeElement; const s = getComputedStyle(c); return { id: c.id, visible: c.matches(':focus-visible'), style: s.outlineStyle, offset: parseFloat(s.outlineOffset), width: parseFloat(s.outlineWidth) }; });
+    expect(ring.id === 'workspace' && ring.visible && ring.style === 'solid' && ring.offset + ring.width <= 0, `canvas focus ring ${JSON.stringify(ring)}`);
     await page.focus('#workspace');
     await page.keyboard.press('n');
     await page.keyboard.press('n');
