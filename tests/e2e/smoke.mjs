@@ -320,6 +320,9 @@ try {
     await page.click('#cancel');
     await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'cancelled');
     log(`cancelled after ${Date.now() - t} ms`);
+    const why = await page.textContent('#verdict-reason');
+    expect(/stopped this solve[\s\S]*Press Solve/.test(why), `the cancel says only ${JSON.stringify(why)}`);
+    expect((await page.textContent('#time-out')) === 't = 0', 'the animation label still shows the previous scene');
     await shot('05-cancelled', page, false); // 900 waypoints: the full page is very long
     const scene = readFileSync(path.join(root, 'examples/scenes/figure3-waypoint.json'));
     await page.setInputFiles('#import-file', { name: 'figure3-waypoint.json', mimeType: 'application/json', buffer: scene });

@@ -156,7 +156,12 @@ function showError(error) {
   for (const id of ['export-traj', 'export-csv', 'copy-result']) $(id).disabled = true;
   $('play').disabled = $('time').disabled = true;
   const word = e.code === CODES.cancelled ? 'cancelled' : e.code === 'budget_exceeded' ? 'budget exceeded' : e.code.replace(/_/g, ' ');
-  setVerdict(e.code === CODES.cancelled ? 'unknown' : 'error', word, formatApiError(e, { hint: false }));
+  // The worker's own message for a cancel is the bare word 'cancelled': say what happened and what next.
+  const reason = e.code === CODES.cancelled && e.message === 'cancelled'
+    ? 'You stopped this solve; the solver was restarted and is ready. Press Solve (Ctrl+Enter) to run it again.'
+    : formatApiError(e, { hint: false });
+  setVerdict(e.code === CODES.cancelled ? 'unknown' : 'error', word, reason);
+  $('time-out').textContent = 't = 0';
   const hint = typeof e.hint === 'string' && e.hint ? e.hint
     : e.code === 'budget_exceeded' ? `raise the work budget under Settings (empty: the default ${DEFAULT_BUDGET} steps), or simplify the scene` : '';
   if (hint) { $('verdict-hint').textContent = `hint: ${hint}`; $('verdict-hint').hidden = false; }
@@ -711,6 +716,7 @@ function setProblem(p, { solve = true, hide = [] } = {}) {
   renderTable(); renderPlots();
   setVerdict('none', 'not solved yet', '');
   $('verdict-time').textContent = '';
+  $('time-out').textContent = 't = 0';
   for (const id of ['export-traj', 'export-csv', 'copy-result']) $(id).disabled = true;
   ws.invalidateRegions();
   ws.fitScene();
