@@ -285,6 +285,23 @@ try {
     await shot('04b-settings-animation');
   });
 
+  await check('with live re-solve off, an edit marks the last verdict as out of date until Solve', async () => {
+    await loadExample('figure3-waypoint');
+    await page.uncheck('#live');
+    try {
+      await page.fill('#points li:nth-child(2) input[data-axis="1"]', '3');
+      await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'not solved', null, { timeout: 3000 });
+      expect(/press Solve/.test(await page.textContent('#verdict-reason')), 'no advice to press Solve');
+      expect(await page.evaluate(() => window.qeplanPage.canvasDecisions()) === null, 'the canvas keeps the old verdict colours');
+      const n = await seq();
+      await page.click('#solve');
+      await afterSolve(n);
+      expect((await verdict()).word === 'infeasible', `after Solve: ${(await verdict()).word}`);
+    } finally {
+      await page.check('#live');
+    }
+  });
+
   await check('an unknown verdict is shown as unknown, with the reason', async () => {
     const scene = { version: 1, dimension: 2, integrators: 2, input_degree: 2, start: { position: ['0', '0'], velocity: ['1', '0'] }, goal: { position: ['2', '0'] },
       acceleration_bounds: [['-1/10', '1/10'], ['-1/10', '1/10']], obstacles: [{ name: 'd', region: '(x-1)^2+(y-1/2)^2<=1/4' }] };

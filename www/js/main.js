@@ -464,9 +464,21 @@ let editTimer = 0;
 function edited(kind, delay) {
   ws.render();
   clearTimeout(editTimer);
-  if (!$('live').checked) return;
+  if (!$('live').checked) { markOutOfDate(); return; }
   if (delay === 0) requestSolve(kind);
   else editTimer = setTimeout(() => requestSolve(kind), delay);
+}
+
+// Live re-solve off: the last verdict is of another scene. It used to stay up as if current.
+function markOutOfDate() {
+  if ($('verdict').dataset.verdict === 'none') return;
+  setVerdict('none', 'not solved', 'The scene changed since the last solve (live re-solve is off): press Solve (Ctrl+Enter).');
+  $('verdict-time').textContent = '';
+  $('results').dataset.stale = result ? '1' : '0';
+  setPlaying(false);
+  ws.setResult(null);
+  ws.setRobot(null);
+  for (const id of ['export-traj', 'export-csv', 'copy-result']) $(id).disabled = true;
 }
 
 function pointName(i, n) { return i === 0 ? 'start' : i === n - 1 ? 'goal' : `waypoint ${i}`; }
