@@ -45,6 +45,8 @@ test('fractions and decimals for display', () => {
   assert.match(shortAlgebraic(`root(x^2 - 2, (${'1'.repeat(80)}, 2))`), /^root\(x\^2 - 2, \(…\)\)$/);
   assert.deepEqual(verdictWords({ feasible: false, reason: 'infeasible: segment 0 meets the disk' }), { verdict: 'infeasible', words: 'Segment 0 meets the disk' });
   assert.equal(verdictWords({ feasible: null, reason: 'unknown: no candidate' }).verdict, 'unknown');
+  assert.equal(verdictWords({ feasible: null, reason: 'unknown: segment 0: unknown: the boundary velocities are not all zero' }).words, 'Segment 0: the boundary velocities are not all zero');
+  assert.equal(verdictWords({ feasible: false, reason: 'infeasible: segment 1 ((1, 1) -> (4, 4)): the path meets "unknown: x"' }).words, 'Segment 1 ((1, 1) -> (4, 4)): the path meets "unknown: x"');
   assert.equal(verdictWords(null).verdict, 'unknown');
   assert.equal(verdictWords({ feasible: false, reason: 'infeasible: at s = root(2*x^2 - 1, (51535560800360308737/72057594037927936, 12883890200090077/18014398509481984)) of it; t = root(x^2 - 2, (1, 3/2))' }).words,
     'At s = root(2*x^2 - 1, (…)) of it; t = root(x^2 - 2, (1, 3/2))');

@@ -127,6 +127,8 @@ export function verdictWords(reply) {
   if (!reply || typeof reply !== 'object') return { verdict: 'unknown', words: '' };
   const verdict = reply.feasible === true ? 'feasible' : reply.feasible === false ? 'infeasible' : 'unknown';
   const reason = String(reply.reason ?? '');
-  const words = tidyNumbers(reason.replace(/^(feasible|infeasible|unknown):\s*/, ''));
+  // The banner already says the verdict: drop it from the front, and from after "segment N: "
+  // ("Segment 0: unknown: the boundary velocities ..." read the word twice).
+  const words = tidyNumbers(reason.replace(/^(feasible|infeasible|unknown):\s*/, '').replace(/^(segment \d+(?: \([^)]*\))?:\s*)(?:feasible|infeasible|unknown):\s*/i, '$1'));
   return { verdict, words: words.charAt(0).toUpperCase() + words.slice(1) };
 }
