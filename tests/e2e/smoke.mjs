@@ -382,6 +382,9 @@ try {
     await afterSolve(0, p2);
     const v = await verdict(p2);
     expect(v.word === 'feasible', `shared page: ${v.word}`);
+    // The verdict chip (an in-page link) used to replace #scene=... in the address bar with #verdict.
+    await p2.click('#verdict-chip');
+    expect(p2.url() === shareUrl, `the chip changed the URL to ${p2.url()}`);
     expect((await p2.inputValue('#points li:nth-child(2) input[data-axis="0"]')) === '51/16', 'shared waypoint');
     const bad = Buffer.from('{"__proto__": {"x": 1}, "obstacles": [{"name": "<script>alert(1)</script>", "region": "x < 1"}], "start": 7}').toString('base64url');
     await p2.goto(`${base}index.html#scene=${bad}`);

@@ -942,6 +942,17 @@ for (const b of $('qe-form').querySelectorAll('[data-form]')) b.addEventListener
   }
 });
 
+// In-page links (skip link, verdict chip) must not replace a #scene= fragment in the address bar
+// (a reload would then lose the shared scene): scroll and focus instead.
+for (const a of document.querySelectorAll('a.skip, #verdict-chip')) a.addEventListener('click', (e) => {
+  const target = document.getElementById(a.getAttribute('href').slice(1));
+  if (!target) return;
+  e.preventDefault();
+  if (!target.hasAttribute('tabindex') && target.tabIndex < 0) target.tabIndex = -1;
+  target.focus({ preventScroll: true });
+  target.scrollIntoView({ block: 'nearest' });
+});
+
 // ----- buttons and keys ----------------------------------------------------------------------
 $('solve').addEventListener('click', () => requestSolve('full'));
 $('cancel').addEventListener('click', () => { queued = null; client.cancel(); });
