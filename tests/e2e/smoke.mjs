@@ -192,6 +192,7 @@ try {
     await page.waitForFunction(() => !/live preview/.test(document.querySelector('#verdict-time').textContent) && document.querySelector('#verdict-word').textContent === 'infeasible', null, { timeout: TIMEOUT });
     const wp = await page.inputValue('#points li:nth-child(2) input[data-axis="0"]');
     expect(wp === '3', `waypoint x is ${wp}`);
+    expect((await page.inputValue('#examples')) === '', 'the examples menu still names the example after an edit');
     log('while dragging:', live);
     await dragWorld([3, 3], [13 / 4, 3 / 4]);
     await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'feasible', null, { timeout: TIMEOUT });

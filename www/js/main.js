@@ -462,6 +462,9 @@ function addShape(kind, shape) {
 let editTimer = 0;
 /** The scene changed: redraw, update the link, and (live mode) re-solve. */
 function edited(kind, delay) {
+  // The scene is the user's now: the menu must not keep naming the example (and choosing that
+  // example again must fire a change and reload it; a select does not fire for its own value).
+  if ($('examples').value) $('examples').value = '';
   ws.render();
   clearTimeout(editTimer);
   if (!$('live').checked) { markOutOfDate(); return; }
