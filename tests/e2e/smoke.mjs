@@ -309,6 +309,13 @@ try {
     await page.setInputFiles('#import-file', { name: 'moving-start.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(scene)) });
     await page.waitForFunction(() => document.querySelector('#verdict').dataset.verdict === 'unknown', null, { timeout: TIMEOUT });
     const v = await verdict();
+    // A file whose mistake is in a point: the error names the field and marks that input.
+    const bad = { ...scene, goal: { position: ['2', 'abc'] } };
+    await page.setInputFiles('#import-file', { name: 'bad-goal.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(bad)) });
+    await page.waitForFunction(() => document.querySelector('#verdict').dataset.verdict === 'error', null, { timeout: TIMEOUT });
+    expect(/goal\.position\[1\]/.test(await page.textContent('#verdict-reason')), 'the error does not name goal.position[1]');
+    expect((await page.getAttribute('#points > li:last-child input[data-axis="1"]', 'aria-invalid')) === 'true', 'the goal y input is not marked');
+    expect((await page.getAttribute('#points > li:last-child input[data-axis="0"]', 'aria-invalid')) !== 'true', 'the goal x input is marked');
     expect(v.word === 'unknown' && /not a proof of infeasibility/.test(v.reason), `got ${v.word}: ${v.reason}`);
   });
 
@@ -403,6 +410,21 @@ try {
     const broken = await verdict(p4);
     expect(broken.word === 'bad link' && /not JSON[\s\S]*not solved yet/.test(broken.reason), `a fresh broken link shows ${broken.word}: ${broken.reason}`);
     await p4.close();
+  });
+
+  await check('a solver that is ready before the page script runs still solves the scene', async () => {
+    // boot.js starts the worker early; when it is ready before main.js runs (cached wasm, two
+    // embeds at once), the client replays 'ready' inside its constructor. That solve used to
+    // fail on uninitialised bindings (seen as a flaky pageerror in the embed check).
+    const p5 = await context.newPage();
+    const errors = [];
+    p5.on('pageerror', (e) => errors.push(String(e)));
+    await p5.route('**/www/js/main.js', async (route) => { await new Promise((r) => setTimeout(r, 1500)); await route.continue(); });
+    await p5.goto(`${base}index.html`);
+    await p5.waitForFunction(() => Number(document.body.dataset.solveSeq ?? 0) > 0, null, { timeout: TIMEOUT });
+    const v = await verdict(p5);
+    await p5.close();
+    expect(errors.length === 0 && v.word === 'feasible', `late page script: ${v.word} ${v.reason.slice(0, 100)} ${errors.join('; ')}`);
   });
 
   await check('the embed snippet works from another directory', async () => {

@@ -46,6 +46,11 @@ const pointList = () => [problem.start, ...(Array.isArray(problem.waypoints) ? p
 // ----- the solver ----------------------------------------------------------------------------
 const status = $('status');
 let pendingAfterReady = true;
+// False until this module has run to the end. The boot worker (boot.js) may already be ready when
+// the client adopts it, and then onState('ready') runs inside `new SolverClient(...)`, before
+// `client` and the rest of the page exist: a solve started there failed on the uninitialised
+// bindings. Solves wait for the start instead.
+let started = false;
 let inflight = null; // {kind, t0}
 let queued = null; // 'live' | 'full'
 let solveSeq = 0;
@@ -57,7 +62,7 @@ const client = new SolverClient({
       status.textContent = `ready · qeplan ${detail.version}`;
       if (!document.body.dataset.readyMs) document.body.dataset.readyMs = String(Math.round(performance.now()));
       document.body.dataset.ready = '1';
-      if (pendingAfterReady) { pendingAfterReady = false; requestSolve('full'); }
+      if (pendingAfterReady && started) requestSolve('full');
     } else if (state === 'loading') {
       status.textContent = 'loading the solver…';
     } else {
@@ -80,7 +85,8 @@ function busyStatus() {
 
 /** Asks for a solve; a request made while one runs waits for it (latest wins; a full solve outranks a live one). */
 function requestSolve(kind) {
-  if (!ready) { pendingAfterReady = true; return; }
+  if (!ready || !started) { pendingAfterReady = true; return; }
+  pendingAfterReady = false;
   if (inflight) { queued = queued === 'full' || kind === 'full' ? 'full' : 'live'; return; }
   runSolve(kind);
 }
@@ -173,9 +179,40 @@ function showError(error) {
       $('verdict-caret').hidden = false;
     }
   }
+  markSolverField(e.field);
   const m = /^obstacles\[(\d+)\]\.region$/.exec(e.field ?? '');
   if (m) showRegionError(Number(m[1]), e);
   if (e.field === 'workspace') showSourceError($('workspace-error'), problem.workspace ?? '', e);
+}
+
+/**
+ * The inputs of the field an error names (`goal.position[1]`, `waypoints[0].position`,
+ * `velocity_bounds[1]`, `durations[2]`, `obstacles[0].name`), marked invalid until the next
+ * good solve, so an imported file's mistake is also shown where it can be fixed.
+ */
+function solverFieldInputs(field) {
+  if (typeof field !== 'string') return [];
+  const n = pointList().length;
+  let m = /^(start|goal|waypoints\[(\d+)\])\.position(?:\[(\d+)\])?/.exec(field);
+  if (m) {
+    const i = m[1] === 'start' ? 0 : m[1] === 'goal' ? n - 1 : Number(m[2]) + 1;
+    const row = $('points').children[i];
+    return row ? [...row.querySelectorAll(m[3] === undefined ? 'input[data-axis]' : `input[data-axis="${m[3]}"]`)] : [];
+  }
+  m = /^(velocity_bounds|acceleration_bounds)(?:\[(\d+)\])?/.exec(field);
+  if (m) return [...$('bounds').querySelectorAll(`[data-key="${m[1]}"]${m[2] === undefined ? '' : `[data-axis="${m[2]}"]`}`)];
+  if (/^durations/.test(field)) return [$('durations')];
+  if (/^budget/.test(field)) return [$('budget')];
+  m = /^obstacles\[(\d+)\]\.name/.exec(field);
+  if (m) return [...($('obstacles').children[Number(m[1])]?.querySelectorAll('.oname') ?? [])];
+  if (field === 'workspace') return [$('workspace-formula')];
+  return [];
+}
+function markSolverField(field) {
+  for (const input of solverFieldInputs(field)) { input.setAttribute('aria-invalid', 'true'); input.dataset.solverInvalid = '1'; }
+}
+function clearSolverFields() {
+  for (const input of document.querySelectorAll('[data-solver-invalid]')) { input.removeAttribute('aria-invalid'); delete input.dataset.solverInvalid; }
 }
 
 function fieldText(field) {
@@ -201,6 +238,7 @@ function showResult(op, reply, sentProblem) {
 }
 
 function showResultInner(op, reply, sentProblem) {
+  clearSolverFields();
   let view, decisions, contact = null, marks = [];
   if (op === 'verify') {
     view = trajectoryView(sentProblem.trajectory?.segments);
@@ -988,4 +1026,6 @@ if (!loadFragment({ atStart: true })) {
   examples.value = SCENES[0].name;
   setProblem(structuredClone(SCENES[0].problem));
 }
+started = true;
+if (ready && pendingAfterReady) requestSolve('full');
 window.addEventListener('resize', () => renderPlots());
