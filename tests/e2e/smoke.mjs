@@ -498,6 +498,16 @@ try {
     expect(/parse error/.test(out), `got ${out.slice(0, 120)}`);
     const caret = await page.textContent('#qe-caret');
     expect(/^x \+\* 1 > 0\n\s*\^+$/.test(caret), `caret ${JSON.stringify(caret)}`);
+    // A long decision can be cancelled (the console had no Cancel), and the next one works.
+    await page.fill('#qe-input', 'ex x: (x^7 - 2*x + 1)^200 - 1/3 = 0');
+    await page.click('#qe-run');
+    await page.waitForTimeout(300);
+    expect(!(await page.isDisabled('#qe-cancel')), 'QE Cancel is disabled during a long decision');
+    await page.click('#qe-cancel');
+    await page.waitForFunction(() => document.querySelector('#qe-output .qe-result')?.textContent === 'cancelled', null, { timeout: 3000 });
+    expect(/Press Decide/.test(await page.textContent('#qe-output')) && await page.isDisabled('#qe-cancel'), 'after the QE cancel');
+    out = await decide('ex x: x^2 = 2 and x > 0');
+    expect(/^true/.test(out), `after a cancel: ${out.slice(0, 80)}`);
     await page.click('#qe-form [data-form="10"]');
     await page.waitForFunction(() => /^ex /.test(document.querySelector('#qe-input').value));
     out = await decide(await page.inputValue('#qe-input'));

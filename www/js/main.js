@@ -907,7 +907,13 @@ for (const t of ['tab-scene', 'tab-qe']) $(t).addEventListener('keydown', (e) =>
 });
 
 const qeState = { extras: null }; // whether this solver build takes method / answer / generic (qe.js)
+// The latest Decide wins (an earlier, slower reply must not overwrite it); Cancel (or Escape)
+// stops a long one: the console had no way to, the worker cannot be interrupted otherwise.
+let qeSeq = 0;
+let qeBusy = false;
+function setQeBusy(on) { qeBusy = on; $('qe-cancel').disabled = !on; }
 async function decideQe() {
+  const mine = ++qeSeq;
   const out = $('qe-output');
   const source = $('qe-input').value;
   $('qe-caret').hidden = true;
@@ -922,17 +928,24 @@ async function decideQe() {
   if (parsedAt.error) {
     out.dataset.state = 'error';
     out.replaceChildren(el('p', { class: 'qe-result', text: 'invalid input' }), el('p', { text: `at values: ${parsedAt.error}` }));
+    setQeBusy(false);
     return;
   }
   if (parsedAt.at) extras.at = parsedAt.at;
   const t0 = performance.now();
+  setQeBusy(true);
+  let reply = null, note = null, failure = null;
   try {
-    const { reply, note } = await decideWith(async (request) => (await client.request('qe', request)).result, source, extras, qeState);
-    showQe(reply, performance.now() - t0, note);
+    ({ reply, note } = await decideWith(async (request) => (await client.request('qe', request)).result, source, extras, qeState));
   } catch (error) {
-    showQeError(error, source, performance.now() - t0);
+    failure = error;
   }
+  if (mine !== qeSeq) return;
+  setQeBusy(false);
+  if (failure) showQeError(failure, source, performance.now() - t0);
+  else showQe(reply, performance.now() - t0, note);
 }
+$('qe-cancel').addEventListener('click', () => { if (qeBusy) client.cancel(); });
 function showQe(r, wall, note) {
   const out = $('qe-output');
   out.dataset.state = 'done';
@@ -948,6 +961,12 @@ function showQeError(error, source, wall) {
   const out = $('qe-output');
   const e = error.apiError ?? { code: CODES.internalError, message: String(error) };
   out.dataset.state = 'error';
+  if (e.code === CODES.cancelled && e.message === 'cancelled') {
+    out.replaceChildren(el('p', { class: 'qe-result', text: 'cancelled' }),
+      el('p', { text: 'You stopped this decision; the solver was restarted and is ready. Press Decide to run it again.' }),
+      el('p', { class: 'timing', text: `after ${formatMs(wall)}` }));
+    return;
+  }
   const head = e.code === 'unsupported' ? (/needs CAD/.test(e.message) ? 'needs CAD (not in this release)' : 'not decided by this release') : e.code.replace(/_/g, ' ');
   out.replaceChildren(...[el('p', { class: 'qe-result', text: head }), el('p', { text: formatApiError(e, { hint: false }) }),
     e.hint ? el('p', { class: 'hint', text: `hint: ${e.hint}` }) : null,
@@ -1004,7 +1023,7 @@ $('fit').addEventListener('click', () => ws.fitScene());
 document.addEventListener('keydown', (e) => {
   if (e.defaultPrevented) return;
   if (e.key === 'Enter' && (e.ctrlKey || e.metaKey) && !$('panel-scene').hidden) { e.preventDefault(); requestSolve('full'); }
-  if (e.key === 'Escape' && inflight) { e.preventDefault(); queued = null; client.cancel(); }
+  if (e.key === 'Escape' && (inflight || (qeBusy && !$('panel-qe').hidden))) { e.preventDefault(); queued = null; client.cancel(); }
 });
 
 // Embedded: tell the parent page our height (a number only).
