@@ -193,6 +193,11 @@ try {
     const wp = await page.inputValue('#points li:nth-child(2) input[data-axis="0"]');
     expect(wp === '3', `waypoint x is ${wp}`);
     expect((await page.inputValue('#examples')) === '', 'the examples menu still names the example after an edit');
+    // A coordinate the page cannot read is named in words (the last valid value stays in use).
+    await page.fill('#points li:nth-child(2) input[data-axis="1"]', '1e5');
+    expect(/waypoint 1 y: "1e5" is not an exact number.*the last valid value 3 is used/.test(await page.textContent('#points-error')), `points error: ${await page.textContent('#points-error')}`);
+    await page.fill('#points li:nth-child(2) input[data-axis="1"]', '3');
+    expect(await page.isHidden('#points-error'), 'the points error stays after a fix');
     log('while dragging:', live);
     await dragWorld([3, 3], [13 / 4, 3 / 4]);
     await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'feasible', null, { timeout: TIMEOUT });

@@ -527,6 +527,8 @@ function pointName(i, n) { return i === 0 ? 'start' : i === n - 1 ? 'goal' : `wa
 // Huge scenes (the format allows 10000 waypoints) list the first rows only, so the page stays quick.
 const MAX_ROWS = 150;
 function renderPoints() {
+  pointProblems.clear();
+  pointProblem('', null);
   const all = pointList();
   const n = all.length;
   const names = variables();
@@ -537,6 +539,8 @@ function renderPoints() {
       input.addEventListener('input', () => {
         const r = parseRat(input.value);
         input.setAttribute('aria-invalid', String(!r));
+        // In words too: a red border alone did not say that the last good value is still used.
+        pointProblem(`${pointName(i, n)} ${v}`, r ? null : `${pointName(i, n)} ${v}: "${input.value.trim()}" is not an exact number (write 3, 0.75 or 19/12); the last valid value ${String(pointList()[i]?.position?.[a] ?? '')} is used`);
         if (!r) return;
         const p = pointList()[i];
         p.position = Array.isArray(p.position) ? [...p.position] : [];
@@ -566,11 +570,22 @@ function renderPoints() {
   }));
   if (n > MAX_ROWS) $('points').append(el('li', { class: 'hint', text: `… and ${n - MAX_ROWS} more points up to the goal, not listed (select them on the canvas with N and P, or edit the file)` }));
 }
+const pointProblems = new Map();
+function pointProblem(key, text) {
+  if (text) pointProblems.set(key, text); else pointProblems.delete(key);
+  const box = $('points-error');
+  box.replaceChildren(...[...pointProblems.values()].map((t) => el('span', { class: 'msg', text: t })));
+  box.hidden = pointProblems.size === 0;
+}
 function updatePointRow(i) {
   const row = $('points').children[i];
   if (!row || i >= MAX_ROWS) return;
   const pos = pointList()[i]?.position ?? [];
-  for (const input of row.querySelectorAll('input[data-axis]')) input.value = String(pos[Number(input.dataset.axis)] ?? '');
+  const n = pointList().length;
+  for (const input of row.querySelectorAll('input[data-axis]')) {
+    input.value = String(pos[Number(input.dataset.axis)] ?? '');
+    if (input.getAttribute('aria-invalid') === 'true') { input.setAttribute('aria-invalid', 'false'); pointProblem(`${pointName(i, n)} ${variables()[Number(input.dataset.axis)]}`, null); }
+  }
 }
 function markSelected() {
   [...$('points').children].forEach((li, i) => li.setAttribute('aria-current', String(i === selected)));
