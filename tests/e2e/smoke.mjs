@@ -382,6 +382,12 @@ try {
     expect(/^ex /.test(q) && /\(x-2\)|x - 2|x-2/.test(q.replace(/\s+/g, ' ')) || q.length > 20, `qeplan ${q.slice(0, 80)}`);
     expect(c.length > 20 && /\(assert|declare-fun|declare-const/.test(s), 'qepcad/smtlib texts');
     await shot('06-formulas');
+    // A segment that does not exist: one message, not one per syntax.
+    await page.fill('#form-segment', '9');
+    await page.click('#show-formulas');
+    await page.waitForFunction(() => /does not exist/.test(document.querySelector('#formula-texts').textContent));
+    expect((await page.locator('#formula-texts p').count()) === 1, 'the same error is shown per syntax');
+    await page.fill('#form-segment', '0');
   });
 
   let shareUrl;

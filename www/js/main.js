@@ -899,7 +899,10 @@ $('show-formulas').addEventListener('click', async () => {
       if (syntax === 'qeplan') actions.push(el('button', { type: 'button', class: 'icon', text: 'open in the QE console', onclick: () => { $('qe-input').value = r.text.trim(); selectTab('qe'); $('qe-input').focus(); } }));
       out.push(el('div', { class: 'formula-text' }, el('h3', {}, el('span', { text: syntax }), ...actions), el('pre', { text: r.text, dataSyntax: syntax })));
     } catch (error) {
-      out.push(el('p', { class: 'hint', text: `${syntax}: ${formatApiError(error.apiError ?? error)}` }));
+      const text = formatApiError(error.apiError ?? error);
+      // The same mistake (segment 9 of 3, an invalid scene) is the same in every syntax: say it once.
+      if (out.some((p) => p.dataset?.error === text)) continue;
+      out.push(el('p', { class: 'hint', text: syntax === 'qeplan' ? text : `${syntax}: ${text}`, dataError: text }));
     }
   }
   box.replaceChildren(...out);
