@@ -184,6 +184,7 @@ try {
       // While the button is still down, the live verdict follows the drag.
       await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'infeasible' && /live preview/.test(document.querySelector('#verdict-time').textContent), null, { timeout: TIMEOUT });
       live = await page.textContent('#verdict-time');
+      expect((await page.getAttribute('#verdict', 'aria-busy')) === 'true', 'the live previews are announced while dragging');
       await shot('03-dragged-across-disk');
     } finally {
       await page.mouse.up();
@@ -192,6 +193,7 @@ try {
     await page.waitForFunction(() => !/live preview/.test(document.querySelector('#verdict-time').textContent) && document.querySelector('#verdict-word').textContent === 'infeasible', null, { timeout: TIMEOUT });
     const wp = await page.inputValue('#points li:nth-child(2) input[data-axis="0"]');
     expect(wp === '3', `waypoint x is ${wp}`);
+    expect((await page.getAttribute('#verdict', 'aria-busy')) === null, 'the verdict stays aria-busy after the release');
     expect((await page.inputValue('#examples')) === '', 'the examples menu still names the example after an edit');
     // A coordinate the page cannot read is named in words (the last valid value stays in use).
     await page.fill('#points li:nth-child(2) input[data-axis="1"]', '1e5');

@@ -446,6 +446,9 @@ const ws = new Workspace($('workspace'), {
       pt.position = pos;
       updatePointRow(i);
     }
+    // While dragging the banner changes tens of times a second: a screen reader would read every
+    // live preview. aria-busy holds the announcements until the full solve after the release.
+    if (phase === 'drag') $('verdict').setAttribute('aria-busy', 'true'); else $('verdict').removeAttribute('aria-busy');
     edited(phase === 'drag' ? 'live' : 'full', phase === 'key' ? 150 : 0);
   },
   addPoint(seg, q) {
