@@ -211,6 +211,7 @@ try {
     const count = () => page.locator('#obstacles > li').count();
     const before = await count();
     await page.click('[data-tool="disk"]');
+    expect(/without a mouse: "Add a formula"/.test(await page.textContent('#tool-hint')), 'the disk tool does not say how to add one without a mouse');
     await dragWorld([1, -1], [1, -3 / 2], 4);
     await page.click('[data-tool="select"]');
     await page.waitForFunction((n) => document.querySelectorAll('#obstacles > li').length > n, before);

@@ -412,7 +412,8 @@ function renderTools() {
 function setTool(id) {
   tool = id;
   for (const b of $('tools').children) { b.setAttribute('aria-checked', String(b.dataset.tool === id)); b.tabIndex = b.dataset.tool === id ? 0 : -1; }
-  $('tool-hint').textContent = TOOLS.find((t) => t[0] === id)[2];
+  // The shape tools need a pointer; say where the keyboard way is.
+  $('tool-hint').textContent = TOOLS.find((t) => t[0] === id)[2] + (['select', 'waypoint'].includes(id) ? '' : ' (without a mouse: "Add a formula" in the obstacle list)');
   ws.poly = [];
   ws.render();
 }
