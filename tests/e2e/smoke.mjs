@@ -144,6 +144,14 @@ try {
     log('verdict:', v.word, '|', v.reason.slice(0, 120), '| ready at', await page.getAttribute('body', 'data-ready-ms'), 'ms');
     expect(v.word === 'feasible' && /3 segment/.test(v.reason), `got ${v.word}: ${v.reason}`);
     expect(/sqrt\(6\)/.test(await tableText()), 'no exact minimal duration sqrt(6) in the table');
+    // Copy buttons are told apart by screen readers, and their outcome is announced.
+    const copyNames = await page.$$eval('#segments button.icon', (bs) => bs.map((b) => b.getAttribute('aria-label')));
+    expect(copyNames.includes('copy the coefficients of segment 1') && new Set(copyNames).size === copyNames.length, `copy buttons ${copyNames}`);
+    await page.click('#segments tbody tr:first-child details summary');
+    await page.click('#segments button[aria-label="copy the coefficients of segment 0"]');
+    await page.waitForFunction(() => /copied the coefficients of segment 0|could not copy/.test(document.querySelector('#status').textContent));
+    await page.click('#segments tbody tr:first-child details summary');
+    await page.evaluate(() => window.scrollTo(0, 0)); // the checks below use the window's first screen
     // The verdict is on the first screen (it used to start below the fold at 1280 x 900), and
     // its word is also at the top of the page.
     const fold = await page.evaluate(() => ({ bottom: document.querySelector('#verdict-word').getBoundingClientRect().bottom, h: innerHeight }));

@@ -291,9 +291,13 @@ function exactCell(exact, approx) {
   return el('td', {}, main, dec && dec !== String(exact) ? el('span', { class: 'dec', text: dec }) : null);
 }
 
-function copyButton(label, text) {
-  const b = el('button', { type: 'button', class: 'icon', text: label, ariaLabel: `copy ${label === 'copy' ? '' : label}`.trim() });
-  b.addEventListener('click', () => copyText(typeof text === 'function' ? text() : text, b));
+/**
+ * A "copy" button for `what` (its accessible name: "copy the coefficients of segment 0", not a
+ * row of identical "copy"s), announcing the outcome in the visible tab's status line.
+ */
+function copyButton(label, text, what = '') {
+  const b = el('button', { type: 'button', class: 'icon', text: label, ariaLabel: what ? `copy ${what}` : 'copy' });
+  b.addEventListener('click', () => copyText(typeof text === 'function' ? text() : text, b, what));
   return b;
 }
 
@@ -316,9 +320,9 @@ function renderTable() {
     const coefText = lines.join('\n');
     const ps = s.parameter_set;
     const det = el('details', {}, el('summary', { text: 'coefficients (lowest degree first, local time)' }),
-      el('pre', { text: coefText }), copyButton('copy', coefText),
+      el('pre', { text: coefText }), copyButton('copy', coefText, `the coefficients of segment ${i}`),
       ps ? el('p', { text: `parameter set (${ps.exact ? 'exact' : 'not exact'}): ${ps.variables ?? ''}` }) : null,
-      ps ? el('pre', { text: ps.formula }) : null, ps ? copyButton('copy', ps.formula) : null,
+      ps ? el('pre', { text: ps.formula }) : null, ps ? copyButton('copy', ps.formula, `the parameter set of segment ${i}`) : null,
       s.reason ? el('p', { text: s.reason }) : null);
     const pattern = result.op === 'verify' ? `${s.pattern ?? ''} (actual ${result.reply.patterns?.[i] ?? '?'})` : s.pattern ?? '';
     body.append(el('tr', { dataDecision: s.decision ?? '' },
@@ -840,7 +844,7 @@ function download(name, text, type = 'application/json') {
   a.remove();
   setTimeout(() => URL.revokeObjectURL(url), 1000);
 }
-async function copyText(text, button) {
+async function copyText(text, button, what = '') {
   let ok = false;
   try {
     await navigator.clipboard.writeText(text);
@@ -857,6 +861,8 @@ async function copyText(text, button) {
     const old = button.textContent;
     button.textContent = ok ? 'copied' : 'copy failed';
     setTimeout(() => { button.textContent = old; }, 1200);
+    // The button's aria-label hides its new text from screen readers: say it in a live region.
+    if (what) ($('panel-qe').hidden ? status : $('qe-status')).textContent = ok ? `copied ${what}` : `could not copy ${what}`;
   }
   return ok;
 }
@@ -899,7 +905,7 @@ $('show-formulas').addEventListener('click', async () => {
     try {
       const { result: r } = await client.request('formula', { problem: structuredClone(problem), form, syntax, segment });
       $('form-description').textContent = r.description;
-      const actions = [copyButton('copy', r.text)];
+      const actions = [copyButton('copy', r.text, `formula (${form}) in ${syntax} syntax`)];
       if (syntax === 'qeplan') actions.push(el('button', { type: 'button', class: 'icon', text: 'open in the QE console', onclick: () => { $('qe-input').value = r.text.trim(); selectTab('qe'); $('qe-input').focus(); } }));
       out.push(el('div', { class: 'formula-text' }, el('h3', {}, el('span', { text: syntax }), ...actions), el('pre', { text: r.text, dataSyntax: syntax })));
     } catch (error) {
@@ -977,7 +983,7 @@ function showQe(r, wall, note) {
     el('ul', {}, ...qeDetails(r).map((t) => el('li', { text: t }))),
     note ? el('p', { class: 'hint', text: note }) : null,
     el('p', { class: 'timing', text: `decided in ${formatMs(wall)}` }),
-    copyButton('copy', String(r.result))].filter(Boolean));
+    copyButton('copy', String(r.result), 'the quantifier-free result')].filter(Boolean));
 }
 function showQeError(error, source, wall) {
   const out = $('qe-output');
