@@ -269,6 +269,17 @@ try {
     await shot('04-drawn-obstacles');
   });
 
+  await check('"Add a formula" on the worked example does not put its disk on the start', async () => {
+    await loadExample('worked-example');
+    const n = await seq();
+    await page.click('#add-obstacle');
+    await afterSolve(n);
+    await settle();
+    const v = await verdict();
+    expect(v.kind !== 'error', `adding a formula made the scene invalid: ${v.reason.slice(0, 160)}`);
+    await page.click('#obstacles > li:last-child button[aria-label^="delete"]');
+  });
+
   await check('settings: velocity bounds change the minimal durations; a fixed short duration is infeasible; the animation plays', async () => {
     await loadExample('worked-example');
     await page.evaluate(() => { document.querySelector('#panel-scene .panel details:nth-of-type(3)').open = true; });

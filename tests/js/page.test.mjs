@@ -309,3 +309,18 @@ test('settings fields: an entry the page cannot use is named in words, never dro
   assert.deepEqual([half.badLo, half.badHi], [false, true]);
   assert.match(parseBound('x', '2', 'a').problem, /lower "x" is not an exact number/);
 });
+
+test('"Add a formula" puts its starter disk clear of the start, waypoints and goal', async () => {
+  const { freeSpot } = await import('../../www/js/shapes.js');
+  const T = (q) => q.map(toText);
+  // Nothing near: the grid point nearest the view's centre.
+  assert.deepEqual(T(freeSpot([[5, 5]], [1.1, 0.9], 3 / 4)), ['1', '1']);
+  // The worked example's start (1, 1) sits at the centre: the nearest clear grid point instead.
+  const pts = [[1, 1], [1.5, 0.5], [19 / 12, 2], [1.5, 4]];
+  const c = T(freeSpot(pts, [1, 1], 3 / 4)).map((t) => toNumber(R(t)));
+  assert.ok(pts.every(([x, y]) => Math.hypot(x - c[0], y - c[1]) >= 3 / 4), `too close: ${c}`);
+  assert.ok(Math.hypot(c[0] - 1, c[1] - 1) <= 1.5, `too far from the centre: ${c}`);
+  // Unreadable positions are ignored; with no room at all, the centre.
+  assert.deepEqual(T(freeSpot([[NaN, NaN]], [0, 0], 1)), ['0', '0']);
+  assert.deepEqual(T(freeSpot([[0, 0]], [0, 0], 100, undefined, 2)), ['0', '0']);
+});

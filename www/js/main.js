@@ -6,7 +6,7 @@ import { CODES, caretLines, formatApiError, formatMs } from './protocol.js';
 import { SCENES } from './scenes.js';
 import { add, mul, neg, parseRat, rat, sub, toNumber, toText } from './rational.js';
 import { compileRegion } from './region.js';
-import { boxFormula, diskFormula, ellipseFormula, halfPlaneFormula, polygonFormula } from './shapes.js';
+import { boxFormula, diskFormula, ellipseFormula, freeSpot, halfPlaneFormula, polygonFormula } from './shapes.js';
 import { approxNumber, decimalOf, fractionParts, shortAlgebraic, stateAt, tidyNumbers, trajectoryCsv, trajectoryJson, trajectoryView, verdictWords } from './format.js';
 import { decodeFragment, encodeFragment, parseProblemText } from './state.js';
 import { parseBound, parseBudget, parseDurations } from './settings.js';
@@ -675,7 +675,13 @@ function renderObstacles() {
 }
 $('add-obstacle').addEventListener('click', () => {
   problem.obstacles = Array.isArray(problem.obstacles) ? problem.obstacles : [];
-  problem.obstacles.push({ name: `obstacle ${problem.obstacles.length + 1}`, region: '(x - 1)^2 + (y - 1)^2 <= 1/4' });
+  // A starter disk of radius 1/4 near the middle of the view, clear of every point.
+  const pts = pointList().map((p) => parsePos(p?.position) ?? [NaN, NaN]);
+  const c = freeSpot(pts, [ws.view.cx, ws.view.cy], 3 / 4);
+  const vars = variables();
+  let region = diskFormula(c, rat(1, 4), true);
+  if (vars[0] !== 'x' || vars[1] !== 'y') region = region.replace(/\bx\b/g, '\u0000').replace(/\by\b/g, vars[1]).replace(/\u0000/g, vars[0]);
+  problem.obstacles.push({ name: `obstacle ${problem.obstacles.length + 1}`, region });
   renderObstacles();
   $('obstacles').lastElementChild?.querySelector('.region')?.focus();
   ws.invalidateRegions();

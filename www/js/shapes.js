@@ -178,3 +178,26 @@ export function polygonFormula(points, closed = true) {
 }
 
 export { rat };
+
+/**
+ * Where "Add a formula" puts its starter disk: the point of the `step` grid nearest `near` (the
+ * view's centre, floats) that is at least `clearance` from every point of `points` (the start,
+ * the waypoints, the goal, floats), as [Rat, Rat]; a disk on the start made the scene invalid
+ * the moment it was added. Searches rings of grid points outwards; `near` itself if none is free.
+ */
+export function freeSpot(points, near, clearance, step = rat(1, 2), rings = 40) {
+  const s = Number(step.n) / Number(step.d);
+  const base = [Math.round(near[0] / s), Math.round(near[1] / s)];
+  const ok = (x, y) => points.every(([px, py]) => !(Number.isFinite(px) && Number.isFinite(py)) || Math.hypot(px - x, py - y) >= clearance);
+  for (let r = 0; r <= rings; r++) {
+    // The ring at Chebyshev distance r, nearest (Euclidean) first.
+    const ring = [];
+    for (let i = -r; i <= r; i++) for (let j = -r; j <= r; j++) if (Math.max(Math.abs(i), Math.abs(j)) === r) ring.push([i, j]);
+    ring.sort((a, b) => Math.hypot(...a) - Math.hypot(...b) || a[0] - b[0] || a[1] - b[1]);
+    for (const [i, j] of ring) {
+      const gx = base[0] + i, gy = base[1] + j;
+      if (ok(gx * s, gy * s)) return [mul(rat(gx), step), mul(rat(gy), step)];
+    }
+  }
+  return [mul(rat(base[0]), step), mul(rat(base[1]), step)];
+}
