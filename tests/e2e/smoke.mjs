@@ -585,6 +585,9 @@ try {
     await page.waitForTimeout(150);
     const w = await page.evaluate(() => document.documentElement.scrollWidth);
     expect(w <= 362, `page is ${w} px wide at 360`);
+    // The table scrolls sideways inside its box at this width: keyboard users must reach it.
+    const wrap = await page.$eval('.table-wrap', (e) => ({ scrolls: e.scrollWidth > e.clientWidth, tab: e.tabIndex, label: e.getAttribute('aria-label') }));
+    expect(!wrap.scrolls || (wrap.tab === 0 && wrap.label), `the sideways-scrolling table is not focusable: ${JSON.stringify(wrap)}`);
     const chip = await page.evaluate(() => { const c = document.querySelector('#verdict-chip'); return { text: c.textContent, bottom: c.getBoundingClientRect().bottom, h: innerHeight }; });
     expect(chip.text === 'infeasible' && chip.bottom <= chip.h, `at 360 px the verdict is not on the first screen: ${JSON.stringify(chip)}`);
     await shot('10-figure1-360px');
