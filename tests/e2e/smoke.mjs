@@ -202,6 +202,9 @@ try {
     const wp = await page.inputValue('#points li:nth-child(2) input[data-axis="0"]');
     expect(wp === '3', `waypoint x is ${wp}`);
     expect((await page.getAttribute('#verdict', 'aria-busy')) === null, 'the verdict stays aria-busy after the release');
+    // A pointer press focuses the canvas without the keyboard focus ring (after the examples menu it showed one).
+    const f = await page.evaluate(() => [document.activeElement.id, document.activeElement.matches(':focus-visible')]);
+    expect(f[0] === 'workspace' && f[1] === false, `canvas focus after a drag: ${f}`);
     expect((await page.inputValue('#examples')) === '', 'the examples menu still names the example after an edit');
     // A coordinate the page cannot read is named in words (the last valid value stays in use).
     await page.fill('#points li:nth-child(2) input[data-axis="1"]', '1e5');

@@ -396,7 +396,7 @@ export class Workspace {
     const local = (e) => { const r = c.getBoundingClientRect(); return [e.clientX - r.left, e.clientY - r.top]; };
     c.addEventListener('pointerdown', (e) => {
       if (e.button !== 0) return;
-      c.focus();
+      c.focus({ focusVisible: false }); // a pointer press: no keyboard focus ring (the option is ignored where unknown)
       const [sx, sy] = local(e);
       const tool = this.host.tool();
       const q = this.snapped(sx, sy);
