@@ -363,6 +363,15 @@ try {
     await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'feasible');
   });
 
+  await check('importing a file that is not JSON says so, naming the file, and keeps the scene', async () => {
+    const before = await page.inputValue('#points li:nth-child(1) input[data-axis="0"]');
+    await page.setInputFiles('#import-file', { name: 'broken.json', mimeType: 'application/json', buffer: Buffer.from('{"version": 1, dimension: 2}') });
+    await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'import failed');
+    const v = await verdict();
+    expect(/^broken\.json: the file is not JSON: .*line 1 column \d+.*unchanged/.test(v.reason), `import failed: ${v.reason}`);
+    expect((await page.inputValue('#points li:nth-child(1) input[data-axis="0"]')) === before, 'the scene changed');
+  });
+
   await check('importing a file loads it; cancelling a long job restarts the solver, and solving works again', async () => {
     const waypoints = Array.from({ length: 900 }, (_, i) => ({ position: [String(i + 1), String(i % 2)] }));
     const long = { version: 1, dimension: 2, start: { position: ['0', '0'] }, goal: { position: ['1000', '0'] }, waypoints,

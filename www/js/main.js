@@ -878,7 +878,7 @@ $('import-file').addEventListener('change', async () => {
   if (!file) return;
   const parsed = parseProblemText(await file.text());
   $('import-file').value = '';
-  if (parsed.error) { setVerdict('error', 'import failed', `${file.name}: ${parsed.error}`); return; }
+  if (parsed.error) { setVerdict('error', 'import failed', `${file.name}: ${parsed.error}. The scene on the page is unchanged.`); $('verdict-time').textContent = ''; return; }
   examples.value = '';
   setProblem(parsed.problem);
   status.textContent = `imported ${file.name}`;
