@@ -553,8 +553,10 @@ try {
     expect(/Press Decide/.test(await page.textContent('#qe-output')) && await page.isDisabled('#qe-cancel'), 'after the QE cancel');
     out = await decide('ex x: x^2 = 2 and x > 0');
     expect(/^true/.test(out), `after a cancel: ${out.slice(0, 80)}`);
+    await page.fill('#qe-at', 'a = 1');
     await page.click('#qe-form [data-form="10"]');
-    await page.waitForFunction(() => /^ex /.test(document.querySelector('#qe-input').value));
+    await page.waitForFunction(() => /^ex /.test(document.querySelector('#qe-input').value) && /formula \(10\)/.test(document.querySelector('#qe-status').textContent));
+    expect((await page.inputValue('#qe-at')) === '', 'at values left over for the closed paper formula');
     out = await decide(await page.inputValue('#qe-input'));
     log('paper formula (10):', out.slice(0, 120));
     expect(/not decided by this release|^true|^false|\S/.test(out), `got ${out.slice(0, 120)}`);

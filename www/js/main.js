@@ -912,7 +912,7 @@ $('show-formulas').addEventListener('click', async () => {
       const { result: r } = await client.request('formula', { problem: structuredClone(problem), form, syntax, segment });
       $('form-description').textContent = r.description;
       const actions = [copyButton('copy', r.text, `formula (${form}) in ${syntax} syntax`)];
-      if (syntax === 'qeplan') actions.push(el('button', { type: 'button', class: 'icon', text: 'open in the QE console', onclick: () => { $('qe-input').value = r.text.trim(); selectTab('qe'); $('qe-input').focus(); } }));
+      if (syntax === 'qeplan') actions.push(el('button', { type: 'button', class: 'icon', text: 'open in the QE console', onclick: () => { $('qe-input').value = r.text.trim(); $('qe-at').value = ''; selectTab('qe'); $('qe-input').focus(); } }));
       out.push(el('div', { class: 'formula-text' }, el('h3', {}, el('span', { text: syntax }), ...actions), el('pre', { text: r.text, dataSyntax: syntax })));
     } catch (error) {
       const text = formatApiError(error.apiError ?? error);
@@ -1030,6 +1030,10 @@ for (const b of $('qe-form').querySelectorAll('[data-form]')) b.addEventListener
   try {
     const { result: r } = await client.request('formula', { problem: structuredClone(problem), form: b.dataset.form, syntax: 'qeplan' });
     $('qe-input').value = r.text.trim();
+    // The paper's formulas are closed: at values left from another formula would only be refused.
+    $('qe-at').value = '';
+    $('qe-at').removeAttribute('aria-invalid');
+    showSourceError($('qe-at-error'), '', null);
     $('qe-status').textContent = `formula (${b.dataset.form}) of the current scene: ${r.description}`;
   } catch (error) {
     $('qe-status').textContent = formatApiError(error.apiError ?? error);
