@@ -528,7 +528,7 @@ try {
     // The optional "at values" field: the request's `at`, decided with an exact witness.
     await page.fill('#qe-at', 'a = 1, b = -3, c = 2');
     out = await decide('ex x: a*x^2 + b*x + c < 0');
-    expect(/at the given values: true, witness x = 3\/2/.test(out), `at: got ${out.slice(0, 300)}`);
+    expect(/at a = 1, b = -3, c = 2: true, witness x = 3\/2/.test(out), `at: got ${out.slice(0, 300)}`);
     await page.fill('#qe-at', 'a = zz');
     out = await decide('ex x: a*x + b = 0');
     expect(/not of the form name = number/.test(out) && await page.isVisible('#qe-at-error'), `bad at: got ${out.slice(0, 160)}`);

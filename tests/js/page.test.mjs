@@ -287,6 +287,7 @@ test('QE console: the "at values" field becomes the request\'s `at` map, and the
   assert.deepEqual(qeDetails({ result: 'a <> 0', at: { truth: true, point: [{ variable: 'x', exact: '-2', approx: '-2' }], method: 'virtual substitution' } }),
     ['at the given values: true, witness x = -2 (virtual substitution)']);
   assert.deepEqual(qeDetails({ result: 'a > 0', at: { truth: false, point: null, method: '' } }), ['at the given values: false']);
+  assert.deepEqual(qeDetails({ result: 'a > 0', at: { truth: false, point: null, method: '' } }, { a: '-1', b: '2/3' }), ['at a = -1, b = 2/3: false']);
 });
 
 test('settings fields: an entry the page cannot use is named in words, never dropped silently', async () => {

@@ -977,16 +977,16 @@ async function decideQe() {
   if (mine !== qeSeq) return;
   setQeBusy(false);
   if (failure) showQeError(failure, source, performance.now() - t0);
-  else showQe(reply, performance.now() - t0, note);
+  else showQe(reply, performance.now() - t0, note, extras.at);
 }
 $('qe-cancel').addEventListener('click', () => { if (qeBusy) client.cancel(); });
-function showQe(r, wall, note) {
+function showQe(r, wall, note, at = null) {
   const out = $('qe-output');
   out.dataset.state = 'done';
   if (typeof r.truth === 'boolean') out.dataset.truth = String(r.truth);
   out.replaceChildren(...[
     el('p', { class: 'qe-result', text: String(r.result) }),
-    el('ul', {}, ...qeDetails(r).map((t) => el('li', { text: t }))),
+    el('ul', {}, ...qeDetails(r, at).map((t) => el('li', { text: t }))),
     note ? el('p', { class: 'hint', text: note }) : null,
     el('p', { class: 'timing', text: `decided in ${formatMs(wall)}` }),
     copyButton('copy', String(r.result), 'the quantifier-free result')].filter(Boolean));

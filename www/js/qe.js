@@ -47,8 +47,11 @@ export function parseAtValues(text) {
   return { at };
 }
 
-/** The detail lines of a qe reply (today's fields, and the new ones when present). */
-export function qeDetails(r) {
+/**
+ * The detail lines of a qe reply (today's fields, and the new ones when present); `at` is the
+ * values sent ({a: "1", ...}), to say where the formula was decided.
+ */
+export function qeDetails(r, at = null) {
   const items = [];
   const w = r?.witness;
   if (w && typeof w === 'object') items.push(`${w.kind}: ${w.variable} = ${w.exact}${w.approx && w.approx !== w.exact ? ` (≈ ${w.approx})` : ''}`);
@@ -62,7 +65,8 @@ export function qeDetails(r) {
     const pt = Array.isArray(r.at.point) && r.at.point.length
       ? `, ${r.at.truth ? 'witness' : 'counterexample'} ${r.at.point.map((p) => `${p?.variable} = ${p?.exact}${p?.approx && p.approx !== p.exact ? ` (≈ ${p.approx})` : ''}`).join(', ')}`
       : '';
-    items.push(`at the given values: ${r.at.truth}${pt}${r.at.method ? ` (${r.at.method})` : ''}`);
+    const where = at && Object.keys(at).length ? Object.entries(at).map(([k, v]) => `${k} = ${v}`).join(', ') : 'the given values';
+    items.push(`at ${where}: ${r.at.truth}${pt}${r.at.method ? ` (${r.at.method})` : ''}`);
   }
   if (r?.method) items.push(`method: ${r.method}`);
   if (Number.isFinite(r?.steps)) items.push(`${r.steps} steps`);
