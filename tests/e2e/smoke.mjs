@@ -3,7 +3,9 @@
 // Serves the REPOSITORY ROOT, so the page is loaded from the sub-path /www/index.html, exactly as
 // it would be from a project page, and the embed demo from another directory (examples/embed/).
 // Covers every example scene, dragging, drawing obstacles, cancel, budget errors, import, share
-// links (hostile ones too), embedding, the QE console, keyboard editing and the 360 px layout.
+// links (hostile and broken ones too), embedding, the QE console (answers, generic, at values,
+// needs CAD, cancel), keyboard editing and focus, settings entries that cannot be used, the
+// verdict on the first screen, and the 360 px layout.
 // Fails on any page error, failed request, HTTP error or console error. Writes screenshots to
 // tests/e2e/artifacts/ (git-ignored). Every wait is bounded.
 import { chromiumPath } from './browser.mjs';
