@@ -304,6 +304,13 @@ try {
     await page.selectOption('#durations-mode', 'fixed');
     await page.fill('#durations', '1, abc, ');
     expect(/segment 1: "abc" is not an exact number/.test(await page.textContent('#settings-error')), 'a bad duration is not named');
+    // Adding a waypoint keeps one fixed duration per segment (it used to make the scene invalid).
+    await page.fill('#durations', '40, 40, 40');
+    await page.click('#add-point');
+    expect((await page.inputValue('#durations')) === '40, 40, , ', `durations after adding a point: ${await page.inputValue('#durations')}`);
+    await page.waitForFunction(() => document.querySelector('#status').dataset.busy !== '1' && document.querySelector('#verdict').dataset.verdict !== 'busy');
+    expect((await verdict()).kind !== 'error', `adding a point with fixed durations: ${(await verdict()).reason}`);
+    await page.click('#points > li:nth-last-child(2) button[aria-label^="delete"]');
     await page.fill('#durations', '1, , ');
     await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'infeasible', null, { timeout: TIMEOUT });
     const v = await verdict();

@@ -325,3 +325,15 @@ test('"Add a formula" puts its starter disk clear of the start, waypoints and go
   assert.deepEqual(T(freeSpot([[NaN, NaN]], [0, 0], 1)), ['0', '0']);
   assert.deepEqual(T(freeSpot([[0, 0]], [0, 0], 100, undefined, 2)), ['0', '0']);
 });
+
+test('fixed durations keep one entry per segment when points are added, removed or reordered', async () => {
+  const { durationsAfterEdit, durationsText } = await import('../../www/js/settings.js');
+  const d = ['5', '5', '6'];
+  assert.deepEqual(durationsAfterEdit(d, { split: 2 }), ['5', '5', null, null]);
+  assert.deepEqual(durationsAfterEdit(d, { split: 0 }), [null, null, '5', '6']);
+  assert.deepEqual(durationsAfterEdit(d, { merge: 1 }), ['5', null]);
+  assert.deepEqual(durationsAfterEdit(d, { free: [-1, 0, 1] }), [null, null, '6']);
+  assert.deepEqual(d, ['5', '5', '6'], 'the input is not changed');
+  assert.equal(durationsAfterEdit(undefined, { split: 0 }), undefined);
+  assert.equal(durationsText(['3', null, '5/2']), '3, , 5/2');
+});

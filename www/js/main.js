@@ -9,7 +9,7 @@ import { compileRegion } from './region.js';
 import { boxFormula, diskFormula, ellipseFormula, freeSpot, halfPlaneFormula, polygonFormula } from './shapes.js';
 import { approxNumber, decimalOf, fractionParts, shortAlgebraic, stateAt, tidyNumbers, trajectoryCsv, trajectoryJson, trajectoryView, verdictWords } from './format.js';
 import { decodeFragment, encodeFragment, parseProblemText } from './state.js';
-import { parseBound, parseBudget, parseDurations } from './settings.js';
+import { durationsAfterEdit, durationsText, parseBound, parseBudget, parseDurations } from './settings.js';
 import { decideWith, parseAtValues, qeDetails } from './qe.js';
 import { PALETTE, Workspace } from './ui/workspace.js';
 import { drawPlots } from './ui/plot.js';
@@ -462,6 +462,7 @@ const ws = new Workspace($('workspace'), {
     for (let a = 2; a < dimension(); a++) pos.push(String(pointList()[seg]?.position?.[a] ?? '0'));
     problem.waypoints = Array.isArray(problem.waypoints) ? problem.waypoints : [];
     problem.waypoints.splice(seg, 0, { position: pos });
+    pointsChanged({ split: seg });
     renderPoints();
     edited('live', 0);
     return seg + 1;
@@ -562,6 +563,8 @@ function renderPoints() {
       const w = problem.waypoints;
       const j = i - 1 + d;
       [w[i - 1], w[j]] = [w[j], w[i - 1]];
+      // Waypoints i and i + d swapped: the three segments around them have new ends.
+      pointsChanged({ free: [Math.min(i, i + d) - 1, Math.min(i, i + d), Math.min(i, i + d) + 1] });
       renderPoints();
       // Keep the keyboard on the moved point: the same arrow if it can go on, else the other one.
       const row = $('points').children[i + d];
@@ -595,6 +598,14 @@ function updatePointRow(i) {
     if (input.getAttribute('aria-invalid') === 'true') { input.setAttribute('aria-invalid', 'false'); pointProblem(`${pointName(i, n)} ${variables()[Number(input.dataset.axis)]}`, null); }
   }
 }
+/** Fixed durations follow an added, removed or reordered point (one entry per segment). */
+function pointsChanged(edit) {
+  if (!Array.isArray(problem.durations)) return;
+  problem.durations = durationsAfterEdit(problem.durations, edit);
+  $('durations').value = durationsText(problem.durations);
+  $('durations').removeAttribute('aria-invalid');
+  settingsProblem('durations', null);
+}
 function markSelected() {
   [...$('points').children].forEach((li, i) => li.setAttribute('aria-current', String(i === selected)));
 }
@@ -602,6 +613,7 @@ function removePoint(i) {
   const n = pointList().length;
   if (i <= 0 || i >= n - 1) return;
   problem.waypoints.splice(i - 1, 1);
+  pointsChanged({ merge: i - 1 });
   if (problem.waypoints.length === 0) delete problem.waypoints;
   renderPoints();
   edited('full', 0);
@@ -615,6 +627,7 @@ $('add-point').addEventListener('click', () => {
   });
   problem.waypoints = Array.isArray(problem.waypoints) ? problem.waypoints : [];
   problem.waypoints.push({ position: mid });
+  pointsChanged({ split: list.length - 2 });
   renderPoints();
   $('points').children[list.length - 1]?.querySelector('input')?.focus();
   edited('full', 0);

@@ -47,3 +47,22 @@ export function parseBound(lo, hi, what) {
     !rh ? (h ? `upper "${h}" is not an exact number` : 'the upper bound is missing') : null].filter(Boolean).join(', ');
   return { bound: null, problem: `${what}: ${bad}; give both, like -1 and 3/2 (not applied until then)`, badLo: !rl, badHi: !rh };
 }
+
+/**
+ * Fixed durations after the points changed, so the list keeps one entry per segment (it used to
+ * keep its old length and the solver refused the scene: "has 3 entries, but there are 4
+ * segments"). `edit`: {split: s} (a point inserted inside segment s: both halves free),
+ * {merge: s} (the point between segments s and s + 1 removed: the joined segment free),
+ * {free: [s, ...]} (those segments changed ends: free). Anything but an array is returned as is.
+ */
+export function durationsAfterEdit(durations, edit) {
+  if (!Array.isArray(durations)) return durations;
+  const d = [...durations];
+  if (Number.isInteger(edit?.split)) d.splice(edit.split, 1, null, null);
+  else if (Number.isInteger(edit?.merge)) d.splice(edit.merge, 2, null);
+  else if (Array.isArray(edit?.free)) for (const s of edit.free) if (s >= 0 && s < d.length) d[s] = null;
+  return d;
+}
+
+/** The durations field's text for a list: "3, , 5/2". */
+export const durationsText = (durations) => durations.map((x) => (x === null || x === undefined ? '' : String(x))).join(', ');
