@@ -3,7 +3,9 @@
 // Serves the REPOSITORY ROOT, so the page is loaded from the sub-path /www/index.html, exactly as
 // it would be from a project page, and the embed demo from another directory (examples/embed/).
 // Covers every example scene, dragging, drawing obstacles, cancel, budget errors, import, share
-// links (hostile ones too), embedding, the QE console, keyboard editing and the 360 px layout.
+// links (hostile and broken ones too), embedding, the QE console (answers, generic, at values,
+// needs CAD, cancel), keyboard editing and focus, settings entries that cannot be used, the
+// verdict on the first screen, and the 360 px layout.
 // Fails on any page error, failed request, HTTP error or console error. Writes screenshots to
 // tests/e2e/artifacts/ (git-ignored). Every wait is bounded.
 import { chromiumPath } from './browser.mjs';
@@ -144,6 +146,19 @@ try {
     log('verdict:', v.word, '|', v.reason.slice(0, 120), '| ready at', await page.getAttribute('body', 'data-ready-ms'), 'ms');
     expect(v.word === 'feasible' && /3 segment/.test(v.reason), `got ${v.word}: ${v.reason}`);
     expect(/sqrt\(6\)/.test(await tableText()), 'no exact minimal duration sqrt(6) in the table');
+    // Copy buttons are told apart by screen readers, and their outcome is announced.
+    const copyNames = await page.$$eval('#segments button.icon', (bs) => bs.map((b) => b.getAttribute('aria-label')));
+    expect(copyNames.includes('copy the coefficients of segment 1') && new Set(copyNames).size === copyNames.length, `copy buttons ${copyNames}`);
+    await page.click('#segments tbody tr:first-child details summary');
+    await page.click('#segments button[aria-label="copy the coefficients of segment 0"]');
+    await page.waitForFunction(() => /copied the coefficients of segment 0|could not copy/.test(document.querySelector('#status').textContent));
+    await page.click('#segments tbody tr:first-child details summary');
+    await page.evaluate(() => window.scrollTo(0, 0)); // the checks below use the window's first screen
+    // The verdict is on the first screen (it used to start below the fold at 1280 x 900), and
+    // its word is also at the top of the page.
+    const fold = await page.evaluate(() => ({ bottom: document.querySelector('#verdict-word').getBoundingClientRect().bottom, h: innerHeight }));
+    expect(fold.bottom <= fold.h, `the verdict ends at ${fold.bottom} px, below the ${fold.h} px window`);
+    expect((await page.textContent('#verdict-chip')) === 'feasible' && await page.isVisible('#verdict-chip'), 'no verdict chip at the top');
     await shot('01-worked-example-desktop');
   });
 
@@ -179,6 +194,7 @@ try {
       // While the button is still down, the live verdict follows the drag.
       await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'infeasible' && /live preview/.test(document.querySelector('#verdict-time').textContent), null, { timeout: TIMEOUT });
       live = await page.textContent('#verdict-time');
+      expect((await page.getAttribute('#verdict', 'aria-busy')) === 'true', 'the live previews are announced while dragging');
       await shot('03-dragged-across-disk');
     } finally {
       await page.mouse.up();
@@ -187,6 +203,16 @@ try {
     await page.waitForFunction(() => !/live preview/.test(document.querySelector('#verdict-time').textContent) && document.querySelector('#verdict-word').textContent === 'infeasible', null, { timeout: TIMEOUT });
     const wp = await page.inputValue('#points li:nth-child(2) input[data-axis="0"]');
     expect(wp === '3', `waypoint x is ${wp}`);
+    expect((await page.getAttribute('#verdict', 'aria-busy')) === null, 'the verdict stays aria-busy after the release');
+    // A pointer press focuses the canvas without the keyboard focus ring (after the examples menu it showed one).
+    const f = await page.evaluate(() => [document.activeElement.id, document.activeElement.matches(':focus-visible')]);
+    expect(f[0] === 'workspace' && f[1] === false, `canvas focus after a drag: ${f}`);
+    expect((await page.inputValue('#examples')) === '', 'the examples menu still names the example after an edit');
+    // A coordinate the page cannot read is named in words (the last valid value stays in use).
+    await page.fill('#points li:nth-child(2) input[data-axis="1"]', '1e5');
+    expect(/waypoint 1 y: "1e5" is not an exact number.*the last valid value 3 is used/.test(await page.textContent('#points-error')), `points error: ${await page.textContent('#points-error')}`);
+    await page.fill('#points li:nth-child(2) input[data-axis="1"]', '3');
+    expect(await page.isHidden('#points-error'), 'the points error stays after a fix');
     log('while dragging:', live);
     await dragWorld([3, 3], [13 / 4, 3 / 4]);
     await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'feasible', null, { timeout: TIMEOUT });
@@ -198,6 +224,7 @@ try {
     const count = () => page.locator('#obstacles > li').count();
     const before = await count();
     await page.click('[data-tool="disk"]');
+    expect(/without a mouse: "Add a formula"/.test(await page.textContent('#tool-hint')), 'the disk tool does not say how to add one without a mouse');
     await dragWorld([1, -1], [1, -3 / 2], 4);
     await page.click('[data-tool="select"]');
     await page.waitForFunction((n) => document.querySelectorAll('#obstacles > li').length > n, before);
@@ -229,6 +256,9 @@ try {
     const poly = await page.inputValue('#obstacles > li:last-child .region');
     log('polygon:', poly);
     expect(/ or /.test(poly) && />= 0/.test(poly), `polygon formula ${poly}`);
+    // The long formula stays in the list: the hint under the canvas (which pushed the verdict down) stays short.
+    const hint = await page.textContent('#tool-hint');
+    expect(hint.length < 100 && /added polygon/.test(hint), `tool hint: ${hint}`);
     await page.click('[data-tool="select"]');
     await page.fill('#obstacles > li:last-child .region', 'x +* 1 > 0');
     const mark = await page.textContent('#obstacles > li:last-child .src-error mark');
@@ -237,8 +267,22 @@ try {
     await page.click('#solve');
     await page.waitForFunction(() => document.querySelector('#verdict').dataset.verdict === 'error');
     expect(/obstacles\[2\]\.region/.test(await page.textContent('#verdict-reason')), 'the region error does not name its field');
+    // Under an error the canvas drops the last solve's verdict colours and contact mark, and its exports.
+    expect(await page.evaluate(() => window.qeplanPage.canvasDecisions()) === null, 'the canvas still shows the previous verdict under an error');
+    expect(await page.isDisabled('#export-csv'), 'the stale trajectory can still be exported after an error');
     expect(await page.locator('main img').count() === 0, 'an <img> element was made from user text');
     await shot('04-drawn-obstacles');
+  });
+
+  await check('"Add a formula" on the worked example does not put its disk on the start', async () => {
+    await loadExample('worked-example');
+    const n = await seq();
+    await page.click('#add-obstacle');
+    await afterSolve(n);
+    await settle();
+    const v = await verdict();
+    expect(v.kind !== 'error', `adding a formula made the scene invalid: ${v.reason.slice(0, 160)}`);
+    await page.click('#obstacles > li:last-child button[aria-label^="delete"]');
   });
 
   await check('settings: velocity bounds change the minimal durations; a fixed short duration is infeasible; the animation plays', async () => {
@@ -249,7 +293,24 @@ try {
     }
     await page.waitForFunction(() => /80\/9/.test(document.querySelector('#segments').textContent), null, { timeout: TIMEOUT });
     expect(/320\/9/.test(await tableText()), 'minimal duration 320/9 missing');
+    // Half a bound is not applied, and the page says so next to the fields (it used to say nothing).
+    await page.fill('[data-key="acceleration_bounds"][data-axis="0"][data-side="1"]', '');
+    await page.waitForSelector('#settings-error:not([hidden])');
+    expect(/acceleration bounds on x: the upper bound is missing/.test(await page.textContent('#settings-error')), `settings error ${await page.textContent('#settings-error')}`);
+    const border = await page.$eval('[data-key="acceleration_bounds"][data-axis="0"][data-side="1"]', (e) => getComputedStyle(e).borderTopColor);
+    expect(border === 'rgb(163, 41, 31)', `an invalid field is not marked: border ${border}`);
+    await page.fill('[data-key="acceleration_bounds"][data-axis="0"][data-side="1"]', '1');
+    await page.waitForSelector('#settings-error', { state: 'hidden' });
     await page.selectOption('#durations-mode', 'fixed');
+    await page.fill('#durations', '1, abc, ');
+    expect(/segment 1: "abc" is not an exact number/.test(await page.textContent('#settings-error')), 'a bad duration is not named');
+    // Adding a waypoint keeps one fixed duration per segment (it used to make the scene invalid).
+    await page.fill('#durations', '40, 40, 40');
+    await page.click('#add-point');
+    expect((await page.inputValue('#durations')) === '40, 40, , ', `durations after adding a point: ${await page.inputValue('#durations')}`);
+    await page.waitForFunction(() => document.querySelector('#status').dataset.busy !== '1' && document.querySelector('#verdict').dataset.verdict !== 'busy');
+    expect((await verdict()).kind !== 'error', `adding a point with fixed durations: ${(await verdict()).reason}`);
+    await page.click('#points > li:nth-last-child(2) button[aria-label^="delete"]');
     await page.fill('#durations', '1, , ');
     await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'infeasible', null, { timeout: TIMEOUT });
     const v = await verdict();
@@ -264,12 +325,36 @@ try {
     await shot('04b-settings-animation');
   });
 
+  await check('with live re-solve off, an edit marks the last verdict as out of date until Solve', async () => {
+    await loadExample('figure3-waypoint');
+    await page.uncheck('#live');
+    try {
+      await page.fill('#points li:nth-child(2) input[data-axis="1"]', '3');
+      await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'not solved', null, { timeout: 3000 });
+      expect(/press Solve/.test(await page.textContent('#verdict-reason')), 'no advice to press Solve');
+      expect(await page.evaluate(() => window.qeplanPage.canvasDecisions()) === null, 'the canvas keeps the old verdict colours');
+      const n = await seq();
+      await page.click('#solve');
+      await afterSolve(n);
+      expect((await verdict()).word === 'infeasible', `after Solve: ${(await verdict()).word}`);
+    } finally {
+      await page.check('#live');
+    }
+  });
+
   await check('an unknown verdict is shown as unknown, with the reason', async () => {
     const scene = { version: 1, dimension: 2, integrators: 2, input_degree: 2, start: { position: ['0', '0'], velocity: ['1', '0'] }, goal: { position: ['2', '0'] },
       acceleration_bounds: [['-1/10', '1/10'], ['-1/10', '1/10']], obstacles: [{ name: 'd', region: '(x-1)^2+(y-1/2)^2<=1/4' }] };
     await page.setInputFiles('#import-file', { name: 'moving-start.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(scene)) });
     await page.waitForFunction(() => document.querySelector('#verdict').dataset.verdict === 'unknown', null, { timeout: TIMEOUT });
     const v = await verdict();
+    // A file whose mistake is in a point: the error names the field and marks that input.
+    const bad = { ...scene, goal: { position: ['2', 'abc'] } };
+    await page.setInputFiles('#import-file', { name: 'bad-goal.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(bad)) });
+    await page.waitForFunction(() => document.querySelector('#verdict').dataset.verdict === 'error', null, { timeout: TIMEOUT });
+    expect(/goal\.position\[1\]/.test(await page.textContent('#verdict-reason')), 'the error does not name goal.position[1]');
+    expect((await page.getAttribute('#points > li:last-child input[data-axis="1"]', 'aria-invalid')) === 'true', 'the goal y input is not marked');
+    expect((await page.getAttribute('#points > li:last-child input[data-axis="0"]', 'aria-invalid')) !== 'true', 'the goal x input is marked');
     expect(v.word === 'unknown' && /not a proof of infeasibility/.test(v.reason), `got ${v.word}: ${v.reason}`);
   });
 
@@ -279,9 +364,21 @@ try {
     await page.fill('#budget', '200');
     await page.click('#solve');
     await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'budget exceeded');
+    expect(/raise the work budget under Settings/.test(await page.textContent('#verdict-hint')), 'no advice after a budget overrun');
+    await page.fill('#budget', 'lots');
+    expect(/work budget: "lots" is not a positive whole number/.test(await page.textContent('#settings-error')), 'a bad budget is not named');
     await page.fill('#budget', '');
     await page.click('#solve');
     await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'feasible');
+  });
+
+  await check('importing a file that is not JSON says so, naming the file, and keeps the scene', async () => {
+    const before = await page.inputValue('#points li:nth-child(1) input[data-axis="0"]');
+    await page.setInputFiles('#import-file', { name: 'broken.json', mimeType: 'application/json', buffer: Buffer.from('{"version": 1, dimension: 2}') });
+    await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'import failed');
+    const v = await verdict();
+    expect(/^broken\.json: the file is not JSON: .*line 1 column \d+.*unchanged/.test(v.reason), `import failed: ${v.reason}`);
+    expect((await page.inputValue('#points li:nth-child(1) input[data-axis="0"]')) === before, 'the scene changed');
   });
 
   await check('importing a file loads it; cancelling a long job restarts the solver, and solving works again', async () => {
@@ -296,6 +393,9 @@ try {
     await page.click('#cancel');
     await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'cancelled');
     log(`cancelled after ${Date.now() - t} ms`);
+    const why = await page.textContent('#verdict-reason');
+    expect(/stopped this solve[\s\S]*Press Solve/.test(why), `the cancel says only ${JSON.stringify(why)}`);
+    expect((await page.textContent('#time-out')) === 't = 0', 'the animation label still shows the previous scene');
     await shot('05-cancelled', page, false); // 900 waypoints: the full page is very long
     const scene = readFileSync(path.join(root, 'examples/scenes/figure3-waypoint.json'));
     await page.setInputFiles('#import-file', { name: 'figure3-waypoint.json', mimeType: 'application/json', buffer: scene });
@@ -325,6 +425,12 @@ try {
     expect(/^ex /.test(q) && /\(x-2\)|x - 2|x-2/.test(q.replace(/\s+/g, ' ')) || q.length > 20, `qeplan ${q.slice(0, 80)}`);
     expect(c.length > 20 && /\(assert|declare-fun|declare-const/.test(s), 'qepcad/smtlib texts');
     await shot('06-formulas');
+    // A segment that does not exist: one message, not one per syntax.
+    await page.fill('#form-segment', '9');
+    await page.click('#show-formulas');
+    await page.waitForFunction(() => /does not exist/.test(document.querySelector('#formula-texts').textContent));
+    expect((await page.locator('#formula-texts p').count()) === 1, 'the same error is shown per syntax');
+    await page.fill('#form-segment', '0');
   });
 
   let shareUrl;
@@ -338,6 +444,9 @@ try {
     await afterSolve(0, p2);
     const v = await verdict(p2);
     expect(v.word === 'feasible', `shared page: ${v.word}`);
+    // The verdict chip (an in-page link) used to replace #scene=... in the address bar with #verdict.
+    await p2.click('#verdict-chip');
+    expect(p2.url() === shareUrl, `the chip changed the URL to ${p2.url()}`);
     expect((await p2.inputValue('#points li:nth-child(2) input[data-axis="0"]')) === '51/16', 'shared waypoint');
     const bad = Buffer.from('{"__proto__": {"x": 1}, "obstacles": [{"name": "<script>alert(1)</script>", "region": "x < 1"}], "start": 7}').toString('base64url');
     await p2.goto(`${base}index.html#scene=${bad}`);
@@ -346,6 +455,30 @@ try {
     await p2.goto(`${base}index.html#scene=%%%`);
     await p2.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'bad link', null, { timeout: TIMEOUT });
     await p2.close();
+    // Opened fresh, a broken link used to be replaced by the default example, solved: "feasible".
+    const p4 = await context.newPage();
+    p4.on('pageerror', (e) => problems.push(`pageerror (broken link): ${e}`));
+    await p4.goto(`${base}index.html#scene=eyJ2ZXJzaW9uIjo`);
+    await p4.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: TIMEOUT });
+    await p4.waitForTimeout(300);
+    const broken = await verdict(p4);
+    expect(broken.word === 'bad link' && /not JSON[\s\S]*not solved yet/.test(broken.reason), `a fresh broken link shows ${broken.word}: ${broken.reason}`);
+    await p4.close();
+  });
+
+  await check('a solver that is ready before the page script runs still solves the scene', async () => {
+    // boot.js starts the worker early; when it is ready before main.js runs (cached wasm, two
+    // embeds at once), the client replays 'ready' inside its constructor. That solve used to
+    // fail on uninitialised bindings (seen as a flaky pageerror in the embed check).
+    const p5 = await context.newPage();
+    const errors = [];
+    p5.on('pageerror', (e) => errors.push(String(e)));
+    await p5.route('**/www/js/main.js', async (route) => { await new Promise((r) => setTimeout(r, 1500)); await route.continue(); });
+    await p5.goto(`${base}index.html`);
+    await p5.waitForFunction(() => Number(document.body.dataset.solveSeq ?? 0) > 0, null, { timeout: TIMEOUT });
+    const v = await verdict(p5);
+    await p5.close();
+    expect(errors.length === 0 && v.word === 'feasible', `late page script: ${v.word} ${v.reason.slice(0, 100)} ${errors.join('; ')}`);
   });
 
   await check('the embed snippet works from another directory', async () => {
@@ -401,12 +534,38 @@ try {
     await page.uncheck('#qe-generic');
     await page.uncheck('#qe-answer');
     await shot('08b-qe-parametric');
+    // The optional "at values" field: the request's `at`, decided with an exact witness.
+    await page.fill('#qe-at', 'a = 1, b = -3, c = 2');
+    out = await decide('ex x: a*x^2 + b*x + c < 0');
+    expect(/at a = 1, b = -3, c = 2: true, witness x = 3\/2/.test(out), `at: got ${out.slice(0, 300)}`);
+    await page.fill('#qe-at', 'a = zz');
+    out = await decide('ex x: a*x + b = 0');
+    expect(/not of the form name = number/.test(out) && await page.isVisible('#qe-at-error'), `bad at: got ${out.slice(0, 160)}`);
+    await page.fill('#qe-at', 'a = 0');
+    out = await decide('ex x: a*x + b = 0');
+    expect(/no value for the free variable b/.test(await page.textContent('#qe-at-error')), `missing at value: got ${out.slice(0, 160)}`);
+    await page.fill('#qe-at', '');
+    // Needs CAD: said so, the hint once, and no stale "this release decides closed formulas only".
+    out = await decide('ex x: x^5 + a*x + 1 = 0');
+    expect(/^needs CAD/.test(out) && out.split('give values to some parameters').length === 2 && !/closed formulas in one variable/.test(out), `needs CAD: got ${out.slice(0, 400)}`);
     out = await decide('x +* 1 > 0');
     expect(/parse error/.test(out), `got ${out.slice(0, 120)}`);
     const caret = await page.textContent('#qe-caret');
     expect(/^x \+\* 1 > 0\n\s*\^+$/.test(caret), `caret ${JSON.stringify(caret)}`);
+    // A long decision can be cancelled (the console had no Cancel), and the next one works.
+    await page.fill('#qe-input', 'ex x: (x^7 - 2*x + 1)^200 - 1/3 = 0');
+    await page.click('#qe-run');
+    await page.waitForTimeout(300);
+    expect(!(await page.isDisabled('#qe-cancel')), 'QE Cancel is disabled during a long decision');
+    await page.click('#qe-cancel');
+    await page.waitForFunction(() => document.querySelector('#qe-output .qe-result')?.textContent === 'cancelled', null, { timeout: 3000 });
+    expect(/Press Decide/.test(await page.textContent('#qe-output')) && await page.isDisabled('#qe-cancel'), 'after the QE cancel');
+    out = await decide('ex x: x^2 = 2 and x > 0');
+    expect(/^true/.test(out), `after a cancel: ${out.slice(0, 80)}`);
+    await page.fill('#qe-at', 'a = 1');
     await page.click('#qe-form [data-form="10"]');
-    await page.waitForFunction(() => /^ex /.test(document.querySelector('#qe-input').value));
+    await page.waitForFunction(() => /^ex /.test(document.querySelector('#qe-input').value) && /formula \(10\)/.test(document.querySelector('#qe-status').textContent));
+    expect((await page.inputValue('#qe-at')) === '', 'at values left over for the closed paper formula');
     out = await decide(await page.inputValue('#qe-input'));
     log('paper formula (10):', out.slice(0, 120));
     expect(/not decided by this release|^true|^false|\S/.test(out), `got ${out.slice(0, 120)}`);
@@ -417,6 +576,11 @@ try {
   await check('keyboard: select a point, add, move and delete waypoints from the canvas', async () => {
     await loadExample('worked-example');
     const n = () => page.locator('#points > li').count();
+    // Reach the canvas with Tab: its focus ring must be drawn inside the clipping box.
+    await page.focus('#fit');
+    await page.keyboard.press('Tab');
+    const ring = await page.evaluate(() => { const c = document.activeElement; const s = getComputedStyle(c); return { id: c.id, visible: c.matches(':focus-visible'), style: s.outlineStyle, offset: parseFloat(s.outlineOffset), width: parseFloat(s.outlineWidth) }; });
+    expect(ring.id === 'workspace' && ring.visible && ring.style === 'solid' && ring.offset + ring.width <= 0, `canvas focus ring ${JSON.stringify(ring)}`);
     await page.focus('#workspace');
     await page.keyboard.press('n');
     await page.keyboard.press('n');
@@ -444,6 +608,11 @@ try {
     await page.waitForTimeout(150);
     const w = await page.evaluate(() => document.documentElement.scrollWidth);
     expect(w <= 362, `page is ${w} px wide at 360`);
+    // The table scrolls sideways inside its box at this width: keyboard users must reach it.
+    const wrap = await page.$eval('.table-wrap', (e) => ({ scrolls: e.scrollWidth > e.clientWidth, tab: e.tabIndex, label: e.getAttribute('aria-label') }));
+    expect(!wrap.scrolls || (wrap.tab === 0 && wrap.label), `the sideways-scrolling table is not focusable: ${JSON.stringify(wrap)}`);
+    const chip = await page.evaluate(() => { const c = document.querySelector('#verdict-chip'); return { text: c.textContent, bottom: c.getBoundingClientRect().bottom, h: innerHeight }; });
+    expect(chip.text === 'infeasible' && chip.bottom <= chip.h, `at 360 px the verdict is not on the first screen: ${JSON.stringify(chip)}`);
     await shot('10-figure1-360px');
     await page.setViewportSize({ width: 1280, height: 900 });
   });

@@ -45,6 +45,8 @@ test('fractions and decimals for display', () => {
   assert.match(shortAlgebraic(`root(x^2 - 2, (${'1'.repeat(80)}, 2))`), /^root\(x\^2 - 2, \(…\)\)$/);
   assert.deepEqual(verdictWords({ feasible: false, reason: 'infeasible: segment 0 meets the disk' }), { verdict: 'infeasible', words: 'Segment 0 meets the disk' });
   assert.equal(verdictWords({ feasible: null, reason: 'unknown: no candidate' }).verdict, 'unknown');
+  assert.equal(verdictWords({ feasible: null, reason: 'unknown: segment 0: unknown: the boundary velocities are not all zero' }).words, 'Segment 0: the boundary velocities are not all zero');
+  assert.equal(verdictWords({ feasible: false, reason: 'infeasible: segment 1 ((1, 1) -> (4, 4)): the path meets "unknown: x"' }).words, 'Segment 1 ((1, 1) -> (4, 4)): the path meets "unknown: x"');
   assert.equal(verdictWords(null).verdict, 'unknown');
   assert.equal(verdictWords({ feasible: false, reason: 'infeasible: at s = root(2*x^2 - 1, (51535560800360308737/72057594037927936, 12883890200090077/18014398509481984)) of it; t = root(x^2 - 2, (1, 3/2))' }).words,
     'At s = root(2*x^2 - 1, (…)) of it; t = root(x^2 - 2, (1, 3/2))');
@@ -267,4 +269,71 @@ test('QE console: the new request fields are sent only to a build that takes the
   assert.deepEqual(qeDetails({ result: 'false', witness: { kind: 'counterexample', variable: 't', exact: '1/2', approx: '0.5' }, method: 'one-variable', steps: 3, point: null }),
     ['counterexample: t = 1/2 (≈ 0.5)', 'method: one-variable', '3 steps']);
   assert.deepEqual(qeDetails(null), []);
+});
+
+test('QE console: the "at values" field becomes the request\'s `at` map, and the reply\'s `at` is shown', async () => {
+  const { parseAtValues, qeDetails } = await import('../../www/js/qe.js');
+  assert.deepEqual(parseAtValues(''), { at: null });
+  assert.deepEqual(parseAtValues('  '), { at: null });
+  assert.deepEqual(parseAtValues('a = 1, b = 2'), { at: { a: '1', b: '2' } });
+  assert.deepEqual(parseAtValues('a=1 b=-2/3'), { at: { a: '1', b: '-2/3' } });
+  assert.deepEqual(parseAtValues('a = 0.5; c2 = 7'), { at: { a: '0.5', c2: '7' } });
+  assert.deepEqual(parseAtValues('b = 1 / 3'), { at: { b: '1/3' } });
+  assert.match(parseAtValues('a = x').error, /"a = x" is not of the form name = number/);
+  assert.match(parseAtValues('a = 1, a = 2').error, /a is given twice/);
+  assert.match(parseAtValues('__proto__ = 1, = 2').error, /"= 2"/);
+  const keys = parseAtValues('constructor = 1').at;
+  assert.deepEqual(Object.keys(keys), ['constructor']);
+  assert.deepEqual(qeDetails({ result: 'a <> 0', at: { truth: true, point: [{ variable: 'x', exact: '-2', approx: '-2' }], method: 'virtual substitution' } }),
+    ['at the given values: true, witness x = -2 (virtual substitution)']);
+  assert.deepEqual(qeDetails({ result: 'a > 0', at: { truth: false, point: null, method: '' } }), ['at the given values: false']);
+  assert.deepEqual(qeDetails({ result: 'a > 0', at: { truth: false, point: null, method: '' } }, { a: '-1', b: '2/3' }), ['at a = -1, b = 2/3: false']);
+});
+
+test('settings fields: an entry the page cannot use is named in words, never dropped silently', async () => {
+  const { parseBound, parseBudget, parseDurations } = await import('../../www/js/settings.js');
+  assert.deepEqual(parseDurations('3, 5/2, , 4', 4), { durations: ['3', '5/2', null, '4'], problems: [] });
+  assert.deepEqual(parseDurations('', 2), { durations: [null, null], problems: [] });
+  const bad = parseDurations('3, abc', 3);
+  assert.deepEqual(bad.durations, ['3', null, null]);
+  assert.match(bad.problems[0], /segment 1: "abc" is not an exact number.*left free/);
+  assert.match(parseDurations('1, 2, 3', 2).problems[0], /1 duration more than the 2 segments: ignored/);
+  assert.deepEqual(parseBudget(''), { budget: null });
+  assert.deepEqual(parseBudget(' 200 '), { budget: 200 });
+  assert.deepEqual(parseBudget('50_000'), { budget: 50000 });
+  for (const b of ['abc', '0', '-5', '1.5', '1e3', '99999999999999999999']) assert.match(parseBudget(b).problem, /not a positive whole number of steps; the default is used/, b);
+  assert.deepEqual(parseBound('', ' ', 'v'), { bound: null });
+  assert.deepEqual(parseBound('-1/2', '0.75', 'v'), { bound: ['-1/2', '3/4'] });
+  const half = parseBound('1', '', 'velocity bounds on x');
+  assert.equal(half.bound, null);
+  assert.match(half.problem, /^velocity bounds on x: the upper bound is missing; give both/);
+  assert.deepEqual([half.badLo, half.badHi], [false, true]);
+  assert.match(parseBound('x', '2', 'a').problem, /lower "x" is not an exact number/);
+});
+
+test('"Add a formula" puts its starter disk clear of the start, waypoints and goal', async () => {
+  const { freeSpot } = await import('../../www/js/shapes.js');
+  const T = (q) => q.map(toText);
+  // Nothing near: the grid point nearest the view's centre.
+  assert.deepEqual(T(freeSpot([[5, 5]], [1.1, 0.9], 3 / 4)), ['1', '1']);
+  // The worked example's start (1, 1) sits at the centre: the nearest clear grid point instead.
+  const pts = [[1, 1], [1.5, 0.5], [19 / 12, 2], [1.5, 4]];
+  const c = T(freeSpot(pts, [1, 1], 3 / 4)).map((t) => toNumber(R(t)));
+  assert.ok(pts.every(([x, y]) => Math.hypot(x - c[0], y - c[1]) >= 3 / 4), `too close: ${c}`);
+  assert.ok(Math.hypot(c[0] - 1, c[1] - 1) <= 1.5, `too far from the centre: ${c}`);
+  // Unreadable positions are ignored; with no room at all, the centre.
+  assert.deepEqual(T(freeSpot([[NaN, NaN]], [0, 0], 1)), ['0', '0']);
+  assert.deepEqual(T(freeSpot([[0, 0]], [0, 0], 100, undefined, 2)), ['0', '0']);
+});
+
+test('fixed durations keep one entry per segment when points are added, removed or reordered', async () => {
+  const { durationsAfterEdit, durationsText } = await import('../../www/js/settings.js');
+  const d = ['5', '5', '6'];
+  assert.deepEqual(durationsAfterEdit(d, { split: 2 }), ['5', '5', null, null]);
+  assert.deepEqual(durationsAfterEdit(d, { split: 0 }), [null, null, '5', '6']);
+  assert.deepEqual(durationsAfterEdit(d, { merge: 1 }), ['5', null]);
+  assert.deepEqual(durationsAfterEdit(d, { free: [-1, 0, 1] }), [null, null, '6']);
+  assert.deepEqual(d, ['5', '5', '6'], 'the input is not changed');
+  assert.equal(durationsAfterEdit(undefined, { split: 0 }), undefined);
+  assert.equal(durationsText(['3', null, '5/2']), '3, , 5/2');
 });

@@ -6,14 +6,16 @@ import { CODES, caretLines, formatApiError, formatMs } from './protocol.js';
 import { SCENES } from './scenes.js';
 import { add, mul, neg, parseRat, rat, sub, toNumber, toText } from './rational.js';
 import { compileRegion } from './region.js';
-import { boxFormula, diskFormula, ellipseFormula, halfPlaneFormula, polygonFormula } from './shapes.js';
+import { boxFormula, diskFormula, ellipseFormula, freeSpot, halfPlaneFormula, polygonFormula } from './shapes.js';
 import { approxNumber, decimalOf, fractionParts, shortAlgebraic, stateAt, tidyNumbers, trajectoryCsv, trajectoryJson, trajectoryView, verdictWords } from './format.js';
 import { decodeFragment, encodeFragment, parseProblemText } from './state.js';
-import { decideWith, qeDetails } from './qe.js';
+import { durationsAfterEdit, durationsText, parseBound, parseBudget, parseDurations } from './settings.js';
+import { decideWith, parseAtValues, qeDetails } from './qe.js';
 import { PALETTE, Workspace } from './ui/workspace.js';
 import { drawPlots } from './ui/plot.js';
 
 const $ = (id) => document.getElementById(id);
+const DEFAULT_BUDGET = '50000000'; // the solver's default work budget (api::budget_of)
 const el = (tag, props = {}, ...children) => {
   const e = document.createElement(tag);
   for (const [k, v] of Object.entries(props)) {
@@ -44,6 +46,11 @@ const pointList = () => [problem.start, ...(Array.isArray(problem.waypoints) ? p
 // ----- the solver ----------------------------------------------------------------------------
 const status = $('status');
 let pendingAfterReady = true;
+// False until this module has run to the end. The boot worker (boot.js) may already be ready when
+// the client adopts it, and then onState('ready') runs inside `new SolverClient(...)`, before
+// `client` and the rest of the page exist: a solve started there failed on the uninitialised
+// bindings. Solves wait for the start instead.
+let started = false;
 let inflight = null; // {kind, t0}
 let queued = null; // 'live' | 'full'
 let solveSeq = 0;
@@ -55,7 +62,7 @@ const client = new SolverClient({
       status.textContent = `ready · qeplan ${detail.version}`;
       if (!document.body.dataset.readyMs) document.body.dataset.readyMs = String(Math.round(performance.now()));
       document.body.dataset.ready = '1';
-      if (pendingAfterReady) { pendingAfterReady = false; requestSolve('full'); }
+      if (pendingAfterReady && started) requestSolve('full');
     } else if (state === 'loading') {
       status.textContent = 'loading the solver…';
     } else {
@@ -78,7 +85,8 @@ function busyStatus() {
 
 /** Asks for a solve; a request made while one runs waits for it (latest wins; a full solve outranks a live one). */
 function requestSolve(kind) {
-  if (!ready) { pendingAfterReady = true; return; }
+  if (!ready || !started) { pendingAfterReady = true; return; }
+  pendingAfterReady = false;
   if (inflight) { queued = queued === 'full' || kind === 'full' ? 'full' : 'live'; return; }
   runSolve(kind);
 }
@@ -86,11 +94,8 @@ function requestSolve(kind) {
 async function runSolve(kind) {
   const op = problem.trajectory ? 'verify' : kind === 'live' ? 'planLive' : 'plan';
   const request = { problem: structuredClone(problem) };
-  const budget = $('budget').value.trim();
-  if (budget) {
-    const b = Number(budget);
-    if (Number.isSafeInteger(b) && b > 0) request.budget = b;
-  }
+  const { budget } = parseBudget($('budget').value);
+  if (budget) request.budget = budget;
   const mine = ++solveSeq;
   const t0 = performance.now();
   inflight = { kind, t0 };
@@ -134,6 +139,13 @@ async function runSolve(kind) {
 function setVerdict(kind, word, reason) {
   $('verdict').dataset.verdict = kind;
   $('verdict-word').textContent = word;
+  // The same word at the top of the page: below the canvas the banner is off the first screen on
+  // small displays. A link to the banner (its reason), not a second live region.
+  const chip = $('verdict-chip');
+  chip.dataset.verdict = kind;
+  chip.hidden = kind === 'none';
+  chip.textContent = word;
+  chip.setAttribute('aria-label', `verdict: ${word}; go to the reason`);
   $('verdict-reason').textContent = reason;
   for (const id of ['verdict-caret', 'verdict-hint']) { $(id).hidden = true; $(id).replaceChildren(); }
 }
@@ -141,9 +153,24 @@ function setVerdict(kind, word, reason) {
 function showError(error) {
   const e = error.apiError ?? { code: CODES.internalError, message: String(error) };
   $('results').dataset.stale = result ? '1' : '0'; // the plots and table are of the last good solve
+  // The canvas must not keep the last good solve's verdict colours and "first contact" mark under
+  // an error banner: the path goes back to the unsolved dashed line, and the exports (of a scene
+  // that is no longer the one shown) wait for the next good solve.
+  setPlaying(false);
+  ws.setResult(null);
+  ws.setRobot(null);
+  for (const id of ['export-traj', 'export-csv', 'copy-result']) $(id).disabled = true;
+  $('play').disabled = $('time').disabled = true;
   const word = e.code === CODES.cancelled ? 'cancelled' : e.code === 'budget_exceeded' ? 'budget exceeded' : e.code.replace(/_/g, ' ');
-  setVerdict(e.code === CODES.cancelled ? 'unknown' : 'error', word, formatApiError(e, { hint: false }));
-  if (typeof e.hint === 'string' && e.hint) { $('verdict-hint').textContent = `hint: ${e.hint}`; $('verdict-hint').hidden = false; }
+  // The worker's own message for a cancel is the bare word 'cancelled': say what happened and what next.
+  const reason = e.code === CODES.cancelled && e.message === 'cancelled'
+    ? 'You stopped this solve; the solver was restarted and is ready. Press Solve (Ctrl+Enter) to run it again.'
+    : formatApiError(e, { hint: false });
+  setVerdict(e.code === CODES.cancelled ? 'unknown' : 'error', word, reason);
+  $('time-out').textContent = 't = 0';
+  const hint = typeof e.hint === 'string' && e.hint ? e.hint
+    : e.code === 'budget_exceeded' ? `raise the work budget under Settings (empty: the default ${DEFAULT_BUDGET} steps), or simplify the scene` : '';
+  if (hint) { $('verdict-hint').textContent = `hint: ${hint}`; $('verdict-hint').hidden = false; }
   const source = fieldText(e.field);
   if (source !== null) {
     const c = caretLines(source, e);
@@ -152,9 +179,40 @@ function showError(error) {
       $('verdict-caret').hidden = false;
     }
   }
+  markSolverField(e.field);
   const m = /^obstacles\[(\d+)\]\.region$/.exec(e.field ?? '');
   if (m) showRegionError(Number(m[1]), e);
   if (e.field === 'workspace') showSourceError($('workspace-error'), problem.workspace ?? '', e);
+}
+
+/**
+ * The inputs of the field an error names (`goal.position[1]`, `waypoints[0].position`,
+ * `velocity_bounds[1]`, `durations[2]`, `obstacles[0].name`), marked invalid until the next
+ * good solve, so an imported file's mistake is also shown where it can be fixed.
+ */
+function solverFieldInputs(field) {
+  if (typeof field !== 'string') return [];
+  const n = pointList().length;
+  let m = /^(start|goal|waypoints\[(\d+)\])\.position(?:\[(\d+)\])?/.exec(field);
+  if (m) {
+    const i = m[1] === 'start' ? 0 : m[1] === 'goal' ? n - 1 : Number(m[2]) + 1;
+    const row = $('points').children[i];
+    return row ? [...row.querySelectorAll(m[3] === undefined ? 'input[data-axis]' : `input[data-axis="${m[3]}"]`)] : [];
+  }
+  m = /^(velocity_bounds|acceleration_bounds)(?:\[(\d+)\])?/.exec(field);
+  if (m) return [...$('bounds').querySelectorAll(`[data-key="${m[1]}"]${m[2] === undefined ? '' : `[data-axis="${m[2]}"]`}`)];
+  if (/^durations/.test(field)) return [$('durations')];
+  if (/^budget/.test(field)) return [$('budget')];
+  m = /^obstacles\[(\d+)\]\.name/.exec(field);
+  if (m) return [...($('obstacles').children[Number(m[1])]?.querySelectorAll('.oname') ?? [])];
+  if (field === 'workspace') return [$('workspace-formula')];
+  return [];
+}
+function markSolverField(field) {
+  for (const input of solverFieldInputs(field)) { input.setAttribute('aria-invalid', 'true'); input.dataset.solverInvalid = '1'; }
+}
+function clearSolverFields() {
+  for (const input of document.querySelectorAll('[data-solver-invalid]')) { input.removeAttribute('aria-invalid'); delete input.dataset.solverInvalid; }
 }
 
 function fieldText(field) {
@@ -180,6 +238,7 @@ function showResult(op, reply, sentProblem) {
 }
 
 function showResultInner(op, reply, sentProblem) {
+  clearSolverFields();
   let view, decisions, contact = null, marks = [];
   if (op === 'verify') {
     view = trajectoryView(sentProblem.trajectory?.segments);
@@ -232,9 +291,13 @@ function exactCell(exact, approx) {
   return el('td', {}, main, dec && dec !== String(exact) ? el('span', { class: 'dec', text: dec }) : null);
 }
 
-function copyButton(label, text) {
-  const b = el('button', { type: 'button', class: 'icon', text: label, ariaLabel: `copy ${label === 'copy' ? '' : label}`.trim() });
-  b.addEventListener('click', () => copyText(typeof text === 'function' ? text() : text, b));
+/**
+ * A "copy" button for `what` (its accessible name: "copy the coefficients of segment 0", not a
+ * row of identical "copy"s), announcing the outcome in the visible tab's status line.
+ */
+function copyButton(label, text, what = '') {
+  const b = el('button', { type: 'button', class: 'icon', text: label, ariaLabel: what ? `copy ${what}` : 'copy' });
+  b.addEventListener('click', () => copyText(typeof text === 'function' ? text() : text, b, what));
   return b;
 }
 
@@ -257,9 +320,9 @@ function renderTable() {
     const coefText = lines.join('\n');
     const ps = s.parameter_set;
     const det = el('details', {}, el('summary', { text: 'coefficients (lowest degree first, local time)' }),
-      el('pre', { text: coefText }), copyButton('copy', coefText),
+      el('pre', { text: coefText }), copyButton('copy', coefText, `the coefficients of segment ${i}`),
       ps ? el('p', { text: `parameter set (${ps.exact ? 'exact' : 'not exact'}): ${ps.variables ?? ''}` }) : null,
-      ps ? el('pre', { text: ps.formula }) : null, ps ? copyButton('copy', ps.formula) : null,
+      ps ? el('pre', { text: ps.formula }) : null, ps ? copyButton('copy', ps.formula, `the parameter set of segment ${i}`) : null,
       s.reason ? el('p', { text: s.reason }) : null);
     const pattern = result.op === 'verify' ? `${s.pattern ?? ''} (actual ${result.reply.patterns?.[i] ?? '?'})` : s.pattern ?? '';
     body.append(el('tr', { dataDecision: s.decision ?? '' },
@@ -353,7 +416,8 @@ function renderTools() {
 function setTool(id) {
   tool = id;
   for (const b of $('tools').children) { b.setAttribute('aria-checked', String(b.dataset.tool === id)); b.tabIndex = b.dataset.tool === id ? 0 : -1; }
-  $('tool-hint').textContent = TOOLS.find((t) => t[0] === id)[2];
+  // The shape tools need a pointer; say where the keyboard way is.
+  $('tool-hint').textContent = TOOLS.find((t) => t[0] === id)[2] + (['select', 'waypoint'].includes(id) ? '' : ' (without a mouse: "Add a formula" in the obstacle list)');
   ws.poly = [];
   ws.render();
 }
@@ -387,6 +451,9 @@ const ws = new Workspace($('workspace'), {
       pt.position = pos;
       updatePointRow(i);
     }
+    // While dragging the banner changes tens of times a second: a screen reader would read every
+    // live preview. aria-busy holds the announcements until the full solve after the release.
+    if (phase === 'drag') $('verdict').setAttribute('aria-busy', 'true'); else $('verdict').removeAttribute('aria-busy');
     edited(phase === 'drag' ? 'live' : 'full', phase === 'key' ? 150 : 0);
   },
   addPoint(seg, q) {
@@ -395,6 +462,7 @@ const ws = new Workspace($('workspace'), {
     for (let a = 2; a < dimension(); a++) pos.push(String(pointList()[seg]?.position?.[a] ?? '0'));
     problem.waypoints = Array.isArray(problem.waypoints) ? problem.waypoints : [];
     problem.waypoints.splice(seg, 0, { position: pos });
+    pointsChanged({ split: seg });
     renderPoints();
     edited('live', 0);
     return seg + 1;
@@ -430,7 +498,8 @@ function addShape(kind, shape) {
   problem.obstacles = Array.isArray(problem.obstacles) ? problem.obstacles : [];
   const n = problem.obstacles.filter((o) => String(o?.name ?? '').startsWith(kind)).length + 1;
   problem.obstacles.push({ name: `${kind} ${n}`, region });
-  $('tool-hint').textContent = `added ${kind} ${n}: ${region}`;
+  // A polygon's formula can be long: the hint line stays short (the list on the right has it all).
+  $('tool-hint').textContent = region.length <= 80 ? `added ${kind} ${n}: ${region}` : `added ${kind} ${n} (its exact formula is in the obstacle list)`;
   renderObstacles();
   ws.invalidateRegions();
   edited('full', 0);
@@ -440,11 +509,26 @@ function addShape(kind, shape) {
 let editTimer = 0;
 /** The scene changed: redraw, update the link, and (live mode) re-solve. */
 function edited(kind, delay) {
+  // The scene is the user's now: the menu must not keep naming the example (and choosing that
+  // example again must fire a change and reload it; a select does not fire for its own value).
+  if ($('examples').value) $('examples').value = '';
   ws.render();
   clearTimeout(editTimer);
-  if (!$('live').checked) return;
+  if (!$('live').checked) { markOutOfDate(); return; }
   if (delay === 0) requestSolve(kind);
   else editTimer = setTimeout(() => requestSolve(kind), delay);
+}
+
+// Live re-solve off: the last verdict is of another scene. It used to stay up as if current.
+function markOutOfDate() {
+  if ($('verdict').dataset.verdict === 'none') return;
+  setVerdict('none', 'not solved', 'The scene changed since the last solve (live re-solve is off): press Solve (Ctrl+Enter).');
+  $('verdict-time').textContent = '';
+  $('results').dataset.stale = result ? '1' : '0';
+  setPlaying(false);
+  ws.setResult(null);
+  ws.setRobot(null);
+  for (const id of ['export-traj', 'export-csv', 'copy-result']) $(id).disabled = true;
 }
 
 function pointName(i, n) { return i === 0 ? 'start' : i === n - 1 ? 'goal' : `waypoint ${i}`; }
@@ -452,6 +536,8 @@ function pointName(i, n) { return i === 0 ? 'start' : i === n - 1 ? 'goal' : `wa
 // Huge scenes (the format allows 10000 waypoints) list the first rows only, so the page stays quick.
 const MAX_ROWS = 150;
 function renderPoints() {
+  pointProblems.clear();
+  pointProblem('', null);
   const all = pointList();
   const n = all.length;
   const names = variables();
@@ -462,6 +548,8 @@ function renderPoints() {
       input.addEventListener('input', () => {
         const r = parseRat(input.value);
         input.setAttribute('aria-invalid', String(!r));
+        // In words too: a red border alone did not say that the last good value is still used.
+        pointProblem(`${pointName(i, n)} ${v}`, r ? null : `${pointName(i, n)} ${v}: "${input.value.trim()}" is not an exact number (write 3, 0.75 or 19/12); the last valid value ${String(pointList()[i]?.position?.[a] ?? '')} is used`);
         if (!r) return;
         const p = pointList()[i];
         p.position = Array.isArray(p.position) ? [...p.position] : [];
@@ -475,6 +563,8 @@ function renderPoints() {
       const w = problem.waypoints;
       const j = i - 1 + d;
       [w[i - 1], w[j]] = [w[j], w[i - 1]];
+      // Waypoints i and i + d swapped: the three segments around them have new ends.
+      pointsChanged({ free: [Math.min(i, i + d) - 1, Math.min(i, i + d), Math.min(i, i + d) + 1] });
       renderPoints();
       // Keep the keyboard on the moved point: the same arrow if it can go on, else the other one.
       const row = $('points').children[i + d];
@@ -491,11 +581,30 @@ function renderPoints() {
   }));
   if (n > MAX_ROWS) $('points').append(el('li', { class: 'hint', text: `… and ${n - MAX_ROWS} more points up to the goal, not listed (select them on the canvas with N and P, or edit the file)` }));
 }
+const pointProblems = new Map();
+function pointProblem(key, text) {
+  if (text) pointProblems.set(key, text); else pointProblems.delete(key);
+  const box = $('points-error');
+  box.replaceChildren(...[...pointProblems.values()].map((t) => el('span', { class: 'msg', text: t })));
+  box.hidden = pointProblems.size === 0;
+}
 function updatePointRow(i) {
   const row = $('points').children[i];
   if (!row || i >= MAX_ROWS) return;
   const pos = pointList()[i]?.position ?? [];
-  for (const input of row.querySelectorAll('input[data-axis]')) input.value = String(pos[Number(input.dataset.axis)] ?? '');
+  const n = pointList().length;
+  for (const input of row.querySelectorAll('input[data-axis]')) {
+    input.value = String(pos[Number(input.dataset.axis)] ?? '');
+    if (input.getAttribute('aria-invalid') === 'true') { input.setAttribute('aria-invalid', 'false'); pointProblem(`${pointName(i, n)} ${variables()[Number(input.dataset.axis)]}`, null); }
+  }
+}
+/** Fixed durations follow an added, removed or reordered point (one entry per segment). */
+function pointsChanged(edit) {
+  if (!Array.isArray(problem.durations)) return;
+  problem.durations = durationsAfterEdit(problem.durations, edit);
+  $('durations').value = durationsText(problem.durations);
+  $('durations').removeAttribute('aria-invalid');
+  settingsProblem('durations', null);
 }
 function markSelected() {
   [...$('points').children].forEach((li, i) => li.setAttribute('aria-current', String(i === selected)));
@@ -504,6 +613,7 @@ function removePoint(i) {
   const n = pointList().length;
   if (i <= 0 || i >= n - 1) return;
   problem.waypoints.splice(i - 1, 1);
+  pointsChanged({ merge: i - 1 });
   if (problem.waypoints.length === 0) delete problem.waypoints;
   renderPoints();
   edited('full', 0);
@@ -517,6 +627,7 @@ $('add-point').addEventListener('click', () => {
   });
   problem.waypoints = Array.isArray(problem.waypoints) ? problem.waypoints : [];
   problem.waypoints.push({ position: mid });
+  pointsChanged({ split: list.length - 2 });
   renderPoints();
   $('points').children[list.length - 1]?.querySelector('input')?.focus();
   edited('full', 0);
@@ -577,7 +688,13 @@ function renderObstacles() {
 }
 $('add-obstacle').addEventListener('click', () => {
   problem.obstacles = Array.isArray(problem.obstacles) ? problem.obstacles : [];
-  problem.obstacles.push({ name: `obstacle ${problem.obstacles.length + 1}`, region: '(x - 1)^2 + (y - 1)^2 <= 1/4' });
+  // A starter disk of radius 1/4 near the middle of the view, clear of every point.
+  const pts = pointList().map((p) => parsePos(p?.position) ?? [NaN, NaN]);
+  const c = freeSpot(pts, [ws.view.cx, ws.view.cy], 3 / 4);
+  const vars = variables();
+  let region = diskFormula(c, rat(1, 4), true);
+  if (vars[0] !== 'x' || vars[1] !== 'y') region = region.replace(/\bx\b/g, '\u0000').replace(/\by\b/g, vars[1]).replace(/\u0000/g, vars[0]);
+  problem.obstacles.push({ name: `obstacle ${problem.obstacles.length + 1}`, region });
   renderObstacles();
   $('obstacles').lastElementChild?.querySelector('.region')?.focus();
   ws.invalidateRegions();
@@ -619,21 +736,33 @@ function renderSettings() {
   $('durations').value = fixed ? problem.durations.map((d) => (d === null ? '' : String(d))).join(', ') : '';
   $('workspace-formula').value = typeof problem.workspace === 'string' ? problem.workspace : '';
   showSourceError($('workspace-error'), '', null);
+  $('durations').removeAttribute('aria-invalid');
+  for (const key of ['velocity_bounds', 'acceleration_bounds', 'durations']) settingsProblem(key, null);
+}
+// What cannot be used in the settings fields, by field, shown in words under them (an entry the
+// page cannot read is never silently dropped).
+const settingsProblems = new Map();
+function settingsProblem(key, text) {
+  if (text) settingsProblems.set(key, text); else settingsProblems.delete(key);
+  const box = $('settings-error');
+  box.replaceChildren(...[...settingsProblems.values()].map((t) => el('span', { class: 'msg', text: t })));
+  box.hidden = settingsProblems.size === 0;
 }
 function readBounds(key) {
   const names = variables();
   const out = [];
   let any = false;
+  let problemText = null;
   for (let a = 0; a < names.length; a++) {
     const [lo, hi] = [0, 1].map((k) => $('bounds').querySelector(`[data-key="${key}"][data-axis="${a}"][data-side="${k}"]`));
-    const l = lo.value.trim(), h = hi.value.trim();
-    const rl = parseRat(l), rh = parseRat(h);
-    const bad = (l || h) && !(rl && rh);
-    lo.setAttribute('aria-invalid', String(Boolean(bad && !rl)));
-    hi.setAttribute('aria-invalid', String(Boolean(bad && !rh)));
-    if (bad) return;
-    if (rl && rh) { out.push([toText(rl), toText(rh)]); any = true; } else out.push(null);
+    const b = parseBound(lo.value, hi.value, `${key === 'velocity_bounds' ? 'velocity' : 'acceleration'} bounds on ${names[a]}`);
+    lo.setAttribute('aria-invalid', String(Boolean(b.problem && b.badLo)));
+    hi.setAttribute('aria-invalid', String(Boolean(b.problem && b.badHi)));
+    if (b.problem) { problemText ??= b.problem; continue; }
+    if (b.bound) { out.push(b.bound); any = true; } else out.push(null);
   }
+  settingsProblem(key, problemText);
+  if (problemText) return;
   if (any) problem[key] = out; else delete problem[key];
   edited('full', 300);
 }
@@ -649,16 +778,22 @@ $('initial-acceleration').addEventListener('change', () => {
   edited('full', 0);
 });
 function readDurations() {
-  if ($('durations-mode').value === 'free') { delete problem.durations; $('durations').hidden = true; edited('full', 0); return; }
+  if ($('durations-mode').value === 'free') {
+    delete problem.durations; $('durations').hidden = true; settingsProblem('durations', null); edited('full', 0); return;
+  }
   $('durations').hidden = false;
-  const segs = pointList().length - 1;
-  const parts = $('durations').value.split(',').map((s) => s.trim());
-  const out = Array.from({ length: segs }, (_, i) => { const r = parseRat(parts[i] ?? ''); return r ? toText(r) : null; });
-  $('durations').setAttribute('aria-invalid', String(parts.some((p) => p && !parseRat(p))));
-  problem.durations = out;
+  const { durations, problems } = parseDurations($('durations').value, pointList().length - 1);
+  $('durations').setAttribute('aria-invalid', String(problems.length > 0));
+  settingsProblem('durations', problems.join('; ') || null);
+  problem.durations = durations;
   edited('full', 300);
 }
 $('durations-mode').addEventListener('change', readDurations);
+$('budget').addEventListener('input', () => {
+  const { problem: bad } = parseBudget($('budget').value);
+  $('budget').setAttribute('aria-invalid', String(Boolean(bad)));
+  settingsProblem('budget', bad ?? null);
+});
 $('durations').addEventListener('input', readDurations);
 
 // ----- loading scenes ------------------------------------------------------------------------
@@ -676,6 +811,7 @@ function setProblem(p, { solve = true, hide = [] } = {}) {
   renderTable(); renderPlots();
   setVerdict('none', 'not solved yet', '');
   $('verdict-time').textContent = '';
+  $('time-out').textContent = 't = 0';
   for (const id of ['export-traj', 'export-csv', 'copy-result']) $(id).disabled = true;
   ws.invalidateRegions();
   ws.fitScene();
@@ -691,11 +827,23 @@ examples.addEventListener('change', () => {
   if (s) setProblem(structuredClone(s.problem));
 });
 
-function loadFragment() {
+function loadFragment({ atStart = false } = {}) {
   const f = decodeFragment(location.hash);
   if (f.error) {
-    setVerdict('error', 'bad link', f.error);
-    return false;
+    if (atStart) {
+      // Not the default example solved as if nothing were wrong (a teacher's broken link used to
+      // open as "feasible"): the example is there to edit, unsolved, under the error.
+      pendingAfterReady = false;
+      examples.value = SCENES[0].name;
+      setProblem(structuredClone(SCENES[0].problem), { solve: false });
+    } else {
+      setPlaying(false);
+      ws.setResult(null);
+      ws.setRobot(null);
+    }
+    setVerdict('error', 'bad link', `${f.error}. ${atStart ? 'The paper\'s worked example is loaded instead, not solved yet: press Solve or pick an example.' : 'The scene on the page is unchanged.'}`);
+    $('verdict-time').textContent = '';
+    return true;
   }
   if (f.problem) {
     examples.value = '';
@@ -704,7 +852,7 @@ function loadFragment() {
   }
   return false;
 }
-window.addEventListener('hashchange', loadFragment);
+window.addEventListener('hashchange', () => loadFragment());
 
 // ----- files ---------------------------------------------------------------------------------
 function download(name, text, type = 'application/json') {
@@ -715,7 +863,7 @@ function download(name, text, type = 'application/json') {
   a.remove();
   setTimeout(() => URL.revokeObjectURL(url), 1000);
 }
-async function copyText(text, button) {
+async function copyText(text, button, what = '') {
   let ok = false;
   try {
     await navigator.clipboard.writeText(text);
@@ -732,6 +880,8 @@ async function copyText(text, button) {
     const old = button.textContent;
     button.textContent = ok ? 'copied' : 'copy failed';
     setTimeout(() => { button.textContent = old; }, 1200);
+    // The button's aria-label hides its new text from screen readers: say it in a live region.
+    if (what) ($('panel-qe').hidden ? status : $('qe-status')).textContent = ok ? `copied ${what}` : `could not copy ${what}`;
   }
   return ok;
 }
@@ -741,7 +891,7 @@ $('import-file').addEventListener('change', async () => {
   if (!file) return;
   const parsed = parseProblemText(await file.text());
   $('import-file').value = '';
-  if (parsed.error) { setVerdict('error', 'import failed', `${file.name}: ${parsed.error}`); return; }
+  if (parsed.error) { setVerdict('error', 'import failed', `${file.name}: ${parsed.error}. The scene on the page is unchanged.`); $('verdict-time').textContent = ''; return; }
   examples.value = '';
   setProblem(parsed.problem);
   status.textContent = `imported ${file.name}`;
@@ -774,11 +924,14 @@ $('show-formulas').addEventListener('click', async () => {
     try {
       const { result: r } = await client.request('formula', { problem: structuredClone(problem), form, syntax, segment });
       $('form-description').textContent = r.description;
-      const actions = [copyButton('copy', r.text)];
-      if (syntax === 'qeplan') actions.push(el('button', { type: 'button', class: 'icon', text: 'open in the QE console', onclick: () => { $('qe-input').value = r.text.trim(); selectTab('qe'); $('qe-input').focus(); } }));
+      const actions = [copyButton('copy', r.text, `formula (${form}) in ${syntax} syntax`)];
+      if (syntax === 'qeplan') actions.push(el('button', { type: 'button', class: 'icon', text: 'open in the QE console', onclick: () => { $('qe-input').value = r.text.trim(); $('qe-at').value = ''; selectTab('qe'); $('qe-input').focus(); } }));
       out.push(el('div', { class: 'formula-text' }, el('h3', {}, el('span', { text: syntax }), ...actions), el('pre', { text: r.text, dataSyntax: syntax })));
     } catch (error) {
-      out.push(el('p', { class: 'hint', text: `${syntax}: ${formatApiError(error.apiError ?? error)}` }));
+      const text = formatApiError(error.apiError ?? error);
+      // The same mistake (segment 9 of 3, an invalid scene) is the same in every syntax: say it once.
+      if (out.some((p) => p.dataset?.error === text)) continue;
+      out.push(el('p', { class: 'hint', text: syntax === 'qeplan' ? text : `${syntax}: ${text}`, dataError: text }));
     }
   }
   box.replaceChildren(...out);
@@ -801,7 +954,13 @@ for (const t of ['tab-scene', 'tab-qe']) $(t).addEventListener('keydown', (e) =>
 });
 
 const qeState = { extras: null }; // whether this solver build takes method / answer / generic (qe.js)
+// The latest Decide wins (an earlier, slower reply must not overwrite it); Cancel (or Escape)
+// stops a long one: the console had no way to, the worker cannot be interrupted otherwise.
+let qeSeq = 0;
+let qeBusy = false;
+function setQeBusy(on) { qeBusy = on; $('qe-cancel').disabled = !on; }
 async function decideQe() {
+  const mine = ++qeSeq;
   const out = $('qe-output');
   const source = $('qe-input').value;
   $('qe-caret').hidden = true;
@@ -809,34 +968,62 @@ async function decideQe() {
   delete out.dataset.truth;
   out.replaceChildren(el('p', { class: 'qe-result', text: 'deciding…' }));
   const extras = { method: $('qe-method').value, answer: $('qe-answer').checked, generic: $('qe-generic').checked };
-  const t0 = performance.now();
-  try {
-    const { reply, note } = await decideWith(async (request) => (await client.request('qe', request)).result, source, extras, qeState);
-    showQe(reply, performance.now() - t0, note);
-  } catch (error) {
-    showQeError(error, source, performance.now() - t0);
+  const atText = $('qe-at').value;
+  const parsedAt = parseAtValues(atText);
+  $('qe-at').setAttribute('aria-invalid', String(Boolean(parsedAt.error)));
+  showSourceError($('qe-at-error'), atText, parsedAt.error ? { code: 'invalid_input', message: `at values: ${parsedAt.error}` } : null);
+  if (parsedAt.error) {
+    out.dataset.state = 'error';
+    out.replaceChildren(el('p', { class: 'qe-result', text: 'invalid input' }), el('p', { text: `at values: ${parsedAt.error}` }));
+    setQeBusy(false);
+    return;
   }
+  if (parsedAt.at) extras.at = parsedAt.at;
+  const t0 = performance.now();
+  setQeBusy(true);
+  let reply = null, note = null, failure = null;
+  try {
+    ({ reply, note } = await decideWith(async (request) => (await client.request('qe', request)).result, source, extras, qeState));
+  } catch (error) {
+    failure = error;
+  }
+  if (mine !== qeSeq) return;
+  setQeBusy(false);
+  if (failure) showQeError(failure, source, performance.now() - t0);
+  else showQe(reply, performance.now() - t0, note, extras.at);
 }
-function showQe(r, wall, note) {
+$('qe-cancel').addEventListener('click', () => { if (qeBusy) client.cancel(); });
+function showQe(r, wall, note, at = null) {
   const out = $('qe-output');
   out.dataset.state = 'done';
   if (typeof r.truth === 'boolean') out.dataset.truth = String(r.truth);
   out.replaceChildren(...[
     el('p', { class: 'qe-result', text: String(r.result) }),
-    el('ul', {}, ...qeDetails(r).map((t) => el('li', { text: t }))),
+    el('ul', {}, ...qeDetails(r, at).map((t) => el('li', { text: t }))),
     note ? el('p', { class: 'hint', text: note }) : null,
     el('p', { class: 'timing', text: `decided in ${formatMs(wall)}` }),
-    copyButton('copy', String(r.result))].filter(Boolean));
+    copyButton('copy', String(r.result), 'the quantifier-free result')].filter(Boolean));
 }
 function showQeError(error, source, wall) {
   const out = $('qe-output');
   const e = error.apiError ?? { code: CODES.internalError, message: String(error) };
   out.dataset.state = 'error';
-  const head = e.code === 'unsupported' ? 'not decided by this release' : e.code.replace(/_/g, ' ');
+  if (e.code === CODES.cancelled && e.message === 'cancelled') {
+    out.replaceChildren(el('p', { class: 'qe-result', text: 'cancelled' }),
+      el('p', { text: 'You stopped this decision; the solver was restarted and is ready. Press Decide to run it again.' }),
+      el('p', { class: 'timing', text: `after ${formatMs(wall)}` }));
+    return;
+  }
+  const head = e.code === 'unsupported' ? (/needs CAD/.test(e.message) ? 'needs CAD (not in this release)' : 'not decided by this release') : e.code.replace(/_/g, ' ');
   out.replaceChildren(...[el('p', { class: 'qe-result', text: head }), el('p', { text: formatApiError(e, { hint: false }) }),
     e.hint ? el('p', { class: 'hint', text: `hint: ${e.hint}` }) : null,
-    e.code === 'unsupported' ? el('p', { class: 'hint', text: 'This release decides closed formulas in one variable; formulas with parameters or several variables (like the paper\'s) will be decided once quantifier elimination with parameters lands.' }) : null,
     el('p', { class: 'timing', text: `after ${formatMs(wall)}` })].filter(Boolean));
+  // An error in an `at` value names the field `at` or `at.NAME`: mark the at field, not the formula.
+  if (/^at(\.|$)/.test(e.field ?? '')) {
+    $('qe-at').setAttribute('aria-invalid', 'true');
+    showSourceError($('qe-at-error'), $('qe-at').value, { ...e, line: undefined, column: undefined });
+    return;
+  }
   const c = caretLines(source, e);
   if (c) {
     $('qe-caret').replaceChildren(document.createTextNode(`${c.line}\n`), el('span', { class: 'marker', text: c.marker }));
@@ -845,15 +1032,36 @@ function showQeError(error, source, wall) {
 }
 $('qe-form').addEventListener('submit', (e) => { e.preventDefault(); decideQe(); });
 $('qe-input').addEventListener('keydown', (e) => { if (e.key === 'Enter' && (e.ctrlKey || e.metaKey)) { e.preventDefault(); decideQe(); } });
-for (const b of $('qe-form').querySelectorAll('[data-example]')) b.addEventListener('click', () => { $('qe-input').value = b.dataset.example; $('qe-input').focus(); });
+for (const b of $('qe-form').querySelectorAll('[data-example]')) b.addEventListener('click', () => {
+  $('qe-input').value = b.dataset.example;
+  $('qe-at').value = b.dataset.at ?? '';
+  if (b.dataset.answer) $('qe-answer').checked = true;
+  $('qe-input').focus();
+});
+$('qe-at').addEventListener('input', () => { $('qe-at').removeAttribute('aria-invalid'); showSourceError($('qe-at-error'), '', null); });
 for (const b of $('qe-form').querySelectorAll('[data-form]')) b.addEventListener('click', async () => {
   try {
     const { result: r } = await client.request('formula', { problem: structuredClone(problem), form: b.dataset.form, syntax: 'qeplan' });
     $('qe-input').value = r.text.trim();
+    // The paper's formulas are closed: at values left from another formula would only be refused.
+    $('qe-at').value = '';
+    $('qe-at').removeAttribute('aria-invalid');
+    showSourceError($('qe-at-error'), '', null);
     $('qe-status').textContent = `formula (${b.dataset.form}) of the current scene: ${r.description}`;
   } catch (error) {
     $('qe-status').textContent = formatApiError(error.apiError ?? error);
   }
+});
+
+// In-page links (skip link, verdict chip) must not replace a #scene= fragment in the address bar
+// (a reload would then lose the shared scene): scroll and focus instead.
+for (const a of document.querySelectorAll('a.skip, #verdict-chip')) a.addEventListener('click', (e) => {
+  const target = document.getElementById(a.getAttribute('href').slice(1));
+  if (!target) return;
+  e.preventDefault();
+  if (!target.hasAttribute('tabindex') && target.tabIndex < 0) target.tabIndex = -1;
+  target.focus({ preventScroll: true });
+  target.scrollIntoView({ block: 'nearest' });
 });
 
 // ----- buttons and keys ----------------------------------------------------------------------
@@ -866,7 +1074,7 @@ $('fit').addEventListener('click', () => ws.fitScene());
 document.addEventListener('keydown', (e) => {
   if (e.defaultPrevented) return;
   if (e.key === 'Enter' && (e.ctrlKey || e.metaKey) && !$('panel-scene').hidden) { e.preventDefault(); requestSolve('full'); }
-  if (e.key === 'Escape' && inflight) { e.preventDefault(); queued = null; client.cancel(); }
+  if (e.key === 'Escape' && (inflight || (qeBusy && !$('panel-qe').hidden))) { e.preventDefault(); queued = null; client.cancel(); }
 });
 
 // Embedded: tell the parent page our height (a number only).
@@ -877,14 +1085,17 @@ if (embed && window.parent !== window) {
 // A read-only hook for the end-to-end tests and the benchmark: world to CSS pixels of the canvas.
 window.qeplanPage = Object.freeze({
   stats: () => ({ ...ws.stats }),
+  canvasDecisions: () => (ws.result ? [...ws.result.decisions] : null),
   toScreen: (x, y) => { const r = $('workspace').getBoundingClientRect(); const v = ws.view; return [r.left + v.width / 2 + (x - v.cx) * v.scale, r.top + v.height / 2 - (y - v.cy) * v.scale]; },
 });
 
 // ----- start ---------------------------------------------------------------------------------
 renderTools();
 setTool('select');
-if (!loadFragment()) {
+if (!loadFragment({ atStart: true })) {
   examples.value = SCENES[0].name;
   setProblem(structuredClone(SCENES[0].problem));
 }
+started = true;
+if (ready && pendingAfterReady) requestSolve('full');
 window.addEventListener('resize', () => renderPlots());
