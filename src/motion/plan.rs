@@ -390,7 +390,7 @@ fn fmt_combo(c: &[Vec<Rat>]) -> String {
 /// `(exact, approx)` strings for a minimal duration.
 pub fn describe_min(m: &MinDuration) -> (String, String) {
     match m {
-        MinDuration::Unconstrained => ("0 (not attained: every T > 0 works)".into(), "0".into()),
+        MinDuration::Unconstrained => ("0 (not attained: every T > 0 meets the bounds)".into(), "0".into()),
         MinDuration::Exact(t) => (sg::nice_real(t), t.to_decimal(12)),
         MinDuration::Bracket { lower, upper } => (format!("in [{lower}, {upper}]"), Rat::midpoint(lower, upper).to_decimal(6)),
         MinDuration::Impossible(why) => (format!("none: {why}"), "none".into()),

@@ -237,7 +237,7 @@ pub fn min_duration(p: &Problem, ps: &[UPoly], budget: &Budget) -> Result<MinDur
 /// A rational duration at or just above the minimum, and how it was chosen.
 pub fn choose_duration(m: &MinDuration) -> Option<(Rat, String)> {
     match m {
-        MinDuration::Unconstrained => Some((Rat::one(), "no bound limits the duration (every T > 0 works); chose T = 1".into())),
+        MinDuration::Unconstrained => Some((Rat::one(), "no velocity or acceleration bound limits the duration (every T > 0 meets the bounds); chose T = 1".into())),
         MinDuration::Exact(t) => match t.as_rat() {
             Some(q) => Some((q.clone(), "the minimal duration itself (it is rational)".into())),
             None => {
