@@ -843,3 +843,25 @@ fn at_values_decide_and_give_exact_points() {
     assert_eq!(bad(&[("a", "1"), ("b", "2"), ("z", "3")]).field.as_deref(), Some("at.z"));
     assert_eq!(bad(&[("a", "1"), ("b", "x+1")]).field.as_deref(), Some("at.b"));
 }
+
+/// Regression: solving `x*y = 1` for `y` leaves the zero test `x <> 0` next to atoms even in
+/// `x`; degree reduction used to count its exponent 1 and refuse the formula as needing CAD.
+#[test]
+fn zero_tests_do_not_block_degree_reduction() {
+    for input in [
+        "ex x: x^4 - a*x^2 + 1 = 0 and x <> 0",
+        "ex x: x^4 = a and b*x <> 0",
+        "ex x: x^6 = a and b*x^2 = 0",
+        "ex x: x^4 - a*x^2 + 1 < 0 and a*x = 0",
+    ] {
+        check_semantics(input, &QeOptions::default(), 0x2E50, 60);
+    }
+    let out = qe("ex x, y: x^2 + y^2 = a and x*y = 1");
+    let want = f("a - 2 >= 0");
+    let mut g = Gen::new("zero_tests_do_not_block_degree_reduction", 0x2E51);
+    for _ in 0..cases(60) {
+        let pt = random_point(&mut g, &[Var::new("a")]);
+        let at = |v: Var| pt.get(&v).cloned();
+        assert_eq!(out.result.eval(&at), want.eval(&at), "at {pt:?}: {}", out.result);
+    }
+}

@@ -16,6 +16,10 @@
 //!    as they are, [`eliminate_exists`] turns them into values of `x` ([`root_of_value`]) and
 //!    refuses when one is not a quadratic root term (`ex x: x^4 = a` has the witness `a^(1/4)`).
 //!    An atom of degree above 2 after reduction is refused as needing CAD.
+//!    A *zero test* `x^k * q = 0` or `<> 0` (`q` free of `x`, `k >= 1`) does not count towards
+//!    `g`: it says `x = 0 or q = 0` (resp. its negation), which is `x^g * q = 0` for every `g`, so
+//!    it becomes `x * q rel 0` (`x*y = 1` solved for `y` leaves `x <> 0` next to
+//!    `x^4 - a*x^2 + 1 = 0`), also when `g = 1` (`x^6 = 0` is `x = 0`).
 //! 3. **Elimination set.** The set `{x : phi}` is a finite union of intervals whose ends are
 //!    roots of atom polynomials `a2 x^2 + a1 x + a0` (not identically zero in `x`). If it is not
 //!    empty it is unbounded below (test `-infinity`), or its infimum `r` is a root of some atom;
@@ -123,8 +127,13 @@ pub fn eliminate_exists_reduced(x: Var, phi: &Formula, ctx: &mut VsContext, budg
     let phi = nnf(phi, true)?;
     // Step 2: degree reduction; step 3: the degree check (on the user's atoms).
     let g = reduction_degree(&phi, x);
+    let mut zero_tests = false;
     for a in phi.atoms() {
         let d = a.poly.degree_in(x);
+        if let Some(k) = zero_test_power(a, x) {
+            zero_tests |= k > 1;
+            continue;
+        }
         if d / g > 2 {
             let after = if g > 1 { format!(" ({} after degree reduction by {g})", d / g) } else { String::new() };
             return Err(Error::unsupported(
@@ -133,9 +142,12 @@ pub fn eliminate_exists_reduced(x: Var, phi: &Formula, ctx: &mut VsContext, budg
             ));
         }
     }
-    let phi = if g > 1 {
-        let r = phi.map_atoms(&mut |a| fold_atom(reduce_poly(&a.poly, x, g), a.rel));
-        if g % 2 == 0 {
+    let phi = if g > 1 || zero_tests {
+        let r = phi.map_atoms(&mut |a| match zero_test_power(a, x) {
+            Some(k) => fold_atom(reduce_poly(&a.poly, x, k), a.rel),
+            None => fold_atom(reduce_poly(&a.poly, x, g), a.rel),
+        });
+        if g > 1 && g % 2 == 0 {
             Formula::and(vec![r, Formula::atom(MPoly::var(x), Rel::Ge)])
         } else {
             r
@@ -292,11 +304,32 @@ fn reduction_degree(phi: &Formula, x: Var) -> u32 {
     }
     let mut g = 0;
     for a in phi.atoms() {
+        if zero_test_power(a, x).is_some() {
+            continue;
+        }
         for (m, _) in a.poly.terms() {
             g = gcd(g, m.degree_in(x));
         }
     }
     g.max(1)
+}
+
+/// `Some(k)` for a zero test `x^k * q = 0` or `x^k * q <> 0` with `k >= 1` and `q` free of `x`
+/// (every term has degree `k` in `x`): its truth depends only on whether `x^g` is zero, for any
+/// `g`, so degree reduction may ignore its exponent.
+fn zero_test_power(a: &Atom, x: Var) -> Option<u32> {
+    if !matches!(a.rel, Rel::Eq | Rel::Ne) {
+        return None;
+    }
+    let mut k = None;
+    for (m, _) in a.poly.terms() {
+        let e = m.degree_in(x);
+        if e == 0 || k.is_some_and(|k| k != e) {
+            return None;
+        }
+        k = Some(e);
+    }
+    k
 }
 
 /// `p` with every `x^(g k)` replaced by `x^k` (every exponent of `x` divisible by `g`).
