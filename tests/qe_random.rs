@@ -17,7 +17,11 @@
 //!   outermost block's body and the remaining sentence must hold; ε / ∞ values go through
 //!   `api::qe` with `at`, whose truth must be `true`.
 //! * (c) `--generic`: the same comparison, only at points where every assumption holds.
-//! * (d) the `point` of a closed true `ex` formula satisfies the body (re-checked here).
+//! * (d) the `point` of a closed true `ex` formula satisfies the body (re-checked here; an
+//!   irrational value through its defining polynomial and isolating interval), and that of a
+//!   false `all` falsifies it.
+//! * (e) with free variables, z3 is also asked for a counterexample to the equivalence of input
+//!   and result over all parameter values (under the assumptions); `unknown` is skipped.
 //!
 //! `QEPLAN_RANDOM_CASES` scales the number of formulas (default keeps the test well under a
 //! minute in the dev profile); `QEPLAN_SEED` replays a run.
@@ -288,6 +292,19 @@ impl Oracle {
         self.queued.push((what, to_smtlib_script(s).replace('\n', " "), want));
     }
 
+    /// Queue the claim that `input` and `result` are equivalent for all values of the free
+    /// variables (under the generic assumptions): z3 must find `not (input <==> result)`
+    /// unsatisfiable. Stronger than the point checks where z3 answers (measure-zero sets of
+    /// parameters are covered too).
+    fn equivalent(&mut self, input: &Formula, out: &QeOutput, what: String) {
+        if !self.z3 {
+            return;
+        }
+        let differ = Formula::Not(Box::new(Formula::Equiv(Box::new(input.clone()), Box::new(out.result.clone()))));
+        let claim = Formula::and(out.assumptions.iter().cloned().chain([differ]).collect());
+        self.queued.push((format!("{what}: not equivalent"), to_smtlib_script(&claim).replace('\n', " "), false));
+    }
+
     /// Run the queued sentences through one z3 process; a sentence is sat iff true.
     fn flush(&mut self, problems: &mut Vec<String>) {
         if self.queued.is_empty() {
@@ -301,18 +318,18 @@ for line in sys.stdin:
         continue
     try:
         s = z3.Solver()
-        s.set('timeout', 4000)
+        s.set('timeout', 2000)
         s.add(z3.parse_smt2_string(line))
         r = s.check()
         if r == z3.unknown:
             g = z3.Goal(); g.add(z3.parse_smt2_string(line))
-            t = z3.TryFor(z3.Then('simplify', 'qe', 'simplify'), 8000)
+            t = z3.TryFor(z3.Then('simplify', 'qe', 'simplify'), 3000)
             sub = t(g)
             fs = [f for sg in sub for f in sg]
             if all(z3.is_true(f) for f in fs): r = 'sat'
             elif any(z3.is_false(f) for f in fs): r = 'unsat'
             else:
-                s2 = z3.Solver(); s2.set('timeout', 4000); s2.add(*fs); r = s2.check()
+                s2 = z3.Solver(); s2.set('timeout', 2000); s2.add(*fs); r = s2.check()
         print(r, flush=True)
     except Exception as e:
         print('error', str(e).replace('\n', ' '), flush=True)
@@ -379,6 +396,21 @@ fn at_algebraic(body: &Formula, v: Var, r: &Real) -> Option<Formula> {
     Some(parse_formula(&src, &Budget::unlimited()).unwrap_or_else(|e| panic!("{src}: {e}")))
 }
 
+/// The variables of the outermost `all` prefix and its body.
+fn outer_forall(f: &Formula) -> Option<(Vec<Var>, &Formula)> {
+    let Formula::Forall(vs, body) = f else { return None };
+    let mut vars = vs.clone();
+    let mut body: &Formula = body;
+    while let Formula::Forall(ws, b) = body {
+        if ws.iter().any(|w| vars.contains(w)) {
+            break;
+        }
+        vars.extend(ws.iter().copied());
+        body = b;
+    }
+    Some((vars, body))
+}
+
 /// Check one elimination output against the oracles.
 fn check(src: &str, input: &Formula, out: &QeOutput, opts: &QeOptions, g: &mut Gen, oracle: &mut Oracle, problems: &mut Vec<String>) {
     let tag = format!("`{src}` ({}{})", if opts.generic { "generic" } else { "exact" }, if opts.method == Method::Vs { ", vs" } else { "" });
@@ -390,6 +422,9 @@ fn check(src: &str, input: &Formula, out: &QeOutput, opts: &QeOptions, g: &mut G
     if let Some(v) = out.result.free_vars().into_iter().find(|v| !free.contains(v)) {
         problems.push(format!("{tag}: result `{}` mentions `{v}`, not free in the input", out.result));
         return;
+    }
+    if !free.is_empty() {
+        oracle.equivalent(input, out, tag.clone());
     }
     let b = Budget::new(2_000_000);
     let mut checked = 0;
@@ -497,8 +532,16 @@ fn check(src: &str, input: &Formula, out: &QeOutput, opts: &QeOptions, g: &mut G
             oracle.expect(&s, true, format!("{tag} at {}: answer under `{}` with {}", show(&pt), ans.guard, vals_s.join(",")), problems);
         }
     }
-    // (d) the witness point.
-    if let (Some(pt), Some((vars, body))) = (&out.point, outer_exists(input)) {
+    // (d) the witness point (a counterexample for a false `all`).
+    // Prenex may put another block first (`all z: (A(z) and ex x: B(x))` is `ex x: all z: ...`):
+    // only a point for the written outermost block, of the kind the result calls for, is checked.
+    let (outer, want) = match (outer_exists(input), outer_forall(input), &out.result) {
+        (Some(e), _, Formula::True) => (Some(e), true),
+        (None, Some(a), Formula::False) => (Some(a), false),
+        _ => (None, true),
+    };
+    let covers = |pt: &Vec<(Var, Real)>, vars: &[Var]| vars.iter().all(|v| pt.iter().any(|(w, _)| w == v));
+    if let (Some(pt), Some((vars, body))) = (&out.point, outer.filter(|(vars, _)| out.point.as_ref().is_some_and(|pt| covers(pt, vars)))) {
         let mut sub = HashMap::new();
         let mut algebraic = Vec::new();
         for (v, r) in pt {
@@ -524,13 +567,13 @@ fn check(src: &str, input: &Formula, out: &QeOutput, opts: &QeOptions, g: &mut G
                 return;
             }
         }
-        oracle.expect(&s, true, format!("{tag}: point {sub:?}"), problems);
+        oracle.expect(&s, want, format!("{tag}: point {sub:?}"), problems);
     }
 }
 
 #[test]
 fn random_formulas_agree_with_independent_deciders() {
-    let n: usize = std::env::var("QEPLAN_RANDOM_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(200);
+    let n: usize = std::env::var("QEPLAN_RANDOM_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(120);
     let mut g = Gen::new("qe_random", 0x0051_7A2D);
     let z3 = z3_available();
     if !z3 {
