@@ -329,3 +329,31 @@ fn random_quantified_formulas_with_parameters() {
         }
     }
 }
+
+/// Regression: sorting a junction's members prints each of them in full, at every level of
+/// nesting, and that was not charged, so a deep formula over large members spent its time far
+/// faster than its budget (a blow-up in `ex x, y, z, w` ran for minutes under the default
+/// budget). The printing is now charged by length: the steps spent grow with the printed size
+/// times the nesting depth.
+#[test]
+fn printing_nested_members_is_charged() {
+    let big: Vec<String> = (0..40)
+        .map(|i| {
+            // Long coefficients: long to print, few terms to normalise.
+            let atoms: Vec<String> =
+                (0..6).map(|j| format!("{}{}*a^3*b^2 + {}*b*c^2 - {}*c > {}", 1000 + 7 * i + j, "7".repeat(300), 991 + i, 13 * j + 1, i * j)).collect();
+            format!("({})", atoms.join(" and "))
+        })
+        .collect();
+    let mut src = big.join(" or ");
+    let depth = 6;
+    for k in 0..depth {
+        let op = if k % 2 == 0 { "and" } else { "or" };
+        src = format!("(d{k} > 0 {op} ({src}))");
+    }
+    let phi = f(&src);
+    let b = Budget::unlimited();
+    let out = simplify(&phi, &b).unwrap();
+    let printed = out.to_string().len() as u64;
+    assert!(b.spent() >= depth as u64 * printed / 12, "{} steps for {printed} characters at depth {depth}", b.spent());
+}

@@ -836,6 +836,9 @@ impl Simp<'_> {
         members.extend(others);
         // Sort, remove duplicates, absorb.
         let mut keyed: Vec<(SortKey, Formula)> = members.into_iter().map(|f| (sort_key(&f), f)).collect();
+        // The keys print every member in full (at every level of nesting): charged by length,
+        // so that deep junctions over large members cannot outrun the budget.
+        self.budget.spend(STAGE, keyed.iter().map(|(k, _)| k.2.len() as u64 / 32).sum())?;
         keyed.sort_by(|a, b| a.0.cmp(&b.0));
         keyed.dedup_by(|a, b| a.1 == b.1);
         self.budget.spend(STAGE, (keyed.len() * keyed.len()) as u64)?;
