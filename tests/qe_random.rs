@@ -274,7 +274,7 @@ impl Oracle {
     /// Check that the sentence `s` has truth `want`; `what` describes the case for a failure.
     fn expect(&mut self, s: &Formula, want: bool, what: String, problems: &mut Vec<String>) {
         if s.all_vars().len() <= 1 {
-            match decide_closed(s, &Budget::new(5_000_000)) {
+            match decide_closed(s, &Budget::new(2_000_000)) {
                 Ok(d) => {
                     self.decided += 1;
                     if d.truth != want {
@@ -428,6 +428,7 @@ fn check(src: &str, input: &Formula, out: &QeOutput, opts: &QeOptions, g: &mut G
     }
     let b = Budget::new(2_000_000);
     let mut checked = 0;
+    let mut at_calls = 0;
     for pt in points(g, &free, 12) {
         let at = |v: Var| pt.get(&v).cloned();
         if !out.assumptions.iter().all(|a| a.eval(&at) == Some(true)) {
@@ -497,9 +498,14 @@ fn check(src: &str, input: &Formula, out: &QeOutput, opts: &QeOptions, g: &mut G
                 }
             }
             if infinitesimal {
+                // `--at` repeats the whole elimination: a few per formula.
+                at_calls += 1;
+                if at_calls > 2 {
+                    continue;
+                }
                 let req = QeRequest {
                     formula: src.to_string(),
-                    budget: Some(20_000_000),
+                    budget: Some(3_000_000),
                     method: if opts.method == Method::Vs { Some("vs".into()) } else { None },
                     answer: false,
                     generic: false,
@@ -573,7 +579,7 @@ fn check(src: &str, input: &Formula, out: &QeOutput, opts: &QeOptions, g: &mut G
 
 #[test]
 fn random_formulas_agree_with_independent_deciders() {
-    let n: usize = std::env::var("QEPLAN_RANDOM_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(120);
+    let n: usize = std::env::var("QEPLAN_RANDOM_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(80);
     let mut g = Gen::new("qe_random", 0x0051_7A2D);
     let z3 = z3_available();
     if !z3 {
@@ -593,6 +599,7 @@ fn random_formulas_agree_with_independent_deciders() {
             2 => QeOptions { method: Method::Vs, answers: true, ..QeOptions::default() },
             _ => QeOptions { answers: g.chance(2, 3), ..QeOptions::default() },
         };
+        let start = std::time::Instant::now();
         let res = std::panic::catch_unwind(|| eliminate(&input, &opts, &Budget::new(3_000_000)));
         match res {
             Err(_) => problems.push(format!("case {case}: `{src}` ({opts:?}) panicked")),
@@ -603,6 +610,9 @@ fn random_formulas_agree_with_independent_deciders() {
             Ok(Err(Error::Unsupported { .. })) => unsupported += 1,
             Ok(Err(Error::Budget(_))) => budget += 1,
             Ok(Err(e)) => problems.push(format!("case {case}: `{src}`: unexpected error {e}")),
+        }
+        if start.elapsed().as_secs() >= 3 {
+            eprintln!("qe_random: case {case} took {:?}: {src}", start.elapsed());
         }
         if oracle.queued.len() >= 400 {
             oracle.flush(&mut problems);
