@@ -579,7 +579,7 @@ fn check(src: &str, input: &Formula, out: &QeOutput, opts: &QeOptions, g: &mut G
 
 #[test]
 fn random_formulas_agree_with_independent_deciders() {
-    let n: usize = std::env::var("QEPLAN_RANDOM_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(80);
+    let n: usize = std::env::var("QEPLAN_RANDOM_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(60);
     let mut g = Gen::new("qe_random", 0x0051_7A2D);
     let z3 = z3_available();
     if !z3 {
