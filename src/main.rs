@@ -116,6 +116,7 @@ fn input(o: &Opts, what: &str) -> Result<String, String> {
 fn fail(e: &ApiError) -> ExitCode {
     match (e.line, e.column, e.message.contains(" at line ")) {
         (Some(l), Some(c), false) => eprintln!("error: {} at line {l}, column {c}", e.message),
+        _ if e.code == "budget_exceeded" => eprintln!("error: {} (raise it with --budget STEPS)", e.message),
         _ => eprintln!("error: {}", e.message),
     }
     ExitCode::from(if e.code == "budget_exceeded" { 3 } else { 2 })

@@ -131,3 +131,19 @@ fn needs_cad_names_the_atom() {
     let e = expect_err("ex x, y, z: x^2 + y^2 + z^2 < a and x*y*z > b", 5_000_000, "unsupported");
     assert!(e.message.contains("CAD") && e.message.contains('`'), "{}", e.message);
 }
+
+/// Regression: with no budget given, a blow-up ran for a minute or more under the shared 50M-step
+/// default before it said `budget_exceeded`; `qe` now has its own default
+/// ([`qeplan::api::QE_DEFAULT_STEPS`]), so it stops in seconds, naming the stage.
+#[test]
+fn the_default_qe_budget_stops_a_blow_up() {
+    let f = format!("ex x, y, z, w: {}", join(6, " and ", |i| format!("a{i}*x^2 + b{i}*y^2 + c{i}*z*w + x > {i}")));
+    let req = QeRequest { formula: f, ..QeRequest::default() };
+    let e = qeplan::api::qe(&req).expect_err("a blow-up");
+    assert_eq!(e.code, "budget_exceeded", "{}", e.message);
+    assert!(e.message.contains(&qeplan::api::QE_DEFAULT_STEPS.to_string()), "{}", e.message);
+    // Ordinary eliminations use a tiny part of it (the paper's formula (10) for the worked
+    // example, the largest golden-sized case, about 0.9M steps).
+    let ok = qeplan::api::qe(&QeRequest { formula: "ex x: a*x^2 + b*x + c = 0".into(), ..QeRequest::default() }).unwrap();
+    assert!(ok.steps < qeplan::api::QE_DEFAULT_STEPS / 100, "{}", ok.steps);
+}

@@ -61,6 +61,7 @@ pub struct RootInfo {
 #[serde(deny_unknown_fields)]
 pub struct QeRequest {
     pub formula: String,
+    /// Work budget in steps; [`QE_DEFAULT_STEPS`] when absent.
     #[serde(default)]
     pub budget: Option<u64>,
     /// `"auto"` (default) or `"vs"` (linear equations and virtual substitution only).
@@ -216,6 +217,13 @@ fn budget_of(b: Option<u64>) -> Budget {
     Budget::new(b.unwrap_or(Budget::DEFAULT_STEPS))
 }
 
+/// The default work budget of [`qe`]: 5M steps, a few seconds at most (the engine runs about
+/// 0.6-1.8M steps a second natively). Everything in the golden files needs under 40k; the
+/// paper's formula (10) for the worked example about 0.9M. A formula whose virtual
+/// substitution blows up then says `budget_exceeded` within seconds instead of working for a
+/// minute; pass `budget` to allow more.
+pub const QE_DEFAULT_STEPS: u64 = 5_000_000;
+
 /// All real roots of a univariate polynomial, exactly isolated.
 ///
 /// # Errors
@@ -338,7 +346,7 @@ pub fn qe(req: &QeRequest) -> Result<QeReply, ApiError> {
             ))
         }
     };
-    let budget = budget_of(req.budget);
+    let budget = Budget::new(req.budget.unwrap_or(QE_DEFAULT_STEPS));
     let src = req.formula.as_str();
     let f = parse_formula(src, &budget).map_err(|e| ApiError::from_error(&e, Some(src)))?;
     let opts = QeOptions { method, answers: req.answer, generic: req.generic };
