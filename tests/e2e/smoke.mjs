@@ -553,6 +553,14 @@ try {
     const caret = await page.textContent('#qe-caret');
     expect(/^x \+\* 1 > 0\n\s*\^+$/.test(caret), `caret ${JSON.stringify(caret)}`);
     // A long decision can be cancelled (the console had no Cancel), and the next one works.
+    // qe's own default budget (5M steps) stops this within seconds; the Settings budget applies
+    // to the console too, so a large one makes it a long job.
+    const setBudget = (v) => page.evaluate((v) => {
+      const b = document.querySelector('#budget');
+      b.value = v;
+      b.dispatchEvent(new Event('input', { bubbles: true }));
+    }, v);
+    await setBudget('2000000000');
     await page.fill('#qe-input', 'ex x: (x^7 - 2*x + 1)^200 - 1/3 = 0');
     await page.click('#qe-run');
     await page.waitForTimeout(300);
@@ -560,6 +568,7 @@ try {
     await page.click('#qe-cancel');
     await page.waitForFunction(() => document.querySelector('#qe-output .qe-result')?.textContent === 'cancelled', null, { timeout: 3000 });
     expect(/Press Decide/.test(await page.textContent('#qe-output')) && await page.isDisabled('#qe-cancel'), 'after the QE cancel');
+    await setBudget('');
     out = await decide('ex x: x^2 = 2 and x > 0');
     expect(/^true/.test(out), `after a cancel: ${out.slice(0, 80)}`);
     await page.fill('#qe-at', 'a = 1');

@@ -16,6 +16,7 @@ import { drawPlots } from './ui/plot.js';
 
 const $ = (id) => document.getElementById(id);
 const DEFAULT_BUDGET = '50000000'; // the solver's default work budget (api::budget_of)
+const QE_DEFAULT_BUDGET = '5000000'; // qe's own default (api::QE_DEFAULT_STEPS)
 const el = (tag, props = {}, ...children) => {
   const e = document.createElement(tag);
   for (const [k, v] of Object.entries(props)) {
@@ -979,6 +980,9 @@ async function decideQe() {
     return;
   }
   if (parsedAt.at) extras.at = parsedAt.at;
+  // The work budget under Settings applies here too (empty: qe's own default).
+  const { budget } = parseBudget($('budget').value);
+  if (budget) extras.budget = budget;
   const t0 = performance.now();
   setQeBusy(true);
   let reply = null, note = null, failure = null;
@@ -1016,7 +1020,8 @@ function showQeError(error, source, wall) {
   }
   const head = e.code === 'unsupported' ? (/needs CAD/.test(e.message) ? 'needs CAD (not in this release)' : 'not decided by this release') : e.code.replace(/_/g, ' ');
   out.replaceChildren(...[el('p', { class: 'qe-result', text: head }), el('p', { text: formatApiError(e, { hint: false }) }),
-    e.hint ? el('p', { class: 'hint', text: `hint: ${e.hint}` }) : null,
+    e.hint ? el('p', { class: 'hint', text: `hint: ${e.hint}` })
+      : e.code === 'budget_exceeded' ? el('p', { class: 'hint', text: `hint: raise the work budget under Settings (empty: qe's default ${QE_DEFAULT_BUDGET} steps)` }) : null,
     el('p', { class: 'timing', text: `after ${formatMs(wall)}` })].filter(Boolean));
   // An error in an `at` value names the field `at` or `at.NAME`: mark the at field, not the formula.
   if (/^at(\.|$)/.test(e.field ?? '')) {
