@@ -1,9 +1,20 @@
-//! Cooperative work budgets.
+//! Cooperative work budgets: a cost model, not a loop counter.
 //!
-//! Long computations take a `&Budget` and call [`Budget::spend`] at the top of their loops.
-//! The budget counts abstract *steps* (roughly: one big-number operation on a coefficient
-//! vector, one bisection, one term of a product), never wall-clock time, so a run is
-//! deterministic and works the same natively and in WebAssembly (where there is no clock).
+//! Long computations take a `&Budget` and charge it *before* they pay a cost, in proportion to
+//! that cost. The unit is the **step**: [`WORDS_PER_STEP`] word operations (a 64-bit limb
+//! multiply-add, a word copied or allocated). A product of two big numbers of `m` and `n` limbs
+//! costs about `m * n` word operations, a product of two polynomials the sum of that over
+//! their term pairs, a dense vector of `d` coefficients at least `d` words, one refinement of
+//! an algebraic number the cost of evaluating its polynomial at the new bit length, and so on:
+//! see [`cost`] for the shared estimates. Steps never measure wall-clock time, so a run is
+//! deterministic and works the same natively and in WebAssembly (where there is no clock), but
+//! the rate is calibrated ([`STEPS_PER_SECOND`], measured by `bench/budget`) so that a budget
+//! means a time: `--budget 10000000` is about one second of work natively.
+//!
+//! Memory follows from the same charges: nothing is allocated that was not charged first, and a
+//! single object larger than [`MAX_OBJECT_WORDS`] is refused outright ([`Budget::alloc`]), so a
+//! request's memory is bounded by its budget and by that cap.
+//!
 //! When the steps run out, the call returns [`BudgetExceeded`] naming the stage that was
 //! running, and every caller propagates it with `?`: there is no unwinding and no global flag.
 
@@ -17,18 +28,73 @@ pub struct Budget {
     limit: u64,
 }
 
-/// The budget ran out while `stage` was running.
+/// Word operations per step (see the module documentation).
+pub const WORDS_PER_STEP: u64 = 16;
+
+/// The measured rate of the cost model natively (release build, the 2-core project machine):
+/// about this many steps are charged per second of work. `bench/budget` checks it.
+pub const STEPS_PER_SECOND: u64 = 10_000_000;
+
+/// The largest single object (a polynomial, a coefficient vector, a big number) any stage may
+/// build, in 64-bit words: 2^24 words = 128 MiB.
+pub const MAX_OBJECT_WORDS: u64 = 1 << 24;
+
+/// The budget ran out while `stage` was running (or a single object would have exceeded
+/// [`MAX_OBJECT_WORDS`]).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct BudgetExceeded {
     /// A short, stable name of the stage, e.g. `"root isolation"`.
     pub stage: &'static str,
     /// The budget's total number of steps.
     pub limit: u64,
+    /// `Some(words)` when the stage would have built one object of that many words, more than
+    /// [`MAX_OBJECT_WORDS`] (no budget allows it); `None` when the steps ran out.
+    pub object_words: Option<u64>,
+}
+
+impl BudgetExceeded {
+    /// The steps of a budget of `limit` ran out during `stage`.
+    pub fn new(stage: &'static str, limit: u64) -> BudgetExceeded {
+        BudgetExceeded { stage, limit, object_words: None }
+    }
 }
 
 impl fmt::Display for BudgetExceeded {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "work budget of {} steps ran out during {}", self.limit, self.stage)
+        match self.object_words {
+            None => write!(f, "work budget of {} steps ran out during {}", self.limit, self.stage),
+            Some(w) => write!(
+                f,
+                "{} would build one object of about {} MiB, more than the limit of {} MiB for one object",
+                self.stage,
+                w / (1 << 17),
+                MAX_OBJECT_WORDS / (1 << 17)
+            ),
+        }
+    }
+}
+
+/// Shared cost estimates, in word operations (divide by [`WORDS_PER_STEP`] via
+/// [`Budget::charge_words`]). All saturate instead of overflowing.
+pub mod cost {
+    /// Limbs (64-bit words) of a number of `bits` bits (at least 1).
+    #[inline]
+    pub fn limbs(bits: u64) -> u64 {
+        bits / 64 + 1
+    }
+
+    /// Word operations of one product of numbers of `a_bits` and `b_bits` bits (schoolbook
+    /// estimate; an upper bound for the sub-quadratic methods the big-number library uses).
+    #[inline]
+    pub fn mul(a_bits: u64, b_bits: u64) -> u128 {
+        limbs(a_bits) as u128 * limbs(b_bits) as u128
+    }
+
+    /// Word operations of a product of two polynomials with `a_terms` and `b_terms` terms whose
+    /// coefficients have at most `a_bits` and `b_bits` bits.
+    #[inline]
+    pub fn poly_mul(a_terms: u64, a_bits: u64, b_terms: u64, b_bits: u64) -> u128 {
+        a_terms as u128 * b_terms as u128 * mul(a_bits, b_bits)
     }
 }
 
@@ -57,11 +123,35 @@ impl Budget {
         let r = self.remaining.get();
         if r < cost {
             self.remaining.set(0);
-            Err(BudgetExceeded { stage, limit: self.limit })
+            Err(BudgetExceeded::new(stage, self.limit))
         } else {
             self.remaining.set(r - cost);
             Ok(())
         }
+    }
+
+    /// Charge `words` word operations (rounded up to whole steps, at least one) in `stage`,
+    /// before doing them. Saturates: an estimate beyond `u64` simply exceeds any budget.
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] once the total spent passes the limit.
+    #[inline]
+    pub fn charge_words(&self, stage: &'static str, words: u128) -> Result<(), BudgetExceeded> {
+        let steps = words.div_ceil(WORDS_PER_STEP as u128).max(1);
+        self.spend(stage, u64::try_from(steps).unwrap_or(u64::MAX))
+    }
+
+    /// Charge the building of one object of `words` words (a result about to be allocated),
+    /// refusing it outright when it exceeds [`MAX_OBJECT_WORDS`] whatever the budget.
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] when the object is too large or the budget runs out.
+    #[inline]
+    pub fn alloc(&self, stage: &'static str, words: u128) -> Result<(), BudgetExceeded> {
+        if words > MAX_OBJECT_WORDS as u128 {
+            return Err(BudgetExceeded { stage, limit: self.limit, object_words: Some(u64::try_from(words).unwrap_or(u64::MAX)) });
+        }
+        self.charge_words(stage, words)
     }
 
     /// Steps spent so far.

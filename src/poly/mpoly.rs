@@ -211,7 +211,7 @@ impl MPoly {
                 p.add_term(c1 * c2, m1.mul(m2));
             }
             if p.len() > MPoly::MAX_TERMS {
-                return Err(BudgetExceeded { stage: "polynomial product (too many terms)", limit: MPoly::MAX_TERMS as u64 });
+                return Err(BudgetExceeded::new("polynomial product (too many terms)", MPoly::MAX_TERMS as u64));
             }
         }
         Ok(p)

@@ -747,7 +747,7 @@ impl<'a> Parser<'a> {
         }
         if b.work > self.budget.remaining() as f64 {
             let limit = self.budget.spent() + self.budget.remaining();
-            return Err(Error::Budget(BudgetExceeded { stage: "polynomial power", limit }));
+            return Err(Error::Budget(BudgetExceeded::new("polynomial power", limit)));
         }
         // pow_budgeted charges one step per term product; big coefficients cost more.
         self.charge((b.work - b.products) as u64)?;

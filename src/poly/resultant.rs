@@ -126,7 +126,7 @@ impl Domain for MPoly {
         budget.spend(stage, self.size().saturating_mul(o.size()))?;
         let p = self * o;
         if p.len() > MPoly::MAX_TERMS {
-            return Err(BudgetExceeded { stage: "polynomial product (too many terms)", limit: MPoly::MAX_TERMS as u64 });
+            return Err(BudgetExceeded::new("polynomial product (too many terms)", MPoly::MAX_TERMS as u64));
         }
         Ok(p)
     }
