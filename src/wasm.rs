@@ -87,6 +87,21 @@ pub fn plan(request: JsValue) -> Result<JsValue, JsValue> {
     to_js(&api::plan(&request).map_err(|e| to_js_error(&e))?)
 }
 
+/// Re-plans a problem being edited (live dragging): [`api::Replanner::replan`] on one cache
+/// kept by this module. Same request as [`plan`]; the reply has `live: true`, `certificate:
+/// null` and `replanned` (the segments planned now; the others came from the cache).
+///
+/// # Errors
+/// Throws an error object (see the module header).
+#[wasm_bindgen]
+pub fn replan(request: JsValue) -> Result<JsValue, JsValue> {
+    thread_local!(static REPLANNER: std::cell::RefCell<api::Replanner> = std::cell::RefCell::new(api::Replanner::new()));
+    install_panic_hook();
+    let request: api::PlanRequest = from_js(request, r#"{"problem": {"dimension": 1, "start": {"position": ["0"]}, "goal": {"position": ["1"]}}}"#)?;
+    let reply = REPLANNER.with(|r| r.borrow_mut().replan(&request));
+    to_js(&reply.map_err(|e| to_js_error(&e))?)
+}
+
 /// Verifies a trajectory: `{problem: object | string (with a "trajectory" field), budget?}`.
 ///
 /// # Errors

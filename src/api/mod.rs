@@ -14,6 +14,9 @@ use crate::poly::parse::parse_poly;
 use crate::roots;
 use serde::{Deserialize, Serialize};
 
+mod replan;
+pub use replan::{Replanner, REPLAN_CACHE_SEGMENTS};
+
 /// The crate version.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 

@@ -405,13 +405,26 @@ pub fn plan(p: &Problem, budget: &Budget) -> Result<Value> {
         budget.spend("planning", 1)?;
         plans.push(plan_segment(p, i, states[i], states[i + 1], budget)?);
     }
+    report(p, &plans, true, budget)
+}
+
+/// The plan reply for the segment plans of `p` (`plans[i]` of segment `i`, in order). With
+/// `certify` a feasible plan is certified by [`verify::verify`] as a whole; without it (a live
+/// preview, `api::Replanner`) `certificate` is `null` and the reason says so.
+pub fn report(p: &Problem, plans: &[SegmentPlan], certify: bool, budget: &Budget) -> Result<Value> {
+    let states = p.states();
     let all_feasible = plans.iter().all(|s| s.verdict == Verdict::Feasible);
     let infeasible = plans.iter().find(|s| s.verdict == Verdict::Infeasible);
     let feasible: Value = if all_feasible { json!(true) } else if infeasible.is_some() { json!(false) } else { Value::Null };
     // Certify the assembled trajectory.
     let mut certificate = Value::Null;
     let mut verdict_reason;
-    if all_feasible {
+    if all_feasible && !certify {
+        verdict_reason = format!(
+            "feasible: a trajectory of {} segment(s), each decided exactly (a live preview: the whole-problem certificate is not run)",
+            plans.len()
+        );
+    } else if all_feasible {
         let traj = Trajectory {
             segments: plans.iter().map(|s| Segment {
                 duration: s.duration.clone().expect("feasible"),
@@ -435,11 +448,11 @@ pub fn plan(p: &Problem, budget: &Budget) -> Result<Value> {
         let s = plans.iter().find(|s| s.verdict == Verdict::Unknown).expect("some unknown");
         verdict_reason = format!("unknown: segment {}: {}", s.index, s.reason);
     }
-    let feasible = if all_feasible && certificate.get("ok") != Some(&json!(true)) { Value::Null } else { feasible };
+    let feasible = if all_feasible && certify && certificate.get("ok") != Some(&json!(true)) { Value::Null } else { feasible };
     let mut segs = Vec::with_capacity(plans.len());
     let mut total = Rat::zero();
     let mut have_total = true;
-    for s in &plans {
+    for s in plans {
         let from = states[s.index];
         let to = states[s.index + 1];
         let pattern = match (&s.position, &s.duration) {
