@@ -219,29 +219,6 @@ test('rasterize and boundary segments', () => {
   assert.ok(s2.length >= 8 && [...ends.values()].every((n) => n === 2));
 });
 
-test('live re-solve: a problem splits into its segments and the plans join back', async () => {
-  const { splitProblem, joinPlans } = await import('../../www/js/split.js');
-  const p = SCENES.find((s) => s.name === 'worked-example').problem;
-  const parts = splitProblem({ ...p, durations: ['3', null, '5'] });
-  assert.equal(parts.length, 3);
-  assert.deepEqual(parts[1].start, p.waypoints[0]);
-  assert.deepEqual(parts[1].goal, p.waypoints[1]);
-  assert.equal('waypoints' in parts[1], false);
-  assert.deepEqual(parts[2].durations, ['5']);
-  assert.equal(splitProblem({ start: 1, goal: 2 }).length, 1);
-  const seg = (d, dec) => ({ feasible: dec, reason: dec === false ? 'infeasible: segment 0 ((0) -> (1)): meets "disk"' : 'ok', infeasibility: dec === false ? { segment: 0 } : null,
-    segments: [{ index: 0, duration: d, decision: dec === false ? 'infeasible' : 'feasible' }], steps: 2 });
-  const ok = joinPlans([seg('1/2', true), seg('3/2', true)]);
-  assert.equal(ok.feasible, true);
-  assert.equal(ok.total_duration, '2');
-  assert.deepEqual(ok.segments.map((s) => s.index), [0, 1]);
-  const bad = joinPlans([seg('1', true), seg('1', false)]);
-  assert.equal(bad.feasible, false);
-  assert.match(bad.reason, /^infeasible: segment 1 /);
-  assert.equal(bad.infeasibility.segment, 1);
-  assert.equal(bad.live, true);
-});
-
 test('QE console: the new request fields are sent only to a build that takes them', async () => {
   const { decideWith, qeDetails, DEFAULT_EXTRAS } = await import('../../www/js/qe.js');
   const unknown = { apiError: { code: 'invalid_input', message: 'unknown field `method`, expected `formula` or `budget`', field: 'method' } };

@@ -9,8 +9,9 @@
 // `error` is always ApiError-shaped: {code, message, line?, column?, end_column?, field?, hint?,
 // stage?}, with stable snake_case codes; the ones made on the JS side are listed in CODES.
 
-// planLive is the worker's own: plan segment by segment with a cache (split.js), for live dragging.
-export const OPS = Object.freeze(['qe', 'roots', 'plan', 'verify', 'formula', 'planLive']);
+// replan is plan for live dragging: the solver re-plans only the segments whose inputs changed
+// (api::Replanner) and answers with the whole plan, marked live, without the certificate.
+export const OPS = Object.freeze(['qe', 'roots', 'plan', 'verify', 'formula', 'replan']);
 
 /** Error codes produced on the JS side (the solver's own codes come from the Rust api). */
 export const CODES = Object.freeze({

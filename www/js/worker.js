@@ -1,40 +1,12 @@
 // The module worker that owns the wasm solver; the only code that imports ../pkg/qeplan.js.
 // Messages are described in protocol.js. Solving is synchronous inside this worker, so requests
 // are answered one at a time in arrival order, and the page stays responsive throughout.
-import init, { formula, plan, qe, roots, verify, version } from '../pkg/qeplan.js';
+import init, { formula, plan, qe, replan, roots, verify, version } from '../pkg/qeplan.js';
 import { CODES, apiError, checkRequest, makeReply, toApiError } from './protocol.js';
-import { joinPlans, splitProblem } from './split.js';
 
-// Single-segment plans by their problem's JSON, for live re-solving (split.js); bounded.
-const liveCache = new Map();
-const LIVE_CACHE_MAX = 4000;
-function planLive(request) {
-  const problem = typeof request.problem === 'string' ? JSON.parse(request.problem) : request.problem;
-  const subs = splitProblem(problem);
-  // A sub-problem's start and goal are the whole problem's points i and i + 1: errors name those.
-  const pointName = (i) => (i === 0 ? 'start' : i === subs.length ? 'goal' : `waypoints[${i - 1}]`);
-  const parts = subs.map((sub, i) => {
-    const key = JSON.stringify(sub);
-    let hit = liveCache.get(key);
-    if (!hit) {
-      try {
-        hit = plan({ problem: sub, ...(request.budget ? { budget: request.budget } : {}) });
-      } catch (err) {
-        if (err && typeof err.field === 'string') {
-          const rename = (t) => String(t).replace(/^start\b/, pointName(i)).replace(/^goal\b/, pointName(i + 1));
-          throw { ...err, field: rename(err.field), message: rename(err.message) };
-        }
-        throw err;
-      }
-      if (liveCache.size >= LIVE_CACHE_MAX) liveCache.delete(liveCache.keys().next().value);
-      liveCache.set(key, hit);
-    }
-    return hit;
-  });
-  return joinPlans(parts);
-}
-
-const handlers = { qe, roots, plan, verify, formula, planLive };
+// replan keeps its segment cache inside the wasm module (api::Replanner), so a worker restarted
+// after a cancel or a crash starts with an empty one.
+const handlers = { qe, roots, plan, verify, formula, replan };
 
 // The Rust panic hook writes "qeplan panicked: ..." to console.error just before the module
 // aborts with a RuntimeError; keep the last such message so the reply can say what went wrong.

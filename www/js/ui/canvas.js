@@ -1,0 +1,129 @@
+// The canvas and its tools: the tool bar (a radio group), the Workspace (ui/workspace.js) wired
+// to the scene, and the obstacles the shape tools draw, as exact formulas (shapes.js).
+import { approxNumber } from '../format.js';
+import { mul, neg, parseRat, rat, sub, toNumber } from '../rational.js';
+import { boxFormula, diskFormula, ellipseFormula, halfPlaneFormula, polygonFormula } from '../shapes.js';
+import { Workspace } from './workspace.js';
+import { $, el } from './dom.js';
+
+export const TOOLS = Object.freeze([
+  ['select', 'Move / pan', 'drag a point to move it; drag elsewhere to pan; wheel zooms'],
+  ['waypoint', 'Waypoint', 'click to add a waypoint on the nearest segment; drag to move'],
+  ['disk', 'Disk', 'press at the centre, drag to the radius'],
+  ['box', 'Box', 'drag from one corner to the opposite one'],
+  ['ellipse', 'Ellipse', 'press at the centre, drag to a corner of its bounding box'],
+  ['halfplane', 'Half-plane', 'drag along the boundary line; the obstacle is on the left of the drag'],
+  ['polygon', 'Polygon', 'click the corners; click the first corner, double-click or press Enter to close'],
+]);
+
+/** The hint line for a tool; the shape tools need a pointer, so say where the keyboard way is. */
+export function toolHint(id) {
+  const t = TOOLS.find((x) => x[0] === id);
+  return t[2] + (['select', 'waypoint'].includes(id) ? '' : ' (without a mouse: "Add a formula" in the obstacle list)');
+}
+
+/** The tool `d` steps from `id` (wrapping). */
+export const toolAfter = (id, d) => TOOLS[(TOOLS.findIndex((t) => t[0] === id) + d + TOOLS.length) % TOOLS.length][0];
+
+/**
+ * The exact formula (in x and y) of a drawn shape: `shape` is {a, b} ([Rat, Rat] each) or
+ * {points} for a polygon; a disk's radius is rounded to the snap grid `step` (at least one
+ * step). Throws an Error saying why there is no obstacle (a degenerate shape).
+ */
+export function shapeRegion(kind, shape, { closed, step }) {
+  const abs = (r) => (r.n < 0n ? neg(r) : r);
+  switch (kind) {
+    case 'disk': {
+      const r = Math.hypot(toNumber(sub(shape.b[0], shape.a[0])), toNumber(sub(shape.b[1], shape.a[1])));
+      return diskFormula(shape.a, mul(rat(Math.max(1, Math.round(r / toNumber(step)))), step), closed);
+    }
+    case 'box': return boxFormula(shape.a, shape.b, closed);
+    case 'ellipse': return ellipseFormula(shape.a, abs(sub(shape.b[0], shape.a[0])), abs(sub(shape.b[1], shape.a[1])), closed);
+    case 'halfplane': return halfPlaneFormula(shape.a, shape.b, closed);
+    case 'polygon': return polygonFormula(shape.points, closed);
+    default: throw new Error(`no tool ${kind}`);
+  }
+}
+
+export class Canvas {
+  /** `page` gives scene, editor, results (for the robot's height) and edited(kind, delay). */
+  constructor(page) {
+    this.page = page;
+    this.tool = 'select';
+    const scene = () => page.scene;
+    const snapStep = () => parseRat($('snap').value) ?? parseRat('1/4');
+    this.snapStep = snapStep;
+    const ws = new Workspace($('workspace'), {
+      problem: () => scene().problem,
+      variables: () => scene().variables(),
+      hidden: () => scene().hidden,
+      tool: () => this.tool,
+      snapStep,
+      closed: () => $('closed').checked,
+      zSlice: () => (scene().dimension() > 2 ? (ws?.robot?.pos?.[2] ?? approxNumber(String(scene().problem.start?.position?.[2] ?? '0'))) : 0),
+      movePoint: (i, q, phase) => {
+        if (q) {
+          if (!scene().movePoint(i, q)) return;
+          page.editor.updatePointRow(i);
+        }
+        // While dragging the banner changes tens of times a second: a screen reader would read
+        // every live preview. aria-busy holds the announcements until the full solve after the release.
+        if (phase === 'drag') $('verdict').setAttribute('aria-busy', 'true'); else $('verdict').removeAttribute('aria-busy');
+        page.edited(phase === 'drag' ? 'live' : 'full', phase === 'key' ? 150 : 0);
+      },
+      addPoint: (seg, q) => {
+        const i = scene().insertWaypoint(seg, q);
+        page.editor.pointsChanged();
+        page.edited('live', 0);
+        return i;
+      },
+      removePoint: (i) => page.editor.removePoint(i),
+      select: (i) => { scene().selected = i; page.editor.markSelected(); },
+      addObstacle: (kind, shape) => this.addShape(kind, shape),
+      cursor: (text) => { $('cursor').textContent = text; },
+      hint: (text) => { $('tool-hint').textContent = text; },
+    });
+    this.ws = ws;
+    $('tools').addEventListener('keydown', (e) => {
+      const d = e.key === 'ArrowRight' || e.key === 'ArrowDown' ? 1 : e.key === 'ArrowLeft' || e.key === 'ArrowUp' ? -1 : 0;
+      if (!d) return;
+      e.preventDefault();
+      this.setTool(toolAfter(this.tool, d));
+      $('tools').querySelector('[aria-checked=true]').focus();
+    });
+    $('zoom-in').addEventListener('click', () => ws.zoom(1.25));
+    $('zoom-out').addEventListener('click', () => ws.zoom(0.8));
+    $('fit').addEventListener('click', () => ws.fitScene());
+    $('tools').replaceChildren(...TOOLS.map(([id, label, hint]) => el('button', {
+      type: 'button', role: 'radio', ariaChecked: String(id === this.tool), dataTool: id, text: label, title: hint, tabIndex: id === this.tool ? 0 : -1,
+      onclick: () => this.setTool(id),
+    })));
+    this.setTool('select');
+  }
+
+  setTool(id) {
+    this.tool = id;
+    for (const b of $('tools').children) { b.setAttribute('aria-checked', String(b.dataset.tool === id)); b.tabIndex = b.dataset.tool === id ? 0 : -1; }
+    $('tool-hint').textContent = toolHint(id);
+    this.ws.poly = [];
+    this.ws.render();
+  }
+
+  addShape(kind, shape) {
+    const { scene } = this.page;
+    let region;
+    try {
+      region = shapeRegion(kind, shape, { closed: $('closed').checked, step: this.snapStep() });
+    } catch (e) {
+      $('tool-hint').textContent = `no obstacle: ${e.message}`;
+      return;
+    }
+    const name = scene.nextName(kind);
+    region = scene.problem.obstacles[scene.addObstacle(name, region)].region;
+    // A polygon's formula can be long: the hint line stays short (the list on the right has it all).
+    $('tool-hint').textContent = region.length <= 80 ? `added ${name}: ${region}` : `added ${name} (its exact formula is in the obstacle list)`;
+    this.page.editor.renderObstacles();
+    this.ws.invalidateRegions();
+    this.page.edited('full', 0);
+  }
+}

@@ -1,0 +1,168 @@
+// The QE console (second tab) and the paper's formulas for the scene (under the results): both
+// ask the worker for formula texts and decisions. The request and reply handling is qe.js's.
+import { CODES, caretLines, formatApiError, formatMs } from '../protocol.js';
+import { decideWith, parseAtValues, qeDetails } from '../qe.js';
+import { $, copyButton, el, showCaret, showSourceError } from './dom.js';
+
+const QE_DEFAULT_BUDGET = '5000000'; // qe's own default (api::QE_DEFAULT_STEPS)
+const SYNTAXES = ['qeplan', 'qepcad', 'smtlib'];
+
+/** The head line and hint of a failed decision: {head, text, hint} from its ApiError. */
+export function qeErrorWords(e) {
+  const head = e.code === 'unsupported' ? (/needs CAD/.test(e.message) ? 'needs CAD (not in this release)' : 'not decided by this release') : String(e.code).replace(/_/g, ' ');
+  const hint = e.hint ? `hint: ${e.hint}`
+    : e.code === 'budget_exceeded' ? `hint: raise the work budget under Settings (empty: qe's default ${QE_DEFAULT_BUDGET} steps)` : null;
+  return { head, text: formatApiError(e, { hint: false }), hint };
+}
+
+/** Whether an error names the `at` field (`at`, `at.a`), not the formula. */
+export const isAtError = (e) => /^at(\.|$)/.test(e?.field ?? '');
+
+export class QeConsole {
+  /** `page` gives scene, client, settings (the work budget applies here too) and selectTab. */
+  constructor(page) {
+    this.page = page;
+    this.state = { extras: null }; // whether this solver build takes method / answer / generic (qe.js)
+    // The latest Decide wins (an earlier, slower reply must not overwrite it); Cancel (or
+    // Escape) stops a long one by restarting the worker, which cannot be interrupted otherwise.
+    this.seq = 0;
+    this.busy = false;
+    $('qe-cancel').addEventListener('click', () => { if (this.busy) page.client.cancel(); });
+    $('qe-form').addEventListener('submit', (e) => { e.preventDefault(); this.decide(); });
+    $('qe-input').addEventListener('keydown', (e) => { if (e.key === 'Enter' && (e.ctrlKey || e.metaKey)) { e.preventDefault(); this.decide(); } });
+    for (const b of $('qe-form').querySelectorAll('[data-example]')) b.addEventListener('click', () => {
+      $('qe-input').value = b.dataset.example;
+      $('qe-at').value = b.dataset.at ?? '';
+      if (b.dataset.answer) $('qe-answer').checked = true;
+      $('qe-input').focus();
+    });
+    $('qe-at').addEventListener('input', () => this.clearAtError());
+    for (const b of $('qe-form').querySelectorAll('[data-form]')) b.addEventListener('click', () => this.fillForm(b.dataset.form));
+    $('show-formulas').addEventListener('click', () => this.showFormulas());
+  }
+
+  /** Puts a formula in the console (and shows the console), at values cleared. */
+  open(text) {
+    $('qe-input').value = text;
+    $('qe-at').value = '';
+    this.page.selectTab('qe');
+    $('qe-input').focus();
+  }
+
+  clearAtError() {
+    $('qe-at').removeAttribute('aria-invalid');
+    showSourceError($('qe-at-error'), '', null);
+  }
+
+  setBusy(on) { this.busy = on; $('qe-cancel').disabled = !on; }
+
+  async decide() {
+    const mine = ++this.seq;
+    const out = $('qe-output');
+    const source = $('qe-input').value;
+    $('qe-caret').hidden = true;
+    out.dataset.state = 'busy';
+    delete out.dataset.truth;
+    out.replaceChildren(el('p', { class: 'qe-result', text: 'deciding…' }));
+    const extras = { method: $('qe-method').value, answer: $('qe-answer').checked, generic: $('qe-generic').checked };
+    const atText = $('qe-at').value;
+    const parsedAt = parseAtValues(atText);
+    $('qe-at').setAttribute('aria-invalid', String(Boolean(parsedAt.error)));
+    showSourceError($('qe-at-error'), atText, parsedAt.error ? { code: 'invalid_input', message: `at values: ${parsedAt.error}` } : null);
+    if (parsedAt.error) {
+      out.dataset.state = 'error';
+      out.replaceChildren(el('p', { class: 'qe-result', text: 'invalid input' }), el('p', { text: `at values: ${parsedAt.error}` }));
+      this.setBusy(false);
+      return;
+    }
+    if (parsedAt.at) extras.at = parsedAt.at;
+    // The work budget under Settings applies here too (empty: qe's own default).
+    const budget = this.page.settings.budget();
+    if (budget) extras.budget = budget;
+    const t0 = performance.now();
+    this.setBusy(true);
+    let reply = null, note = null, failure = null;
+    try {
+      ({ reply, note } = await decideWith(async (request) => (await this.page.client.request('qe', request)).result, source, extras, this.state));
+    } catch (error) {
+      failure = error;
+    }
+    if (mine !== this.seq) return;
+    this.setBusy(false);
+    if (failure) this.showError(failure, source, performance.now() - t0);
+    else this.show(reply, performance.now() - t0, note, extras.at);
+  }
+
+  show(r, wall, note, at = null) {
+    const out = $('qe-output');
+    out.dataset.state = 'done';
+    if (typeof r.truth === 'boolean') out.dataset.truth = String(r.truth);
+    out.replaceChildren(...[
+      el('p', { class: 'qe-result', text: String(r.result) }),
+      el('ul', {}, ...qeDetails(r, at).map((t) => el('li', { text: t }))),
+      note ? el('p', { class: 'hint', text: note }) : null,
+      el('p', { class: 'timing', text: `decided in ${formatMs(wall)}` }),
+      copyButton('copy', String(r.result), 'the quantifier-free result')].filter(Boolean));
+  }
+
+  showError(error, source, wall) {
+    const out = $('qe-output');
+    const e = error.apiError ?? { code: CODES.internalError, message: String(error) };
+    out.dataset.state = 'error';
+    if (e.code === CODES.cancelled && e.message === 'cancelled') {
+      out.replaceChildren(el('p', { class: 'qe-result', text: 'cancelled' }),
+        el('p', { text: 'You stopped this decision; the solver was restarted and is ready. Press Decide to run it again.' }),
+        el('p', { class: 'timing', text: `after ${formatMs(wall)}` }));
+      return;
+    }
+    const w = qeErrorWords(e);
+    out.replaceChildren(...[el('p', { class: 'qe-result', text: w.head }), el('p', { text: w.text }),
+      w.hint ? el('p', { class: 'hint', text: w.hint }) : null,
+      el('p', { class: 'timing', text: `after ${formatMs(wall)}` })].filter(Boolean));
+    // An error in an `at` value names the field `at` or `at.NAME`: mark the at field, not the formula.
+    if (isAtError(e)) {
+      $('qe-at').setAttribute('aria-invalid', 'true');
+      showSourceError($('qe-at-error'), $('qe-at').value, { ...e, line: undefined, column: undefined });
+      return;
+    }
+    showCaret($('qe-caret'), caretLines(source, e));
+  }
+
+  /** The paper's formula `form` of the current scene in the console. */
+  async fillForm(form) {
+    try {
+      const { result: r } = await this.page.client.request('formula', { problem: structuredClone(this.page.scene.problem), form, syntax: 'qeplan' });
+      $('qe-input').value = r.text.trim();
+      // The paper's formulas are closed: at values left from another formula would only be refused.
+      $('qe-at').value = '';
+      this.clearAtError();
+      $('qe-status').textContent = `formula (${form}) of the current scene: ${r.description}`;
+    } catch (error) {
+      $('qe-status').textContent = formatApiError(error.apiError ?? error);
+    }
+  }
+
+  /** The formulas view under the results: the chosen formula in the three syntaxes. */
+  async showFormulas() {
+    const box = $('formula-texts');
+    box.replaceChildren(el('p', { class: 'hint', text: 'asking the solver…' }));
+    const form = $('form').value;
+    const segment = Math.max(0, Number($('form-segment').value) || 0);
+    const out = [];
+    for (const syntax of SYNTAXES) {
+      try {
+        const { result: r } = await this.page.client.request('formula', { problem: structuredClone(this.page.scene.problem), form, syntax, segment });
+        $('form-description').textContent = r.description;
+        const actions = [copyButton('copy', r.text, `formula (${form}) in ${syntax} syntax`)];
+        if (syntax === 'qeplan') actions.push(el('button', { type: 'button', class: 'icon', text: 'open in the QE console', onclick: () => this.open(r.text.trim()) }));
+        out.push(el('div', { class: 'formula-text' }, el('h3', {}, el('span', { text: syntax }), ...actions), el('pre', { text: r.text, dataSyntax: syntax })));
+      } catch (error) {
+        const text = formatApiError(error.apiError ?? error);
+        // The same mistake (segment 9 of 3, an invalid scene) is the same in every syntax: say it once.
+        if (out.some((p) => p.dataset?.error === text)) continue;
+        out.push(el('p', { class: 'hint', text: syntax === 'qeplan' ? text : `${syntax}: ${text}`, dataError: text }));
+      }
+    }
+    box.replaceChildren(...out);
+  }
+}

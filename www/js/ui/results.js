@@ -1,0 +1,309 @@
+// The results of a solve: the verdict banner (and its chip at the top), errors with the field
+// they name marked, the canvas colours, the segments table, the plots and the animation. The
+// words come from pure functions below (tested with node --test); the DOM parts draw them.
+import { CODES, caretLines, formatApiError } from '../protocol.js';
+import { approxNumber, decimalOf, fractionParts, shortAlgebraic, stateAt, tidyNumbers, trajectoryView, verdictWords } from '../format.js';
+import { fieldTarget } from '../scene.js';
+import { drawPlots } from './plot.js';
+import { $, copyButton, el, showCaret } from './dom.js';
+
+export const DEFAULT_BUDGET = '50000000'; // the solver's default work budget (api::budget_of)
+const EXPORTS = ['export-traj', 'export-csv', 'copy-result'];
+
+/** The banner for a failed solve: {kind, word, reason, hint} from its ApiError. */
+export function errorWords(e) {
+  const cancelled = e.code === CODES.cancelled;
+  const word = cancelled ? 'cancelled' : e.code === 'budget_exceeded' ? 'budget exceeded' : String(e.code).replace(/_/g, ' ');
+  // The worker's own message for a cancel is the bare word 'cancelled': say what happened and what next.
+  const reason = cancelled && e.message === 'cancelled'
+    ? 'You stopped this solve; the solver was restarted and is ready. Press Solve (Ctrl+Enter) to run it again.'
+    : formatApiError(e, { hint: false });
+  const hint = typeof e.hint === 'string' && e.hint ? e.hint
+    : e.code === 'budget_exceeded' ? `raise the work budget under Settings (empty: the default ${DEFAULT_BUDGET} steps), or simplify the scene` : '';
+  return { kind: cancelled ? 'unknown' : 'error', word, reason, hint };
+}
+
+/** The banner for a `verify` reply: {kind, word, reason}. */
+export function verifyWords(reply) {
+  const n = (reply.violations ?? []).length;
+  const first = reply.violations?.[0];
+  return reply.ok
+    ? { kind: 'feasible', word: 'certified', reason: 'The trajectory meets every condition of the problem, checked exactly for all times.' }
+    : { kind: 'infeasible', word: `${n} violation${n === 1 ? '' : 's'}`, reason: `The trajectory breaks the problem's conditions. First: ${tidyNumbers(first?.message ?? '')}` };
+}
+
+// A position as the canvas draws it: [x, y], with y = 0 in 1-D.
+export const parsePos = (pos) => (Array.isArray(pos) && pos.length ? [approxNumber(String(pos[0])), pos.length > 1 ? approxNumber(String(pos[1])) : 0] : null);
+
+/** What the canvas shows of a reply: {view, decisions, contact, marks}. */
+export function canvasOf(op, reply, sentProblem) {
+  if (op === 'verify') {
+    const view = trajectoryView(sentProblem.trajectory?.segments);
+    const violations = reply.violations ?? [];
+    return {
+      view,
+      decisions: view.segments.map((_, i) => (violations.some((v) => v.segment === i && v.time) ? 'infeasible' : 'feasible')),
+      contact: null,
+      marks: violations.map((v) => parsePos(v.position)).filter(Boolean),
+    };
+  }
+  const pos = reply.infeasibility?.first_contact?.position;
+  return { view: trajectoryView(reply.segments), decisions: (reply.segments ?? []).map((s) => s.decision ?? 'none'), contact: pos ? parsePos(pos) : null, marks: [] };
+}
+
+/** The trajectory's segments of a result (the sent one for verify, the planned one otherwise). */
+export const resultSegments = (result) => (result?.op === 'verify' ? result.problem.trajectory?.segments : result?.reply?.segments);
+
+/** The segments table's rows: one per segment, as text and exact values. */
+export function segmentRows(result, names, points) {
+  return (resultSegments(result) ?? []).map((s, i) => {
+    const from = s.from ?? points[i]?.position ?? [];
+    const to = s.to ?? points[i + 1]?.position ?? [];
+    const lines = [];
+    for (const k of ['position', 'velocity', 'input']) if (Array.isArray(s[k])) s[k].forEach((c, a) => lines.push(`${k} ${names[a] ?? a}: [${c.join(', ')}]`));
+    return {
+      index: i,
+      path: `(${from.join(', ')}) → (${to.join(', ')})`,
+      decision: s.decision ?? ((result.reply.violations ?? []).some((v) => v.segment === i) ? 'violations' : 'checks hold'),
+      rowDecision: s.decision ?? '',
+      pattern: result.op === 'verify' ? `${s.pattern ?? ''} (actual ${result.reply.patterns?.[i] ?? '?'})` : s.pattern ?? '',
+      duration: [s.duration, s.duration_approx],
+      minimal: s.min_duration ? [s.min_duration.exact, s.min_duration.approx] : null,
+      coefficients: lines.join('\n'),
+      parameterSet: s.parameter_set ?? null,
+      reason: s.reason ?? null,
+    };
+  });
+}
+
+/** The list under the table: violations (verify) or the infeasibility, with times and worst values. */
+export function issueLines(result) {
+  const items = result.op === 'verify' ? result.reply.violations ?? [] : result.reply.infeasibility ? [result.reply.infeasibility] : [];
+  const out = items.map((v) => {
+    const t = v.global_time ?? v.time ?? v.first_contact?.time;
+    const when = t ? ` — at t ≈ ${t.approx}` : '';
+    const worst = v.worst ? ` — worst ${v.worst.exact}` : '';
+    return tidyNumbers(`${v.constraint}: ${v.message}${when}${worst}`);
+  });
+  if (result.reply.why_no_duration_fixes_it) out.push(result.reply.why_no_duration_fixes_it);
+  return out;
+}
+
+/** The animation's read-out: "t ≈ 1.50 · x ≈ 1.25, y ≈ 0.75". */
+export const timeLabel = (t, pos, names) => `t ≈ ${t.toFixed(2)} · ${pos.map((p, a) => `${names[a]} ≈ ${p.toFixed(2)}`).join(', ')}`;
+
+export class Results {
+  /** `page` gives scene, ws (the canvas) and editor (region errors). */
+  constructor(page) {
+    this.page = page;
+    this.result = null; // {op, reply, view, problem}
+    this.animTime = 0;
+    this.playing = false;
+    this.lastFrame = 0;
+    $('play').addEventListener('click', () => this.setPlaying(!this.playing));
+    $('time').addEventListener('input', () => {
+      this.setPlaying(false);
+      this.animTime = (Number($('time').value) / 1000) * (this.result?.view?.total ?? 0);
+      this.updateRobot();
+    });
+  }
+
+  setVerdict(kind, word, reason) {
+    $('verdict').dataset.verdict = kind;
+    $('verdict-word').textContent = word;
+    // The same word at the top of the page: below the canvas the banner is off the first screen
+    // on small displays. A link to the banner (its reason), not a second live region.
+    const chip = $('verdict-chip');
+    chip.dataset.verdict = kind;
+    chip.hidden = kind === 'none';
+    chip.textContent = word;
+    chip.setAttribute('aria-label', `verdict: ${word}; go to the reason`);
+    $('verdict-reason').textContent = reason;
+    for (const id of ['verdict-caret', 'verdict-hint']) { $(id).hidden = true; $(id).replaceChildren(); }
+  }
+  setTiming(text) { $('verdict-time').textContent = text; }
+  setExports(on) { for (const id of EXPORTS) $(id).disabled = !on; }
+
+  /** The canvas drops the last verdict's colours and robot (an error, a stale or bad scene). */
+  clearCanvas() {
+    this.setPlaying(false);
+    this.page.ws.setResult(null);
+    this.page.ws.setRobot(null);
+  }
+
+  /** A new scene: no result, nothing drawn from the last one. */
+  reset() {
+    this.result = null;
+    this.animTime = 0;
+    this.clearCanvas();
+    this.renderTable();
+    this.renderPlots();
+    this.setVerdict('none', 'not solved yet', '');
+    this.setTiming('');
+    $('time-out').textContent = 't = 0';
+    this.setExports(false);
+  }
+
+  /** Live re-solve off: the last verdict is of another scene (it used to stay up as if current). */
+  markOutOfDate() {
+    if ($('verdict').dataset.verdict === 'none') return;
+    this.setVerdict('none', 'not solved', 'The scene changed since the last solve (live re-solve is off): press Solve (Ctrl+Enter).');
+    this.setTiming('');
+    $('results').dataset.stale = this.result ? '1' : '0';
+    this.clearCanvas();
+    this.setExports(false);
+  }
+
+  showError(error) {
+    const e = error.apiError ?? { code: CODES.internalError, message: String(error) };
+    $('results').dataset.stale = this.result ? '1' : '0'; // the plots and table are of the last good solve
+    // The canvas must not keep the last good solve's colours and "first contact" mark under an
+    // error banner, and the exports (of a scene no longer shown) wait for the next good solve.
+    this.clearCanvas();
+    this.setExports(false);
+    $('play').disabled = $('time').disabled = true;
+    const w = errorWords(e);
+    this.setVerdict(w.kind, w.word, w.reason);
+    $('time-out').textContent = 't = 0';
+    if (w.hint) { $('verdict-hint').textContent = `hint: ${w.hint}`; $('verdict-hint').hidden = false; }
+    const source = this.page.scene.fieldText(e.field);
+    if (source !== null) showCaret($('verdict-caret'), caretLines(source, e));
+    this.markField(e.field);
+    const target = fieldTarget(e.field, this.page.scene.points().length);
+    if (target?.kind === 'obstacleRegion') this.page.editor.showRegionError(target.index, e);
+    if (target?.kind === 'workspace') this.page.editor.showWorkspaceError(e);
+  }
+
+  /**
+   * The inputs of the field an error names, marked invalid until the next good solve, so an
+   * imported file's mistake is also shown where it can be fixed.
+   */
+  fieldInputs(field) {
+    const t = fieldTarget(field, this.page.scene.points().length);
+    const axis = (a) => (a === undefined ? '' : `[data-axis="${a}"]`);
+    switch (t?.kind) {
+      case 'point': { const row = $('points').children[t.index]; return row ? [...row.querySelectorAll(`input[data-axis]${axis(t.axis)}`)] : []; }
+      case 'bounds': return [...$('bounds').querySelectorAll(`[data-key="${t.key}"]${axis(t.axis)}`)];
+      case 'durations': return [$('durations')];
+      case 'budget': return [$('budget')];
+      case 'obstacleName': return [...($('obstacles').children[t.index]?.querySelectorAll('.oname') ?? [])];
+      case 'workspace': return [$('workspace-formula')];
+      default: return [];
+    }
+  }
+  markField(field) {
+    for (const input of this.fieldInputs(field)) { input.setAttribute('aria-invalid', 'true'); input.dataset.solverInvalid = '1'; }
+  }
+  clearFields() {
+    for (const input of document.querySelectorAll('[data-solver-invalid]')) { input.removeAttribute('aria-invalid'); delete input.dataset.solverInvalid; }
+  }
+
+  showResult(op, reply, sentProblem) {
+    const { ws } = this.page;
+    const t0 = performance.now();
+    this.clearFields();
+    const shown = canvasOf(op, reply, sentProblem);
+    const words = op === 'verify' ? verifyWords(reply) : (({ verdict, words: w }) => ({ kind: verdict, word: verdict, reason: w }))(verdictWords(reply));
+    this.setVerdict(words.kind, words.word, words.reason);
+    this.result = { op, reply, view: shown.view, problem: sentProblem };
+    // A live preview leaves the plots and the table of the last full solve: say so.
+    $('results').dataset.stale = reply.live ? '1' : '0';
+    ws.setResult({ segments: shown.view.segments, decisions: shown.decisions, contact: shown.contact, marks: shown.marks });
+    if (ws.frame) { cancelAnimationFrame(ws.frame); ws.frame = 0; }
+    ws.draw();
+    // While dragging, the plots and the table wait for the full plan that follows the release.
+    if (!reply.live) {
+      this.setupAnimation();
+      this.renderTable();
+    }
+    this.setExports(true);
+    $('export-traj').disabled = $('export-csv').disabled = shown.view.segments.every((s) => !s);
+    ws.stats.results++;
+    ws.stats.resultMs += performance.now() - t0;
+  }
+
+  // ----- the segments table ------------------------------------------------------------------
+  renderTable() {
+    const body = $('segments').querySelector('tbody');
+    body.replaceChildren();
+    const list = $('violations');
+    list.replaceChildren();
+    if (!this.result) return;
+    const { scene } = this.page;
+    for (const r of segmentRows(this.result, scene.variables(), scene.points())) {
+      const ps = r.parameterSet;
+      const det = el('details', {}, el('summary', { text: 'coefficients (lowest degree first, local time)' }),
+        el('pre', { text: r.coefficients }), copyButton('copy', r.coefficients, `the coefficients of segment ${r.index}`),
+        ps ? el('p', { text: `parameter set (${ps.exact ? 'exact' : 'not exact'}): ${ps.variables ?? ''}` }) : null,
+        ps ? el('pre', { text: ps.formula }) : null, ps ? copyButton('copy', ps.formula, `the parameter set of segment ${r.index}`) : null,
+        r.reason ? el('p', { text: r.reason }) : null);
+      body.append(el('tr', { dataDecision: r.rowDecision },
+        el('td', { text: String(r.index) }),
+        el('td', { text: r.path }),
+        el('td', { text: r.decision }),
+        el('td', { class: 'exact', text: r.pattern }),
+        exactCell(...r.duration),
+        r.minimal ? exactCell(...r.minimal) : el('td', { text: '—' }),
+        el('td', {}, det)));
+    }
+    for (const line of issueLines(this.result)) list.append(el('li', { text: line }));
+  }
+
+  // ----- plots and animation -----------------------------------------------------------------
+  bounds() {
+    const p = this.page.scene.problem;
+    const f = (b) => (Array.isArray(b) ? b.map((ax) => (Array.isArray(ax) ? ax.map((v) => approxNumber(String(v))) : null)) : []);
+    return { vel: f(p.velocity_bounds), acc: f(p.acceleration_bounds) };
+  }
+  renderPlots() {
+    drawPlots($('plot'), this.result?.view, { bounds: this.bounds(), names: this.page.scene.variables(), time: this.result ? this.animTime : null });
+  }
+  setupAnimation() {
+    const total = this.result?.view?.total ?? 0;
+    $('play').disabled = $('time').disabled = !(total > 0);
+    this.animTime = Math.min(this.animTime, total);
+    this.updateRobot();
+  }
+  updateRobot() {
+    const { scene, ws } = this.page;
+    this.page.updateSlice();
+    const total = this.result?.view?.total ?? 0;
+    if (!(total > 0)) { ws.setRobot(null); $('time-out').textContent = 't = 0'; return; }
+    const s = stateAt(this.result.view, this.animTime);
+    // At t = 0 the robot would hide the start marker: it appears once the animation runs or is scrubbed.
+    ws.setRobot(this.animTime > 0 || this.playing ? s : null);
+    $('time').value = String(Math.round((this.animTime / total) * 1000));
+    $('time-out').textContent = timeLabel(this.animTime, s.pos, scene.variables());
+    this.renderPlots();
+  }
+  tick(now) {
+    if (!this.playing) return;
+    const total = this.result?.view?.total ?? 0;
+    const speed = total / Math.min(Math.max(total, 3), 8); // trajectory seconds per wall second
+    this.animTime += ((now - this.lastFrame) / 1000) * speed;
+    this.lastFrame = now;
+    if (this.animTime >= total) { this.animTime = total; this.setPlaying(false); }
+    this.updateRobot();
+    if (this.playing) requestAnimationFrame((t) => this.tick(t));
+  }
+  setPlaying(on) {
+    this.playing = on;
+    $('play').textContent = on ? '❚❚' : '▶';
+    $('play').setAttribute('aria-label', on ? 'pause' : 'play');
+    if (on) {
+      if (this.animTime >= (this.result?.view?.total ?? 0)) this.animTime = 0;
+      this.lastFrame = performance.now();
+      requestAnimationFrame((t) => this.tick(t));
+    }
+  }
+}
+
+function exactCell(exact, approx) {
+  const parts = fractionParts(exact);
+  const main = parts.kind === 'fraction'
+    // Drawn stacked; the hidden slash keeps "51/16" for copying and for screen readers.
+    ? el('span', { class: 'exact' }, parts.sign, el('span', { class: 'frac-v' }, el('span', { text: parts.num }), el('span', { class: 'slash', text: '/' }), el('span', { text: parts.den })))
+    : el('span', { class: 'exact', text: shortAlgebraic(parts.text, 40), title: String(exact ?? '') });
+  const dec = decimalOf(exact, approx);
+  return el('td', {}, main, dec && dec !== String(exact) ? el('span', { class: 'dec', text: dec }) : null);
+}
