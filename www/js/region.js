@@ -3,7 +3,9 @@
 // position variables and returns {test(env) -> boolean, closedness, variables}, or {error} shaped
 // like the solver's ApiError (line, column, end_column; 1-based, code points) so the page can
 // underline a mistake while the user types. The compiled form is a tree of closures: no eval, no
-// Function constructor (the page's CSP forbids both).
+// Function constructor (the page's CSP forbids both). It accepts and refuses what the solver's
+// parser does, with the same limits and columns: tests/golden/regions.json is a corpus both must
+// read alike (tests/js/regions.test.mjs here, tests/regions.rs for the solver).
 //
 // Grammar (README, "The formula language"; quantifiers are refused here because regions are
 // quantifier-free):
@@ -14,8 +16,18 @@
 //   poly := term (('+'|'-') term)*   term := signed (('*'|'/') signed)*
 //   signed := ('+'|'-')* power   power := primary ['^' natural]   primary := number | name | '(' poly ')'
 
-export const MAX_REGION_LENGTH = 20000;
+// The solver's limits (tests/golden/regions.json holds formulas both must read alike): a region of
+// at most 64 KiB of UTF-8 (motion::model::MAX_REGION_BYTES), 200 levels of nesting, exponents up
+// to 10000 and literals of at most 10000 digits (src/poly/parse.rs).
+export const MAX_REGION_BYTES = 64 * 1024;
 const MAX_DEPTH = 200;
+const MAX_DIGITS = 10000;
+const MAX_EXPONENT = 10000; // also the largest total degree of any product or power
+// Operators of other languages, refused as the solver's lexer refuses them, with its hints.
+const UNKNOWN_OPS = [['<==>', null], ['<=>', 'use <==> for equivalence'], ['<==', 'use ==> with the sides swapped'], ['==>', null],
+  ['**', 'use ^ for powers: x^2'], ['/\\', 'use and'], ['/=', 'use <> or != for `not equal`'], ['==', 'use = for equality'],
+  ['=>', 'use ==> for implication (or >= for `greater or equal`)'], ['=<', 'use <='], ['!=', null], ['!', 'use not'],
+  ['&&', 'use and'], ['&', 'use and'], ['||', 'use or'], ['|', 'use or'], ['\\/', 'use or'], ['~', 'use not']];
 const KEYWORDS = new Set(['ex', 'all', 'not', 'and', 'or', 'true', 'false']);
 const RELS = ['<==>', '==>', '<=', '>=', '<>', '!=', '=', '<', '>'];
 
@@ -38,6 +50,8 @@ function tokenize(src) {
         while (j < chars.length && /[0-9]/.test(chars[j])) j++;
       }
       const text = chars.slice(i, j).join('');
+      const digits = text.replace('.', '').length;
+      if (digits > MAX_DIGITS) throw parseError(`number has ${digits} digits, more than the limit of ${MAX_DIGITS}`, start.line, start.column, col + (j - i));
       toks.push({ kind: 'num', text, value: Number(text), ...start, end: col + (j - i) });
       col += j - i; i = j; continue;
     }
@@ -48,6 +62,8 @@ function tokenize(src) {
       toks.push({ kind: KEYWORDS.has(text) ? text : 'name', text, ...start, end: col + (j - i) });
       col += j - i; i = j; continue;
     }
+    const unknown = UNKNOWN_OPS.find(([op]) => rest.startsWith(op));
+    if (unknown && unknown[1]) throw parseError(`unknown operator \`${unknown[0]}\``, start.line, start.column, start.column + unknown[0].length, unknown[1]);
     if ((m = RELS.find((r) => rest.startsWith(r)))) {
       toks.push({ kind: m === '<==>' || m === '==>' ? m : 'rel', text: m, ...start, end: col + m.length });
       col += m.length; i += m.length; continue;
@@ -62,9 +78,9 @@ function tokenize(src) {
   return toks;
 }
 
-function parseError(message, line, column, end_column) {
+function parseError(message, line, column, end_column, hint = undefined) {
   const e = new Error(message);
-  e.api = { code: 'parse_error', message: `${message} at line ${line}, column ${column}`, line, column, end_column };
+  e.api = { code: 'parse_error', message: `${message} at line ${line}, column ${column}`, line, column, end_column, ...(hint ? { hint } : {}) };
   return e;
 }
 
@@ -167,32 +183,43 @@ class Parser {
     const atoms = rels.map((r) => ({ rel: r, sign: 1 }));
     return { f: tests.length === 1 ? tests[0] : (e) => tests.every((t) => t(e)), atoms };
   }
+  // Polynomials are closures with `deg`, a bound on their total degree (exact but for
+  // cancellations): the solver refuses any product or power of degree above MAX_EXPONENT.
   poly() {
     let acc = this.term();
     while (this.peek().kind === '+' || this.peek().kind === '-') {
       const op = this.next().kind;
       const a = acc, b = this.term();
       acc = op === '+' ? (e) => a(e) + b(e) : (e) => a(e) - b(e);
+      acc.deg = Math.max(a.deg, b.deg);
     }
     return acc;
   }
   term() {
+    const first = this.peek();
     let acc = this.signed();
     while (this.peek().kind === '*' || this.peek().kind === '/') {
       const tok = this.next();
       const a = acc;
       const start = this.peek();
       const b = this.signed();
-      if (tok.kind === '*') acc = (e) => a(e) * b(e);
-      else {
+      if (tok.kind === '*') {
+        acc = (e) => a(e) * b(e);
+        acc.deg = a.constant === 0 || b.constant === 0 ? 0 : a.deg + b.deg;
+        this.degreeAtMost(acc.deg, first);
+      } else {
         const d = b.constant;
         if (d === undefined) this.fail(start, 'division only by a non-zero constant');
         if (d === 0) this.fail(start, 'division by zero');
         acc = (e) => a(e) / d;
+        acc.deg = a.deg;
       }
       if (a.constant !== undefined && b.constant !== undefined) acc.constant = acc({});
     }
     return acc;
+  }
+  degreeAtMost(deg, first) {
+    if (deg > MAX_EXPONENT) this.fail(first, `degree ${deg} is more than the limit of ${MAX_EXPONENT}`);
   }
   signed() {
     let negate = false;
@@ -201,30 +228,36 @@ class Parser {
     const p = this.power();
     if (!negate) return p;
     const f = (e) => -p(e);
+    f.deg = p.deg;
     if (p.constant !== undefined) f.constant = -p.constant;
     return f;
   }
   power() {
+    const first = this.peek();
     const base = this.primary();
     if (this.peek().kind !== '^') return base;
     this.next();
     const t = this.next();
     if (t.kind !== 'num' || !/^\d+$/.test(t.text)) this.fail(t, 'the exponent must be a natural number');
     const k = Number(t.text);
-    if (k > 10000) this.fail(t, 'exponent larger than 10000');
+    if (k > MAX_EXPONENT) this.fail(t, `exponent ${t.text} is more than the limit of ${MAX_EXPONENT}`);
     if (this.peek().kind === '^') this.fail(this.peek(), 'a second `^` is ambiguous: add parentheses');
     const f = (e) => base(e) ** k;
+    f.deg = base.constant === 0 ? 0 : base.deg * k;
+    this.degreeAtMost(f.deg, first);
     if (base.constant !== undefined) f.constant = base.constant ** k;
     return f;
   }
   primary() {
     const t = this.next();
-    if (t.kind === 'num') { const v = t.value; const f = () => v; f.constant = v; return f; }
+    if (t.kind === 'num') { const v = t.value; const f = () => v; f.constant = v; f.deg = 0; return f; }
     if (t.kind === 'name') {
       if (!this.allowed.includes(t.text)) this.fail(t, `unknown variable \`${t.text}\` (regions use ${this.allowed.join(', ')})`);
       this.used.add(t.text);
       const name = t.text;
-      return (e) => e[name];
+      const f = (e) => e[name];
+      f.deg = 1;
+      return f;
     }
     if (t.kind === '(') {
       this.nest(t);
@@ -255,7 +288,8 @@ function closedness(atoms) {
 /** Compiles a region formula; returns {test, closedness, variables} or {error}. */
 export function compileRegion(text, variables = ['x', 'y']) {
   if (typeof text !== 'string') return { error: { code: 'invalid_input', message: 'the region is not text' } };
-  if (text.length > MAX_REGION_LENGTH) return { error: { code: 'invalid_input', message: `the region is longer than ${MAX_REGION_LENGTH} characters` } };
+  const bytes = new TextEncoder().encode(text).length;
+  if (bytes > MAX_REGION_BYTES) return { error: { code: 'invalid_input', message: `the region is ${bytes} bytes long, more than the limit of ${MAX_REGION_BYTES}` } };
   try {
     const toks = tokenize(text);
     const p = new Parser(toks, variables);
