@@ -337,6 +337,12 @@ try {
       await page.click('#solve');
       await afterSolve(n);
       expect((await verdict()).word === 'infeasible', `after Solve: ${(await verdict()).word}`);
+      // The work budget is not part of the scene, but the verdict was reached under it.
+      await page.evaluate(() => { document.querySelector('#panel-scene .panel details:nth-of-type(3)').open = true; });
+      await page.fill('#budget', '123456789');
+      await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'not solved', null, { timeout: 3000 });
+      expect((await page.inputValue('#examples')) === 'figure3-waypoint' || (await page.inputValue('#examples')) === '', 'examples menu');
+      await page.fill('#budget', '');
     } finally {
       await page.check('#live');
     }
@@ -361,10 +367,15 @@ try {
   await check('a budget overrun is an error and the page keeps working', async () => {
     await loadExample('figure3-waypoint');
     await page.evaluate(() => { document.querySelector('#panel-scene .panel details:nth-of-type(3)').open = true; });
+    // The time slider half way: after the error its thumb must be back at 0 with its label.
+    await page.evaluate(() => { const t = document.querySelector('#time'); t.value = '500'; t.dispatchEvent(new Event('input', { bubbles: true })); });
+    expect(/^t ≈ [1-9]/.test(await page.textContent('#time-out')), `slider moved: ${await page.textContent('#time-out')}`);
+    // The budget field itself re-solves (it used to need Solve).
     await page.fill('#budget', '200');
-    await page.click('#solve');
     await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'budget exceeded');
     expect(/raise the work budget under Settings/.test(await page.textContent('#verdict-hint')), 'no advice after a budget overrun');
+    const slider = [await page.inputValue('#time'), await page.textContent('#time-out')];
+    expect(slider[0] === '0' && slider[1] === 't = 0', `the slider after an error: ${slider}`);
     await page.fill('#budget', 'lots');
     expect(/work budget: "lots" is not a positive whole number/.test(await page.textContent('#settings-error')), 'a bad budget is not named');
     await page.fill('#budget', '');
@@ -538,6 +549,12 @@ try {
     await page.fill('#qe-at', 'a = 1, b = -3, c = 2');
     out = await decide('ex x: a*x^2 + b*x + c < 0');
     expect(/at a = 1, b = -3, c = 2: true, witness x = 3\/2/.test(out), `at: got ${out.slice(0, 300)}`);
+    // Ctrl+Enter decides from the at values field too.
+    await page.fill('#qe-input', 'ex x: a*x^2 + b*x + c = 0');
+    await page.fill('#qe-at', 'a = 1, b = 0, c = 1');
+    await page.focus('#qe-at');
+    await page.keyboard.press('Control+Enter');
+    await page.waitForFunction(() => /at a = 1, b = 0, c = 1: false/.test(document.querySelector('#qe-output').textContent), null, { timeout: TIMEOUT });
     await page.fill('#qe-at', 'a = zz');
     out = await decide('ex x: a*x + b = 0');
     expect(/not of the form name = number/.test(out) && await page.isVisible('#qe-at-error'), `bad at: got ${out.slice(0, 160)}`);

@@ -26,9 +26,12 @@ const page = {
   scene: new Scene(structuredClone(SCENES[0].problem)),
   editTimer: 0,
   busyTimer: 0,
-  /** The scene changed: redraw and (live re-solve on) solve again, else mark the verdict out of date. */
-  edited(kind, delay) {
-    page.files.unnameExample();
+  /**
+   * The scene changed: redraw and (live re-solve on) solve again, else mark the verdict out of
+   * date. `scene: false` for what is not part of the scene but changes its solve (the work budget).
+   */
+  edited(kind, delay, { scene = true } = {}) {
+    if (scene) page.files.unnameExample();
     page.ws.render();
     clearTimeout(page.editTimer);
     if (!$('live').checked) { page.results.markOutOfDate(); return; }

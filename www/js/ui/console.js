@@ -29,7 +29,8 @@ export class QeConsole {
     this.busy = false;
     $('qe-cancel').addEventListener('click', () => { if (this.busy) page.client.cancel(); });
     $('qe-form').addEventListener('submit', (e) => { e.preventDefault(); this.decide(); });
-    $('qe-input').addEventListener('keydown', (e) => { if (e.key === 'Enter' && (e.ctrlKey || e.metaKey)) { e.preventDefault(); this.decide(); } });
+    // Ctrl+Enter decides from any field of the console (the at values too, not only the formula).
+    $('qe-form').addEventListener('keydown', (e) => { if (e.key === 'Enter' && (e.ctrlKey || e.metaKey)) { e.preventDefault(); this.decide(); } });
     for (const b of $('qe-form').querySelectorAll('[data-example]')) b.addEventListener('click', () => {
       $('qe-input').value = b.dataset.example;
       $('qe-at').value = b.dataset.at ?? '';

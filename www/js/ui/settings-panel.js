@@ -48,6 +48,8 @@ export class SettingsPanel {
       const { problem: bad } = parseBudget($('budget').value);
       $('budget').setAttribute('aria-invalid', String(Boolean(bad)));
       this.problem('budget', bad ?? null);
+      // The verdict was reached under the old budget: solve again (or mark it out of date).
+      this.page.edited('full', 300, { scene: false });
     });
   }
 
