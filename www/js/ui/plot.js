@@ -2,11 +2,44 @@
 // axis), with the bounds drawn dashed, segment boundaries and the animation's current time.
 // Float drawing of the exact coefficients; nothing here decides.
 import { evalPoly } from '../format.js';
+import { gridStep } from '../view.js';
 
 const AXIS_COLORS = ['#2457a6', '#c2410c', '#047857'];
 
-/** Draws `view` (format.trajectoryView) on `canvas`; `bounds` = {vel: [[lo, hi] | null], acc: [...]} as floats. */
-export function drawPlots(canvas, view, { bounds = {}, names = ['x', 'y', 'z'], time = null } = {}) {
+/**
+ * The time axis' labelled ticks for a plot `widthPx` wide showing [0, total]: multiples of a
+ * 1-2-5 step at least `minPx` apart, those that would crowd the end label (`t = total`) left out.
+ */
+export function timeTicks(total, widthPx, minPx = 50) {
+  if (!(total > 0) || !(widthPx > 0)) return [];
+  const step = gridStep(widthPx / total, minPx);
+  const out = [];
+  for (let k = 0; k * step <= total + 1e-9 * total; k++) {
+    const t = Number((k * step).toPrecision(12));
+    if ((total - t) * (widthPx / total) < 60 && t !== 0) continue;
+    out.push(t);
+  }
+  return out;
+}
+
+/**
+ * The labels of the bound lines of one plot: per axis with a bound, its two values as the
+ * problem wrote them (`texts`, exact: "-1/2"), else as floats: [{axis, value, text}].
+ */
+export function boundLabels(bounds, texts, names) {
+  const out = [];
+  (bounds ?? []).forEach((b, a) => {
+    if (!b) return;
+    b.forEach((v, k) => { if (Number.isFinite(v)) out.push({ axis: a, value: v, text: `${names[a] ?? `q${a}`} ${k === 0 ? '≥' : '≤'} ${texts?.[a]?.[k] ?? fmt(v)}` }); });
+  });
+  return out;
+}
+
+/**
+ * Draws `view` (format.trajectoryView) on `canvas`; `bounds` = {vel: [[lo, hi] | null], acc:
+ * [...]} as floats, `boundTexts` the same as the problem's exact text (for the labels).
+ */
+export function drawPlots(canvas, view, { bounds = {}, boundTexts = {}, names = ['x', 'y', 'z'], time = null } = {}) {
   const dpr = window.devicePixelRatio || 1;
   const r = canvas.getBoundingClientRect();
   const W = Math.max(100, Math.round(r.width)), H = Math.max(100, Math.round(r.height));
@@ -25,11 +58,11 @@ export function drawPlots(canvas, view, { bounds = {}, names = ['x', 'y', 'z'], 
     return;
   }
   const total = view.total;
-  const panels = [['position', 'pos', null], ['velocity', 'vel', bounds.vel], ['acceleration', 'acc', bounds.acc]];
+  const panels = [['position', 'pos', null, null], ['velocity', 'vel', bounds.vel, boundTexts.vel], ['acceleration', 'acc', bounds.acc, boundTexts.acc]];
   const left = 46, right = 10, gap = 18, top = 6;
   const ph = (H - top - gap * panels.length) / panels.length;
   const dim = live[0].pos.length;
-  panels.forEach(([title, key, bnd], p) => {
+  panels.forEach(([title, key, bnd, bndTexts], p) => {
     const y0 = top + p * (ph + gap);
     // Sample every axis on every segment.
     const series = [];
@@ -66,14 +99,19 @@ export function drawPlots(canvas, view, { bounds = {}, names = ['x', 'y', 'z'], 
     // Segment boundaries.
     ctx.strokeStyle = '#e5e7eb';
     for (const s of live) { ctx.beginPath(); ctx.moveTo(X(s.t0), y0); ctx.lineTo(X(s.t0), y0 + ph); ctx.stroke(); }
-    // Bounds.
+    // Bounds, each labelled with its value.
     ctx.setLineDash([5, 4]);
-    (bnd ?? []).forEach((b, a) => {
-      if (!b) return;
-      ctx.strokeStyle = AXIS_COLORS[a % 3];
-      for (const v of b) if (Number.isFinite(v)) { ctx.beginPath(); ctx.moveTo(left, Y(v)); ctx.lineTo(W - right, Y(v)); ctx.stroke(); }
-    });
+    for (const { axis, value, text } of boundLabels(bnd, bndTexts, names)) {
+      ctx.strokeStyle = AXIS_COLORS[axis % 3];
+      ctx.beginPath(); ctx.moveTo(left, Y(value)); ctx.lineTo(W - right, Y(value)); ctx.stroke();
+      ctx.fillStyle = AXIS_COLORS[axis % 3];
+      ctx.fillText(text, left + 80 + 70 * axis, Y(value) + (value >= 0 ? -3 : 11));
+    }
     ctx.setLineDash([]);
+    // Time ticks on every panel, labelled under the last.
+    const ticks = timeTicks(total, W - left - right);
+    ctx.strokeStyle = '#9ca3af';
+    for (const t of ticks) { ctx.beginPath(); ctx.moveTo(X(t), y0 + ph); ctx.lineTo(X(t), y0 + ph - 4); ctx.stroke(); }
     series.forEach((pts, a) => {
       ctx.strokeStyle = AXIS_COLORS[a % 3]; ctx.lineWidth = 1.8;
       ctx.beginPath();
@@ -89,13 +127,13 @@ export function drawPlots(canvas, view, { bounds = {}, names = ['x', 'y', 'z'], 
     }
     if (p === panels.length - 1) {
       ctx.fillStyle = '#6b7280';
-      ctx.fillText('0', left, y0 + ph + 12);
+      for (const t of ticks) ctx.fillText(fmt(t), X(t) - (t === 0 ? 0 : 6), y0 + ph + 12);
       ctx.fillText(`t = ${fmt(total)}`, W - right - 60, y0 + ph + 12);
     }
   });
 }
 
-function fmt(v) {
+export function fmt(v) {
   if (!Number.isFinite(v)) return '';
   const a = Math.abs(v);
   return a !== 0 && (a < 1e-3 || a >= 1e5) ? v.toExponential(2) : String(Number(v.toPrecision(3)));

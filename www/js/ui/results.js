@@ -131,16 +131,22 @@ export class Results {
     this.page.ws.setRobot(null);
   }
 
+  /** The time slider, its read-out and the animation back at t = 0 (the thumb with the label). */
+  resetTime() {
+    this.animTime = 0;
+    $('time').value = '0';
+    $('time-out').textContent = 't = 0';
+  }
+
   /** A new scene: no result, nothing drawn from the last one. */
   reset() {
     this.result = null;
-    this.animTime = 0;
     this.clearCanvas();
+    this.resetTime();
     this.renderTable();
     this.renderPlots();
     this.setVerdict('none', 'not solved yet', '');
     this.setTiming('');
-    $('time-out').textContent = 't = 0';
     this.setExports(false);
   }
 
@@ -164,7 +170,7 @@ export class Results {
     $('play').disabled = $('time').disabled = true;
     const w = errorWords(e);
     this.setVerdict(w.kind, w.word, w.reason);
-    $('time-out').textContent = 't = 0';
+    this.resetTime();
     if (w.hint) { $('verdict-hint').textContent = `hint: ${w.hint}`; $('verdict-hint').hidden = false; }
     const source = this.page.scene.fieldText(e.field);
     if (source !== null) showCaret($('verdict-caret'), caretLines(source, e));
@@ -250,13 +256,15 @@ export class Results {
   }
 
   // ----- plots and animation -----------------------------------------------------------------
-  bounds() {
-    const p = this.page.scene.problem;
-    const f = (b) => (Array.isArray(b) ? b.map((ax) => (Array.isArray(ax) ? ax.map((v) => approxNumber(String(v))) : null)) : []);
-    return { vel: f(p.velocity_bounds), acc: f(p.acceleration_bounds) };
-  }
   renderPlots() {
-    drawPlots($('plot'), this.result?.view, { bounds: this.bounds(), names: this.page.scene.variables(), time: this.result ? this.animTime : null });
+    const p = this.page.scene.problem;
+    const each = (b, f) => (Array.isArray(b) ? b.map((ax) => (Array.isArray(ax) ? ax.map((v) => f(String(v))) : null)) : []);
+    drawPlots($('plot'), this.result?.view, {
+      bounds: { vel: each(p.velocity_bounds, approxNumber), acc: each(p.acceleration_bounds, approxNumber) },
+      boundTexts: { vel: each(p.velocity_bounds, String), acc: each(p.acceleration_bounds, String) },
+      names: this.page.scene.variables(),
+      time: this.result ? this.animTime : null,
+    });
   }
   setupAnimation() {
     const total = this.result?.view?.total ?? 0;
@@ -268,7 +276,7 @@ export class Results {
     const { scene, ws } = this.page;
     this.page.updateSlice();
     const total = this.result?.view?.total ?? 0;
-    if (!(total > 0)) { ws.setRobot(null); $('time-out').textContent = 't = 0'; return; }
+    if (!(total > 0)) { ws.setRobot(null); this.resetTime(); return; }
     const s = stateAt(this.result.view, this.animTime);
     // At t = 0 the robot would hide the start marker: it appears once the animation runs or is scrubbed.
     ws.setRobot(this.animTime > 0 || this.playing ? s : null);
