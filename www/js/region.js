@@ -323,17 +323,21 @@ export function rasterize(test, cols, rows, toWorld, extra = {}) {
 /**
  * The boundary of a rasterised region by marching squares over the cell centres: segments
  * [u0, v0, u1, v1, parity] in centre-grid units (cell (i, j)'s centre is (i, j)), joining the
- * midpoints between samples that differ. `parity` (i + j of the square) lets callers dash open
- * boundaries.
+ * points between samples that differ: the midpoints, or with `crossing(i0, j0, i1, j1)` the
+ * fraction (0..1) of the way from sample (i0, j0) to its neighbour (i1, j1) where the region's
+ * test changes (see `crossingOf`), so that small disks are drawn round, not as octagons.
+ * `parity` (i + j of the square) lets callers dash open boundaries.
  */
-export function boundarySegments(grid, cols, rows) {
+export function boundarySegments(grid, cols, rows, crossing = null) {
   const segs = [];
+  const at = crossing ?? (() => 0.5);
   for (let j = 0; j + 1 < rows; j++) {
     for (let i = 0; i + 1 < cols; i++) {
       const a = grid[j * cols + i], b = grid[j * cols + i + 1], c = grid[(j + 1) * cols + i + 1], d = grid[(j + 1) * cols + i];
       const k = a * 8 + b * 4 + c * 2 + d;
       if (k === 0 || k === 15) continue;
-      const T = [i + 0.5, j], R = [i + 1, j + 0.5], B = [i + 0.5, j + 1], L = [i, j + 0.5];
+      const T = [i + (a !== b ? at(i, j, i + 1, j) : 0.5), j], R = [i + 1, j + (b !== c ? at(i + 1, j, i + 1, j + 1) : 0.5)];
+      const B = [i + (d !== c ? at(i, j + 1, i + 1, j + 1) : 0.5), j + 1], L = [i, j + (a !== d ? at(i, j, i, j + 1) : 0.5)];
       const put = (p, q) => segs.push([p[0], p[1], q[0], q[1], i + j]);
       switch (k) {
         case 1: case 14: put(L, B); break;
@@ -349,4 +353,23 @@ export function boundarySegments(grid, cols, rows) {
     }
   }
   return segs;
+}
+
+/**
+ * A `crossing` for `boundarySegments`: bisects the region's `test` between the two samples
+ * (`toWorld(i + 0.5, j + 0.5)`, as `rasterize` samples) `steps` times; the fraction of the way
+ * where it changes, to 1/2^steps of a cell.
+ */
+export function crossingOf(test, toWorld, extra = {}, steps = 8) {
+  const env = { ...extra, x: 0, y: 0 };
+  const inside = (u, v) => { const [x, y] = toWorld(u + 0.5, v + 0.5); env.x = x; env.y = y; return test(env); };
+  return (i0, j0, i1, j1) => {
+    const first = inside(i0, j0);
+    let lo = 0, hi = 1;
+    for (let k = 0; k < steps; k++) {
+      const mid = (lo + hi) / 2;
+      if (inside(i0 + (i1 - i0) * mid, j0 + (j1 - j0) * mid) === first) lo = mid; else hi = mid;
+    }
+    return (lo + hi) / 2;
+  };
 }

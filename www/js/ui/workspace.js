@@ -2,7 +2,7 @@
 // grid (float drawing only), start / goal / waypoint markers, the planned path per segment, the
 // first contact point, the robot; pointer and keyboard editing. It edits the problem through the
 // callbacks it is given and never decides anything.
-import { compileRegion, rasterize, boundarySegments } from '../region.js';
+import { boundarySegments, compileRegion, crossingOf, rasterize } from '../region.js';
 import { add, neg, parseRat, snap, toNumber, toText } from '../rational.js';
 import { approxNumber, evalPoly } from '../format.js';
 import { fit, gridStep, makeView, pan, toScreen, toWorld, visibleBox, zoomAt } from '../view.js';
@@ -214,13 +214,13 @@ export class Workspace {
     };
     if (typeof p.workspace === 'string' && p.workspace.trim()) {
       const c = compile(p.workspace);
-      if (!c.error) layers.push({ grid: rasterize(wrap(c.test), cols, rows, toW, extra), color: '#9ca3af', alpha: 0.35, invert: true, closedness: c.closedness });
+      if (!c.error) layers.push({ test: wrap(c.test), grid: rasterize(wrap(c.test), cols, rows, toW, extra), color: '#9ca3af', alpha: 0.35, invert: true, closedness: c.closedness });
     }
     (p.obstacles ?? []).forEach((o, i) => {
       if (hidden.has(i) || typeof o?.region !== 'string') return;
       const c = compile(o.region);
       if (c.error) return;
-      layers.push({ grid: rasterize(wrap(c.test), cols, rows, toW, extra), color: PALETTE[i % PALETTE.length], alpha: 0.3, closedness: c.closedness });
+      layers.push({ test: wrap(c.test), grid: rasterize(wrap(c.test), cols, rows, toW, extra), color: PALETTE[i % PALETTE.length], alpha: 0.3, closedness: c.closedness });
     });
     if (layers.length === 0) return { image: null, cols, rows, outlines: [] };
     const image = new OffscreenCanvas(cols, rows);
@@ -239,7 +239,7 @@ export class Workspace {
       px[4 * k] = r; px[4 * k + 1] = gg; px[4 * k + 2] = b; px[4 * k + 3] = hit ? 255 : 0;
     }
     g.putImageData(data, 0, 0);
-    const outlines = layers.map((L) => ({ color: L.color, closedness: L.closedness, segs: boundarySegments(L.grid, cols, rows) }));
+    const outlines = layers.map((L) => ({ color: L.color, closedness: L.closedness, segs: boundarySegments(L.grid, cols, rows, crossingOf(L.test, toW, extra)) }));
     return { image, cols, rows, outlines };
   }
 
