@@ -21,8 +21,8 @@ test('the time axis has labelled ticks at 1-2-5 steps, not only 0 and the end', 
 
 test('bound lines carry their values, exact as the problem wrote them', () => {
   assert.deepEqual(boundLabels([[-1, 1], null, [-0.5, 0.5]], [['-1', '1'], null, ['-1/2', '1/2']], ['x', 'y', 'z']), [
-    { axis: 0, value: -1, text: 'x ≥ -1' }, { axis: 0, value: 1, text: 'x ≤ 1' },
-    { axis: 2, value: -0.5, text: 'z ≥ -1/2' }, { axis: 2, value: 0.5, text: 'z ≤ 1/2' }]);
+    { axis: 0, value: -1, upper: false, text: 'x ≥ -1' }, { axis: 0, value: 1, upper: true, text: 'x ≤ 1' },
+    { axis: 2, value: -0.5, upper: false, text: 'z ≥ -1/2' }, { axis: 2, value: 0.5, upper: true, text: 'z ≤ 1/2' }]);
   assert.deepEqual(boundLabels([[0, 2 / 3]], null, ['x']).map((l) => l.text), ['x ≥ 0', 'x ≤ 0.667']);
   assert.deepEqual(boundLabels(null, null, ['x']), []);
   assert.equal(fmt(1e-5), '1.00e-5');

@@ -30,7 +30,7 @@ export function boundLabels(bounds, texts, names) {
   const out = [];
   (bounds ?? []).forEach((b, a) => {
     if (!b) return;
-    b.forEach((v, k) => { if (Number.isFinite(v)) out.push({ axis: a, value: v, text: `${names[a] ?? `q${a}`} ${k === 0 ? '≥' : '≤'} ${texts?.[a]?.[k] ?? fmt(v)}` }); });
+    b.forEach((v, k) => { if (Number.isFinite(v)) out.push({ axis: a, value: v, upper: k === 1, text: `${names[a] ?? `q${a}`} ${k === 0 ? '≥' : '≤'} ${texts?.[a]?.[k] ?? fmt(v)}` }); });
   });
   return out;
 }
@@ -101,11 +101,12 @@ export function drawPlots(canvas, view, { bounds = {}, boundTexts = {}, names = 
     for (const s of live) { ctx.beginPath(); ctx.moveTo(X(s.t0), y0); ctx.lineTo(X(s.t0), y0 + ph); ctx.stroke(); }
     // Bounds, each labelled with its value.
     ctx.setLineDash([5, 4]);
-    for (const { axis, value, text } of boundLabels(bnd, bndTexts, names)) {
+    for (const { axis, value, upper, text } of boundLabels(bnd, bndTexts, names)) {
       ctx.strokeStyle = AXIS_COLORS[axis % 3];
       ctx.beginPath(); ctx.moveTo(left, Y(value)); ctx.lineTo(W - right, Y(value)); ctx.stroke();
+      // Inside the band between the bounds, clear of the panel's title and of its neighbours.
       ctx.fillStyle = AXIS_COLORS[axis % 3];
-      ctx.fillText(text, left + 80 + 70 * axis, Y(value) + (value >= 0 ? -3 : 11));
+      ctx.fillText(text, left + 90 + 80 * axis, Y(value) + (upper ? 11 : -3));
     }
     ctx.setLineDash([]);
     // Time ticks on every panel, labelled under the last.
