@@ -269,3 +269,17 @@ fn qe_bad_method_and_needs_cad() {
     assert_eq!(e["code"], json!("unsupported"), "{e}");
     assert!(e["message"].as_str().unwrap().contains("needs CAD"), "{e}");
 }
+
+#[wasm_bindgen_test]
+fn replan_keeps_its_segment_cache_between_calls() {
+    let mut problem = json!({"dimension": 2, "start": {"position": ["1", "1"]}, "waypoints": [{"position": ["3/2", "1/2"]}],
+        "goal": {"position": ["3/2", "4"]}, "acceleration_bounds": [["-1", "1"], ["-1", "1"]]});
+    let first = call(qeplan::wasm::replan, json!({ "problem": problem })).expect("replan");
+    assert_eq!((first["live"].clone(), first["certificate"].clone(), first["feasible"].clone()), (json!(true), Value::Null, json!(true)), "{first}");
+    // The goal moved: only the last segment is planned again.
+    problem["goal"]["position"] = json!(["2", "4"]);
+    let second = call(qeplan::wasm::replan, json!({ "problem": problem })).expect("replan");
+    assert_eq!(second["replanned"], json!([1]), "{second}");
+    let e = error_of(qeplan::wasm::replan, json!({ "problem": problem, "budjet": 5 }));
+    assert_eq!(e["code"], json!("invalid_input"));
+}
