@@ -8,8 +8,9 @@
 //! 2. The engine (`api::qe`) runs; its result is checked at the same points against the input's
 //!    truth and the expected result, then compared as text with the expected result after
 //!    `simplify` of both sides.
-//! 3. `unsupported` replies are skipped with a message and counted, never passed silently;
-//!    once an engine with parameters is present, a `must: solve` case that is unsupported fails.
+//! 3. `unsupported` replies are skipped with a message and counted, never passed silently; a
+//!    `must: solve` case that is unsupported or fails is a problem (no probe of the engine can
+//!    turn that into a skip).
 //!
 //! `QEPLAN_BLESS=1 cargo test --test qe_golden` rewrites the `expected:` line of every solved case
 //! whose semantic checks passed with the engine's simplified result.
@@ -18,7 +19,7 @@ mod common;
 mod qe_common;
 
 use common::Gen;
-use qe_common::{engine_present, load_cases, parse, reply_has_point, run_engine, Case, Outcome, CASE_BUDGET};
+use qe_common::{load_cases, parse, reply_has_point, run_engine, Case, Outcome, CASE_BUDGET};
 use qeplan::arith::Rat;
 use qeplan::logic::Formula;
 use qeplan::poly::Var;
@@ -123,7 +124,7 @@ struct Tally {
     problems: Vec<String>,
 }
 
-fn check_case(c: &Case, engine: bool, bless: bool, g: &mut Gen, t: &mut Tally) {
+fn check_case(c: &Case, bless: bool, g: &mut Gen, t: &mut Tally) {
     let b = Budget::unlimited();
     let input = parse(&c.input);
     let free = input.free_vars();
@@ -219,13 +220,13 @@ fn check_case(c: &Case, engine: bool, bless: bool, g: &mut Gen, t: &mut Tally) {
         }
         Outcome::Unsupported(m) => {
             t.unsupported.push(format!("{}: {m}", c.name));
-            if engine && c.must_solve {
+            if c.must_solve {
                 t.problems.push(format!("{}: must solve, but the engine says unsupported: {m}", c.name));
             }
         }
         Outcome::Failed(code, m) => {
             t.failed.push(format!("{}: {code}: {m}", c.name));
-            if c.must_solve && (engine || free.is_empty()) {
+            if c.must_solve {
                 t.problems.push(format!("{}: must solve, but the engine failed: {code}: {m}", c.name));
             }
         }
@@ -253,23 +254,21 @@ fn write_blessed(blessed: &[(Case, String)]) {
 fn golden_cases() {
     let cases = load_cases();
     assert!(cases.len() >= 30, "at least 30 golden cases, found {}", cases.len());
-    let engine = engine_present();
     let bless = std::env::var("QEPLAN_BLESS").is_ok_and(|v| v == "1");
     let mut g = Gen::new("golden_cases", 0x00C0_1DE7);
     let mut t = Tally::default();
     for c in &cases {
         t.cases += 1;
-        check_case(c, engine, bless, &mut g, &mut t);
+        check_case(c, bless, &mut g, &mut t);
     }
     eprintln!(
-        "golden: {} cases, {} solved, {} unsupported (skipped), {} other errors; {} points decided, {} skipped (more than one variable left){}",
+        "golden: {} cases, {} solved, {} unsupported (skipped), {} other errors; {} points decided, {} skipped (more than one variable left)",
         t.cases,
         t.solved,
         t.unsupported.len(),
         t.failed.len(),
         t.points_checked,
         t.points_skipped,
-        if engine { "" } else { "; no QE engine with parameters present yet" }
     );
     for u in &t.unsupported {
         eprintln!("  skipped (unsupported) {u}");
@@ -299,6 +298,6 @@ fn a_wrong_expected_result_is_caught() {
         expected_line: 0,
     };
     let mut t = Tally::default();
-    check_case(&c, false, false, &mut g, &mut t);
+    check_case(&c, false, &mut g, &mut t);
     assert!(t.problems.iter().any(|p| p.contains("the expected result is")), "{:?}", t.problems);
 }

@@ -12,129 +12,15 @@ mod common;
 mod qe_common;
 
 use common::Gen;
-use qe_common::{load_cases, parse, qepcad_input, run_engine, Outcome, CASE_BUDGET};
+use qe_common::{load_cases, not_equiv, parse, qepcad_answer, qepcad_input, qepcad_present, run_engine, run_with_timeout, translate, z3_available, z3_check, Outcome, CASE_BUDGET};
 use qeplan::arith::Rat;
-use qeplan::logic::{to_smtlib_script, Formula};
+use qeplan::logic::Formula;
 use qeplan::poly::Var;
 use std::collections::HashMap;
-use std::io::{Read, Write};
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// Cases with more variables than this are left to `bench/qe/run.sh` (QEPCAD B takes too long).
 const MAX_VARS: usize = 8;
-
-/// Run `program args` with `input` on stdin; `None` if it cannot be started, `Some(Err(()))` on
-/// timeout (the child is killed), else its standard output.
-fn run_with_timeout(program: &str, args: &[&str], input: &str, timeout: Duration) -> Option<Result<String, ()>> {
-    let mut child =
-        Command::new(program).args(args).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::null()).spawn().ok()?;
-    child.stdin.take()?.write_all(input.as_bytes()).ok()?;
-    let mut stdout = child.stdout.take()?;
-    let reader = std::thread::spawn(move || {
-        let mut s = String::new();
-        let _ = stdout.read_to_string(&mut s);
-        s
-    });
-    let start = Instant::now();
-    loop {
-        match child.try_wait() {
-            Ok(Some(_)) => break,
-            Ok(None) if start.elapsed() < timeout => std::thread::sleep(Duration::from_millis(5)),
-            _ => {
-                let _ = child.kill();
-                let _ = child.wait();
-                return Some(Err(()));
-            }
-        }
-    }
-    Some(Ok(reader.join().unwrap_or_default()))
-}
-
-/// QEPCAD B's answer (the text after "An equivalent quantifier-free formula:").
-fn qepcad_answer(out: &str) -> Option<String> {
-    let rest = out.split("An equivalent quantifier-free formula:").nth(1)?;
-    let end = rest.find("=====").unwrap_or(rest.len());
-    Some(rest[..end].split_whitespace().collect::<Vec<_>>().join(" "))
-}
-
-/// QEPCAD B's formula syntax in the qeplan grammar: `/\` and, `\/` or, `~` not, `/=` `<>`,
-/// `[ ]` parentheses, `TRUE`/`FALSE`, and juxtaposition as `*`.
-fn translate(q: &str) -> Result<String, String> {
-    let mut toks: Vec<String> = Vec::new();
-    let cs: Vec<char> = q.chars().collect();
-    let mut i = 0;
-    while i < cs.len() {
-        let c = cs[i];
-        if c.is_whitespace() {
-            i += 1;
-            continue;
-        }
-        if c.is_ascii_alphanumeric() || c == '_' {
-            let s = i;
-            while i < cs.len() && (cs[i].is_ascii_alphanumeric() || cs[i] == '_') {
-                i += 1;
-            }
-            toks.push(cs[s..i].iter().collect());
-            continue;
-        }
-        let rest: String = cs[i..cs.len().min(i + 4)].iter().collect();
-        let op = ["<==>", "==>", "<==", "/\\", "\\/", "/=", "<=", ">=", "=", "<", ">", "+", "-", "^", "[", "]", "(", ")", "~"]
-            .into_iter()
-            .find(|o| rest.starts_with(o))
-            .ok_or_else(|| format!("unexpected `{c}` in QEPCAD output `{q}`"))?;
-        toks.push(op.to_string());
-        i += op.len();
-    }
-    let word = |t: &str| t.chars().next().is_some_and(|c| c.is_ascii_alphanumeric() || c == '_');
-    let mut out = String::new();
-    let mut prev: Option<&str> = None;
-    for t in &toks {
-        if let Some(p) = prev {
-            let p_operand = (word(p) && !matches!(p, "TRUE" | "FALSE")) || p == ")";
-            let t_operand = (word(t) && !matches!(t.as_str(), "TRUE" | "FALSE")) || t == "(";
-            if p_operand && t_operand {
-                out.push_str(" *");
-            }
-        }
-        out.push(' ');
-        out.push_str(match t.as_str() {
-            "/\\" => "and",
-            "\\/" => "or",
-            "~" => "not",
-            "/=" => "<>",
-            "[" => "(",
-            "]" => ")",
-            "TRUE" => "true",
-            "FALSE" => "false",
-            s => s,
-        });
-        prev = Some(t);
-    }
-    if toks.iter().any(|t| t.starts_with('_')) {
-        return Err(format!("QEPCAD answered with root expressions: `{q}`"));
-    }
-    Ok(out.trim().to_string())
-}
-
-fn z3_available() -> bool {
-    Command::new("python3").args(["-c", "import z3"]).stdout(Stdio::null()).stderr(Stdio::null()).status().is_ok_and(|s| s.success())
-}
-
-/// z3's verdict on the satisfiability of `f` (quantifier-free): `sat`, `unsat` or `unknown`.
-fn z3_check(f: &Formula) -> String {
-    let script = to_smtlib_script(f);
-    let py = "import sys, z3\ns = z3.Solver()\ns.set('timeout', 20000)\ns.add(z3.parse_smt2_string(sys.stdin.read()))\nprint(s.check())";
-    match run_with_timeout("python3", &["-c", py], &script, Duration::from_secs(60)) {
-        Some(Ok(out)) => out.trim().to_string(),
-        Some(Err(())) => "timeout".into(),
-        None => "not run".into(),
-    }
-}
-
-fn not_equiv(a: &Formula, b: &Formula) -> Formula {
-    Formula::Not(Box::new(Formula::Equiv(Box::new(a.clone()), Box::new(b.clone()))))
-}
 
 /// Exact comparison at random rational points; the first point where they differ.
 fn differ_at(a: &Formula, b: &Formula, vars: &[Var], g: &mut Gen) -> Option<String> {
@@ -156,7 +42,7 @@ fn differ_at(a: &Formula, b: &Formula, vars: &[Var], g: &mut Gen) -> Option<Stri
 #[test]
 fn golden_cases_agree_with_qepcad() {
     let timeout = Duration::from_secs(std::env::var("QEPLAN_QEPCAD_TIMEOUT").ok().and_then(|s| s.parse().ok()).unwrap_or(20));
-    if run_with_timeout("qepcad", &["+N2000000"], "[ probe ]\n(x)\n0\n(Ex)[ x = 0 ].\nfinish\n", Duration::from_secs(20)).is_none() {
+    if !qepcad_present() {
         eprintln!("qe_qepcad: SKIPPED: qepcad is not installed (scripts/setup.sh installs it)");
         return;
     }

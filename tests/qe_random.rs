@@ -334,7 +334,7 @@ for line in sys.stdin:
     except Exception as e:
         print('error', str(e).replace('\n', ' '), flush=True)
 "#;
-        let child = Command::new("python3").args(["-c", py]).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::null()).spawn();
+        let child = Command::new(common::python()).args(["-c", py]).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::null()).spawn();
         let Ok(mut child) = child else {
             eprintln!("qe_random: python3 could not be started; {} z3 checks skipped", self.queued.len());
             self.queued.clear();
@@ -367,7 +367,7 @@ for line in sys.stdin:
 }
 
 fn z3_available() -> bool {
-    Command::new("python3").args(["-c", "import z3"]).stdout(Stdio::null()).stderr(Stdio::null()).status().is_ok_and(|s| s.success())
+    Command::new(common::python()).args(["-c", "import z3"]).stdout(Stdio::null()).stderr(Stdio::null()).status().is_ok_and(|s| s.success())
 }
 
 /// The variables of the outermost `ex` prefix and its body (`ex x: ex y: M` gives `[x, y], M`).

@@ -112,3 +112,18 @@ impl Gen {
 pub fn cases(default: usize) -> usize {
     std::env::var("QEPLAN_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(default)
 }
+
+/// The Python interpreter that has the test oracles (z3-solver, sympy): `QEPLAN_PYTHON` when
+/// set, else the repository's virtual environment `.venv` (made by `scripts/setup.sh`, since
+/// Debian's system Python refuses `pip install`), else `python3` from `PATH`.
+pub fn python() -> std::ffi::OsString {
+    if let Some(p) = std::env::var_os("QEPLAN_PYTHON") {
+        return p;
+    }
+    let venv = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python3");
+    if venv.exists() {
+        venv.into_os_string()
+    } else {
+        "python3".into()
+    }
+}

@@ -14,9 +14,12 @@
 #![allow(dead_code)]
 
 use qeplan::api::{self, QeRequest};
-use qeplan::logic::{parse_formula, to_qepcad, Formula};
+use qeplan::logic::{parse_formula, to_qepcad, to_smtlib_script, Formula};
 use qeplan::Budget;
+use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
 
 /// One golden case.
 #[derive(Debug, Clone)]
@@ -140,12 +143,6 @@ pub fn run_engine(formula: &str, budget: u64) -> Outcome {
     }
 }
 
-/// Whether a QE engine with parameters is present: a linear formula with a free variable is
-/// eliminated (the one-variable decision alone reports it unsupported).
-pub fn engine_present() -> bool {
-    matches!(run_engine("ex x: x + a = 0 and x > 0", 10_000_000), Outcome::Solved(..))
-}
-
 /// Whether the reply carries a witness point (the one-variable `witness` or the QE `point`).
 pub fn reply_has_point(v: &serde_json::Value) -> bool {
     ["witness", "point"].iter().any(|k| v.get(*k).is_some_and(|p| !p.is_null() && p.as_array().map_or(true, |a| !a.is_empty())))
@@ -165,4 +162,136 @@ pub fn qepcad_input(f: &Formula) -> Option<String> {
         return None;
     }
     Some(format!("[ golden ]\n({})\n{}\n{}.\nfinish\n", order.join(","), free.len(), to_qepcad(f)))
+}
+
+// ---------------------------------------------------------------------------------------------
+// The external oracles: QEPCAD B (`qepcad`) and z3 (the Python module, through
+// `common::python()`). Tests that need one skip, loudly, only when it is not installed.
+
+/// Run `program args` with `input` on stdin; `None` if it cannot be started, `Some(Err(()))` on
+/// timeout (the child is killed), else its standard output.
+pub fn run_with_timeout(program: impl AsRef<std::ffi::OsStr>, args: &[&str], input: &str, timeout: Duration) -> Option<Result<String, ()>> {
+    let mut child =
+        Command::new(program).args(args).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::null()).spawn().ok()?;
+    child.stdin.take()?.write_all(input.as_bytes()).ok()?;
+    let mut stdout = child.stdout.take()?;
+    let reader = std::thread::spawn(move || {
+        let mut s = String::new();
+        let _ = stdout.read_to_string(&mut s);
+        s
+    });
+    let start = Instant::now();
+    loop {
+        match child.try_wait() {
+            Ok(Some(_)) => break,
+            Ok(None) if start.elapsed() < timeout => std::thread::sleep(Duration::from_millis(5)),
+            _ => {
+                let _ = child.kill();
+                let _ = child.wait();
+                return Some(Err(()));
+            }
+        }
+    }
+    Some(Ok(reader.join().unwrap_or_default()))
+}
+
+/// QEPCAD B's answer (the text after "An equivalent quantifier-free formula:").
+pub fn qepcad_answer(out: &str) -> Option<String> {
+    let rest = out.split("An equivalent quantifier-free formula:").nth(1)?;
+    let end = rest.find("=====").unwrap_or(rest.len());
+    Some(rest[..end].split_whitespace().collect::<Vec<_>>().join(" "))
+}
+
+/// QEPCAD B's formula syntax in the qeplan grammar: `/\` and, `\/` or, `~` not, `/=` `<>`,
+/// `[ ]` parentheses, `TRUE`/`FALSE`, and juxtaposition as `*`.
+pub fn translate(q: &str) -> Result<String, String> {
+    let mut toks: Vec<String> = Vec::new();
+    let cs: Vec<char> = q.chars().collect();
+    let mut i = 0;
+    while i < cs.len() {
+        let c = cs[i];
+        if c.is_whitespace() {
+            i += 1;
+            continue;
+        }
+        if c.is_ascii_alphanumeric() || c == '_' {
+            let s = i;
+            while i < cs.len() && (cs[i].is_ascii_alphanumeric() || cs[i] == '_') {
+                i += 1;
+            }
+            toks.push(cs[s..i].iter().collect());
+            continue;
+        }
+        let rest: String = cs[i..cs.len().min(i + 4)].iter().collect();
+        let op = ["<==>", "==>", "<==", "/\\", "\\/", "/=", "<=", ">=", "=", "<", ">", "+", "-", "^", "[", "]", "(", ")", "~"]
+            .into_iter()
+            .find(|o| rest.starts_with(o))
+            .ok_or_else(|| format!("unexpected `{c}` in QEPCAD output `{q}`"))?;
+        toks.push(op.to_string());
+        i += op.len();
+    }
+    let word = |t: &str| t.chars().next().is_some_and(|c| c.is_ascii_alphanumeric() || c == '_');
+    let mut out = String::new();
+    let mut prev: Option<&str> = None;
+    for t in &toks {
+        if let Some(p) = prev {
+            let p_operand = (word(p) && !matches!(p, "TRUE" | "FALSE")) || p == ")";
+            let t_operand = (word(t) && !matches!(t.as_str(), "TRUE" | "FALSE")) || t == "(";
+            if p_operand && t_operand {
+                out.push_str(" *");
+            }
+        }
+        out.push(' ');
+        out.push_str(match t.as_str() {
+            "/\\" => "and",
+            "\\/" => "or",
+            "~" => "not",
+            "/=" => "<>",
+            "[" => "(",
+            "]" => ")",
+            "TRUE" => "true",
+            "FALSE" => "false",
+            s => s,
+        });
+        prev = Some(t);
+    }
+    if toks.iter().any(|t| t.starts_with('_')) {
+        return Err(format!("QEPCAD answered with root expressions: `{q}`"));
+    }
+    Ok(out.trim().to_string())
+}
+
+pub fn z3_available() -> bool {
+    Command::new(crate::common::python()).args(["-c", "import z3"]).stdout(Stdio::null()).stderr(Stdio::null()).status().is_ok_and(|s| s.success())
+}
+
+/// z3's verdict on the satisfiability of `f` (quantifier-free): `sat`, `unsat` or `unknown`.
+pub fn z3_check(f: &Formula) -> String {
+    let script = to_smtlib_script(f);
+    let py = "import sys, z3\ns = z3.Solver()\ns.set('timeout', 20000)\ns.add(z3.parse_smt2_string(sys.stdin.read()))\nprint(s.check())";
+    match run_with_timeout(&crate::common::python(), &["-c", py], &script, Duration::from_secs(60)) {
+        Some(Ok(out)) => out.trim().to_string(),
+        Some(Err(())) => "timeout".into(),
+        None => "not run".into(),
+    }
+}
+
+pub fn not_equiv(a: &Formula, b: &Formula) -> Formula {
+    Formula::Not(Box::new(Formula::Equiv(Box::new(a.clone()), Box::new(b.clone()))))
+}
+
+
+/// Whether `qepcad` runs (it is installed by `scripts/setup.sh`).
+pub fn qepcad_present() -> bool {
+    run_with_timeout("qepcad", &["+N2000000"], "[ probe ]\n(x)\n0\n(Ex)[ x = 0 ].\nfinish\n", Duration::from_secs(20)).is_some()
+}
+
+/// Run a Python script (with z3 imported by the caller's text) on `input`; its stdout, or
+/// `"timeout"` / `"not run"`.
+pub fn python_script(py: &str, input: &str, timeout: Duration) -> String {
+    match run_with_timeout(crate::common::python(), &["-c", py], input, timeout) {
+        Some(Ok(out)) => out.trim().to_string(),
+        Some(Err(())) => "timeout".into(),
+        None => "not run".into(),
+    }
 }
