@@ -348,8 +348,21 @@ fn free_initial_acceleration_and_linear_inputs() {
     // Free a(0), r = 2 around the disk: a family with one free coefficient per axis.
     let mut f1 = scene("figure1-direct");
     f1["initial_acceleration"] = json!("free");
-    let out = plan(f1);
-    assert_ne!(out["feasible"], false, "a family with free coefficients is never declared infeasible by search");
+    let out = plan(f1.clone());
+    // A search over a family with free coefficients never declares it infeasible: today it says
+    // `null` (unknown) and why; a `true` must pass the independent oracle; `false` fails.
+    match &out["feasible"] {
+        Value::Null => {
+            let reason = out["reason"].as_str().unwrap_or_default();
+            assert!(reason.contains("free coefficient") && reason.contains("not a proof of infeasibility"), "{reason}");
+        }
+        Value::Bool(true) if z3_available() => {
+            let problems = oracle(&f1, &out);
+            assert!(problems.is_empty(), "{problems:#?}");
+        }
+        Value::Bool(true) => eprintln!("motion: feasible, SKIPPED the oracle: z3 is not installed; scripts/setup.sh installs it"),
+        other => panic!("a family with free coefficients was declared {other} by search: {}", out["reason"]),
+    }
 }
 
 /// A one-dimensional scene whose formulas (8)-(11) and `segment` QEPCAD B, z3 and qeplan all
