@@ -11,6 +11,8 @@
 # Exit status 1 if a scene gave a wrong answer (not feasible), 0 otherwise.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# The Python anchors (sympy, z3) live in the virtual environment scripts/setup.sh makes.
+[ -x .venv/bin/python3 ] && PATH="$PWD/.venv/bin:$PATH"
 [ -d "$HOME/.cargo/bin" ] && case ":$PATH:" in *":$HOME/.cargo/bin:"*) ;; *) PATH="$HOME/.cargo/bin:$PATH" ;; esac
 mkdir -p bench/out
 out=bench/out; stamp=$(date +%Y-%m-%d); status=0

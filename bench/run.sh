@@ -12,6 +12,8 @@
 # speed target is reported, not an error).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# The Python anchors (sympy, z3) live in the virtual environment scripts/setup.sh makes.
+[ -x .venv/bin/python3 ] && PATH="$PWD/.venv/bin:$PATH"
 [ -d "$HOME/.cargo/bin" ] && case ":$PATH:" in *":$HOME/.cargo/bin:"*) ;; *) PATH="$HOME/.cargo/bin:$PATH" ;; esac
 t0=$SECONDS
 step() { printf '==> [%4ss] %s\n' "$((SECONDS - t0))" "$*" >&2; }
@@ -28,8 +30,8 @@ fi
 
 # 2. SymPy.
 if [ "${SKIP_SYMPY:-0}" != 1 ] && ! python3 -c 'import sympy' 2>/dev/null; then
-  step "pip install sympy"
-  python3 -m pip install --quiet sympy
+  step "sympy missing: bash scripts/setup.sh puts it into .venv"
+  bash scripts/setup.sh
 fi
 
 # 3. Builds: the bench binary (release profile, LTO) and the Node wasm package.

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# One-command toolchain setup for a fresh Debian 12 machine (root, or a user with sudo).
-# Idempotent: each step is skipped when its result is already there, so a warm run takes well
-# under a second. Nothing here is downloaded outside the ordinary package clients
-# (apt-get, rustup, cargo, npm, pip).
+# One-command toolchain setup for a fresh Debian 12 machine (as root, as a user with sudo, or
+# as a user without either, who is told what to install by hand).
+# Idempotent: each step is skipped when its result is already there, so a warm run takes about
+# a second. Nothing here is downloaded outside the ordinary package clients
+# (apt-get, rustup, cargo, npm, pip inside the repository's virtual environment).
 #
 #   WITH_BROWSER=0   skip chromium / chromedriver (Node-only wasm tests, no e2e)
 #   WITH_ORACLES=0   skip qepcad, z3-solver and sympy (test oracles and benchmark anchors)
@@ -11,20 +12,52 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 t0=$SECONDS
 step() { printf '==> [%4ss] %s\n' "$((SECONDS - t0))" "$*"; }
-SUDO=""; [ "$(id -u)" = 0 ] || SUDO="sudo"
+say() { echo "setup: $*" >&2; }
 [ -d "$HOME/.cargo/bin" ] && case ":$PATH:" in *":$HOME/.cargo/bin:"*) ;; *) PATH="$HOME/.cargo/bin:$PATH" ;; esac
 
-# 1. Debian packages: headless browser + driver (e2e, wasm-bindgen-test in a browser) and
-#    QEPCAD B (an oracle). One `apt-get update`, and only when something is missing.
-pkgs=()
+# 0. Preflight. Who may install Debian packages: root directly, a user with sudo through sudo
+#    (without a password prompt when there is no terminal), anyone else is told what to install.
+if [ "$(id -u)" = 0 ]; then
+  SUDO=""
+elif command -v sudo >/dev/null && { sudo -n true 2>/dev/null || [ -t 0 ]; }; then
+  SUDO="sudo"
+else
+  SUDO="none"
+fi
+pkgs=()      # Debian packages to install
+manual=()    # prerequisites apt-get cannot provide here, with how to get them
+command -v cargo >/dev/null || manual+=("cargo and rustup: install rustup (Debian 13 and later: apt-get install rustup; otherwise the installer from the Rust project's website), then run: rustup default stable")
+command -v cargo >/dev/null && ! command -v rustup >/dev/null &&
+  manual+=("rustup (the wasm32 target is added with it; a cargo without rustup, e.g. Debian's, cannot add it): install rustup as above")
+command -v node >/dev/null || pkgs+=(nodejs)
+command -v npm >/dev/null || pkgs+=(npm)
+command -v python3 >/dev/null || pkgs+=(python3)
+if [ "${WITH_ORACLES:-1}" = 1 ]; then
+  # Debian's python3 has no venv/ensurepip without python3-venv.
+  if ! command -v python3 >/dev/null || ! python3 -c 'import venv, ensurepip' 2>/dev/null; then
+    [ -x .venv/bin/python3 ] || pkgs+=(python3-venv)
+  fi
+  command -v qepcad >/dev/null || pkgs+=(qepcad)
+fi
 if [ "${WITH_BROWSER:-1}" = 1 ]; then
   command -v chromium >/dev/null || pkgs+=(chromium)
   command -v chromedriver >/dev/null || pkgs+=(chromium-driver)
 fi
-if [ "${WITH_ORACLES:-1}" = 1 ]; then
-  command -v qepcad >/dev/null || pkgs+=(qepcad)
+if [ ${#manual[@]} -gt 0 ]; then
+  say "missing prerequisites:"
+  for m in "${manual[@]}"; do say "  - $m"; done
+  [ ${#pkgs[@]} -gt 0 ] && say "  - Debian packages (as root): apt-get install ${pkgs[*]}"
+  exit 1
 fi
+
+# 1. Debian packages: Node and npm, Python's venv, QEPCAD B (an oracle), the headless browser and
+#    its driver (e2e). One `apt-get update`, and only when something is missing.
 if [ ${#pkgs[@]} -gt 0 ]; then
+  if [ "$SUDO" = none ]; then
+    say "missing Debian packages, and neither root nor sudo is available to install them;"
+    say "as root run: apt-get install ${pkgs[*]}   (or set WITH_BROWSER=0 / WITH_ORACLES=0 to skip those parts)"
+    exit 1
+  fi
   step "apt-get install ${pkgs[*]} (~40-90 s)"
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${pkgs[@]}" >/dev/null
@@ -61,14 +94,21 @@ if [ ! -x node_modules/.bin/wasm-opt ] || [ ! -f node_modules/.package-lock.json
   npm ci --no-audit --no-fund --loglevel=error
 fi
 
-# 5. Python oracles / benchmark anchors, only when missing.
+# 5. Python oracles / benchmark anchors (z3-solver, sympy) in the repository's virtual
+#    environment .venv (gitignored): Debian's system Python refuses `pip install` (PEP 668).
+#    It sees the system's site packages, so Debian's python3-z3 / python3-sympy count when
+#    installed. Tests and benchmarks use .venv/bin/python3 (tests/common: python()).
 if [ "${WITH_ORACLES:-1}" = 1 ]; then
+  if [ ! -x .venv/bin/python3 ]; then
+    step "python3 -m venv .venv"
+    python3 -m venv --system-site-packages .venv
+  fi
   py=()
-  python3 -c 'import z3' 2>/dev/null || py+=(z3-solver)
-  python3 -c 'import sympy' 2>/dev/null || py+=(sympy)
+  .venv/bin/python3 -c 'import z3' 2>/dev/null || py+=(z3-solver)
+  .venv/bin/python3 -c 'import sympy' 2>/dev/null || py+=(sympy)
   if [ ${#py[@]} -gt 0 ]; then
-    step "pip install ${py[*]}"
-    python3 -m pip install --quiet --root-user-action=ignore "${py[@]}"
+    step "pip install ${py[*]} into .venv"
+    .venv/bin/python3 -m pip install --quiet --disable-pip-version-check "${py[@]}"
   fi
 fi
 step "setup done"

@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Runs every test (this is what CI runs, through .ci/run):
 #   1. native    cargo test --no-fail-fast          unit, integration and doc tests (dev profile:
-#                debug assertions on, dependencies optimised; see Cargo.toml)
+#                debug assertions on, dependencies optimised; see Cargo.toml), among them the
+#                fuzz smoke (tests/fuzz_smoke.rs: the cargo-fuzz targets' bodies on their seeds
+#                and 2500 deterministic mutations each, about a minute, no cargo-fuzz needed)
+#                and the oracle tests against QEPCAD B and z3 (installed by scripts/setup.sh)
 #   2. num       cargo test --features num --lib --test num_conv   the num-rational / num-bigint conversions
 #   3. wasm-node cargo test --target wasm32-unknown-unknown --release --test wasm_node   the wasm boundary in Node
 #   4. js        node --test tests/js/              the page's pure JS modules
@@ -22,6 +25,11 @@ if ! bash scripts/setup.sh </dev/null; then
   echo "suites: 0 passed, 1 failed"
   exit 1
 fi
+
+# The Python oracles live in the repository's virtual environment (scripts/setup.sh); put it first
+# so that every python3 the suites start (tests, the e2e page server) is that one.
+[ -x .venv/bin/python3 ] && PATH="$PWD/.venv/bin:$PATH"
+export PATH
 
 logs=target/test-logs
 mkdir -p "$logs"

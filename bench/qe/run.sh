@@ -13,6 +13,8 @@
 # Exit status: 1 if the native side's result disagrees with a golden expected result, 0 otherwise.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+# The Python anchors (sympy, z3) live in the virtual environment scripts/setup.sh makes.
+[ -x .venv/bin/python3 ] && PATH="$PWD/.venv/bin:$PATH"
 t0=$SECONDS
 step() { printf '==> [%4ss] %s\n' "$((SECONDS - t0))" "$*" >&2; }
 out=bench/out
