@@ -31,6 +31,16 @@ fn sqrt(n: i64) -> Real {
 fn roots(p: &UPoly) -> Vec<(Real, u32)> {
     Real::roots_of(p, &Budget::unlimited()).expect("unlimited")
 }
+/// Exact comparison (Real has no `Ord`: comparisons take a budget).
+fn cmp(a: &Real, b: &Real) -> Ordering {
+    a.cmp_budgeted(b, &Budget::unlimited()).expect("unlimited")
+}
+fn same(a: &Real, b: &Real) -> bool {
+    cmp(a, b) == Ordering::Equal
+}
+fn lt(a: &Real, b: &Real) -> bool {
+    cmp(a, b) == Ordering::Less
+}
 fn tiny(k: i64) -> Rat {
     Rat::one().mul_pow2(-k)
 }
@@ -51,12 +61,12 @@ fn constructors_table() {
     let a = Real::from_root(&p, r(1), r(2));
     assert!(a.is_valid() && a.as_rat().is_none());
     assert_eq!(a.defining_poly(), Some(&zp(&[-2, 0, 1])));
-    assert_eq!(a, sqrt(2));
+    assert!(same(&a, &sqrt(2)));
     // Ends that are roots: (x - 1)(x - 2)(x^2 - 3) on (1, 2).
     let p = zp(&[-1, 1]).mul(&zp(&[-2, 1])).mul(&zp(&[-3, 0, 1]));
     let b = Real::from_root(&p, r(1), r(2));
     assert!(b.is_valid());
-    assert_eq!(b, sqrt(3));
+    assert!(same(&b, &sqrt(3)));
     let (lo, hi) = b.enclosure();
     assert!(lo > r(1) && hi < r(2));
     // A rational root hidden in a cubic: (3x - 1)(x^2 - 2) on (0, 1).
@@ -67,8 +77,8 @@ fn constructors_table() {
     assert!(Real::try_from_root(&p, r(2), r(3)).is_none(), "no root");
     assert!(Real::try_from_root(&ZPoly::zero(), r(0), r(1)).is_none());
     assert!(Real::try_from_root(&p, r(1), r(0)).is_none());
-    assert_eq!(Real::try_from_root(&p, r(0), r(2)), Some(sqrt(2)));
-    assert_eq!(Real::try_from_root(&zp(&[-4, 0, 1]), r(2), r(2)), Some(Real::from_i64(2)));
+    assert!(same(&Real::try_from_root(&p, r(0), r(2)).expect("one root"), &sqrt(2)));
+    assert!(same(&Real::try_from_root(&zp(&[-4, 0, 1]), r(2), r(2)).expect("a root"), &Real::from_i64(2)));
     // sqrt
     assert_eq!(Real::sqrt_of_rat(&q(9, 4)).expect("ok").as_rat(), Some(&q(3, 2)));
     assert!(Real::sqrt_of_rat(&r(-1)).is_none());
@@ -101,28 +111,28 @@ fn roots_of_table() {
 fn order_table() {
     let s2 = sqrt(2);
     let s3 = sqrt(3);
-    assert!(s2 < s3 && s2 == s2.clone());
-    assert_eq!(s3.cmp(&s2), Ordering::Greater);
-    assert_eq!(s2.cmp(&s2), Ordering::Equal);
-    assert!(s2.neg() < Real::zero() && s2.neg() < s2);
-    assert_eq!(s2.neg().neg(), s2);
-    assert!(Real::from_rat(q(141421, 100000)) < s2 && s2 < Real::from_rat(q(141422, 100000)));
+    assert!(lt(&s2, &s3) && same(&s2, &s2.clone()));
+    assert_eq!(cmp(&s3, &s2), Ordering::Greater);
+    assert_eq!(cmp(&s2, &s2), Ordering::Equal);
+    assert!(lt(&s2.neg(), &Real::zero()) && lt(&s2.neg(), &s2));
+    assert!(same(&s2.neg().neg(), &s2));
+    assert!(lt(&Real::from_rat(q(141421, 100000)), &s2) && lt(&s2, &Real::from_rat(q(141422, 100000))));
     // The same number from different polynomials and intervals.
     let p = zp(&[-2, 0, 1]).mul(&zp(&[-3, 0, 1])).mul(&zp(&[1, 1])); // (x^2-2)(x^2-3)(x+1)
     let a = Real::from_root(&p, q(13, 10), q(3, 2));
     let b = Real::from_root(&zp(&[-2, 0, 1]), r(0), r(8));
-    assert_eq!(a, b);
-    assert_eq!(b, a);
+    assert!(same(&a, &b));
+    assert!(same(&b, &a));
     // sqrt2 as a root of x^4 - 4 on a wide interval vs sqrt2 on a narrow one.
     let c = Real::from_root(&zp(&[-4, 0, 0, 0, 1]), r(0), r(100));
     s2.refine_to(&tiny(50));
-    assert_eq!(c, s2);
+    assert!(same(&c, &s2));
     // Two roots of the same polynomial.
     let rs = roots(&up(&[-2, 0, 1]));
-    assert!(rs[0].0 < rs[1].0);
-    assert_eq!(rs[1].0, s2);
+    assert!(lt(&rs[0].0, &rs[1].0));
+    assert!(same(&rs[1].0, &s2));
     // A rational hiding in a root representation compares as that rational.
-    assert_eq!(Real::from_root(&zp(&[-1, 0, 4]), r(0), r(1)), Real::from_rat(q(1, 2)));
+    assert!(same(&Real::from_root(&zp(&[-1, 0, 4]), r(0), r(1)), &Real::from_rat(q(1, 2))));
     // cmp_rat refines, and landing on the root makes it rational... only if it is rational;
     // sqrt 2 never does.
     assert_eq!(s3.cmp_rat(&r(2)), Ordering::Less);
@@ -131,7 +141,7 @@ fn order_table() {
     // Very close distinct numbers: sqrt(2) and sqrt(2 + 10^-30).
     let eps = Rat::new(Int::one(), Int::from(10).pow(30));
     let close = Real::sqrt_of_rat(&(r(2) + eps)).expect("positive");
-    assert!(sqrt(2) < close);
+    assert!(lt(&sqrt(2), &close));
 }
 
 #[test]
@@ -167,7 +177,7 @@ fn sign_table() {
     assert_eq!(near.len(), 2);
     assert_eq!(near[0].sign_of(&up(&[-1, 50])), Sign::Negative);
     assert_eq!(near[1].sign_of(&up(&[-1, 50])), Sign::Positive);
-    assert!(near[0] < near[1]);
+    assert!(lt(near[0], near[1]));
     assert!(Real::simplest_between(near[0], near[1]) == q(1, 50));
 }
 
@@ -290,7 +300,7 @@ fn prop_roots_of_agree_with_isolation() {
             }
         }
         for w in rs.windows(2) {
-            assert!(w[0].0 < w[1].0, "case {case}: increasing");
+            assert!(lt(&w[0].0, &w[1].0), "case {case}: increasing");
         }
     }
 }
@@ -346,8 +356,8 @@ fn prop_order_vs_enclosures() {
     for case in 0..xs.len() {
         let (a, pa) = &xs[case];
         let (b, pb) = &xs[g.below(xs.len() as u64) as usize];
-        let o = a.cmp(b);
-        assert_eq!(b.cmp(a), o.reverse(), "case {case}: antisymmetry");
+        let o = cmp(a, b);
+        assert_eq!(cmp(b, a), o.reverse(), "case {case}: antisymmetry");
         let (la, ha) = refined(a, 200);
         let (lb, hb) = refined(b, 200);
         match o {
@@ -379,9 +389,9 @@ fn prop_order_vs_enclosures() {
     }
     // Sorting agrees with pairwise comparisons (transitivity on the sample).
     let mut sorted: Vec<Real> = xs.iter().map(|(x, _)| x.clone()).collect();
-    sorted.sort();
+    sorted.sort_by(cmp);
     for w in sorted.windows(2) {
-        assert!(w[0] <= w[1]);
+        assert!(cmp(&w[0], &w[1]) != Ordering::Greater);
     }
 }
 
@@ -409,8 +419,8 @@ fn prop_equal_numbers_from_other_polynomials() {
             if s.count_distinct_in(&Interval::open(lo.clone(), hi.clone())) == 1 {
                 let other = Real::from_root(&bz, lo, hi);
                 assert!(other.is_valid());
-                assert_eq!(&other, x, "case {case}");
-                assert_eq!(x.cmp(&other), Ordering::Equal);
+                assert!(same(&other, x), "case {case}");
+                assert_eq!(cmp(x, &other), Ordering::Equal);
                 break;
             }
             k += 4;
@@ -425,7 +435,7 @@ fn prop_simplest_between() {
     for case in 0..xs.len() {
         let a = &xs[case].0;
         let b = &xs[g.below(xs.len() as u64) as usize].0;
-        let (a, b) = match a.cmp(b) {
+        let (a, b) = match cmp(a, b) {
             Ordering::Less => (a, b),
             Ordering::Greater => (b, a),
             Ordering::Equal => continue,

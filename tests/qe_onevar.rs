@@ -20,6 +20,14 @@ fn closed(s: &str) -> bool {
     decide_closed(&f(s), &Budget::unlimited()).unwrap_or_else(|e| panic!("{s}: {e}")).truth
 }
 
+/// Exact comparison and membership (Real has no `Ord`: comparisons take a budget).
+fn real_cmp(a: &Real, b: &Real) -> std::cmp::Ordering {
+    a.cmp_budgeted(b, &Budget::unlimited()).expect("unlimited")
+}
+fn contains(iv: &Interval<Real>, x: &Real) -> bool {
+    Real::interval_contains(iv, x, &Budget::unlimited()).expect("unlimited")
+}
+
 fn r(n: i64, d: i64) -> Real {
     Real::from_rat(Rat::frac(n, d))
 }
@@ -106,10 +114,10 @@ fn intervals_with_every_kind_of_end() {
     let closed_iv = Interval::closed(sqrt2.neg(), sqrt2.clone());
     let d = decide_interval(Quantifier::Forall, t, &phi, &closed_iv, &b).unwrap();
     assert!(!d.holds);
-    assert_eq!(d.point.unwrap(), sqrt2.neg(), "the earliest failure is the left end");
+    assert!(real_cmp(&d.point.unwrap(), &sqrt2.neg()).is_eq(), "the earliest failure is the left end");
     let half = Interval::new(Bound::Open(sqrt2.neg()), Bound::Closed(sqrt2.clone()));
     let d = decide_interval(Quantifier::Forall, t, &phi, &half, &b).unwrap();
-    assert_eq!(d.point.unwrap(), sqrt2);
+    assert!(real_cmp(&d.point.unwrap(), &sqrt2).is_eq());
     let whole = Interval::whole();
     assert!(decide_interval(Quantifier::Exists, t, &phi, &whole, &b).unwrap().holds);
     assert!(!decide_interval(Quantifier::Forall, t, &phi, &whole, &b).unwrap().holds);
@@ -131,8 +139,8 @@ fn earliest_counterexample_comes_first() {
     let phi = f("(t - 1)*(t - 2) >= 0 and t <> 3");
     let d = decide_interval(Quantifier::Forall, t, &phi, &Interval::closed(r(0, 1), r(4, 1)), &b).unwrap();
     let p = d.point.unwrap();
-    assert!(p > r(1, 1) && p < r(2, 1), "got {p}");
-    assert_eq!(d.cell.unwrap().infimum().unwrap(), r(1, 1));
+    assert!(real_cmp(&p, &r(1, 1)).is_gt() && real_cmp(&p, &r(2, 1)).is_lt(), "got {p}");
+    assert!(real_cmp(&d.cell.unwrap().infimum().unwrap(), &r(1, 1)).is_eq());
 }
 
 #[test]
@@ -187,18 +195,18 @@ fn property_decisions_agree_with_exact_checks() {
         let all_not = decide_interval(Quantifier::Forall, t, &Formula::Not(Box::new(phi.clone())), &iv, &b).unwrap();
         assert_eq!(ex.holds, !all_not.holds, "case {case}: duality for {phi} on {iv}");
         if let Some(p) = &ex.point {
-            assert!(iv.contains(p), "case {case}: witness {p} outside {iv}");
+            assert!(contains(&iv, p), "case {case}: witness {p} outside {iv}");
             assert!(holds_at(&phi, t, p), "case {case}: witness {p} does not satisfy {phi}");
         }
         if let Some(p) = &all_not.point {
-            assert!(iv.contains(p));
+            assert!(contains(&iv, p));
             assert!(holds_at(&phi, t, p), "case {case}: counterexample to not phi must satisfy phi");
         }
         // Random rational probes: if no witness exists, no probe may satisfy phi.
         if !ex.holds {
             for _ in 0..10 {
                 let x = Real::from_rat(g.rat());
-                if iv.contains(&x) {
+                if contains(&iv, &x) {
                     assert!(!holds_at(&phi, t, &x), "case {case}: {phi} holds at {x} in {iv} but exists said false");
                 }
             }

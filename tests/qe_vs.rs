@@ -84,6 +84,11 @@ fn holds_on(phi: &Formula, x: Var, lo: Option<Real>, hi: Option<Real>) -> bool {
     decide_interval(Quantifier::Forall, x, phi, &iv, &Budget::unlimited()).expect("decide").holds
 }
 
+/// Exact comparison (Real has no `Ord`: comparisons take a budget).
+fn real_cmp(a: &Real, b: &Real) -> std::cmp::Ordering {
+    a.cmp_budgeted(b, &Budget::unlimited()).expect("unlimited")
+}
+
 /// The real roots of the atoms of the one-variable formula `phi(x)`, sorted.
 fn atom_roots(phi: &Formula, x: Var) -> Vec<Real> {
     let mut out = Vec::new();
@@ -93,7 +98,7 @@ fn atom_roots(phi: &Formula, x: Var) -> Vec<Real> {
             out.extend(Real::roots_of(&u, &Budget::unlimited()).unwrap().into_iter().map(|(r, _)| r));
         }
     }
-    out.sort();
+    out.sort_by(real_cmp);
     out
 }
 
@@ -111,12 +116,12 @@ fn check_witness(x: Var, phi: &Formula, t: &TestValue, point: &HashMap<Var, Rat>
         TestValue::Term(r) => holds_at(&inst, x, &value(r)),
         TestValue::PlusEpsilon(r) => {
             let e = value(r);
-            let next = roots.iter().find(|s| **s > e).cloned();
+            let next = roots.iter().find(|s| real_cmp(s, &e).is_gt()).cloned();
             holds_on(&inst, x, Some(e), next)
         }
         TestValue::MinusEpsilon(r) => {
             let e = value(r);
-            let prev = roots.iter().rev().find(|s| **s < e).cloned();
+            let prev = roots.iter().rev().find(|s| real_cmp(s, &e).is_lt()).cloned();
             holds_on(&inst, x, prev, Some(e))
         }
         TestValue::MinusInfinity => holds_on(&inst, x, None, roots.first().cloned()),
@@ -425,7 +430,7 @@ fn root_terms_print_and_evaluate() {
     let pt = point(&[("a", Rat::one()), ("b", Rat::from_i64(-3)), ("c", Rat::one())]);
     let r = t.eval(&at(&pt), &b).unwrap().unwrap();
     assert_eq!(r.sign_of(&qeplan::poly::UPoly::from_i64s(&[1, -3, 1])), qeplan::arith::Sign::Zero);
-    assert!(r < Real::from_i64(1) && r > Real::zero());
+    assert!(real_cmp(&r, &Real::from_i64(1)).is_lt() && real_cmp(&r, &Real::zero()).is_gt());
     // d = 0, c < 0 and unassigned variables give None.
     assert!(t.eval(&at(&point(&[("a", Rat::zero()), ("b", Rat::one()), ("c", Rat::one())])), &b).unwrap().is_none());
     assert!(t.eval(&at(&point(&[("a", Rat::one()), ("b", Rat::zero()), ("c", Rat::one())])), &b).unwrap().is_none());
@@ -594,8 +599,8 @@ fn substitution_agrees_with_exact_evaluation() {
             irrational += usize::from(!e.is_rational());
             let inst = instantiate(&phi, &pt);
             let roots = atom_roots(&inst, x);
-            let next = roots.iter().find(|s| **s > e).cloned();
-            let prev = roots.iter().rev().find(|s| **s < e).cloned();
+            let next = roots.iter().find(|s| real_cmp(s, &e).is_gt()).cloned();
+            let prev = roots.iter().rev().find(|s| real_cmp(s, &e).is_lt()).cloned();
             let expected = [
                 holds_at(&inst, x, &e),
                 holds_on(&inst, x, Some(e.clone()), next),

@@ -29,7 +29,7 @@ mod sign;
 use crate::arith::{Interval, Rat, Sign};
 use crate::budget::{Budget, BudgetExceeded};
 use crate::poly::{UPoly, ZPoly};
-use crate::roots::refine::{may_have_rational_root, rational_root_in, sign_at, Bracket};
+use crate::roots::refine::{charge_eval, may_have_rational_root, rational_root_in, sign_at, Bracket};
 use crate::roots::sturm::Sturm;
 use crate::roots::{isolate_z, RootKind};
 use std::cell::{OnceCell, RefCell};
@@ -96,23 +96,42 @@ impl Real {
     /// assert_eq!(Real::from_root(&p, Rat::zero(), Rat::one()).as_rat(), Some(&Rat::frac(1, 3)));
     /// ```
     pub fn from_root(p: &ZPoly, lo: Rat, hi: Rat) -> Real {
+        // Unlimited: a caller with no budget (tests, examples, display helpers) pays for its
+        // input's size; every library stage with a budget calls `from_root_budgeted`.
+        Real::from_root_budgeted(p, lo, hi, &Budget::unlimited()).expect("unlimited budget")
+    }
+
+    /// [`Real::from_root`] under a budget: the moves off roots at the ends and the search for
+    /// a rational root are charged by their evaluations' bit sizes.
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in stage `"algebraic number"`, `"root isolation"` or `"polynomial gcd"`.
+    ///
+    /// # Panics
+    /// As [`Real::from_root`].
+    pub fn from_root_budgeted(p: &ZPoly, lo: Rat, hi: Rat, budget: &Budget) -> Result<Real, BudgetExceeded> {
         assert!(!p.is_zero(), "invariant: Real::from_root needs a non-zero polynomial");
         assert!(lo <= hi, "invariant: Real::from_root needs lo <= hi, got ({lo}, {hi})");
         if lo == hi {
             debug_assert!(p.sign_at(&lo) == Sign::Zero, "invariant: from_root with lo == hi needs a root");
-            return Real::from_rat(lo);
+            return Ok(Real::from_rat(lo));
         }
-        let q = p.square_free_part();
+        let q = p.square_free_part_budgeted(budget)?;
         debug_assert_eq!(
             Sturm::new(&UPoly::from(&q)).count_distinct_in(&Interval::open(lo.clone(), hi.clone())),
             1,
             "invariant: Real::from_root needs a root of {p} in ({lo}, {hi}), exactly one"
         );
-        let mut br = Bracket::new(&q, lo, hi);
+        let mut br = Bracket::new(&q, lo, hi, STAGE, budget)?;
         // Step 1: move ends that are roots of q off the roots.
-        while sign_at(&q, &br.lo) == Sign::Zero || sign_at(&q, &br.hi) == Sign::Zero {
-            if let Some(r) = br.bisect(&q) {
-                return Real::from_rat(r);
+        loop {
+            charge_eval(&q, &br.lo, STAGE, budget)?;
+            charge_eval(&q, &br.hi, STAGE, budget)?;
+            if sign_at(&q, &br.lo) != Sign::Zero && sign_at(&q, &br.hi) != Sign::Zero {
+                break;
+            }
+            if let Some(r) = br.bisect(&q, STAGE, budget)? {
+                return Ok(Real::from_rat(r));
             }
         }
         assert!(
@@ -121,7 +140,7 @@ impl Real {
             br.lo,
             br.hi
         );
-        Real::from_bracket(q, br, &Budget::unlimited()).expect("unlimited budget")
+        Real::from_bracket(q, br, budget)
     }
 
     /// [`Real::from_root`] with its precondition checked exactly.
@@ -294,24 +313,19 @@ impl Real {
         hi - lo
     }
 
-    /// One bisection of the interval; `false` when there is nothing to refine (rational).
-    pub(crate) fn bisect_once(&self) -> bool {
-        let Kind::Root(root) = &self.kind else { return false };
+    /// One bisection of the interval, its evaluation charged by bits (degree × coefficient
+    /// bits × precision bits, see [`crate::roots::refine`]); `false` when there is nothing to
+    /// refine (rational).
+    pub(crate) fn bisect_once(&self, budget: &Budget) -> Result<bool, BudgetExceeded> {
+        let Kind::Root(root) = &self.kind else { return Ok(false) };
         if root.exact.get().is_some() {
-            return false;
+            return Ok(false);
         }
-        let hit = root.bracket.borrow_mut().bisect(&root.poly);
+        let hit = root.bracket.borrow_mut().bisect(&root.poly, STAGE, budget)?;
         if let Some(r) = hit {
             let _ = root.exact.set(r);
         }
-        true
-    }
-
-    fn refine_cost(&self) -> u64 {
-        match &self.kind {
-            Kind::Rat(_) => 1,
-            Kind::Root(root) => root.poly.coeffs().len() as u64,
-        }
+        Ok(true)
     }
 
     /// Refine until the enclosure has width at most `width` (> 0).
@@ -321,15 +335,15 @@ impl Real {
     pub fn refine_budgeted(&self, width: &Rat, budget: &Budget) -> Result<(), BudgetExceeded> {
         assert!(width.is_positive(), "invariant: refinement width must be positive");
         while &self.width() > width {
-            budget.spend(STAGE, self.refine_cost())?;
-            if !self.bisect_once() {
+            if !self.bisect_once(budget)? {
                 break;
             }
         }
         Ok(())
     }
 
-    /// Refine until the enclosure has width at most `width` (> 0).
+    /// Refine until the enclosure has width at most `width` (> 0), with no budget (for
+    /// callers that hold none; library stages use [`Real::refine_budgeted`]).
     pub fn refine_to(&self, width: &Rat) {
         self.refine_budgeted(width, &Budget::unlimited()).expect("unlimited budget");
     }
@@ -337,22 +351,35 @@ impl Real {
     /// The decimal expansion with `digits` digits after the point, correctly rounded (half
     /// away from zero), trailing zeros dropped; exact for rationals with a terminating
     /// expansion (see [`Rat::to_decimal`]).
+    ///
+    /// With no budget: for display of a few dozen digits, whose refinement is bounded by the
+    /// number's size; a stage with a budget, or `digits` from the user, uses
+    /// [`Real::to_decimal_budgeted`].
     pub fn to_decimal(&self, digits: usize) -> String {
+        self.to_decimal_budgeted(digits, &Budget::unlimited()).expect("unlimited budget")
+    }
+
+    /// [`Real::to_decimal`] under a budget (refinement charged by bits).
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in stage `"algebraic number"`.
+    pub fn to_decimal_budgeted(&self, digits: usize, budget: &Budget) -> Result<String, BudgetExceeded> {
         if let Some(r) = self.as_rat() {
-            return r.to_decimal(digits);
+            return Ok(r.to_decimal(digits));
         }
         // Refine to 10^-(digits+2), then until both ends round alike: an irrational number is
         // never on a rounding boundary, so this terminates.
         let mut w = Rat::new(crate::arith::Int::one(), crate::arith::Int::from(10).pow(digits as u32 + 2));
         loop {
-            self.refine_to(&w);
+            self.refine_budgeted(&w, budget)?;
             if let Some(r) = self.as_rat() {
-                return r.to_decimal(digits);
+                return Ok(r.to_decimal(digits));
             }
             let (lo, hi) = self.enclosure();
+            budget.charge_words(STAGE, 4 * crate::budget::cost::mul(lo.bit_len() as u64 + hi.bit_len() as u64, 4 * digits as u64))?;
             let (a, b) = (lo.to_decimal(digits), hi.to_decimal(digits));
             if a == b {
-                return a;
+                return Ok(a);
             }
             w = w.mul_pow2(-8);
         }
@@ -376,8 +403,47 @@ impl Real {
                     return Rat::midpoint(&lo, &hi).to_f64_approx();
                 }
             }
-            self.bisect_once();
+            // No budget: about 60 bisections past the magnitude, for drawing only.
+            let _ = self.bisect_once(&Budget::unlimited());
         }
+    }
+
+    /// `self + c` for a rational `c`, under a budget.
+    ///
+    /// Given a real and a rational. Returns their sum, exactly: for an irrational number the
+    /// root of the defining polynomial shifted by `c` on the shifted interval. Such that the
+    /// rational Taylor shift is charged by the bit sizes of its coefficients first.
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in stage `"algebraic number"`.
+    ///
+    /// ```
+    /// use qeplan::algebraic::Real;
+    /// use qeplan::arith::Rat;
+    /// use qeplan::budget::Budget;
+    /// let s2 = Real::sqrt_of_rat(&Rat::from_i64(2)).unwrap();
+    /// let x = s2.add_rat_budgeted(&Rat::frac(1, 2), &Budget::new(10_000)).unwrap();
+    /// assert_eq!(x.to_decimal(4), "1.9142");
+    /// ```
+    pub fn add_rat_budgeted(&self, c: &Rat, budget: &Budget) -> Result<Real, BudgetExceeded> {
+        if let Some(q) = self.as_rat() {
+            return Ok(Real::from_rat(q + c));
+        }
+        let p = self.defining_poly().expect("invariant: irrational reals have a defining polynomial");
+        // n^2 / 2 rational products and sums (each normalised by a gcd) on coefficients that
+        // grow to b + n bits(c) bits.
+        let n = p.coeffs().len() as u64;
+        let grown = (p.max_bits() as u64).saturating_add(n.saturating_mul(c.bit_len() as u64 + 1));
+        budget.alloc(STAGE, 2 * u128::from(n) * u128::from(crate::budget::cost::limbs(grown)))?;
+        let per = crate::budget::cost::mul(grown, c.bit_len() as u64) + crate::budget::cost::mul(grown, grown);
+        budget.charge_words(STAGE, u128::from(n) * u128::from(n) / 2 * per)?;
+        let shifted = UPoly::from(p).shift(&-c.clone()).to_primitive_z().1;
+        let (lo, hi) = self.enclosure();
+        let br = Bracket::new(&shifted, lo + c, hi + c, STAGE, budget)?;
+        let root = Root { poly: shifted, exact: OnceCell::new(), bracket: RefCell::new(br) };
+        let x = Real { kind: Kind::Root(Box::new(root)) };
+        debug_assert!(x.is_valid());
+        Ok(x)
     }
 
     /// `-self`.
@@ -390,7 +456,13 @@ impl Real {
                 }
                 let p = root.poly.negate_var().primitive();
                 let (lo, hi) = self.enclosure();
-                let br = Bracket::new(&p, -hi, -lo);
+                // No evaluation needed: p(-x) has the sign of poly at -x up to the sign flip
+                // of making the leading coefficient positive, and just right of -hi is just
+                // left of hi, where poly has the sign -s_lo.
+                let s_hi = -root.bracket.borrow().s_lo;
+                let flip = if root.poly.degree().unwrap_or(0) % 2 == 1 { Sign::Negative } else { Sign::Positive };
+                let br = Bracket { lo: -hi, hi: -lo, s_lo: s_hi * flip };
+                debug_assert_eq!(br, Bracket::new(&p, br.lo.clone(), br.hi.clone(), STAGE, &Budget::unlimited()).expect("unlimited budget"));
                 let root = Root { poly: p, exact: OnceCell::new(), bracket: RefCell::new(br) };
                 Real { kind: Kind::Root(Box::new(root)) }
             }

@@ -14,7 +14,7 @@ use crate::arith::{Rat, Sign};
 use crate::budget::{Budget, BudgetExceeded};
 use crate::poly::UPoly;
 use crate::roots::descartes::descartes_in;
-use crate::roots::refine::{sign_at, split_point};
+use crate::roots::refine::{charge_eval, sign_at, split_point};
 
 const STAGE: &str = "algebraic number";
 
@@ -45,19 +45,20 @@ impl Real {
         let (c, pz) = p.to_primitive_z();
         let cs = c.sign();
         if let Some(r) = self.as_rat() {
+            charge_eval(&pz, r, STAGE, budget)?;
             return Ok(cs * sign_at(&pz, r));
         }
-        let cost = (pz.coeffs().len() as u64).pow(2);
         let mut rounds = 0u32;
         loop {
             if let Some(r) = self.as_rat() {
+                charge_eval(&pz, r, STAGE, budget)?;
                 return Ok(cs * sign_at(&pz, r));
             }
             let (lo, hi) = self.enclosure();
-            // Step 1: no root of p on the interval.
-            budget.spend(STAGE, cost)?;
-            if descartes_in(&pz, &lo, &hi) == 0 {
+            // Step 1: no root of p on the interval (the transform charged by bit sizes).
+            if descartes_in(&pz, &lo, &hi, STAGE, budget)? == 0 {
                 let m = split_point(&lo, &hi);
+                charge_eval(&pz, &m, STAGE, budget)?;
                 let s = sign_at(&pz, &m);
                 debug_assert!(s != Sign::Zero);
                 return Ok(cs * s);
@@ -66,25 +67,24 @@ impl Real {
             if rounds == 0 {
                 let q = self.defining_poly().expect("irrational numbers have a defining polynomial");
                 let g = q.gcd_budgeted(&pz, budget)?;
-                if g.degree().unwrap_or(0) > 0 && sign_at(&g, &lo) != sign_at(&g, &hi) {
-                    return Ok(Sign::Zero);
+                if g.degree().unwrap_or(0) > 0 {
+                    charge_eval(&g, &lo, STAGE, budget)?;
+                    charge_eval(&g, &hi, STAGE, budget)?;
+                    if sign_at(&g, &lo) != sign_at(&g, &hi) {
+                        return Ok(Sign::Zero);
+                    }
                 }
             }
             // Step 3: p(a) != 0; shrink (more bisections per Descartes test as rounds go on).
             for _ in 0..(1u32 << rounds.min(4)) {
-                budget.spend(STAGE, self.refine_cost())?;
-                self.bisect_once();
+                self.bisect_once(budget)?;
             }
             rounds += 1;
         }
     }
 
-    /// The sign of the number itself.
+    /// The sign of the number itself (one evaluation at 0 at most; see [`Real::cmp_rat`]).
     pub fn sign(&self) -> Sign {
-        match self.cmp_rat(&Rat::zero()) {
-            std::cmp::Ordering::Less => Sign::Negative,
-            std::cmp::Ordering::Equal => Sign::Zero,
-            std::cmp::Ordering::Greater => Sign::Positive,
-        }
+        Sign::from_ordering(self.cmp_rat(&Rat::zero()))
     }
 }

@@ -38,7 +38,9 @@ pub struct Interval<T> {
     pub hi: Bound<T>,
 }
 
-impl<T: Ord> Interval<T> {
+// Constructors need no order: intervals of real algebraic numbers, whose comparisons take a
+// budget, are built here too (and tested with the budgeted comparisons in `qe::onevar`).
+impl<T> Interval<T> {
     pub fn new(lo: Bound<T>, hi: Bound<T>) -> Interval<T> {
         Interval { lo, hi }
     }
@@ -51,6 +53,9 @@ impl<T: Ord> Interval<T> {
     pub fn whole() -> Interval<T> {
         Interval { lo: Bound::Unbounded, hi: Bound::Unbounded }
     }
+}
+
+impl<T: Ord> Interval<T> {
     /// Whether `x` lies in the interval.
     pub fn contains(&self, x: &T) -> bool {
         let lo_ok = match &self.lo {

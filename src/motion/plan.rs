@@ -72,13 +72,14 @@ pub fn path_failure(p: &Problem, positions: &[UPoly], t_end: &Rat, budget: &Budg
     let mut best: Option<Failure> = None;
     let consider = |f: Failure, best: &mut Option<Failure>| {
         let earlier = match (&f.time, best.as_ref().and_then(|b| b.time.as_ref())) {
-            (Some(a), Some(b)) => a < b,
+            (Some(a), Some(b)) => a.cmp_budgeted(b, budget)?.is_lt(),
             (_, None) => true,
             _ => false,
         };
         if best.is_none() || earlier {
             *best = Some(f);
         }
+        Ok::<(), crate::budget::BudgetExceeded>(())
     };
     if let Some(w) = &p.workspace {
         let phi = along(&w.formula, &p.variables, positions, t);
@@ -90,7 +91,7 @@ pub fn path_failure(p: &Problem, positions: &[UPoly], t_end: &Rat, budget: &Budg
                 message: format!("leaves the workspace ({})", w.source),
                 position: Some(position_at(positions, &first)),
                 time: Some(first),
-            }, &mut best);
+            }, &mut best)?;
         }
     }
     for (i, ob) in p.obstacles.iter().enumerate() {
@@ -104,7 +105,7 @@ pub fn path_failure(p: &Problem, positions: &[UPoly], t_end: &Rat, budget: &Budg
                 message: format!("meets obstacle \"{}\" ({})", ob.name, ob.source),
                 position: Some(position_at(positions, &first)),
                 time: Some(first),
-            }, &mut best);
+            }, &mut best)?;
         }
     }
     Ok(best)
@@ -279,7 +280,7 @@ fn plan_scalable(
             (_, Some(t)) => {
                 let ok = match &md {
                     MinDuration::Unconstrained => true,
-                    MinDuration::Exact(tm) => Real::from_rat(t.clone()) >= *tm,
+                    MinDuration::Exact(tm) => tm.cmp_rat_budgeted(t, budget)?.is_le(),
                     MinDuration::Bracket { lower, upper } => {
                         if t >= upper {
                             true
@@ -304,7 +305,7 @@ fn plan_scalable(
                 }
                 (t.clone(), "fixed by the problem".to_string())
             }
-            (_, None) => sg::choose_duration(&md).expect("possible"),
+            (_, None) => sg::choose_duration(&md, budget)?.expect("possible"),
         };
         let (t, how) = chosen;
         out.verdict = Verdict::Feasible;
@@ -342,7 +343,11 @@ fn plan_scalable(
         out.parameter_set = "false".into();
         out.parameter_set_exact = true;
         // Show the would-be trajectory at the minimal duration, for drawing.
-        if let Some((t, how)) = md.as_ref().and_then(sg::choose_duration) {
+        let chosen = match md.as_ref() {
+            Some(m) => sg::choose_duration(m, budget)?,
+            None => None,
+        };
+        if let Some((t, how)) = chosen {
             out.duration = Some(t.clone());
             out.duration_choice = Some(how);
             let scale = t.clone();
@@ -351,7 +356,7 @@ fn plan_scalable(
                 sg::scaled(&from.derivs[0][a], &prof, &scale)
             }).collect());
             if let Some(time) = &f.time {
-                out.failure = Some(Failure { time: Some(scale_real(time, &scale)), ..f.clone() });
+                out.failure = Some(Failure { time: Some(scale_real(time, &scale, budget)?), ..f.clone() });
             }
         }
         if out.failure.is_none() {
@@ -370,16 +375,16 @@ fn plan_scalable(
     Ok(out)
 }
 
-fn scale_real(r: &Real, k: &Rat) -> Real {
+fn scale_real(r: &Real, k: &Rat, budget: &Budget) -> Result<Real> {
     if let Some(q) = r.as_rat() {
-        return Real::from_rat(q * k);
+        return Ok(Real::from_rat(q * k));
     }
     // r * k: defining polynomial p(x / k)
     let p = r.defining_poly().expect("irrational");
     let inv = k.recip().expect("non-zero");
     let q = UPoly::from(p).scale_var(&inv).to_primitive_z().1;
     let (lo, hi) = r.enclosure();
-    Real::from_root(&q, lo * k.clone(), hi * k.clone())
+    Ok(Real::from_root_budgeted(&q, lo * k.clone(), hi * k.clone(), budget)?)
 }
 
 fn fmt_combo(c: &[Vec<Rat>]) -> String {

@@ -117,7 +117,7 @@ fn rational_extremes(g: &UPoly, budget: &Budget) -> Result<Option<(Rat, Rat)>> {
     let dg = g.derivative();
     if !dg.is_zero() {
         for (r, _) in Real::roots_of(&dg, budget)? {
-            if r > Real::from_rat(Rat::zero()) && r < Real::from_rat(Rat::one()) {
+            if r.cmp_rat_budgeted(&Rat::zero(), budget)?.is_gt() && r.cmp_rat_budgeted(&Rat::one(), budget)?.is_lt() {
                 match r.as_rat() {
                     Some(q) => vals.push(g.eval(q)),
                     None => return Ok(None),
@@ -139,8 +139,11 @@ fn positive_root(c: &Rat, j: usize, budget: &Budget) -> Result<Real> {
     let mut coeffs = vec![Rat::zero(); j + 1];
     coeffs[0] = -c.clone();
     coeffs[j] = Rat::one();
+    // The roots come sorted: the last one is the largest, positive since c > 0.
     let roots = Real::roots_of(&UPoly::new(coeffs), budget)?;
-    Ok(roots.into_iter().map(|(r, _)| r).filter(|r| *r > Real::from_rat(Rat::zero())).max().expect("c > 0 has a positive j-th root"))
+    let r = roots.into_iter().map(|(r, _)| r).next_back().expect("c > 0 has a positive j-th root");
+    debug_assert!(r.sign() == crate::arith::Sign::Positive);
+    Ok(r)
 }
 
 /// Whether the bounds hold for every time for profiles `ps` (per axis, on `[0, 1]`) and
@@ -195,7 +198,11 @@ pub fn min_duration(p: &Problem, ps: &[UPoly], budget: &Budget) -> Result<MinDur
                 }
                 let c = extreme / bound;
                 let tau = positive_root(&c, j, budget)?;
-                if best.as_ref().is_none_or(|b| tau > *b) {
+                let larger = match &best {
+                    Some(b) => tau.cmp_budgeted(b, budget)?.is_gt(),
+                    None => true,
+                };
+                if larger {
                     best = Some(tau);
                 }
             }
@@ -235,19 +242,22 @@ pub fn min_duration(p: &Problem, ps: &[UPoly], budget: &Budget) -> Result<MinDur
 }
 
 /// A rational duration at or just above the minimum, and how it was chosen.
-pub fn choose_duration(m: &MinDuration) -> Option<(Rat, String)> {
-    match m {
+///
+/// # Errors
+/// [`crate::Error::Budget`] when the budget runs out choosing the simplest rational.
+pub fn choose_duration(m: &MinDuration, budget: &Budget) -> Result<Option<(Rat, String)>> {
+    Ok(match m {
         MinDuration::Unconstrained => Some((Rat::one(), "no velocity or acceleration bound limits the duration (every T > 0 meets the bounds); chose T = 1".into())),
         MinDuration::Exact(t) => match t.as_rat() {
             Some(q) => Some((q.clone(), "the minimal duration itself (it is rational)".into())),
             None => {
-                let above = super::verify::shift_real(t, &Rat::frac(1, 1000));
-                Some((Real::simplest_between(t, &above), "the simplest rational in (T_min, T_min + 1/1000)".into()))
+                let above = t.add_rat_budgeted(&Rat::frac(1, 1000), budget)?;
+                Some((Real::simplest_between_budgeted(t, &above, budget)?, "the simplest rational in (T_min, T_min + 1/1000)".into()))
             }
         },
         MinDuration::Bracket { upper, .. } => Some((upper.clone(), "the certified upper end of the bracket [lower, upper] of width <= 1/1000 found by exact bisection".into())),
         MinDuration::Impossible(_) => None,
-    }
+    })
 }
 
 /// Human-friendly exact form of a real: `sqrt(12)` for roots of `a x^2 - b`, else its Display.
@@ -257,7 +267,8 @@ pub fn nice_real(r: &Real) -> String {
     }
     if let Some(p) = r.defining_poly() {
         let c = p.coeffs();
-        if c.len() == 3 && c[1].is_zero() && r > &Real::from_rat(Rat::zero()) {
+        // The sign needs one evaluation at 0 at most (no refinement): no budget is needed.
+        if c.len() == 3 && c[1].is_zero() && r.sign() == crate::arith::Sign::Positive {
             let v = Rat::new(-c[0].clone(), c[2].clone());
             return format!("sqrt({v})");
         }

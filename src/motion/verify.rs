@@ -141,7 +141,7 @@ pub fn extreme(p: &UPoly, t: &Rat, max: bool, budget: &Budget) -> Result<(Real, 
     let dp = p.derivative();
     if !dp.is_zero() {
         for (r, _) in Real::roots_of(&dp, budget)? {
-            if r > Real::from_rat(Rat::zero()) && r < Real::from_rat(t.clone()) {
+            if r.cmp_rat_budgeted(&Rat::zero(), budget)?.is_gt() && r.cmp_rat_budgeted(t, budget)?.is_lt() {
                 cands.push(r);
             }
         }

@@ -134,50 +134,64 @@ fn univariate(atom: &Atom, t: Var) -> Result<UPoly> {
 
 /// The sign-invariant cells of `iv` for `polys`, in increasing order.
 pub fn decompose(polys: &[UPoly], iv: &Interval<Real>, budget: &Budget) -> Result<Vec<Cell>> {
-    if iv.is_empty() {
+    if Real::interval_is_empty(iv, budget)? {
         return Ok(Vec::new());
     }
-    // All roots of all polynomials, sorted and without repeats.
+    // All roots of all polynomials, sorted and without repeats (budgeted comparisons).
     let mut roots: Vec<Real> = Vec::new();
     for p in polys {
         for (r, _) in Real::roots_of(p, budget)? {
             roots.push(r);
         }
     }
-    roots.sort();
-    roots.dedup();
+    let roots = Real::sort_dedup_budgeted(roots, budget)?;
     // Keep the roots strictly inside iv.
     let lo = iv.lo.value().cloned();
     let hi = iv.hi.value().cloned();
-    roots.retain(|r| {
-        lo.as_ref().is_none_or(|a| r > a) && hi.as_ref().is_none_or(|b| r < b)
-    });
+    let mut inside = Vec::with_capacity(roots.len());
+    for r in roots {
+        let above = match &lo {
+            Some(a) => r.cmp_budgeted(a, budget)? == std::cmp::Ordering::Greater,
+            None => true,
+        };
+        if above && hi.as_ref().map_or(Ok(true), |b| r.cmp_budgeted(b, budget).map(|o| o == std::cmp::Ordering::Less))? {
+            inside.push(r);
+        }
+    }
     // Boundaries of the gaps: lo end, the roots, hi end.
-    let mut cells = Vec::with_capacity(2 * roots.len() + 3);
+    let mut cells = Vec::with_capacity(2 * inside.len() + 3);
     if let Bound::Closed(a) = &iv.lo {
         cells.push(Cell::Point(a.clone()));
     }
     let mut left = lo.clone();
-    for r in roots {
-        cells.push(gap(left.clone(), Some(r.clone())));
+    for r in inside {
+        cells.push(gap(left.clone(), Some(r.clone()), budget)?);
         cells.push(Cell::Point(r.clone()));
         left = Some(r);
     }
     // The last gap, up to the upper end (a degenerate closed interval [a, a] has no gap).
-    if !(lo.is_some() && lo == hi) {
-        cells.push(gap(left, hi.clone()));
+    let degenerate = match (&lo, &hi) {
+        (Some(a), Some(b)) => a.eq_budgeted(b, budget)?,
+        _ => false,
+    };
+    if !degenerate {
+        cells.push(gap(left, hi.clone(), budget)?);
     }
     if let Bound::Closed(b) = &iv.hi {
-        if lo.as_ref() != Some(b) || !iv.lo.is_closed() {
+        let same = match &lo {
+            Some(a) => a.eq_budgeted(b, budget)?,
+            None => false,
+        };
+        if !same || !iv.lo.is_closed() {
             cells.push(Cell::Point(b.clone()));
         }
     }
     Ok(cells)
 }
 
-fn gap(lo: Option<Real>, hi: Option<Real>) -> Cell {
+fn gap(lo: Option<Real>, hi: Option<Real>, budget: &Budget) -> Result<Cell> {
     let sample = match (&lo, &hi) {
-        (Some(a), Some(b)) => Real::simplest_between(a, b),
+        (Some(a), Some(b)) => Real::simplest_between_budgeted(a, b, budget)?,
         (Some(a), None) => {
             let (_, h) = a.enclosure();
             Rat::from_int(h.floor()) + Rat::one()
@@ -188,7 +202,7 @@ fn gap(lo: Option<Real>, hi: Option<Real>) -> Cell {
         }
         (None, None) => Rat::zero(),
     };
-    Cell::Gap { lo, hi, sample }
+    Ok(Cell::Gap { lo, hi, sample })
 }
 
 /// Truth value of the quantifier-free `phi` on `cell`.

@@ -19,7 +19,7 @@
 //!   exactly, and divided out of both children (so no node polynomial vanishes at 0 or 1).
 
 use crate::arith::{Int, Rat, Sign};
-use crate::budget::{Budget, BudgetExceeded};
+use crate::budget::{cost, Budget, BudgetExceeded};
 use crate::poly::ZPoly;
 
 pub(crate) const STAGE: &str = "root isolation";
@@ -155,13 +155,41 @@ pub(crate) fn to_unit_interval(p: &ZPoly, lo: &Rat, hi: &Rat) -> Vec<Int> {
     c
 }
 
-/// Descartes' bound (capped at 2) for the roots of `p` in the open interval `(lo, hi)`.
-pub(crate) fn descartes_in(p: &ZPoly, lo: &Rat, hi: &Rat) -> u32 {
+/// Word operations of a Taylor shift (or the transform of [`descartes_01`]) of `n`
+/// coefficients of at most `bits` bits by a number of `s_bits` bits: `n^2 / 2` additions
+/// (products when `s_bits > 1`) of numbers that grow to `bits + n s_bits` bits.
+pub(crate) fn shift_words(n: u64, bits: u64, s_bits: u64) -> u128 {
+    let grown = bits.saturating_add(n.saturating_mul(s_bits.max(1)));
+    let per = if s_bits <= 1 { u128::from(cost::limbs(grown)) } else { cost::mul(grown, s_bits) + u128::from(cost::limbs(grown)) };
+    u128::from(n) * u128::from(n) / 2 * per + u128::from(n)
+}
+
+/// Word operations of [`to_unit_interval`] followed by [`descartes_01`], from bit sizes alone.
+fn descartes_in_words(p: &ZPoly, lo: &Rat, hi: &Rat) -> u128 {
+    let n = p.coeffs().len() as u64;
+    let b = p.max_bits() as u64;
+    // D, a and w have at most about the bits of both ends together.
+    let k = (lo.bit_len() as u64).saturating_add(hi.bit_len() as u64);
+    let nk = n.saturating_mul(k);
+    // Powers of D and the products c_i D^(n-i); the shift by a; the scaling by powers of w.
+    let scale = u128::from(n) * (cost::mul(nk, k) + cost::mul(b, nk));
+    let shift = shift_words(n, b.saturating_add(nk), k);
+    let widen = u128::from(n) * (cost::mul(nk, k) + cost::mul(b.saturating_add(2 * nk), nk));
+    // The transform of descartes_01 on coefficients of about b + 3 n k bits.
+    let transform = shift_words(n, b.saturating_add(3 * nk), 1);
+    scale + shift + widen + transform
+}
+
+/// Descartes' bound (capped at 2) for the roots of `p` in the open interval `(lo, hi)`, with
+/// its cost ([`descartes_in_words`]) charged to `budget` in `stage` first.
+pub(crate) fn descartes_in(p: &ZPoly, lo: &Rat, hi: &Rat, stage: &'static str, budget: &Budget) -> Result<u32, BudgetExceeded> {
     if p.is_zero() {
-        return 2;
+        return Ok(2);
     }
+    budget.alloc(stage, u128::from(p.coeffs().len() as u64) * u128::from(cost::limbs((p.max_bits() as u64).saturating_add(3 * (p.coeffs().len() as u64).saturating_mul(lo.bit_len() as u64 + hi.bit_len() as u64)))))?;
+    budget.charge_words(stage, descartes_in_words(p, lo, hi))?;
     let q = to_unit_interval(p, lo, hi);
-    descartes_01(&q, &mut Vec::new())
+    Ok(descartes_01(&q, &mut Vec::new()))
 }
 
 /// One isolated piece found by the bisection.
@@ -196,7 +224,10 @@ fn remove_two_content(g: &mut [Int]) {
 pub(crate) fn isolate_positive(p: &ZPoly, budget: &Budget, out: &mut Vec<Piece>) -> Result<(), BudgetExceeded> {
     debug_assert!(p.coeffs().first().is_some_and(|c| !c.is_zero()));
     let Some(k) = super::bounds::positive_root_bound_log2(p) else { return Ok(()) };
-    // Step 1: map (0, 2^k) onto (0, 1).
+    // Step 1: map (0, 2^k) onto (0, 1) (shifts of n coefficients by up to n |k| bits).
+    let n0 = p.coeffs().len() as u64;
+    let grown = (p.max_bits() as u64).saturating_add(n0.saturating_mul(k.unsigned_abs()));
+    budget.alloc(STAGE, u128::from(n0) * u128::from(cost::limbs(grown)))?;
     let mut g0 = if k >= 0 { p.scale_up_pow2(k as usize) } else { p.scale_down_pow2((-k) as usize) }.into_coeffs();
     remove_two_content(&mut g0);
     let at = |c: &Int, depth: i64| Rat::from_int(c.clone()).mul_pow2(k - depth);
@@ -204,11 +235,11 @@ pub(crate) fn isolate_positive(p: &ZPoly, budget: &Budget, out: &mut Vec<Piece>)
     let mut scratch = Vec::new();
     // Step 2: depth-first bisection.
     while let Some(Node { g, c, depth }) = stack.pop() {
-        // One step per coefficient addition, weighted by coefficient size (a Taylor shift of
-        // 4096-bit numbers costs about twice one of word-size numbers).
+        // The Descartes test is a Taylor shift by one: n^2 / 2 additions of numbers of the
+        // coefficients' bit length plus n (the shift grows them by up to n bits).
         let n = g.len() as u64;
-        let weight = 1 + g.iter().map(Int::bit_len).max().unwrap_or(0) as u64 / 4096;
-        budget.spend(STAGE, (n + n * n / 2) * weight)?;
+        let bits = g.iter().map(Int::bit_len).max().unwrap_or(0) as u64;
+        budget.charge_words(STAGE, shift_words(n, bits, 1))?;
         match descartes_01(&g, &mut scratch) {
             0 => continue,
             1 => {
@@ -219,7 +250,9 @@ pub(crate) fn isolate_positive(p: &ZPoly, budget: &Budget, out: &mut Vec<Piece>)
             _ => {}
         }
         // Step 3: children g_l(y) = 2^n g(y/2) on (0, 1/2), g_r(y) = g_l(y + 1) on (1/2, 1).
-        budget.spend(STAGE, n * n / 2 * weight)?;
+        // Children: n shifts of up to n bits, then one Taylor shift by one.
+        budget.alloc(STAGE, 2 * u128::from(n) * u128::from(cost::limbs(bits.saturating_add(2 * n))))?;
+        budget.charge_words(STAGE, shift_words(n, bits.saturating_add(n), 1))?;
         let deg = g.len() - 1;
         let mut left: Vec<Int> = g.iter().enumerate().map(|(i, a)| a.shl(deg - i)).collect();
         remove_two_content(&mut left);

@@ -146,7 +146,7 @@ fn roots_of_square_free(f: &ZPoly, budget: &Budget) -> Result<Vec<RootKind>, Bud
         match p {
             Piece::Exact(r) => out.push(RootKind::Exact(r)),
             Piece::Open(a, b) => {
-                let br = Bracket::new(f, a, b);
+                let br = Bracket::new(f, a, b, STAGE, budget)?;
                 // Search on a copy: its cuts are not dyadic, and the dyadic bracket is kept.
                 if search {
                     if let Some(r) = rational_root_in(f, &mut br.clone(), budget)? {
@@ -181,29 +181,34 @@ fn clash(a: &RootKind, b: &RootKind) -> bool {
     }
 }
 
-fn bisect_root(r: &mut FoundRoot, factors: &[(ZPoly, u32)]) {
+fn bisect_root(r: &mut FoundRoot, factors: &[(ZPoly, u32)], budget: &Budget) -> Result<(), BudgetExceeded> {
     if let RootKind::Open(br) = &mut r.kind {
-        if let Some(x) = br.bisect(&factors[r.factor].0) {
+        if let Some(x) = br.bisect(&factors[r.factor].0, STAGE, budget)? {
             r.kind = RootKind::Exact(x);
         }
     }
+    Ok(())
 }
 
 /// Sort and separate roots of different factors (or touching an exact root of the same one).
 fn merge(mut roots: Vec<FoundRoot>, factors: &[(ZPoly, u32)], budget: &Budget) -> Result<Vec<FoundRoot>, BudgetExceeded> {
     let key = |r: &FoundRoot| (lower(&r.kind).clone(), matches!(r.kind, RootKind::Open(_)));
     loop {
+        // The sort: n log n comparisons (and n copies) of the lower ends, by their limbs.
+        let n = roots.len() as u128;
+        let bits = roots.iter().map(|r| lower(&r.kind).bit_len() as u64).max().unwrap_or(0);
+        budget.charge_words(STAGE, n * (u128::from(usize::BITS - roots.len().leading_zeros()) + 1) * 2 * u128::from(crate::budget::cost::limbs(bits)))?;
         roots.sort_by_cached_key(key);
         let mut clean = true;
         let mut i = 0;
         while i + 1 < roots.len() {
             if clash(&roots[i].kind, &roots[i + 1].kind) {
                 clean = false;
-                let cost = factors[roots[i].factor].0.coeffs().len() + factors[roots[i + 1].factor].0.coeffs().len();
-                budget.spend(STAGE, cost as u64)?;
+                // Each bisection charges its evaluation (by bits) itself.
+                budget.spend(STAGE, 1)?;
                 let (a, b) = roots.split_at_mut(i + 1);
-                bisect_root(&mut a[i], factors);
-                bisect_root(&mut b[0], factors);
+                bisect_root(&mut a[i], factors, budget)?;
+                bisect_root(&mut b[0], factors, budget)?;
                 i += 2;
             } else {
                 i += 1;
@@ -300,14 +305,14 @@ pub fn isolate_in(p: &UPoly, lo: &Rat, hi: &Rat, budget: &Budget) -> Result<Vec<
         let keep = match &mut r.kind {
             RootKind::Exact(x) => lo <= &*x && &*x <= hi,
             RootKind::Open(b) => {
-                let vs_lo = b.locate(f, lo);
+                let vs_lo = b.locate(f, lo, STAGE, budget)?;
                 if vs_lo == std::cmp::Ordering::Equal {
                     r.kind = RootKind::Exact(lo.clone());
                     true
                 } else if vs_lo == std::cmp::Ordering::Less {
                     false
                 } else {
-                    match b.locate(f, hi) {
+                    match b.locate(f, hi, STAGE, budget)? {
                         std::cmp::Ordering::Equal => {
                             r.kind = RootKind::Exact(hi.clone());
                             true

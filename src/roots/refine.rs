@@ -12,11 +12,38 @@
 //! there is no rational root at all, which skips the search for most polynomials.
 
 use crate::arith::{Int, Rat, Sign};
-use crate::budget::{Budget, BudgetExceeded};
+use crate::budget::{cost, Budget, BudgetExceeded};
 use crate::poly::ZPoly;
 
 use super::descartes::STAGE;
 use super::RootInterval;
+
+/// Word operations of one exact evaluation of `p` at `x` (the cost model of [`crate::budget`]).
+///
+/// Horner's rule over the integers on `x = m / d`: `n` products of an accumulator that grows
+/// to `b + n k` bits by a `k`-bit number (`b` the coefficients' bits, `k` the bits of `m` and
+/// `d`), plus `n` additions of that size; a non-dyadic `x` also builds the powers of `d`
+/// and multiplies each coefficient by one, about as much again. So one bisection step of an
+/// isolating interval at precision `k` bits costs `degree × (coefficient bits + degree × k) × k`
+/// bit operations, in word units: refinement is charged by bits, not by coefficients.
+pub(crate) fn eval_words(p: &ZPoly, x: &Rat) -> u128 {
+    let n = p.coeffs().len() as u64;
+    let b = p.max_bits() as u64;
+    let k = x.bit_len() as u64;
+    let acc = b.saturating_add(n.saturating_mul(k));
+    let per = cost::mul(acc, k) + 2 * u128::from(cost::limbs(acc));
+    let w = u128::from(n) * per;
+    if x.is_dyadic() {
+        w
+    } else {
+        2 * w
+    }
+}
+
+/// Charge one exact evaluation of `p` at `x` in `stage`, before it is done.
+pub(crate) fn charge_eval(p: &ZPoly, x: &Rat, stage: &'static str, budget: &Budget) -> Result<(), BudgetExceeded> {
+    budget.charge_words(stage, eval_words(p, x))
+}
 
 /// The exact sign of `p` at `x`, with fast paths for integers and dyadic rationals.
 pub(crate) fn sign_at(p: &ZPoly, x: &Rat) -> Sign {
@@ -43,16 +70,17 @@ pub(crate) fn sign_at(p: &ZPoly, x: &Rat) -> Sign {
 
 /// The sign of `p` on `(x, x + eps)` for small `eps`: the sign of the first non-vanishing
 /// derivative at `x`. Zero only for the zero polynomial.
-pub(crate) fn sign_right_of(p: &ZPoly, x: &Rat) -> Sign {
+pub(crate) fn sign_right_of(p: &ZPoly, x: &Rat, stage: &'static str, budget: &Budget) -> Result<Sign, BudgetExceeded> {
     let mut q = p.clone();
     while !q.is_zero() {
+        charge_eval(&q, x, stage, budget)?;
         let s = sign_at(&q, x);
         if s != Sign::Zero {
-            return s;
+            return Ok(s);
         }
         q = q.derivative();
     }
-    Sign::Zero
+    Ok(Sign::Zero)
 }
 
 /// A dyadic point in the middle half of `(lo, hi)` (the midpoint when both ends are dyadic),
@@ -72,6 +100,9 @@ pub(crate) fn split_point(lo: &Rat, hi: &Rat) -> Rat {
 
 /// An open interval with exactly one root of a square-free `p`, and the sign of `p` just right
 /// of `lo`.
+///
+/// Every operation that evaluates `p` takes the budget and the stage to charge, and charges
+/// the evaluation's cost ([`eval_words`]) before doing it.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub(crate) struct Bracket {
     pub lo: Rat,
@@ -80,53 +111,55 @@ pub(crate) struct Bracket {
 }
 
 impl Bracket {
-    pub(crate) fn new(p: &ZPoly, lo: Rat, hi: Rat) -> Bracket {
-        let s_lo = sign_right_of(p, &lo);
-        Bracket { lo, hi, s_lo }
+    pub(crate) fn new(p: &ZPoly, lo: Rat, hi: Rat, stage: &'static str, budget: &Budget) -> Result<Bracket, BudgetExceeded> {
+        let s_lo = sign_right_of(p, &lo, stage, budget)?;
+        Ok(Bracket { lo, hi, s_lo })
     }
     pub(crate) fn width(&self) -> Rat {
         &self.hi - &self.lo
     }
     /// Cut at `x` in `(lo, hi)`: `Some(x)` if `x` is the root, else keeps the half holding it.
-    pub(crate) fn cut(&mut self, p: &ZPoly, x: Rat) -> Option<Rat> {
+    pub(crate) fn cut(&mut self, p: &ZPoly, x: Rat, stage: &'static str, budget: &Budget) -> Result<Option<Rat>, BudgetExceeded> {
         debug_assert!(self.lo < x && x < self.hi);
+        charge_eval(p, &x, stage, budget)?;
         let s = sign_at(p, &x);
         if s == Sign::Zero {
-            return Some(x);
+            return Ok(Some(x));
         }
         if s == self.s_lo {
             self.lo = x;
         } else {
             self.hi = x;
         }
-        None
+        Ok(None)
     }
     /// One bisection step.
-    pub(crate) fn bisect(&mut self, p: &ZPoly) -> Option<Rat> {
+    pub(crate) fn bisect(&mut self, p: &ZPoly, stage: &'static str, budget: &Budget) -> Result<Option<Rat>, BudgetExceeded> {
         let m = split_point(&self.lo, &self.hi);
-        self.cut(p, m)
+        self.cut(p, m, stage, budget)
     }
     /// Where the root lies relative to `x`: `Less` if the root is below `x`. Narrows the
     /// bracket when `x` is inside it; `Equal` means `x` is the root.
-    pub(crate) fn locate(&mut self, p: &ZPoly, x: &Rat) -> std::cmp::Ordering {
+    pub(crate) fn locate(&mut self, p: &ZPoly, x: &Rat, stage: &'static str, budget: &Budget) -> Result<std::cmp::Ordering, BudgetExceeded> {
         use std::cmp::Ordering::*;
         if x <= &self.lo {
-            return Greater;
+            return Ok(Greater);
         }
         if x >= &self.hi {
-            return Less;
+            return Ok(Less);
         }
+        charge_eval(p, x, stage, budget)?;
         let s = sign_at(p, x);
         if s == Sign::Zero {
-            return Equal;
+            return Ok(Equal);
         }
-        if s == self.s_lo {
+        Ok(if s == self.s_lo {
             self.lo = x.clone();
             Greater
         } else {
             self.hi = x.clone();
             Less
-        }
+        })
     }
 }
 
@@ -160,11 +193,9 @@ pub fn refine(p: &ZPoly, iv: &RootInterval, width: &Rat, budget: &Budget) -> Res
     if iv.lo == iv.hi {
         return Ok(iv.clone());
     }
-    let mut b = Bracket::new(p, iv.lo.clone(), iv.hi.clone());
-    let cost = p.coeffs().len() as u64;
+    let mut b = Bracket::new(p, iv.lo.clone(), iv.hi.clone(), STAGE, budget)?;
     while &b.width() > width {
-        budget.spend(STAGE, cost)?;
-        if let Some(r) = b.bisect(p) {
+        if let Some(r) = b.bisect(p, STAGE, budget)? {
             return Ok(RootInterval { lo: r.clone(), hi: r, multiplicity: iv.multiplicity });
         }
     }
@@ -181,7 +212,9 @@ pub(crate) fn may_have_rational_root(p: &ZPoly, budget: &Budget) -> Result<bool,
         if lc.rem_u64(q) == 0 {
             continue;
         }
-        budget.spend(STAGE, p.coeffs().len() as u64 * q / 8)?;
+        // One remainder per coefficient (its limbs), then q evaluations of n word operations.
+        let n = p.coeffs().len() as u128;
+        budget.charge_words(STAGE, n * u128::from(cost::limbs(p.max_bits() as u64)) + n * u128::from(q))?;
         let c: Vec<u64> = p.coeffs().iter().map(|a| a.rem_u64(q)).collect();
         let has_root = (0..q).any(|x| c.iter().rev().fold(0u64, |acc, &a| (acc * x + a) % q) == 0);
         if !has_root {
@@ -198,9 +231,8 @@ pub(crate) fn may_have_rational_root(p: &ZPoly, budget: &Budget) -> Result<bool,
 pub(crate) fn rational_root_in(p: &ZPoly, b: &mut Bracket, budget: &Budget) -> Result<Option<Rat>, BudgetExceeded> {
     let den = p.lc().abs();
     let dr = Rat::from_int(den.clone());
-    let cost = p.coeffs().len() as u64;
     loop {
-        budget.spend(STAGE, cost)?;
+        budget.charge_words(STAGE, 4 * cost::mul(b.lo.bit_len() as u64 + b.hi.bit_len() as u64, den.bit_len() as u64))?;
         let kmin = (&b.lo * &dr).floor() + Int::one();
         let kmax = (&b.hi * &dr).ceil() - Int::one();
         if kmin > kmax {
@@ -208,7 +240,7 @@ pub(crate) fn rational_root_in(p: &ZPoly, b: &mut Bracket, budget: &Budget) -> R
         }
         let k = (&kmin + &kmax).shr_floor(1);
         let x = Rat::new(k, den.clone());
-        if let Some(r) = b.cut(p, x) {
+        if let Some(r) = b.cut(p, x, STAGE, budget)? {
             return Ok(Some(r));
         }
         if kmin == kmax {
