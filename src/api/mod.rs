@@ -273,7 +273,7 @@ pub fn roots(req: &RootsRequest) -> Result<RootsReply, ApiError> {
             if fine.lo == fine.hi {
                 fine.lo.to_decimal(digits as usize)
             } else {
-                Real::from_root(&sqfree, fine.lo.clone(), fine.hi.clone()).to_decimal(digits as usize)
+                Real::from_root_budgeted(&sqfree, fine.lo.clone(), fine.hi.clone(), &budget).map_err(err)?.to_decimal_budgeted(digits as usize, &budget).map_err(err)?
             }
         };
         out.push(RootInfo { interval: [r.lo.to_string(), r.hi.to_string()], multiplicity: r.multiplicity, approx });
