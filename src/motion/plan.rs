@@ -259,7 +259,7 @@ fn plan_scalable(
                 &pos - &UPoly::constant(from.derivs[0][axis].clone())
             })
             .collect();
-        let unit_path: Vec<UPoly> = (0..p.dimension).map(|a| sg::scaled(&from.derivs[0][a], &profiles[a], &one)).collect();
+        let unit_path: Vec<UPoly> = (0..p.dimension).map(|a| sg::scaled(&from.derivs[0][a], &profiles[a], &one, budget)).collect::<Result<_>>()?;
         // Step 2: the path (independent of T) against the workspace and obstacles.
         let failure = path_failure(p, &unit_path, &one, budget)?;
         // Step 3: the minimal duration under the bounds.
@@ -287,7 +287,7 @@ fn plan_scalable(
                         } else if t < lower {
                             false
                         } else {
-                            bounds_hold_t(p, &Segment { duration: t.clone(), position: (0..p.dimension).map(|a| sg::scaled(&from.derivs[0][a], &profiles[a], t)).collect(), claimed_pattern: None, claimed_velocity: None, claimed_input: None }, budget)?
+                            bounds_hold_t(p, &Segment { duration: t.clone(), position: (0..p.dimension).map(|a| sg::scaled(&from.derivs[0][a], &profiles[a], t, budget)).collect::<Result<_>>()?, claimed_pattern: None, claimed_velocity: None, claimed_input: None }, budget)?
                         }
                     }
                     MinDuration::Impossible(_) => false,
@@ -311,7 +311,7 @@ fn plan_scalable(
         out.verdict = Verdict::Feasible;
         out.duration = Some(t.clone());
         out.duration_choice = Some(how);
-        out.position = Some((0..p.dimension).map(|a| sg::scaled(&from.derivs[0][a], &profiles[a], &t)).collect());
+        out.position = Some((0..p.dimension).map(|a| sg::scaled(&from.derivs[0][a], &profiles[a], &t, budget)).collect::<Result<_>>()?);
         let df = sg::duration_formula(p, &profiles, budget)?;
         if determined {
             out.parameter_set = Formula::And(vec![boundary.clone(), df]).to_string();
@@ -353,8 +353,8 @@ fn plan_scalable(
             let scale = t.clone();
             out.position = Some(unit_path.iter().enumerate().map(|(a, q)| {
                 let prof = q - &UPoly::constant(from.derivs[0][a].clone());
-                sg::scaled(&from.derivs[0][a], &prof, &scale)
-            }).collect());
+                sg::scaled(&from.derivs[0][a], &prof, &scale, budget)
+            }).collect::<Result<_>>()?);
             if let Some(time) = &f.time {
                 out.failure = Some(Failure { time: Some(scale_real(time, &scale, budget)?), ..f.clone() });
             }
@@ -382,6 +382,7 @@ fn scale_real(r: &Real, k: &Rat, budget: &Budget) -> Result<Real> {
     // r * k: defining polynomial p(x / k)
     let p = r.defining_poly().expect("irrational");
     let inv = k.recip().expect("non-zero");
+    sg::charge_scale(&UPoly::from(p), &inv, budget)?;
     let q = UPoly::from(p).scale_var(&inv).to_primitive_z().1;
     let (lo, hi) = r.enclosure();
     Ok(Real::from_root_budgeted(&q, lo * k.clone(), hi * k.clone(), budget)?)

@@ -106,9 +106,27 @@ pub fn position_from_input(k: usize, c: &[Rat], initial: &[Rat]) -> UPoly {
 }
 
 /// `x0 + P(t / T)`.
-pub fn scaled(x0: &Rat, profile: &UPoly, t: &Rat) -> UPoly {
+///
+/// # Errors
+/// [`crate::Error::Budget`] (stage `"planning"`) when the scaled coefficients, which grow by
+/// `i * bits(T)` bits in degree `i`, would not fit the budget: they are charged first.
+pub fn scaled(x0: &Rat, profile: &UPoly, t: &Rat, budget: &Budget) -> Result<UPoly> {
+    charge_scale(profile, t, budget)?;
     let inv = t.recip().expect("positive duration");
-    &profile.scale_var(&inv) + &UPoly::constant(x0.clone())
+    Ok(&profile.scale_var(&inv) + &UPoly::constant(x0.clone()))
+}
+
+/// Charge `p(k x)` for a rational `k` before it is built: coefficient `i` is multiplied by
+/// `k^i` (a number of `i * bits(k)` bits) and normalised by a gcd, so about
+/// `n * (b + n bits(k))^2` word operations and `n * (b + n bits(k))` words in all.
+pub(crate) fn charge_scale(p: &UPoly, k: &Rat, budget: &Budget) -> Result<()> {
+    use crate::budget::cost;
+    let n = p.coeffs().len() as u64;
+    let b = p.coeffs().iter().map(|c| c.bit_len() as u64).max().unwrap_or(0);
+    let grown = b.saturating_add(n.saturating_mul(k.bit_len() as u64));
+    budget.alloc("planning", 2 * u128::from(n) * u128::from(cost::limbs(grown)))?;
+    budget.charge_words("planning", u128::from(n) * cost::mul(grown, grown))?;
+    Ok(())
 }
 
 /// Exact extremes (min, max) of `g` on `[0, 1]` when every extreme point is rational.
@@ -155,6 +173,7 @@ fn bounds_hold(p: &Problem, ps: &[UPoly], t: &Rat, budget: &Budget) -> Result<bo
         for (axis, b) in bounds.iter().enumerate() {
             let Some((lo, hi)) = b else { continue };
             let g = MPoly::from_upoly(&nth_derivative(&ps[axis], j), s);
+            budget.charge_words("planning", crate::budget::cost::mul(t.bit_len() as u64 * j as u64, t.bit_len() as u64 * j as u64))?;
             let tj = t.pow_u(j as u32);
             let phi = Formula::And(vec![
                 Formula::Atom(Atom { poly: &g - &MPoly::constant(hi * &tj), rel: Rel::Le }),
