@@ -31,8 +31,10 @@ fn main() {
     let none = Real::try_from_root(&ZPoly::from_i64s(&[4, 0, -5, 0, 1]), Rat::frac(13, 10), Rat::frac(3, 2));
     println!("a root of x^4 - 5x^2 + 4 in (13/10, 3/2)? {}", none.map_or("none".to_string(), |x| x.to_string()));
     let c = Real::from_root(&ZPoly::from_i64s(&[-4, 0, 0, 0, 1]), Rat::zero(), Rat::from_i64(10)); // x^4 - 4
-    println!("sqrt 2 == root of x^4 - 4 in (0, 10): {}", a == c);
-    println!("plastic number (root of x^3 - x - 1) < sqrt 2: {}", roots[2].0 < a);
+    // Comparisons refine, so they take a budget (and may run out for very close numbers).
+    let budget = Budget::default();
+    println!("sqrt 2 == root of x^4 - 4 in (0, 10): {}", a.eq_budgeted(&c, &budget).expect("within budget"));
+    println!("plastic number (root of x^3 - x - 1) < sqrt 2: {}", roots[2].0.cmp_budgeted(&a, &budget).expect("within budget").is_lt());
 
     // Exact signs of polynomials at algebraic numbers.
     let q = UPoly::from_i64s(&[-1_414_213_562, 1_000_000_000]); // 10^9 x - 1414213562
