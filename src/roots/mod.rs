@@ -223,6 +223,13 @@ fn merge(mut roots: Vec<FoundRoot>, factors: &[(ZPoly, u32)], budget: &Budget) -
 /// Isolate all real roots of a non-zero integer polynomial (see the module header).
 pub(crate) fn isolate_z(p: &ZPoly, budget: &Budget) -> Result<Isolation, BudgetExceeded> {
     debug_assert!(!p.is_zero());
+    // The decomposition takes the contents of p and p' (a gcd per coefficient, quadratic in
+    // limbs when the coefficients share large factors, as those of a path scaled by 1/T with
+    // T = 10^5000 do); poly charges its modular gcd per prime and its divisions, not these
+    // contents, so they are charged here, by bits, before the call.
+    let n = p.coeffs().len() as u128;
+    let bits = p.max_bits() as u64;
+    budget.charge_words("polynomial gcd", 2 * n * crate::budget::cost::mul(bits, bits))?;
     let factors = p.square_free_decomposition_budgeted(budget)?;
     let mut roots = Vec::new();
     for (i, (f, _)) in factors.iter().enumerate() {
