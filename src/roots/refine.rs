@@ -21,7 +21,7 @@ use super::RootInterval;
 /// Word operations of one exact evaluation of `p` at `x` (the cost model of [`crate::budget`]).
 ///
 /// Horner's rule over the integers on `x = m / d`: `n` products of an accumulator that grows
-/// to `b + n k` bits by a `k`-bit number (`b` the coefficients' bits, `k` the bits of `m` and
+/// to `b + n k` bits (`b + n k / 2` on average) by a `k`-bit number (`b` the coefficients' bits, `k` the bits of `m` and
 /// `d`), plus `n` additions of that size; a non-dyadic `x` also builds the powers of `d`
 /// and multiplies each coefficient by one, about as much again. So one bisection step of an
 /// isolating interval at precision `k` bits costs `degree × (coefficient bits + degree × k) × k`
@@ -30,7 +30,8 @@ pub(crate) fn eval_words(p: &ZPoly, x: &Rat) -> u128 {
     let n = p.coeffs().len() as u64;
     let b = p.max_bits() as u64;
     let k = x.bit_len() as u64;
-    let acc = b.saturating_add(n.saturating_mul(k));
+    // The accumulator has b + i k bits at step i: on average b + n k / 2.
+    let acc = b.saturating_add(n.saturating_mul(k) / 2);
     let per = cost::mul(acc, k) + 2 * u128::from(cost::limbs(acc));
     let w = u128::from(n) * per;
     if x.is_dyadic() {
