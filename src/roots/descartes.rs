@@ -160,7 +160,7 @@ pub(crate) fn to_unit_interval(p: &ZPoly, lo: &Rat, hi: &Rat) -> Vec<Int> {
 /// (products when `s_bits > 1`) of numbers that grow to `bits + n s_bits` bits.
 pub(crate) fn shift_words(n: u64, bits: u64, s_bits: u64) -> u128 {
     let grown = bits.saturating_add(n.saturating_mul(s_bits.max(1)));
-    let per = if s_bits <= 1 { u128::from(cost::limbs(grown)) } else { cost::mul(grown, s_bits) + u128::from(cost::limbs(grown)) };
+    let per = if s_bits <= 1 { u128::from(cost::limbs(grown)) } else { super::refine::mul_words(grown, s_bits) + u128::from(cost::limbs(grown)) };
     u128::from(n) * u128::from(n) / 2 * per + u128::from(n)
 }
 
@@ -172,9 +172,10 @@ fn descartes_in_words(p: &ZPoly, lo: &Rat, hi: &Rat) -> u128 {
     let k = (lo.bit_len() as u64).saturating_add(hi.bit_len() as u64);
     let nk = n.saturating_mul(k);
     // Powers of D and the products c_i D^(n-i); the shift by a; the scaling by powers of w.
-    let scale = u128::from(n) * (cost::mul(nk, k) + cost::mul(b, nk));
+    let mul = super::refine::mul_words;
+    let scale = u128::from(n) * (mul(nk, k) + mul(b, nk));
     let shift = shift_words(n, b.saturating_add(nk), k);
-    let widen = u128::from(n) * (cost::mul(nk, k) + cost::mul(b.saturating_add(2 * nk), nk));
+    let widen = u128::from(n) * (mul(nk, k) + mul(b.saturating_add(2 * nk), nk));
     // The transform of descartes_01 on coefficients of about b + 3 n k bits.
     let transform = shift_words(n, b.saturating_add(3 * nk), 1);
     scale + shift + widen + transform

@@ -18,6 +18,28 @@ use crate::poly::ZPoly;
 use super::descartes::STAGE;
 use super::RootInterval;
 
+/// Word operations of one product of numbers of `a_bits` and `b_bits` bits as the big-number
+/// library does it: schoolbook below 32 limbs, and for a longer smaller operand of `s` limbs,
+/// `l / s` balanced products of Karatsuba cost `K(s) = 3 K(s / 2)`, `K(32) = 32^2`. At the
+/// precisions of refinement (thousands of limbs) the schoolbook [`cost::mul`] overstates the
+/// work tenfold and more, so a budget error came long before its nominal time.
+pub(crate) fn mul_words(a_bits: u64, b_bits: u64) -> u128 {
+    let (a, b) = (cost::limbs(a_bits), cost::limbs(b_bits));
+    let (s, l) = (a.min(b), a.max(b));
+    if s <= 32 {
+        return u128::from(s) * u128::from(l);
+    }
+    let mut k: u128 = 32 * 32;
+    let mut m = 32u64;
+    while m < s {
+        m *= 2;
+        k *= 3;
+    }
+    // K at the power of two m >= s, scaled down linearly to s (an upper bound, since K grows
+    // faster than linearly), for l / s (at least one) products of that size.
+    k * u128::from(s) / u128::from(m) * u128::from(l.div_ceil(s))
+}
+
 /// Word operations of one exact evaluation of `p` at `x` (the cost model of [`crate::budget`]).
 ///
 /// Horner's rule over the integers on `x = m / d`: `n` products of an accumulator that grows
@@ -32,7 +54,7 @@ pub(crate) fn eval_words(p: &ZPoly, x: &Rat) -> u128 {
     let k = x.bit_len() as u64;
     // The accumulator has b + i k bits at step i: on average b + n k / 2.
     let acc = b.saturating_add(n.saturating_mul(k) / 2);
-    let per = cost::mul(acc, k) + 2 * u128::from(cost::limbs(acc));
+    let per = mul_words(acc, k) + 2 * u128::from(cost::limbs(acc));
     let w = u128::from(n) * per;
     if x.is_dyadic() {
         w
