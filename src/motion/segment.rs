@@ -106,9 +106,27 @@ pub fn position_from_input(k: usize, c: &[Rat], initial: &[Rat]) -> UPoly {
 }
 
 /// `x0 + P(t / T)`.
-pub fn scaled(x0: &Rat, profile: &UPoly, t: &Rat) -> UPoly {
+///
+/// # Errors
+/// [`crate::Error::Budget`] (stage `"planning"`) when the scaled coefficients, which grow by
+/// `i * bits(T)` bits in degree `i`, would not fit the budget: they are charged first.
+pub fn scaled(x0: &Rat, profile: &UPoly, t: &Rat, budget: &Budget) -> Result<UPoly> {
+    charge_scale(profile, t, budget)?;
     let inv = t.recip().expect("positive duration");
-    &profile.scale_var(&inv) + &UPoly::constant(x0.clone())
+    Ok(&profile.scale_var(&inv) + &UPoly::constant(x0.clone()))
+}
+
+/// Charge `p(k x)` for a rational `k` before it is built: coefficient `i` is multiplied by
+/// `k^i` (a number of `i * bits(k)` bits) and normalised by a gcd, so about
+/// `n * (b + n bits(k))^2` word operations and `n * (b + n bits(k))` words in all.
+pub(crate) fn charge_scale(p: &UPoly, k: &Rat, budget: &Budget) -> Result<()> {
+    use crate::budget::cost;
+    let n = p.coeffs().len() as u64;
+    let b = p.coeffs().iter().map(|c| c.bit_len() as u64).max().unwrap_or(0);
+    let grown = b.saturating_add(n.saturating_mul(k.bit_len() as u64));
+    budget.alloc("planning", 2 * u128::from(n) * u128::from(cost::limbs(grown)))?;
+    budget.charge_words("planning", u128::from(n) * cost::mul(grown, grown))?;
+    Ok(())
 }
 
 /// Exact extremes (min, max) of `g` on `[0, 1]` when every extreme point is rational.
@@ -117,7 +135,7 @@ fn rational_extremes(g: &UPoly, budget: &Budget) -> Result<Option<(Rat, Rat)>> {
     let dg = g.derivative();
     if !dg.is_zero() {
         for (r, _) in Real::roots_of(&dg, budget)? {
-            if r > Real::from_rat(Rat::zero()) && r < Real::from_rat(Rat::one()) {
+            if r.cmp_rat_budgeted(&Rat::zero(), budget)?.is_gt() && r.cmp_rat_budgeted(&Rat::one(), budget)?.is_lt() {
                 match r.as_rat() {
                     Some(q) => vals.push(g.eval(q)),
                     None => return Ok(None),
@@ -139,8 +157,11 @@ fn positive_root(c: &Rat, j: usize, budget: &Budget) -> Result<Real> {
     let mut coeffs = vec![Rat::zero(); j + 1];
     coeffs[0] = -c.clone();
     coeffs[j] = Rat::one();
+    // The roots come sorted: the last one is the largest, positive since c > 0.
     let roots = Real::roots_of(&UPoly::new(coeffs), budget)?;
-    Ok(roots.into_iter().map(|(r, _)| r).filter(|r| *r > Real::from_rat(Rat::zero())).max().expect("c > 0 has a positive j-th root"))
+    let r = roots.into_iter().map(|(r, _)| r).next_back().expect("c > 0 has a positive j-th root");
+    debug_assert!(r.sign() == crate::arith::Sign::Positive);
+    Ok(r)
 }
 
 /// Whether the bounds hold for every time for profiles `ps` (per axis, on `[0, 1]`) and
@@ -152,6 +173,7 @@ fn bounds_hold(p: &Problem, ps: &[UPoly], t: &Rat, budget: &Budget) -> Result<bo
         for (axis, b) in bounds.iter().enumerate() {
             let Some((lo, hi)) = b else { continue };
             let g = MPoly::from_upoly(&nth_derivative(&ps[axis], j), s);
+            budget.charge_words("planning", crate::budget::cost::mul(t.bit_len() as u64 * j as u64, t.bit_len() as u64 * j as u64))?;
             let tj = t.pow_u(j as u32);
             let phi = Formula::And(vec![
                 Formula::Atom(Atom { poly: &g - &MPoly::constant(hi * &tj), rel: Rel::Le }),
@@ -195,7 +217,11 @@ pub fn min_duration(p: &Problem, ps: &[UPoly], budget: &Budget) -> Result<MinDur
                 }
                 let c = extreme / bound;
                 let tau = positive_root(&c, j, budget)?;
-                if best.as_ref().is_none_or(|b| tau > *b) {
+                let larger = match &best {
+                    Some(b) => tau.cmp_budgeted(b, budget)?.is_gt(),
+                    None => true,
+                };
+                if larger {
                     best = Some(tau);
                 }
             }
@@ -235,19 +261,22 @@ pub fn min_duration(p: &Problem, ps: &[UPoly], budget: &Budget) -> Result<MinDur
 }
 
 /// A rational duration at or just above the minimum, and how it was chosen.
-pub fn choose_duration(m: &MinDuration) -> Option<(Rat, String)> {
-    match m {
+///
+/// # Errors
+/// [`crate::Error::Budget`] when the budget runs out choosing the simplest rational.
+pub fn choose_duration(m: &MinDuration, budget: &Budget) -> Result<Option<(Rat, String)>> {
+    Ok(match m {
         MinDuration::Unconstrained => Some((Rat::one(), "no velocity or acceleration bound limits the duration (every T > 0 meets the bounds); chose T = 1".into())),
         MinDuration::Exact(t) => match t.as_rat() {
             Some(q) => Some((q.clone(), "the minimal duration itself (it is rational)".into())),
             None => {
-                let above = super::verify::shift_real(t, &Rat::frac(1, 1000));
-                Some((Real::simplest_between(t, &above), "the simplest rational in (T_min, T_min + 1/1000)".into()))
+                let above = t.add_rat_budgeted(&Rat::frac(1, 1000), budget)?;
+                Some((Real::simplest_between_budgeted(t, &above, budget)?, "the simplest rational in (T_min, T_min + 1/1000)".into()))
             }
         },
         MinDuration::Bracket { upper, .. } => Some((upper.clone(), "the certified upper end of the bracket [lower, upper] of width <= 1/1000 found by exact bisection".into())),
         MinDuration::Impossible(_) => None,
-    }
+    })
 }
 
 /// Human-friendly exact form of a real: `sqrt(12)` for roots of `a x^2 - b`, else its Display.
@@ -257,7 +286,8 @@ pub fn nice_real(r: &Real) -> String {
     }
     if let Some(p) = r.defining_poly() {
         let c = p.coeffs();
-        if c.len() == 3 && c[1].is_zero() && r > &Real::from_rat(Rat::zero()) {
+        // The sign needs one evaluation at 0 at most (no refinement): no budget is needed.
+        if c.len() == 3 && c[1].is_zero() && r.sign() == crate::arith::Sign::Positive {
             let v = Rat::new(-c[0].clone(), c[2].clone());
             return format!("sqrt({v})");
         }
