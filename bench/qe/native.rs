@@ -14,6 +14,8 @@
 //! Arguments (after `--`): case names to run (default: all); `--emit-qepcad DIR` also writes
 //! each prenex case's QEPCAD B input to `DIR/<name>.in` (for `bench/qe/qepcad_bench.py`).
 
+#[path = "../../tests/common/mod.rs"]
+mod common;
 #[path = "../../tests/qe_common/mod.rs"]
 mod qe_common;
 
