@@ -39,6 +39,12 @@ pub const STEPS_PER_SECOND: u64 = 10_000_000;
 /// build, in 64-bit words: 2^24 words = 128 MiB.
 pub const MAX_OBJECT_WORDS: u64 = 1 << 24;
 
+/// The largest exponent (degree in one variable) any polynomial may have: 2^24. A dense
+/// polynomial of higher degree would exceed [`MAX_OBJECT_WORDS`] anyway, and every exponent
+/// below it fits `u32` with room for a sum of two, so exponent arithmetic is checked against
+/// this bound ([`Budget::degree`], [`BudgetExceeded::degree_too_large`]) and never wraps.
+pub const MAX_DEGREE: u32 = 1 << 24;
+
 /// The budget ran out while `stage` was running (or a single object would have exceeded
 /// [`MAX_OBJECT_WORDS`]).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -50,22 +56,40 @@ pub struct BudgetExceeded {
     /// `Some(words)` when the stage would have built one object of that many words, more than
     /// [`MAX_OBJECT_WORDS`] (no budget allows it); `None` when the steps ran out.
     pub object_words: Option<u64>,
+    /// `Some(d)` when the stage would have built a polynomial of degree `d` in one variable,
+    /// more than [`MAX_DEGREE`] (no budget allows it).
+    pub degree: Option<u64>,
 }
 
 impl BudgetExceeded {
     /// The steps of a budget of `limit` ran out during `stage`.
     pub fn new(stage: &'static str, limit: u64) -> BudgetExceeded {
-        BudgetExceeded { stage, limit, object_words: None }
+        BudgetExceeded { stage, limit, object_words: None, degree: None }
+    }
+
+    /// `stage` would build a polynomial of degree `degree` (more than [`MAX_DEGREE`]) under a
+    /// budget of `limit` steps.
+    pub fn degree_too_large(stage: &'static str, limit: u64, degree: u64) -> BudgetExceeded {
+        BudgetExceeded { stage, limit, object_words: None, degree: Some(degree) }
+    }
+
+    /// Whether this is a size refusal (an object or a degree past its cap) rather than steps
+    /// running out: raising the budget does not help.
+    pub fn is_size_limit(&self) -> bool {
+        self.object_words.is_some() || self.degree.is_some()
     }
 }
 
 impl fmt::Display for BudgetExceeded {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some(d) = self.degree {
+            return write!(f, "degree too large in {}: degree {} would exceed the limit of {} (no budget allows it)", self.stage, d, MAX_DEGREE);
+        }
         match self.object_words {
             None => write!(f, "work budget of {} steps ran out during {}", self.limit, self.stage),
             Some(w) => write!(
                 f,
-                "{} would build one object of about {} MiB, more than the limit of {} MiB for one object",
+                "{} would build one object of about {} MiB, more than the limit of {} MiB for one object (no budget allows it)",
                 self.stage,
                 w / (1 << 17),
                 MAX_OBJECT_WORDS / (1 << 17)
@@ -149,9 +173,32 @@ impl Budget {
     #[inline]
     pub fn alloc(&self, stage: &'static str, words: u128) -> Result<(), BudgetExceeded> {
         if words > MAX_OBJECT_WORDS as u128 {
-            return Err(BudgetExceeded { stage, limit: self.limit, object_words: Some(u64::try_from(words).unwrap_or(u64::MAX)) });
+            return Err(BudgetExceeded {
+                stage,
+                limit: self.limit,
+                object_words: Some(u64::try_from(words).unwrap_or(u64::MAX)),
+                degree: None,
+            });
         }
         self.charge_words(stage, words)
+    }
+
+    /// Check a degree (or exponent) about to be built in `stage`, computed in `u64` (or wider)
+    /// so it cannot wrap, and return it as `u32`.
+    ///
+    /// # Errors
+    /// [`BudgetExceeded::degree_too_large`] when `d` exceeds [`MAX_DEGREE`], whatever the budget.
+    #[inline]
+    pub fn degree(&self, stage: &'static str, d: u128) -> Result<u32, BudgetExceeded> {
+        if d > MAX_DEGREE as u128 {
+            return Err(BudgetExceeded::degree_too_large(stage, self.limit, u64::try_from(d).unwrap_or(u64::MAX)));
+        }
+        Ok(d as u32)
+    }
+
+    /// The budget's total number of steps.
+    pub fn limit(&self) -> u64 {
+        self.limit
     }
 
     /// Steps spent so far.

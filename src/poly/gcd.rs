@@ -321,6 +321,13 @@ impl UPoly {
     /// # Errors
     /// [`BudgetExceeded`] in stage `"polynomial gcd"`.
     pub fn gcd_budgeted(&self, o: &UPoly, budget: &Budget) -> Result<UPoly, BudgetExceeded> {
+        // Clearing denominators: a product per coefficient by the common denominator.
+        for p in [self, o] {
+            let bits = p.coeffs().iter().map(|c| c.bit_len() as u64).max().unwrap_or(0);
+            let n = p.coeffs().len() as u64;
+            budget.alloc(STAGE, u128::from(n) * u128::from(crate::budget::cost::limbs(bits.saturating_mul(2))))?;
+            budget.charge_words(STAGE, crate::budget::cost::poly_mul(n, bits, n, bits) / u128::from(n.max(1)) * 4)?;
+        }
         let (_, a) = self.to_primitive_z();
         let (_, b) = o.to_primitive_z();
         Ok(UPoly::from(&a.gcd_budgeted(&b, budget)?).monic())
@@ -550,7 +557,7 @@ fn mgcd(a: &MPoly, b: &MPoly, budget: &Budget) -> Result<MPoly, BudgetExceeded> 
     // Same variables on both sides from here on.
     if va.len() == 1 {
         let v = va[0];
-        let (ua, ub) = (a.to_upoly(v), b.to_upoly(v));
+        let (ua, ub) = (a.to_upoly_budgeted(v, STAGE, budget)?, b.to_upoly_budgeted(v, STAGE, budget)?);
         if let (Some(ua), Some(ub)) = (ua, ub) {
             return Ok(MPoly::from_upoly(&ua.gcd_budgeted(&ub, budget)?, v));
         }
@@ -627,14 +634,14 @@ fn image_gcd_degree(a: &MPoly, b: &MPoly, v: Var, vars: &[Var], budget: &Budget)
         let (mut ea, mut eb) = (a.clone(), b.clone());
         for (i, &w) in vars.iter().enumerate().filter(|&(_, &w)| w != v) {
             let t = point(attempt, i);
-            lc_at = lc_at.subst_rat(w, &t);
-            ea = ea.subst_rat(w, &t);
-            eb = eb.subst_rat(w, &t);
+            lc_at = lc_at.subst_rat_budgeted(w, &t, STAGE, budget)?;
+            ea = ea.subst_rat_budgeted(w, &t, STAGE, budget)?;
+            eb = eb.subst_rat_budgeted(w, &t, STAGE, budget)?;
         }
         if lc_at.is_zero() {
             continue;
         }
-        let (Some(ua), Some(ub)) = (ea.to_upoly(v), eb.to_upoly(v)) else { continue };
+        let (Some(ua), Some(ub)) = (ea.to_upoly_budgeted(v, STAGE, budget)?, eb.to_upoly_budgeted(v, STAGE, budget)?) else { continue };
         let d = ua.gcd_budgeted(&ub, budget)?.degree().unwrap_or(0) as u32;
         best = Some(best.map_or(d, |b: u32| b.min(d)));
         good += 1;
@@ -683,7 +690,7 @@ fn heu_gcd(f: &MPoly, g: &MPoly, vars: &[Var], budget: &Budget) -> Result<Option
     let mut xi = max_norm(&f).min(max_norm(&g)).shl(1) + Int::from(29);
     for _ in 0..6 {
         let x = Rat::from_int(xi.clone());
-        let (ff, gg) = (f.subst_rat(v, &x), g.subst_rat(v, &x));
+        let (ff, gg) = (f.subst_rat_budgeted(v, &x, STAGE, budget)?, g.subst_rat_budgeted(v, &x, STAGE, budget)?);
         if let Some(h) = heu_gcd(&ff, &gg, rest, budget)? {
             let big = reconstruct(&h, &xi, v);
             let k = int_content(&big);

@@ -5,7 +5,7 @@
 //! monomial is the constant term. Two equal polynomials have equal representations.
 
 use crate::arith::Rat;
-use crate::budget::{Budget, BudgetExceeded};
+use crate::budget::{cost, Budget, BudgetExceeded, MAX_DEGREE};
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::fmt;
 use std::ops::{Add, Mul, Neg, Sub};
@@ -51,13 +51,24 @@ impl Monomial {
     pub fn without(&self, v: Var) -> Monomial {
         Monomial(self.0.iter().copied().filter(|&(w, _)| w != v).collect())
     }
+    /// The product, for callers that know no exponent can pass [`MAX_DEGREE`] (e.g. the
+    /// factors have disjoint variables, or one is a part of a monomial that exists).
     pub fn mul(&self, o: &Monomial) -> Monomial {
+        self.checked_mul(o).expect("invariant: a monomial product within the degree limit")
+    }
+    /// The product, or `Err(e)` with the first exponent `e` past [`MAX_DEGREE`] (computed
+    /// without wrapping).
+    pub fn checked_mul(&self, o: &Monomial) -> Result<Monomial, u64> {
         let (a, b) = (&self.0, &o.0);
         let mut out = Vec::with_capacity(a.len() + b.len());
         let (mut i, mut j) = (0, 0);
         while i < a.len() && j < b.len() {
             if a[i].0 == b[j].0 {
-                out.push((a[i].0, a[i].1 + b[j].1));
+                let e = u64::from(a[i].1) + u64::from(b[j].1);
+                if e > u64::from(MAX_DEGREE) {
+                    return Err(e);
+                }
+                out.push((a[i].0, e as u32));
                 i += 1;
                 j += 1;
             } else if a[i].0 < b[j].0 {
@@ -70,7 +81,11 @@ impl Monomial {
         }
         out.extend_from_slice(&a[i..]);
         out.extend_from_slice(&b[j..]);
-        Monomial(out)
+        Ok(Monomial(out))
+    }
+    /// Largest exponent of any variable (0 for the constant monomial).
+    pub fn max_exponent(&self) -> u32 {
+        self.0.iter().map(|&(_, e)| e).max().unwrap_or(0)
     }
     /// Formatted in the grammar, variables sorted by name: `x^2*y`.
     pub fn format(&self) -> String {
@@ -199,16 +214,37 @@ impl MPoly {
         }
         MPoly { terms: self.terms.iter().map(|(m, c)| (m.clone(), c * k)).collect() }
     }
-    /// Product, refusing results past [`MPoly::MAX_TERMS`] and spending one step per term product.
+    /// Largest coefficient size in bits (see [`Rat::bit_len`]; 0 for zero).
+    pub fn max_bits(&self) -> u64 {
+        self.terms.values().map(|c| c.bit_len() as u64).max().unwrap_or(0)
+    }
+    /// Largest exponent of any variable in any term.
+    pub fn max_exponent(&self) -> u32 {
+        self.terms.keys().map(Monomial::max_exponent).max().unwrap_or(0)
+    }
+    /// Product, charged before it is built: the coefficient products by their limb counts
+    /// ([`cost::poly_mul`], numerators and denominators), the term products and their
+    /// insertions by [`TERM_OP_WORDS`] each, and the result's memory by its estimated size;
+    /// results past [`MPoly::MAX_TERMS`] terms or [`MAX_DEGREE`] in a variable are refused.
     ///
     /// # Errors
-    /// [`BudgetExceeded`] in stage `"polynomial product"`.
+    /// [`BudgetExceeded`] in stage `"polynomial product"` (also for a degree too large).
     pub fn mul_budgeted(&self, o: &MPoly, budget: &Budget) -> Result<MPoly, BudgetExceeded> {
-        budget.spend("polynomial product", (self.len() as u64).saturating_mul(o.len() as u64))?;
+        const STAGE: &str = "polynomial product";
+        let (la, lb) = (self.len() as u64, o.len() as u64);
+        if la == 0 || lb == 0 {
+            return Ok(MPoly::zero());
+        }
+        let (ba, bb) = (self.max_bits(), o.max_bits());
+        let pairs = u128::from(la) * u128::from(lb);
+        budget.charge_words(STAGE, 2 * cost::poly_mul(la, ba, lb, bb) + pairs * TERM_OP_WORDS)?;
+        let terms = pairs.min(MPoly::MAX_TERMS as u128 + 1);
+        budget.alloc(STAGE, terms * term_words(ba.saturating_add(bb)))?;
         let mut p = MPoly::zero();
         for (m1, c1) in &self.terms {
             for (m2, c2) in &o.terms {
-                p.add_term(c1 * c2, m1.mul(m2));
+                let m = m1.checked_mul(m2).map_err(|d| BudgetExceeded::degree_too_large(STAGE, budget.limit(), d))?;
+                p.add_term(c1 * c2, m);
             }
             if p.len() > MPoly::MAX_TERMS {
                 return Err(BudgetExceeded::new("polynomial product (too many terms)", MPoly::MAX_TERMS as u64));
@@ -216,15 +252,28 @@ impl MPoly {
         }
         Ok(p)
     }
-    /// `self^e` by repeated squaring under a budget.
+    /// `self^e` by repeated squaring under a budget (each product charged as in
+    /// [`MPoly::mul_budgeted`]); a single term's power is charged by its coefficient's size.
     ///
     /// # Errors
-    /// [`BudgetExceeded`] as for [`MPoly::mul_budgeted`].
+    /// [`BudgetExceeded`] in stage `"polynomial power"` for a degree past [`MAX_DEGREE`] or a
+    /// coefficient too large, else as for [`MPoly::mul_budgeted`].
     pub fn pow_budgeted(&self, e: u32, budget: &Budget) -> Result<MPoly, BudgetExceeded> {
-        // A single term is cheap whatever the exponent.
+        const STAGE: &str = "polynomial power";
+        if e == 0 {
+            return Ok(MPoly::one());
+        }
+        // Checked before any product: the result's degree in some variable.
+        budget.degree(STAGE, u128::from(self.max_exponent()) * u128::from(e))?;
+        // A single term is cheap whatever the exponent, but for its coefficient.
         if self.len() == 1 {
             let (m, c) = self.terms.iter().next().expect("one term");
-            let pairs: Vec<(Var, u32)> = m.0.iter().map(|&(v, k)| (v, k.saturating_mul(e))).collect();
+            let bits = u128::from(c.bit_len() as u64) * u128::from(e);
+            let bits = u64::try_from(bits).unwrap_or(u64::MAX);
+            budget.alloc(STAGE, 2 * u128::from(cost::limbs(bits)))?;
+            // Repeated squaring: the last squaring dominates; the geometric sum at most doubles it.
+            budget.charge_words(STAGE, 4 * cost::mul(bits / 2, bits / 2))?;
+            let pairs: Vec<(Var, u32)> = m.0.iter().map(|&(v, k)| (v, k * e)).collect();
             return Ok(MPoly::term(c.pow_u(e), Monomial::from_pairs(&pairs)));
         }
         let mut result = MPoly::one();
@@ -283,6 +332,22 @@ impl MPoly {
         }
         p
     }
+    /// [`MPoly::subst_rat`] charged before it is computed: the powers of `r` by their bit length
+    /// (`deg * bits(r)`), and one coefficient product per term.
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in `stage`.
+    pub fn subst_rat_budgeted(&self, v: Var, r: &Rat, stage: &'static str, budget: &Budget) -> Result<MPoly, BudgetExceeded> {
+        let rb = r.bit_len() as u64;
+        let mut words: u128 = 0;
+        for (m, c) in &self.terms {
+            let pb = rb.saturating_mul(u64::from(m.degree_in(v)));
+            budget.alloc(stage, 2 * u128::from(cost::limbs(pb)))?;
+            words += 4 * cost::mul(pb / 2, pb / 2) + 2 * cost::mul(pb, c.bit_len() as u64) + TERM_OP_WORDS;
+        }
+        budget.charge_words(stage, words)?;
+        Ok(self.subst_rat(v, r))
+    }
     /// Substitute the polynomial `q` for `v` (composition).
     pub fn subst(&self, v: Var, q: &MPoly) -> MPoly {
         let cs = self.coeffs_in(v);
@@ -306,6 +371,27 @@ impl MPoly {
             cs[e].add_term(c.clone(), m.without(v));
         }
         cs
+    }
+    /// [`MPoly::coeffs_in`], charged first by the dense vector it builds (`deg + 1` entries):
+    /// a sparse `x^(10^6)` costs a million entries.
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in `stage` (too large an object included).
+    pub fn coeffs_in_budgeted(&self, v: Var, stage: &'static str, budget: &Budget) -> Result<Vec<MPoly>, BudgetExceeded> {
+        let d = u128::from(self.degree_in(v)) + 1;
+        budget.alloc(stage, d * (std::mem::size_of::<MPoly>() as u128).div_ceil(8) + self.len() as u128 * TERM_OP_WORDS)?;
+        Ok(self.coeffs_in(v))
+    }
+    /// [`MPoly::to_upoly`], charged first by the dense coefficient vector it builds (`deg + 1`
+    /// rationals) and the coefficients it copies.
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in `stage` (too large an object included).
+    pub fn to_upoly_budgeted(&self, v: Var, stage: &'static str, budget: &Budget) -> Result<Option<UPoly>, BudgetExceeded> {
+        let d = u128::from(self.degree_in(v)) + 1;
+        let copy: u128 = self.terms.values().map(|c| u128::from(cost::limbs(c.bit_len() as u64))).sum();
+        budget.alloc(stage, d * RAT_WORDS + 2 * copy)?;
+        Ok(self.to_upoly(v))
     }
     /// The univariate polynomial in `v`, if no other variable occurs.
     pub fn to_upoly(&self, v: Var) -> Option<UPoly> {
@@ -350,6 +436,20 @@ impl MPoly {
         });
         ts
     }
+}
+
+/// Words one rational occupies with small parts (its two big-number headers).
+pub(crate) const RAT_WORDS: u128 = (std::mem::size_of::<Rat>() as u128).div_ceil(8);
+
+/// Word operations charged per term product and map insertion besides the coefficient
+/// arithmetic (monomial merge and allocation, a tree search, a rational normalisation);
+/// calibrated by `bench/budget`.
+pub const TERM_OP_WORDS: u128 = 32;
+
+/// Words of one stored term whose coefficient has `bits` bits: the tree node, the monomial's
+/// vector and the rational.
+fn term_words(bits: u64) -> u128 {
+    8 + RAT_WORDS + 2 * u128::from(cost::limbs(bits))
 }
 
 impl Add for &MPoly {

@@ -45,6 +45,8 @@ impl ZPoly {
         if a0.degree() == Some(0) {
             return Ok(vec![(f, 1)]);
         }
+        charge_div(&f, &a0, budget)?;
+        charge_div(&df, &a0, budget)?;
         let mut b = f.div_exact(&a0).expect("invariant: the gcd divides");
         let mut d = sub(&df.div_exact(&a0).expect("invariant: the gcd divides"), &b.derivative());
         let mut out = Vec::new();
@@ -55,10 +57,12 @@ impl ZPoly {
             if a.degree().unwrap_or(0) > 0 {
                 out.push((a.clone(), i));
             }
+            charge_div(&b, &a, budget)?;
             b = b.div_exact(&a).expect("invariant: the gcd divides");
             if b.degree().unwrap_or(0) == 0 {
                 break;
             }
+            charge_div(&d, &a, budget)?;
             let c = d.div_exact(&a).expect("invariant: the gcd divides");
             d = sub(&c, &b.derivative());
             i += 1;
@@ -84,8 +88,17 @@ impl ZPoly {
             return Ok(f);
         }
         let g = f.gcd_budgeted(&f.derivative(), budget)?;
+        charge_div(&f, &g, budget)?;
         Ok(f.div_exact(&g).expect("invariant: the gcd divides").primitive())
     }
+}
+
+/// Charge the exact division `a / d` by its schoolbook cost: `(deg a - deg d + 1) * deg d`
+/// coefficient products of the operands' sizes (the quotient's coefficients are no larger).
+fn charge_div(a: &ZPoly, d: &ZPoly, budget: &Budget) -> Result<(), BudgetExceeded> {
+    let (n, m) = (a.coeffs().len() as u64, d.coeffs().len() as u64);
+    let (ba, bd) = (a.max_bits() as u64, d.max_bits() as u64);
+    budget.charge_words("polynomial gcd", crate::budget::cost::poly_mul(n.saturating_sub(m) + 1, ba, m, bd.max(ba)))
 }
 
 fn sub(a: &ZPoly, b: &ZPoly) -> ZPoly {

@@ -708,15 +708,19 @@ fn holds_at(phi: &Formula, y: Var, r: &Real, budget: &Budget) -> Result<bool> {
         if err.is_some() {
             return false;
         }
-        let s = match a.poly.to_upoly(y) {
-            Some(u) => match r.sign_of_budgeted(&u, budget) {
+        let s = match a.poly.to_upoly_budgeted(y, "one-variable decision", budget) {
+            Err(e) => {
+                err = Some(Error::from(e));
+                Sign::Zero
+            }
+            Ok(Some(u)) => match r.sign_of_budgeted(&u, budget) {
                 Ok(s) => s,
                 Err(e) => {
                     err = Some(Error::from(e));
                     Sign::Zero
                 }
             },
-            None => {
+            Ok(None) => {
                 err = Some(Error::unsupported(format!("atom `{a}` has variables other than `{y}`"), None));
                 Sign::Zero
             }
@@ -735,7 +739,7 @@ fn holds_at(phi: &Formula, y: Var, r: &Real, budget: &Budget) -> Result<bool> {
 fn pick_cell(y: Var, phi: &Formula, budget: &Budget) -> Result<Option<Real>> {
     let mut polys: Vec<UPoly> = Vec::new();
     for a in phi.atoms() {
-        let u = a.poly.to_upoly(y).ok_or_else(|| {
+        let u = a.poly.to_upoly_budgeted(y, "one-variable decision", budget)?.ok_or_else(|| {
             Error::unsupported(format!("atom `{a}` has variables other than `{y}`"), None)
         })?;
         if u.degree().unwrap_or(0) > 0 && !polys.contains(&u) {

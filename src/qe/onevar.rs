@@ -94,7 +94,7 @@ pub fn decide_interval(
     // Step 1: the atoms' polynomials as univariate polynomials in t.
     let mut polys: Vec<UPoly> = Vec::new();
     for atom in phi.atoms() {
-        let u = univariate(atom, t)?;
+        let u = univariate(atom, t, budget)?;
         if u.degree().unwrap_or(0) > 0 && !polys.contains(&u) {
             polys.push(u);
         }
@@ -118,8 +118,8 @@ pub fn decide_interval(
     Ok(Decision { holds: q == Quantifier::Forall, point: None, cell: None })
 }
 
-fn univariate(atom: &Atom, t: Var) -> Result<UPoly> {
-    atom.poly.to_upoly(t).ok_or_else(|| {
+fn univariate(atom: &Atom, t: Var, budget: &Budget) -> Result<UPoly> {
+    atom.poly.to_upoly_budgeted(t, "one-variable decision", budget)?.ok_or_else(|| {
         let others: Vec<String> =
             atom.poly.vars().into_iter().filter(|&v| v != t).map(|v| v.name().to_string()).collect();
         Error::unsupported(
@@ -199,7 +199,7 @@ fn eval_at(phi: &Formula, t: Var, cell: &Cell, budget: &Budget) -> Result<bool> 
         if err.is_some() {
             return false;
         }
-        let s = match univariate(atom, t) {
+        let s = match univariate(atom, t, budget) {
             Ok(u) => match point.sign_of_budgeted(&u, budget) {
                 Ok(s) => s,
                 Err(e) => {
