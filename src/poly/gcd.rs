@@ -246,7 +246,13 @@ impl ZPoly {
         }
         let (la, lb) = (a.lc(), b.lc());
         let g = la.gcd(&lb);
-        let cost = (a.coeffs().len() * b.coeffs().len()) as u64;
+        // Per prime: finding it (trial division and Miller-Rabin, about 20 steps), reducing the
+        // coefficients (a word operation per limb), the Euclidean remainders mod p (about a
+        // sixteenth of a step per multiply-mod) with an inverse per remainder, and the
+        // Chinese-remainder update; the trial divisions are charged when they happen.
+        let (na, nb) = (a.coeffs().len() as u64, b.coeffs().len() as u64);
+        let limbs = |z: &ZPoly| z.coeffs().iter().map(|c| crate::budget::cost::limbs(c.bit_len() as u64)).sum::<u64>();
+        let cost = 20 + (na * nb) / 16 + 4 * na.min(nb) + (limbs(&a) + limbs(&b)) / 4 + na.min(nb);
         // CRT state: coefficients in [0, m), degree of the images combined so far.
         let mut acc: Option<(Vec<Int>, Int, usize)> = None;
         let mut previous: Option<ZPoly> = None;
@@ -279,6 +285,7 @@ impl ZPoly {
                 continue;
             }
             let (hs, m, _) = acc.as_mut().expect("set above");
+            budget.charge_words(STAGE, 4 * u128::from(hs.len() as u64) * u128::from(crate::budget::cost::limbs(m.bit_len() as u64)))?;
             // Step: x = H + m t with t = (h - H) / m mod p.
             let minv = inv_mod(m.rem_u64(p), p);
             for (hi, &ri) in hs.iter_mut().zip(h.iter()) {
@@ -290,7 +297,10 @@ impl ZPoly {
             *m = &*m * &Int::from(p);
             let cand = ZPoly::new(symmetric(hs, m)).primitive();
             if previous.as_ref() == Some(&cand) {
-                budget.spend(STAGE, cost)?;
+                // Two trial divisions: schoolbook, coefficient products of the operands' sizes.
+                let cb = cand.max_bits() as u64;
+                let (dn, db) = (cand.coeffs().len() as u64, a.max_bits().max(b.max_bits()) as u64);
+                budget.charge_words(STAGE, crate::budget::cost::poly_mul(na + nb, db, dn, cb))?;
                 if a.div_exact(&cand).is_some() && b.div_exact(&cand).is_some() {
                     return Ok(cand);
                 }

@@ -230,20 +230,32 @@ impl MPoly {
     /// # Errors
     /// [`BudgetExceeded`] in stage `"polynomial product"` (also for a degree too large).
     pub fn mul_budgeted(&self, o: &MPoly, budget: &Budget) -> Result<MPoly, BudgetExceeded> {
-        const STAGE: &str = "polynomial product";
+        self.mul_budgeted_in(o, "polynomial product", budget)
+    }
+    /// Word operations [`MPoly::mul_budgeted`] charges for `self * o`.
+    pub fn mul_cost_words(&self, o: &MPoly) -> u128 {
+        let (la, lb) = (self.len() as u64, o.len() as u64);
+        let pairs = u128::from(la) * u128::from(lb);
+        2 * cost::poly_mul(la, self.max_bits(), lb, o.max_bits()) + pairs * TERM_OP_WORDS
+    }
+    /// [`MPoly::mul_budgeted`] charged to `stage`.
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in `stage` (also for a degree too large).
+    pub fn mul_budgeted_in(&self, o: &MPoly, stage: &'static str, budget: &Budget) -> Result<MPoly, BudgetExceeded> {
         let (la, lb) = (self.len() as u64, o.len() as u64);
         if la == 0 || lb == 0 {
             return Ok(MPoly::zero());
         }
         let (ba, bb) = (self.max_bits(), o.max_bits());
         let pairs = u128::from(la) * u128::from(lb);
-        budget.charge_words(STAGE, 2 * cost::poly_mul(la, ba, lb, bb) + pairs * TERM_OP_WORDS)?;
+        budget.charge_words(stage, 2 * cost::poly_mul(la, ba, lb, bb) + pairs * TERM_OP_WORDS)?;
         let terms = pairs.min(MPoly::MAX_TERMS as u128 + 1);
-        budget.alloc(STAGE, terms * term_words(ba.saturating_add(bb)))?;
+        budget.alloc(stage, terms * term_words(ba.saturating_add(bb)))?;
         let mut p = MPoly::zero();
         for (m1, c1) in &self.terms {
             for (m2, c2) in &o.terms {
-                let m = m1.checked_mul(m2).map_err(|d| BudgetExceeded::degree_too_large(STAGE, budget.limit(), d))?;
+                let m = m1.checked_mul(m2).map_err(|d| BudgetExceeded::degree_too_large(stage, budget.limit(), d))?;
                 p.add_term(c1 * c2, m);
             }
             if p.len() > MPoly::MAX_TERMS {

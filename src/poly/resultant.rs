@@ -41,11 +41,12 @@ pub(crate) trait Domain: Clone + PartialEq {
     fn neg(&self) -> Self;
     /// `self / o` where `o` divides `self` (a caller bug otherwise).
     fn div_exact(&self, o: &Self) -> Self;
-    /// A size for cost accounting (words, terms).
-    fn size(&self) -> u64;
-    /// Product, spending `size * size` steps in `stage`.
+    /// Word operations of the product (or exact quotient) of `self` and `o` (see
+    /// [`crate::budget::cost`]).
+    fn cost_words(&self, o: &Self) -> u128;
+    /// Product, charged by [`Domain::cost_words`] in `stage` before it is computed.
     fn mul_b(&self, o: &Self, budget: &Budget, stage: &'static str) -> Result<Self, BudgetExceeded> {
-        budget.spend(stage, self.size().saturating_mul(o.size()))?;
+        budget.charge_words(stage, self.cost_words(o))?;
         Ok(self.mul(o))
     }
     fn pow_b(&self, e: u32, budget: &Budget, stage: &'static str) -> Result<Self, BudgetExceeded> {
@@ -87,13 +88,9 @@ impl Domain for Int {
     fn div_exact(&self, o: &Int) -> Int {
         Int::div_exact(self, o)
     }
-    fn size(&self) -> u64 {
-        1 + (self.bit_len() as u64) / 64
-    }
-    fn mul_b(&self, o: &Int, budget: &Budget, stage: &'static str) -> Result<Int, BudgetExceeded> {
-        // One step per big-integer product, whatever its size (see `budget`).
-        budget.spend(stage, 1)?;
-        Ok(self * o)
+    fn cost_words(&self, o: &Int) -> u128 {
+        // A big-integer operation also pays for its allocation and dispatch.
+        8 + crate::budget::cost::mul(self.bit_len() as u64, o.bit_len() as u64)
     }
 }
 
@@ -119,16 +116,11 @@ impl Domain for MPoly {
     fn div_exact(&self, o: &MPoly) -> MPoly {
         self.exact_div(o).expect("invariant: exact division in the subresultant sequence")
     }
-    fn size(&self) -> u64 {
-        self.len().max(1) as u64
+    fn cost_words(&self, o: &MPoly) -> u128 {
+        self.mul_cost_words(o)
     }
     fn mul_b(&self, o: &MPoly, budget: &Budget, stage: &'static str) -> Result<MPoly, BudgetExceeded> {
-        budget.spend(stage, self.size().saturating_mul(o.size()))?;
-        let p = self * o;
-        if p.len() > MPoly::MAX_TERMS {
-            return Err(BudgetExceeded::new("polynomial product (too many terms)", MPoly::MAX_TERMS as u64));
-        }
-        Ok(p)
+        self.mul_budgeted_in(o, stage, budget)
     }
 }
 
@@ -198,7 +190,7 @@ pub(crate) fn pseudo_div<D: Domain>(
 }
 
 fn div_scalar<D: Domain>(v: &[D], k: &D, budget: &Budget) -> Result<Vec<D>, BudgetExceeded> {
-    budget.spend(STAGE, v.len() as u64 * k.size())?;
+    budget.charge_words(STAGE, v.iter().map(|c| c.cost_words(k)).sum())?;
     Ok(v.iter().map(|c| c.div_exact(k)).collect())
 }
 

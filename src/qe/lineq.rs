@@ -50,24 +50,40 @@ pub fn subst_atom(atom: &Atom, x: Var, num: &MPoly, den: &MPoly, budget: &Budget
     if k == 0 {
         return Ok(atom.clone());
     }
-    let cs = atom.poly.coeffs_in(x);
-    // Horner-like: sum_i cs[i] num^i den^(k-i).
-    let mut num_pows = vec![MPoly::one()];
-    for i in 1..=k as usize {
-        let next = num_pows[i - 1].mul_budgeted(num, budget)?;
-        num_pows.push(next);
-    }
-    let mut den_pows = vec![MPoly::one()];
-    for i in 1..=k as usize {
-        let next = den_pows[i - 1].mul_budgeted(den, budget)?;
-        den_pows.push(next);
-    }
-    let mut q = MPoly::zero();
-    for (i, c) in cs.iter().enumerate() {
-        if c.is_zero() {
-            continue;
+    // Checked before anything is built: the substitution multiplies x's degree k by that of
+    // num (or den) in every variable.
+    let top = num.max_exponent().max(den.max_exponent());
+    budget.degree("linear equations", u128::from(k) * u128::from(top) + u128::from(atom.poly.max_exponent()))?;
+    let cs = atom.poly.coeffs_in_budgeted(x, "linear equations", budget)?;
+    // sum_i cs[i] num^i den^(k-i). A sparse atom (few non-zero cs[i], e.g. y^10000 - 2) takes
+    // each power by repeated squaring; a dense one keeps every power of the running products.
+    let used: Vec<usize> = (0..cs.len()).filter(|&i| !cs[i].is_zero()).collect();
+    let sparse = (used.len() as u64) * u64::from(32 - k.leading_zeros()) < u64::from(k);
+    let powers = |p: &MPoly| -> Result<Vec<MPoly>> {
+        if sparse {
+            let mut out = vec![MPoly::zero(); k as usize + 1];
+            for &i in &used {
+                for j in [i, k as usize - i] {
+                    if out[j].is_zero() {
+                        out[j] = p.pow_budgeted(j as u32, budget)?;
+                    }
+                }
+            }
+            Ok(out)
+        } else {
+            let mut out = vec![MPoly::one()];
+            for i in 1..=k as usize {
+                let next = out[i - 1].mul_budgeted(p, budget)?;
+                out.push(next);
+            }
+            Ok(out)
         }
-        let t = c.mul_budgeted(&num_pows[i], budget)?.mul_budgeted(&den_pows[k as usize - i], budget)?;
+    };
+    let num_pows = powers(num)?;
+    let den_pows = powers(den)?;
+    let mut q = MPoly::zero();
+    for &i in &used {
+        let t = cs[i].mul_budgeted(&num_pows[i], budget)?.mul_budgeted(&den_pows[k as usize - i], budget)?;
         q = &q + &t;
     }
     let needs_even = k % 2 == 1 && !matches!(atom.rel, Rel::Eq | Rel::Ne);

@@ -678,13 +678,24 @@ impl Simp<'_> {
                 if !g.atoms().iter().any(|a| fixed.iter().any(|(v, _, _)| a.poly.contains_var(*v))) {
                     continue;
                 }
+                let budget = self.budget;
+                let mut err = None;
                 let sub = g.map_atoms(&mut |a: &Atom| {
                     let mut p = a.poly.clone();
                     for (v, t, _) in &fixed {
-                        p = p.subst_rat(*v, t);
+                        match p.subst_rat_budgeted(*v, t, STAGE, budget) {
+                            Ok(q) => p = q,
+                            Err(e) => {
+                                err.get_or_insert(e);
+                                return Formula::True;
+                            }
+                        }
                     }
                     Formula::atom(p, a.rel)
                 });
+                if let Some(e) = err {
+                    return Err(e.into());
+                }
                 *slot = self.simp(&sub, false, &Know::new())?;
             }
         }

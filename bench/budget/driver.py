@@ -1,0 +1,174 @@
+#!/usr/bin/env python3
+"""Budget benchmark: for each input family and budget, the time to the answer or the budget
+error, the peak memory (getrusage of the child), and the ratio to the budget's nominal time
+(budget / STEPS_PER_SECOND). One run; see bench/README.md.
+
+Usage: driver.py QEPLAN_BINARY [--quick]
+"""
+import os
+import re
+import sys
+import time
+
+RATE = 10_000_000  # budget::STEPS_PER_SECOND
+TIMEOUT = 60  # seconds; a run past it is reported as a failure of the cost model
+MEM_LIMIT = 4 << 30  # bytes of address space per run; an abort past it is reported too
+
+
+def chain(n):
+    vs = ", ".join(f"x{i}" for i in range(n))
+    atoms = " and ".join(f"x{i}^2 < x{(i + 1) % n}" for i in range(n))
+    return f"ex {vs}: {atoms}"
+
+
+def power_eq(k):
+    return f"ex x, y: y = x^{k} and y^{k} > 2"
+
+
+def big_power(e):
+    # Powers of big coefficients (64-bit numbers to the e-th).
+    return f"ex x: (12345678901234567891*x + 98765432109876543211)^{e} < 0"
+
+
+def long_product(n):
+    return "ex x: " + "*".join(f"(x - {i})" for i in range(1, n + 1)) + " < 0"
+
+
+def square_product(n):
+    # A product of n shifted squares, expanded by the parser, decided in one variable.
+    return "ex x: " + "*".join(f"(x^2 - {2 * i + 1})" for i in range(n)) + " < -1"
+
+
+def linear_vs(n):
+    # Parametric linear constraints: virtual substitution's test points multiply.
+    xs = [f"x{i}" for i in range(n)]
+    atoms = []
+    for i in range(n):
+        terms = " + ".join(f"a{i}{j}*{xs[j]}" for j in range(n))
+        atoms.append(f"{terms} < b{i}")
+        atoms.append(f"{xs[i]} > c{i}")
+    return f"ex {', '.join(xs)}: " + " and ".join(atoms)
+
+
+OVERFLOW = {
+    "lt": "ex x, y, z: x - y^1024 = 0 and y - z^4096 = 0 and x^1024 + z^2 < 1",
+    "gt": "ex x, y, z: x - y^1024 = 0 and y - z^4096 = 0 and x^1024 > 1",
+}
+
+BUDGETS = [100_000, 1_000_000, 5_000_000, 50_000_000]
+
+
+def cases(quick):
+    budgets = BUDGETS[:3] if quick else BUDGETS
+    for n in [6, 8, 10, 24, 26, 28, 30]:
+        yield "chain", n, chain(n), budgets
+    for k in [30, 100, 300, 3000, 10000]:
+        yield "power_eq", k, power_eq(k), budgets
+    for name, f in OVERFLOW.items():
+        yield "overflow", name, f, budgets[:1]
+    for e in [100, 1000, 4000]:
+        yield "big_power", e, big_power(e), budgets
+    for n in [40, 120]:
+        yield "long_product", n, long_product(n), budgets
+    for n in [6, 10]:
+        yield "square_product", n, square_product(n), budgets
+    for n in [2, 3]:
+        yield "linear_vs", n, linear_vs(n), budgets
+
+
+def limit_memory():
+    import resource
+    resource.setrlimit(resource.RLIMIT_AS, (MEM_LIMIT, MEM_LIMIT))
+
+
+def run_measured(binary, formula, budget):
+    """Run in a forked child that waits for the binary, so wait4 gives this run's peak RSS."""
+    r, w = os.pipe()
+    pid = os.fork()
+    if pid == 0:
+        os.close(r)
+        limit_memory()
+        fd = os.open("/dev/null", os.O_WRONLY)
+        inp_r, inp_w = os.pipe()
+        err_r, err_w = os.pipe()
+        child = os.fork()
+        if child == 0:
+            os.dup2(inp_r, 0)
+            os.dup2(fd, 1)
+            os.dup2(err_w, 2)
+            os.execv(binary, [binary, "qe", "--budget", str(budget), "-"])
+        os.close(inp_r)
+        os.close(err_w)
+        os.write(inp_w, formula.encode())
+        os.close(inp_w)
+        t0 = time.perf_counter()
+        import signal
+        signal.signal(signal.SIGALRM, lambda *_: os.kill(child, signal.SIGKILL))
+        signal.alarm(TIMEOUT)
+        errtext = b""
+        while True:
+            chunk = os.read(err_r, 65536)
+            if not chunk:
+                break
+            errtext += chunk
+        _, status, ru = os.wait4(child, 0)
+        dt = time.perf_counter() - t0
+        code = os.waitstatus_to_exitcode(status)
+        msg = errtext.decode(errors="replace").strip().splitlines()
+        msg = msg[0] if msg else ""
+        os.write(w, f"{code}\t{dt}\t{ru.ru_maxrss}\t{msg}".encode())
+        os._exit(0)
+    os.close(w)
+    data = b""
+    while True:
+        chunk = os.read(r, 65536)
+        if not chunk:
+            break
+        data += chunk
+    os.waitpid(pid, 0)
+    code, dt, rss, msg = data.decode().split("\t", 3)
+    return int(code), float(dt), int(rss), msg
+
+
+def outcome(code, msg):
+    if code == 0:
+        return "answer"
+    if code == -9:
+        return "TIMEOUT"
+    if code < 0:
+        return f"SIGNAL {-code}"
+    if code == 3:
+        m = re.search(r"ran out during ([^(]+?)(?: \(|$)", msg)
+        if m:
+            return f"budget: {m.group(1)}"
+        m = re.search(r"degree too large in ([^:]+):", msg)
+        if m:
+            return f"degree cap: {m.group(1)}"
+        m = re.search(r"^error: (.+?) would build one object", msg)
+        if m:
+            return f"object cap: {m.group(1)}"
+        return "budget"
+    if code == 2:
+        return "unsupported" if "unsupported" in msg else "bad input"
+    return f"exit {code}"
+
+
+def main():
+    binary = sys.argv[1]
+    quick = "--quick" in sys.argv
+    print(f"# qeplan budget benchmark: rate {RATE} steps/s, timeout {TIMEOUT} s, address space {MEM_LIMIT >> 30} GiB")
+    print(f"{'family':<15} {'n':>6} {'budget':>10} {'nominal s':>9} {'time s':>8} {'x nominal':>9} {'peak MB':>8}  outcome")
+    worst = 0.0
+    for fam, n, formula, budgets in cases(quick):
+        for b in budgets:
+            code, dt, rss, msg = run_measured(binary, formula, b)
+            nominal = b / RATE
+            ratio = dt / nominal
+            if code != 0:
+                worst = max(worst, ratio)
+            print(f"{fam:<15} {n!s:>6} {b:>10} {nominal:>9.3f} {dt:>8.3f} {ratio:>9.2f} {rss / 1024:>8.1f}  {outcome(code, msg)}", flush=True)
+    print(f"# worst time-to-error / nominal: {worst:.2f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,198 @@
+//! The budget corpus (issue 9): inputs whose cost used to escape the budget, and growth families
+//! of them. Each test asserts the outcome (an answer, or `budget_exceeded` naming the stage, or
+//! a size refusal naming the stage) and that the steps spent stay within the budget; never wall
+//! time (`bench/budget/run.sh` measures the time to the error and the peak memory).
+
+use qeplan::budget::{Budget, BudgetExceeded, MAX_DEGREE, MAX_OBJECT_WORDS};
+use qeplan::logic::parse_formula;
+use qeplan::poly::{MPoly, Monomial, Var};
+use qeplan::qe::{eliminate, QeOptions, QeOutput};
+use qeplan::Error;
+
+/// Parse and eliminate under one budget of `steps`; the steps spent never pass it.
+fn run(formula: &str, steps: u64) -> (Result<QeOutput, Error>, u64) {
+    let budget = Budget::new(steps);
+    let r = parse_formula(formula, &budget).and_then(|f| eliminate(&f, &QeOptions::default(), &budget));
+    assert!(budget.spent() <= steps, "`{formula}`: spent {} of {steps}", budget.spent());
+    (r, budget.spent())
+}
+
+fn answer(formula: &str, steps: u64) -> String {
+    match run(formula, steps).0 {
+        Ok(out) => out.result.to_string(),
+        Err(e) => panic!("`{formula}` at {steps} steps: {e}"),
+    }
+}
+
+/// The budget error, with the steps spent before it.
+fn exceeded(formula: &str, steps: u64) -> (BudgetExceeded, u64) {
+    match run(formula, steps) {
+        (Err(Error::Budget(b)), spent) => (b, spent),
+        (other, _) => panic!("`{formula}` at {steps} steps: expected budget_exceeded, got {:?}", other.map(|o| o.result.to_string())),
+    }
+}
+
+fn chain(n: usize) -> String {
+    let vars: Vec<String> = (0..n).map(|i| format!("x{i}")).collect();
+    let atoms: Vec<String> = (0..n).map(|i| format!("x{i}^2 < x{}", (i + 1) % n)).collect();
+    format!("ex {}: {}", vars.join(", "), atoms.join(" and "))
+}
+
+// ---------------------------------------------------------------------------------------------
+// The issue's inputs
+
+/// Symptom: the 30-variable chain aborted with `memory allocation of 51539607600 bytes failed`.
+/// Cause: virtual substitution squared x0's degree per variable, up to 2^30 uncharged, and the
+/// one-variable finish converted it to a dense vector. Fix: exponents are checked against
+/// `MAX_DEGREE` and dense conversions charged (and capped) before they allocate.
+#[test]
+fn chain_of_squares_ends_with_the_budget() {
+    for n in [24, 26, 28, 30, 32] {
+        let (b, _) = exceeded(&chain(n), 5_000_000);
+        assert!(!b.stage.is_empty(), "chain {n}: {b}");
+    }
+}
+
+#[test]
+fn short_chains_are_decided() {
+    // x_i = 1/2 for all i satisfies every x_i^2 < x_{i+1}.
+    for n in [2, 4, 6] {
+        assert_eq!(answer(&chain(n), 5_000_000), "true", "chain {n}");
+    }
+}
+
+/// Symptom: `y = x^10000 and y^10000 > 2` ran past 30 s and 10 GB at any budget. Cause: solving
+/// the linear equation built `x^(10^8)` without a charge or a check. Fix: the substitution
+/// checks the degree it would build first.
+#[test]
+fn power_substitution_past_the_degree_limit_is_refused_before_building() {
+    let (b, spent) = exceeded("ex x, y: y = x^10000 and y^10000 > 2", 1_000_000_000);
+    assert_eq!(b.stage, "linear equations", "{b}");
+    assert_eq!(b.degree, Some(100_010_000), "{b}");
+    assert!(b.to_string().contains("degree too large in linear equations"), "{b}");
+    assert!(spent < 100_000, "refused after {spent} steps");
+}
+
+/// Symptom: `y = x^3000 and y^3000 > 2` took 2.3-3.1 s before the budget error at budgets from
+/// 10k to 1M. Cause: the dense conversion of `x^(9*10^6) - 2` and its gcd were not charged.
+/// Fix: the conversion is charged by its size first, and one of 400 MiB is refused.
+#[test]
+fn dense_conversion_past_the_object_limit_is_refused() {
+    for steps in [10_000, 1_000_000, 1_000_000_000] {
+        let (b, spent) = exceeded("ex x, y: y = x^3000 and y^3000 > 2", steps);
+        if steps >= 1_000_000 {
+            assert_eq!(b.stage, "one-variable decision", "{b}");
+            assert!(b.object_words.is_some_and(|w| w > MAX_OBJECT_WORDS), "{b}");
+            assert!(spent < 1_000_000, "refused after {spent} steps");
+        }
+    }
+}
+
+/// Symptom: a panic `invariant: the gcd divides` (exit 70), and with `x^1024 > 1` a wrong
+/// `unsupported` about `z^0`. Cause: exponents 1024 * 1024 * 4096 = 2^32 wrapped in `u32`. Fix:
+/// the substitution computes the degree in `u128` and refuses it past `MAX_DEGREE`.
+#[test]
+fn exponent_overflow_is_a_degree_error() {
+    for f in [
+        "ex x, y, z: x - y^1024 = 0 and y - z^4096 = 0 and x^1024 + z^2 < 1",
+        "ex x, y, z: x - y^1024 = 0 and y - z^4096 = 0 and x^1024 > 1",
+    ] {
+        let (b, _) = exceeded(f, 50_000_000);
+        assert_eq!(b.stage, "linear equations", "{f}: {b}");
+        assert!(b.degree.is_some_and(|d| d > u64::from(u32::MAX)), "{f}: {b}");
+    }
+}
+
+#[test]
+fn smaller_powers_are_decided() {
+    assert_eq!(answer("ex x, y: y = x^30 and y^30 > 2", 5_000_000), "true");
+    assert_eq!(answer("ex x, y: y = x^3 and y^2 < 0", 5_000_000), "false");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Growth families
+
+#[test]
+fn power_substitution_family_ends_at_any_budget() {
+    for k in [100, 300, 1000] {
+        for steps in [100_000, 1_000_000] {
+            let f = format!("ex x, y: y = x^{k} and y^{k} > 2");
+            match run(&f, steps).0 {
+                Ok(out) => assert_eq!(out.result.to_string(), "true", "{f}"),
+                Err(Error::Budget(b)) => assert!(!b.stage.is_empty(), "{f}: {b}"),
+                Err(e) => panic!("{f}: {e}"),
+            }
+        }
+    }
+}
+
+/// Powers of big coefficients: the parser's expansion pays for the coefficient sizes.
+#[test]
+fn powers_of_big_coefficients_are_charged_by_size() {
+    let f = |e: u32| format!("ex x: (12345678901234567891*x + 98765432109876543211)^{e} < 0");
+    let (b, _) = exceeded(&f(101), 100_000);
+    assert!(b.stage == "polynomial product" || b.stage == "polynomial power" || b.stage == "parsing", "{b}");
+    // An odd power of a line takes negative values; an even one does not.
+    assert_eq!(answer(&f(101), 50_000_000), "true");
+    assert_eq!(answer(&f(100), 50_000_000), "false");
+}
+
+/// A long product decided in one variable: the expansion and the root isolation are charged.
+#[test]
+fn long_products_end_with_the_budget() {
+    let f = "ex x: ".to_string() + &(1..=120).map(|i| format!("(x - {i})")).collect::<Vec<_>>().join("*") + " < 0";
+    let (b, _) = exceeded(&f, 100_000);
+    assert!(!b.stage.is_empty(), "{b}");
+    assert_eq!(answer(&f, 50_000_000), "true");
+}
+
+// ---------------------------------------------------------------------------------------------
+// The polynomial layer's charges and checks
+
+#[test]
+fn monomial_products_past_the_degree_limit_are_refused() {
+    let x = Var::new("x");
+    let big = Monomial::var(x, MAX_DEGREE);
+    assert_eq!(big.checked_mul(&Monomial::var(x, 1)), Err(u64::from(MAX_DEGREE) + 1));
+    let p = MPoly::term(qeplan::arith::Rat::one(), big);
+    let e = p.mul_budgeted(&MPoly::var(x), &Budget::unlimited()).unwrap_err();
+    assert_eq!(e.stage, "polynomial product");
+    assert_eq!(e.degree, Some(u64::from(MAX_DEGREE) + 1));
+    // The power is refused before any product (u32 * u32 would wrap here).
+    let two_terms = &MPoly::var(x) + &MPoly::one();
+    let e = two_terms.pow_budgeted(1 << 31, &Budget::unlimited()).unwrap_err();
+    assert_eq!((e.stage, e.degree), ("polynomial power", Some(1 << 31)));
+    let e = MPoly::var(x).pow_budgeted(u32::MAX, &Budget::unlimited()).unwrap_err();
+    assert_eq!(e.degree, Some(u64::from(u32::MAX)));
+}
+
+#[test]
+fn products_are_charged_by_coefficient_size() {
+    let x = Var::new("x");
+    let poly = |digits: usize| {
+        let c = qeplan::arith::Rat::parse(&"7".repeat(digits)).unwrap();
+        MPoly::from_terms((0..50).map(|k| (c.clone(), Monomial::var(x, k))))
+    };
+    let cost = |p: &MPoly| {
+        let b = Budget::unlimited();
+        p.mul_budgeted(p, &b).unwrap();
+        b.spent()
+    };
+    let (small, big) = (cost(&poly(5)), cost(&poly(2000)));
+    // 2000 digits are about 104 limbs: the coefficient products dominate.
+    assert!(big > 100 * small, "small {small}, big {big}");
+}
+
+#[test]
+fn dense_conversions_are_charged_and_capped() {
+    let x = Var::new("x");
+    let p = MPoly::term(qeplan::arith::Rat::one(), Monomial::var(x, 1_000_000));
+    let b = Budget::new(10_000);
+    let e = p.to_upoly_budgeted(x, "test", &b).unwrap_err();
+    assert!(e.object_words.is_none(), "a million coefficients fit the object cap: {e}");
+    let p = MPoly::term(qeplan::arith::Rat::one(), Monomial::var(x, MAX_DEGREE));
+    let e = p.to_upoly_budgeted(x, "test", &Budget::unlimited()).unwrap_err();
+    assert!(e.object_words.is_some_and(|w| w > MAX_OBJECT_WORDS), "{e}");
+    let e = p.coeffs_in_budgeted(x, "test", &Budget::new(1_000_000)).unwrap_err();
+    assert_eq!(e.stage, "test");
+}
