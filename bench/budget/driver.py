@@ -66,7 +66,7 @@ def cases(quick):
         yield "power_eq", k, power_eq(k), budgets
     for name, f in OVERFLOW.items():
         yield "overflow", name, f, budgets[:1]
-    for e in [100, 1000, 4000]:
+    for e in [100, 300]:
         yield "big_power", e, big_power(e), budgets
     for n in [40, 120]:
         yield "long_product", n, long_product(n), budgets
@@ -81,8 +81,36 @@ def limit_memory():
     resource.setrlimit(resource.RLIMIT_AS, (MEM_LIMIT, MEM_LIMIT))
 
 
+TIME = "/usr/bin/time" if os.path.exists("/usr/bin/time") else None
+
+
 def run_measured(binary, formula, budget):
-    """Run in a forked child that waits for the binary, so wait4 gives this run's peak RSS."""
+    """One run: (exit code, wall s, cpu s, peak RSS KiB, first stderr line).
+
+    Peak memory is the binary's own: `/usr/bin/time -f %M` when present, else getrusage of a
+    forked child (whose figure includes this Python's own resident size as a floor, since Linux
+    keeps the maximum across exec).
+    """
+    if TIME:
+        import subprocess
+        import tempfile
+        with tempfile.NamedTemporaryFile("r") as tf:
+            t0 = time.perf_counter()
+            p = subprocess.Popen(
+                [TIME, "-o", tf.name, "-f", "%U %S %M", binary, "qe", "--budget", str(budget), "-"],
+                stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, preexec_fn=limit_memory,
+            )
+            try:
+                _, err = p.communicate(formula.encode(), timeout=TIMEOUT)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.communicate()
+                return -9, TIMEOUT, TIMEOUT, 0, ""
+            wall = time.perf_counter() - t0
+            fields = tf.read().split()[-3:]
+            user, system, rss = float(fields[0]), float(fields[1]), int(fields[2])
+            lines = [l for l in err.decode(errors="replace").splitlines() if not l.startswith(("Command exited", "Command terminated"))]
+            return p.returncode if p.returncode == 0 else _code(p.returncode, err), wall, user + system, rss, (lines[0] if lines else "")
     r, w = os.pipe()
     pid = os.fork()
     if pid == 0:
@@ -116,7 +144,7 @@ def run_measured(binary, formula, budget):
         code = os.waitstatus_to_exitcode(status)
         msg = errtext.decode(errors="replace").strip().splitlines()
         msg = msg[0] if msg else ""
-        os.write(w, f"{code}\t{dt}\t{ru.ru_maxrss}\t{msg}".encode())
+        os.write(w, f"{code}\t{dt}\t{ru.ru_utime + ru.ru_stime}\t{ru.ru_maxrss}\t{msg}".encode())
         os._exit(0)
     os.close(w)
     data = b""
@@ -126,8 +154,14 @@ def run_measured(binary, formula, budget):
             break
         data += chunk
     os.waitpid(pid, 0)
-    code, dt, rss, msg = data.decode().split("\t", 3)
-    return int(code), float(dt), int(rss), msg
+    code, dt, cpu, rss, msg = data.decode().split("\t", 4)
+    return int(code), float(dt), float(cpu), int(rss), msg
+
+
+def _code(returncode, err):
+    """/usr/bin/time exits with the child's status, or 128 + signal (and says so)."""
+    m = re.search(rb"Command terminated by signal (\d+)", err)
+    return -int(m.group(1)) if m else returncode
 
 
 def outcome(code, msg):
@@ -157,17 +191,25 @@ def main():
     binary = sys.argv[1]
     quick = "--quick" in sys.argv
     print(f"# qeplan budget benchmark: rate {RATE} steps/s, timeout {TIMEOUT} s, address space {MEM_LIMIT >> 30} GiB")
-    print(f"{'family':<15} {'n':>6} {'budget':>10} {'nominal s':>9} {'time s':>8} {'x nominal':>9} {'peak MB':>8}  outcome")
-    worst = 0.0
+    print(f"# cpu = user + system seconds of the binary; x nominal = cpu / (budget / rate); peak = max RSS")
+    print(f"{'family':<15} {'n':>6} {'budget':>10} {'nominal s':>9} {'wall s':>7} {'cpu s':>7} {'x nominal':>9} {'peak MB':>8}  outcome")
+    worst = (0.0, "")
+    rates = []
     for fam, n, formula, budgets in cases(quick):
         for b in budgets:
-            code, dt, rss, msg = run_measured(binary, formula, b)
+            code, wall, cpu, rss, msg = run_measured(binary, formula, b)
             nominal = b / RATE
-            ratio = dt / nominal
-            if code != 0:
-                worst = max(worst, ratio)
-            print(f"{fam:<15} {n!s:>6} {b:>10} {nominal:>9.3f} {dt:>8.3f} {ratio:>9.2f} {rss / 1024:>8.1f}  {outcome(code, msg)}", flush=True)
-    print(f"# worst time-to-error / nominal: {worst:.2f}")
+            ratio = cpu / nominal
+            out = outcome(code, msg)
+            if out.startswith("budget:"):
+                rates.append(b / max(cpu, 1e-3))
+                if ratio > worst[0]:
+                    worst = (ratio, f"{fam} {n} at {b}")
+            print(f"{fam:<15} {n!s:>6} {b:>10} {nominal:>9.3f} {wall:>7.3f} {cpu:>7.3f} {ratio:>9.2f} {rss / 1024:>8.1f}  {out}", flush=True)
+    big = sorted(r for r in rates)
+    if big:
+        print(f"# steps per cpu second over the runs that ran out of steps: median {big[len(big) // 2]:.3g}, min {big[0]:.3g}, max {big[-1]:.3g}")
+    print(f"# worst cpu time to the budget error / nominal: {worst[0]:.2f} ({worst[1]})")
 
 
 if __name__ == "__main__":

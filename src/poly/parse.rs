@@ -33,8 +33,10 @@
 //! | [`Var::MAX_NAME_LEN`] | 64 | bytes of a name |
 //!
 //! Limiting the coefficients built to the literal limit keeps the round trip: every parsed
-//! polynomial prints as literals the parser reads back. Expansion also spends the [`Budget`]
-//! (about one step per term product, more for long coefficients).
+//! polynomial prints as literals the parser reads back. Expansion also spends the [`Budget`]:
+//! products and powers are charged by [`MPoly::mul_budgeted`]'s cost model (term products and
+//! coefficient limbs, see [`crate::budget`]); a power whose estimated work exceeds what is left
+//! is refused before its first product.
 //!
 //! Errors are [`Error::Parse`] with a 1-based line and column (columns count Unicode scalar
 //! values) and the byte span of the offending text, or [`Error::Budget`] when the step budget runs
@@ -749,8 +751,8 @@ impl<'a> Parser<'a> {
             let limit = self.budget.spent() + self.budget.remaining();
             return Err(Error::Budget(BudgetExceeded::new("polynomial power", limit)));
         }
-        // pow_budgeted charges one step per term product; big coefficients cost more.
-        self.charge((b.work - b.products) as u64)?;
+        // pow_budgeted charges every product by its term count and coefficient limbs (at least
+        // `b.work`, the estimate checked above), so nothing more is charged here.
         Ok(base.pow_budgeted(e, self.budget)?)
     }
 
@@ -870,10 +872,7 @@ impl<'a> Parser<'a> {
         if degree > u64::from(MAX_DEGREE) {
             return Err(Error::parse(format!("degree {degree} is more than the limit of {MAX_DEGREE}"), self.span_from(first)));
         }
-        // mul_budgeted charges one step per term product; big coefficients cost more.
-        let rational = has_fractions(a) || has_fractions(b);
-        let cost = product_cost((max_bits(a) / 64 + 1) as f64, (max_bits(b) / 64 + 1) as f64, rational);
-        self.charge(((a.len() * b.len()) as f64 * (cost - 1.0)) as u64)?;
+        // mul_budgeted charges the term products and the coefficient limbs.
         let p = a.mul_budgeted(b, self.budget)?;
         self.check_coefficients(&p, first)?;
         Ok(p)
@@ -997,10 +996,11 @@ fn power_bounds(p: &MPoly, e: u32, growth: u64) -> PowerBounds {
     b
 }
 
-/// Steps for one product of terms whose coefficients have `wa` and `wb` machine words, at
-/// least 1 (the step [`MPoly::mul_budgeted`] charges, about a quarter of a microsecond of
-/// monomial and map work natively). Measured: integer coefficients add little until they are
-/// hundreds of words long; rational ones pay for the gcds that keep them in lowest terms.
+/// A lower estimate of the steps [`MPoly::mul_budgeted`] charges for one product of terms whose
+/// coefficients have `wa` and `wb` machine words (it charges two steps per term product plus
+/// `wa * wb / 8`), used to refuse a power before its first product. Measured: integer
+/// coefficients add little until they are hundreds of words long; rational ones pay for the
+/// gcds that keep them in lowest terms.
 fn product_cost(wa: f64, wb: f64, rational: bool) -> f64 {
     let w = wa + wb;
     1.0 + w * w / if rational { 64.0 } else { 2048.0 }
