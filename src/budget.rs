@@ -32,7 +32,11 @@ pub struct Budget {
 pub const WORDS_PER_STEP: u64 = 16;
 
 /// The measured rate of the cost model natively (release build, the 2-core project machine):
-/// about this many steps are charged per second of work. `bench/budget` checks it.
+/// about this many steps are charged per second of work. `bench/budget` checks it: on the
+/// families that spend their budget gradually (virtual substitution with parameters, chains,
+/// long products) it measured 6-8M steps per CPU second with the machine shared at load 9, so
+/// a budget ends within about one to two times its nominal time; families whose next operation
+/// alone is estimated past the budget end sooner (refused before it is paid).
 pub const STEPS_PER_SECOND: u64 = 10_000_000;
 
 /// The largest single object (a polynomial, a coefficient vector, a big number) any stage may
@@ -107,12 +111,29 @@ pub mod cost {
         bits / 64 + 1
     }
 
-    /// Word operations of one product of numbers of `a_bits` and `b_bits` bits (schoolbook
-    /// estimate; an upper bound for the sub-quadratic methods the big-number library uses).
+    /// Word operations of one product of numbers of `a_bits` and `b_bits` bits: the schoolbook
+    /// `m * n` limb products up to [`KARATSUBA_LIMBS`] limbs in the shorter factor, and beyond it
+    /// Karatsuba's `3^k` (for `2^k` blocks of that size, times the longer factor's length in
+    /// blocks), the method the big-number library switches to. An upper bound for both, within
+    /// a factor of about two for large balanced products (integer arithmetic only).
     #[inline]
     pub fn mul(a_bits: u64, b_bits: u64) -> u128 {
-        limbs(a_bits) as u128 * limbs(b_bits) as u128
+        let (m, n) = {
+            let (a, b) = (limbs(a_bits) as u128, limbs(b_bits) as u128);
+            (a.min(b), a.max(b))
+        };
+        if m <= KARATSUBA_LIMBS {
+            return m * n;
+        }
+        // k = ceil(log2(m / KARATSUBA_LIMBS)) halvings reach blocks of at most KARATSUBA_LIMBS.
+        let blocks = m.div_ceil(KARATSUBA_LIMBS);
+        let k = 128 - (blocks - 1).leading_zeros();
+        let square = 3u128.pow(k) * KARATSUBA_LIMBS * KARATSUBA_LIMBS;
+        (square * n.div_ceil(m)).min(m * n)
     }
+
+    /// The operand length (in limbs) above which [`mul`] counts Karatsuba's cost.
+    pub const KARATSUBA_LIMBS: u128 = 32;
 
     /// Word operations of a product of two polynomials with `a_terms` and `b_terms` terms whose
     /// coefficients have at most `a_bits` and `b_bits` bits.

@@ -196,3 +196,24 @@ fn dense_conversions_are_charged_and_capped() {
     let e = p.coeffs_in_budgeted(x, "test", &Budget::new(1_000_000)).unwrap_err();
     assert_eq!(e.stage, "test");
 }
+
+/// Parametric quadratics for virtual substitution: the formulas grow with every test point and
+/// the simplifier prints and copies them at every level; all of it is charged, so a budget of
+/// 50M steps ends in seconds (it ran past 60 s before the simplifier charged its knowledge
+/// copies and sort keys by size).
+#[test]
+fn virtual_substitution_growth_ends_with_the_budget() {
+    let atoms: Vec<String> = (0..3).map(|i| format!("a{i}*x^2 + b{i}*x + c{i} < y")).collect();
+    let f = format!("ex x, y: {} and y^2 < d", atoms.join(" and "));
+    let (b, _) = exceeded(&f, 1_000_000);
+    assert!(b.stage == "polynomial product" || b.stage == "simplification", "{b}");
+}
+
+#[test]
+fn the_leading_term_is_the_first_printed() {
+    let b = Budget::unlimited();
+    for s in ["x^2*y - 3*x*y^2 + y^3 - 1", "-a*b + b^2 - a^2", "z - 7"] {
+        let p = qeplan::poly::parse::parse_poly(s, &b).unwrap();
+        assert_eq!(p.leading_term(), p.sorted_terms().first().copied(), "{s}");
+    }
+}

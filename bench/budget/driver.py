@@ -50,6 +50,12 @@ def linear_vs(n):
     return f"ex {', '.join(xs)}: " + " and ".join(atoms)
 
 
+def quad_vs(m):
+    # m parametric quadratics in one variable, then a second variable: many guarded test points.
+    atoms = [f"a{i}*x^2 + b{i}*x + c{i} < y" for i in range(m)]
+    return "ex x, y: " + " and ".join(atoms) + " and y^2 < d"
+
+
 OVERFLOW = {
     "lt": "ex x, y, z: x - y^1024 = 0 and y - z^4096 = 0 and x^1024 + z^2 < 1",
     "gt": "ex x, y, z: x - y^1024 = 0 and y - z^4096 = 0 and x^1024 > 1",
@@ -74,6 +80,8 @@ def cases(quick):
         yield "square_product", n, square_product(n), budgets
     for n in [2, 3]:
         yield "linear_vs", n, linear_vs(n), budgets
+    for m in [2, 3, 4]:
+        yield "quad_vs", m, quad_vs(m), budgets
 
 
 def limit_memory():

@@ -409,7 +409,7 @@ impl MPoly {
         for (_, c) in self.terms() {
             num = num.gcd(&(c.numer() * den.clone()).div_exact(&c.denom()));
         }
-        let lead_negative = self.sorted_terms().first().is_some_and(|(_, c)| c.is_negative());
+        let lead_negative = self.leading_term().is_some_and(|(_, c)| c.is_negative());
         let k = Rat::new(if lead_negative { -den } else { den }, num);
         self.scale(&k)
     }

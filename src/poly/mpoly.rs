@@ -236,7 +236,7 @@ impl MPoly {
     pub fn mul_cost_words(&self, o: &MPoly) -> u128 {
         let (la, lb) = (self.len() as u64, o.len() as u64);
         let pairs = u128::from(la) * u128::from(lb);
-        2 * cost::poly_mul(la, self.max_bits(), lb, o.max_bits()) + pairs * TERM_OP_WORDS
+        coefficient_factor(self, o) * cost::poly_mul(la, self.max_bits(), lb, o.max_bits()) + pairs * TERM_OP_WORDS
     }
     /// [`MPoly::mul_budgeted`] charged to `stage`.
     ///
@@ -249,7 +249,7 @@ impl MPoly {
         }
         let (ba, bb) = (self.max_bits(), o.max_bits());
         let pairs = u128::from(la) * u128::from(lb);
-        budget.charge_words(stage, 2 * cost::poly_mul(la, ba, lb, bb) + pairs * TERM_OP_WORDS)?;
+        budget.charge_words(stage, coefficient_factor(self, o) * cost::poly_mul(la, ba, lb, bb) + pairs * TERM_OP_WORDS)?;
         let terms = pairs.min(MPoly::MAX_TERMS as u128 + 1);
         budget.alloc(stage, terms * term_words(ba.saturating_add(bb)))?;
         let mut p = MPoly::zero();
@@ -440,14 +440,28 @@ impl MPoly {
     /// Terms sorted for printing: total degree descending, then by variable names.
     pub fn sorted_terms(&self) -> Vec<(&Monomial, &Rat)> {
         let mut ts: Vec<(&Monomial, &Rat)> = self.terms.iter().collect();
-        ts.sort_by_cached_key(|(m, _)| {
-            let mut ps: Vec<(&'static str, std::cmp::Reverse<u32>)> =
-                m.0.iter().map(|&(v, e)| (v.name(), std::cmp::Reverse(e))).collect();
-            ps.sort();
-            (std::cmp::Reverse(m.degree()), ps)
-        });
+        ts.sort_by_cached_key(|(m, _)| print_key(m));
         ts
     }
+    /// The first of [`MPoly::sorted_terms`], found in one pass without sorting.
+    pub fn leading_term(&self) -> Option<(&Monomial, &Rat)> {
+        let mut best: Option<(PrintKey, (&Monomial, &Rat))> = None;
+        for t in &self.terms {
+            let k = print_key(t.0);
+            if best.as_ref().is_none_or(|(b, _)| k < *b) {
+                best = Some((k, t));
+            }
+        }
+        best.map(|(_, t)| t)
+    }
+}
+
+type PrintKey = (std::cmp::Reverse<u32>, Vec<(&'static str, std::cmp::Reverse<u32>)>);
+
+fn print_key(m: &Monomial) -> PrintKey {
+    let mut ps: Vec<(&'static str, std::cmp::Reverse<u32>)> = m.0.iter().map(|&(v, e)| (v.name(), std::cmp::Reverse(e))).collect();
+    ps.sort();
+    (std::cmp::Reverse(m.degree()), ps)
 }
 
 /// Words one rational occupies with small parts (its two big-number headers).
@@ -457,6 +471,16 @@ pub(crate) const RAT_WORDS: u128 = (std::mem::size_of::<Rat>() as u128).div_ceil
 /// arithmetic (monomial merge and allocation, a tree search, a rational normalisation);
 /// calibrated by `bench/budget`.
 pub const TERM_OP_WORDS: u128 = 32;
+
+/// Big-number products per coefficient product: one for integers; for fractions two products
+/// and the cross gcds that keep the result in lowest terms (about four products' worth).
+fn coefficient_factor(a: &MPoly, b: &MPoly) -> u128 {
+    if a.terms.values().chain(b.terms.values()).all(Rat::is_integer) {
+        1
+    } else {
+        4
+    }
+}
 
 /// Words of one stored term whose coefficient has `bits` bits: the tree node, the monomial's
 /// vector and the rational.

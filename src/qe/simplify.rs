@@ -733,7 +733,10 @@ impl Simp<'_> {
                 return Ok(absorbing);
             }
         }
-        // Knowledge for the other members.
+        // Knowledge for the other members. The outer knowledge is copied twice here and its keys
+        // printed once to sort them below: charged by its size, as nested junctions pay it again
+        // at every level.
+        self.budget.spend(STAGE, know.keys().map(|n| 2 + 6 * n.len() as u64).sum::<u64>() + groups.len() as u64)?;
         let mut inner = know.clone();
         for (n, s) in groups.values() {
             let s = if op == Op::And { s.clone() } else { s.complement() };
@@ -849,7 +852,7 @@ impl Simp<'_> {
         let mut keyed: Vec<(SortKey, Formula)> = members.into_iter().map(|f| (sort_key(&f), f)).collect();
         // The keys print every member in full (at every level of nesting): charged by length,
         // so that deep junctions over large members cannot outrun the budget.
-        self.budget.spend(STAGE, keyed.iter().map(|(k, _)| k.2.len() as u64 / 32).sum())?;
+        self.budget.spend(STAGE, keyed.iter().map(|(k, _)| k.2.len() as u64 / 3).sum())?;
         keyed.sort_by(|a, b| a.0.cmp(&b.0));
         keyed.dedup_by(|a, b| a.1 == b.1);
         self.budget.spend(STAGE, (keyed.len() * keyed.len()) as u64)?;
