@@ -209,14 +209,14 @@ def main():
             nominal = b / RATE
             ratio = cpu / nominal
             out = outcome(code, msg)
-            if out.startswith("budget:"):
-                rates.append(b / max(cpu, 1e-3))
+            if out.startswith("budget:") and cpu >= 0.1:  # CPU times are counted in 10 ms ticks
+                rates.append(b / cpu)
                 if ratio > worst[0]:
                     worst = (ratio, f"{fam} {n} at {b}")
             print(f"{fam:<15} {n!s:>6} {b:>10} {nominal:>9.3f} {wall:>7.3f} {cpu:>7.3f} {ratio:>9.2f} {rss / 1024:>8.1f}  {out}", flush=True)
     big = sorted(r for r in rates)
     if big:
-        print(f"# steps per cpu second over the runs that ran out of steps: median {big[len(big) // 2]:.3g}, min {big[0]:.3g}, max {big[-1]:.3g}")
+        print(f"# steps per cpu second over the runs that ran out of steps after 0.1 s or more: median {big[len(big) // 2]:.3g}, min {big[0]:.3g}, max {big[-1]:.3g}")
     print(f"# worst cpu time to the budget error / nominal: {worst[0]:.2f} ({worst[1]})")
 
 
