@@ -438,10 +438,17 @@ fn subst_common(atom: &Atom, xs: &[Var], nums: &[MPoly], den: &MPoly, budget: &B
     if k == 0 {
         return Ok(atom.clone());
     }
-    let mut den_pows = vec![MPoly::one()];
-    for i in 1..=k as usize {
-        let next = den_pows[i - 1].mul_budgeted(den, budget)?;
-        den_pows.push(next);
+    // Checked before anything is built (as in `subst_atom`).
+    let top = nums.iter().map(MPoly::max_exponent).chain([den.max_exponent()]).max().unwrap_or(0);
+    budget.degree("linear equations", u128::from(k) * u128::from(top) + u128::from(atom.poly.max_exponent()))?;
+    // Only the powers of den the terms use, each by repeated squaring: a sparse atom of high
+    // degree must not build all k + 1 of them.
+    let mut den_pows: std::collections::BTreeMap<u32, MPoly> = std::collections::BTreeMap::new();
+    for (m, _) in atom.poly.terms() {
+        let e: u32 = xs.iter().map(|&x| m.degree_in(x)).sum();
+        if !den_pows.contains_key(&(k - e)) {
+            den_pows.insert(k - e, den.pow_budgeted(k - e, budget)?);
+        }
     }
     let mut q = MPoly::zero();
     for (m, c) in atom.poly.terms() {
@@ -454,7 +461,7 @@ fn subst_common(atom: &Atom, xs: &[Var], nums: &[MPoly], den: &MPoly, budget: &B
                 e += d;
             }
         }
-        t = t.mul_budgeted(&den_pows[(k - e) as usize], budget)?;
+        t = t.mul_budgeted(&den_pows[&(k - e)], budget)?;
         q = &q + &t;
     }
     if k % 2 == 1 && !matches!(atom.rel, Rel::Eq | Rel::Ne) {
