@@ -246,7 +246,13 @@ impl ZPoly {
         }
         let (la, lb) = (a.lc(), b.lc());
         let g = la.gcd(&lb);
-        let cost = (a.coeffs().len() * b.coeffs().len()) as u64;
+        // Per prime: finding it (trial division and Miller-Rabin, about 20 steps), reducing the
+        // coefficients (a word operation per limb), the Euclidean remainders mod p (about a
+        // sixteenth of a step per multiply-mod) with an inverse per remainder, and the
+        // Chinese-remainder update; the trial divisions are charged when they happen.
+        let (na, nb) = (a.coeffs().len() as u64, b.coeffs().len() as u64);
+        let limbs = |z: &ZPoly| z.coeffs().iter().map(|c| crate::budget::cost::limbs(c.bit_len() as u64)).sum::<u64>();
+        let cost = 20 + (na * nb) / 16 + 4 * na.min(nb) + (limbs(&a) + limbs(&b)) / 4 + na.min(nb);
         // CRT state: coefficients in [0, m), degree of the images combined so far.
         let mut acc: Option<(Vec<Int>, Int, usize)> = None;
         let mut previous: Option<ZPoly> = None;
@@ -279,6 +285,7 @@ impl ZPoly {
                 continue;
             }
             let (hs, m, _) = acc.as_mut().expect("set above");
+            budget.charge_words(STAGE, 4 * u128::from(hs.len() as u64) * u128::from(crate::budget::cost::limbs(m.bit_len() as u64)))?;
             // Step: x = H + m t with t = (h - H) / m mod p.
             let minv = inv_mod(m.rem_u64(p), p);
             for (hi, &ri) in hs.iter_mut().zip(h.iter()) {
@@ -290,7 +297,10 @@ impl ZPoly {
             *m = &*m * &Int::from(p);
             let cand = ZPoly::new(symmetric(hs, m)).primitive();
             if previous.as_ref() == Some(&cand) {
-                budget.spend(STAGE, cost)?;
+                // Two trial divisions: schoolbook, coefficient products of the operands' sizes.
+                let cb = cand.max_bits() as u64;
+                let (dn, db) = (cand.coeffs().len() as u64, a.max_bits().max(b.max_bits()) as u64);
+                budget.charge_words(STAGE, crate::budget::cost::poly_mul(na + nb, db, dn, cb))?;
                 if a.div_exact(&cand).is_some() && b.div_exact(&cand).is_some() {
                     return Ok(cand);
                 }
@@ -321,6 +331,13 @@ impl UPoly {
     /// # Errors
     /// [`BudgetExceeded`] in stage `"polynomial gcd"`.
     pub fn gcd_budgeted(&self, o: &UPoly, budget: &Budget) -> Result<UPoly, BudgetExceeded> {
+        // Clearing denominators: a product per coefficient by the common denominator.
+        for p in [self, o] {
+            let bits = p.coeffs().iter().map(|c| c.bit_len() as u64).max().unwrap_or(0);
+            let n = p.coeffs().len() as u64;
+            budget.alloc(STAGE, u128::from(n) * u128::from(crate::budget::cost::limbs(bits.saturating_mul(2))))?;
+            budget.charge_words(STAGE, crate::budget::cost::poly_mul(n, bits, n, bits) / u128::from(n.max(1)) * 4)?;
+        }
         let (_, a) = self.to_primitive_z();
         let (_, b) = o.to_primitive_z();
         Ok(UPoly::from(&a.gcd_budgeted(&b, budget)?).monic())
@@ -392,7 +409,7 @@ impl MPoly {
         for (_, c) in self.terms() {
             num = num.gcd(&(c.numer() * den.clone()).div_exact(&c.denom()));
         }
-        let lead_negative = self.sorted_terms().first().is_some_and(|(_, c)| c.is_negative());
+        let lead_negative = self.leading_term().is_some_and(|(_, c)| c.is_negative());
         let k = Rat::new(if lead_negative { -den } else { den }, num);
         self.scale(&k)
     }
@@ -550,7 +567,7 @@ fn mgcd(a: &MPoly, b: &MPoly, budget: &Budget) -> Result<MPoly, BudgetExceeded> 
     // Same variables on both sides from here on.
     if va.len() == 1 {
         let v = va[0];
-        let (ua, ub) = (a.to_upoly(v), b.to_upoly(v));
+        let (ua, ub) = (a.to_upoly_budgeted(v, STAGE, budget)?, b.to_upoly_budgeted(v, STAGE, budget)?);
         if let (Some(ua), Some(ub)) = (ua, ub) {
             return Ok(MPoly::from_upoly(&ua.gcd_budgeted(&ub, budget)?, v));
         }
@@ -627,14 +644,14 @@ fn image_gcd_degree(a: &MPoly, b: &MPoly, v: Var, vars: &[Var], budget: &Budget)
         let (mut ea, mut eb) = (a.clone(), b.clone());
         for (i, &w) in vars.iter().enumerate().filter(|&(_, &w)| w != v) {
             let t = point(attempt, i);
-            lc_at = lc_at.subst_rat(w, &t);
-            ea = ea.subst_rat(w, &t);
-            eb = eb.subst_rat(w, &t);
+            lc_at = lc_at.subst_rat_budgeted(w, &t, STAGE, budget)?;
+            ea = ea.subst_rat_budgeted(w, &t, STAGE, budget)?;
+            eb = eb.subst_rat_budgeted(w, &t, STAGE, budget)?;
         }
         if lc_at.is_zero() {
             continue;
         }
-        let (Some(ua), Some(ub)) = (ea.to_upoly(v), eb.to_upoly(v)) else { continue };
+        let (Some(ua), Some(ub)) = (ea.to_upoly_budgeted(v, STAGE, budget)?, eb.to_upoly_budgeted(v, STAGE, budget)?) else { continue };
         let d = ua.gcd_budgeted(&ub, budget)?.degree().unwrap_or(0) as u32;
         best = Some(best.map_or(d, |b: u32| b.min(d)));
         good += 1;
@@ -683,7 +700,7 @@ fn heu_gcd(f: &MPoly, g: &MPoly, vars: &[Var], budget: &Budget) -> Result<Option
     let mut xi = max_norm(&f).min(max_norm(&g)).shl(1) + Int::from(29);
     for _ in 0..6 {
         let x = Rat::from_int(xi.clone());
-        let (ff, gg) = (f.subst_rat(v, &x), g.subst_rat(v, &x));
+        let (ff, gg) = (f.subst_rat_budgeted(v, &x, STAGE, budget)?, g.subst_rat_budgeted(v, &x, STAGE, budget)?);
         if let Some(h) = heu_gcd(&ff, &gg, rest, budget)? {
             let big = reconstruct(&h, &xi, v);
             let k = int_content(&big);
