@@ -13,6 +13,128 @@ pub struct Obj<'a> {
     known: Vec<&'static str>,
 }
 
+// ---------------------------------------------------------------------------------------------
+// Strict reading: serde_json's `Value` keeps the last of two equal keys, so `"obstacles"` given
+// twice would silently drop the first list. These readers refuse a repeated key at any depth,
+// naming the key's path (and, from text, its line and column).
+
+/// A JSON value read with every object's keys checked for repeats; `path` names where it is.
+struct StrictSeed {
+    path: String,
+}
+
+/// What a repeated key is called in the error: its full path and the key itself.
+const DUPLICATE_TAG: &str = "\u{1}duplicate\u{1}";
+
+impl<'de> serde::de::DeserializeSeed<'de> for StrictSeed {
+    type Value = Value;
+    fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<Value, D::Error> {
+        d.deserialize_any(self)
+    }
+}
+
+impl<'de> serde::de::Visitor<'de> for StrictSeed {
+    type Value = Value;
+    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("a JSON value")
+    }
+    fn visit_bool<E>(self, b: bool) -> Result<Value, E> {
+        Ok(Value::Bool(b))
+    }
+    fn visit_i64<E>(self, n: i64) -> Result<Value, E> {
+        Ok(Value::from(n))
+    }
+    fn visit_u64<E>(self, n: u64) -> Result<Value, E> {
+        Ok(Value::from(n))
+    }
+    fn visit_f64<E>(self, x: f64) -> Result<Value, E> {
+        // Non-finite numbers cannot come from JSON text; a JS caller's NaN becomes null.
+        Ok(serde_json::Number::from_f64(x).map_or(Value::Null, Value::Number))
+    }
+    fn visit_str<E>(self, s: &str) -> Result<Value, E> {
+        Ok(Value::String(s.to_string()))
+    }
+    fn visit_string<E>(self, s: String) -> Result<Value, E> {
+        Ok(Value::String(s))
+    }
+    fn visit_unit<E>(self) -> Result<Value, E> {
+        Ok(Value::Null)
+    }
+    fn visit_none<E>(self) -> Result<Value, E> {
+        Ok(Value::Null)
+    }
+    fn visit_some<D: serde::Deserializer<'de>>(self, d: D) -> Result<Value, D::Error> {
+        d.deserialize_any(self)
+    }
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Value, A::Error> {
+        let mut out = Vec::new();
+        while let Some(v) = seq.next_element_seed(StrictSeed { path: index(&self.path, out.len()) })? {
+            out.push(v);
+        }
+        Ok(Value::Array(out))
+    }
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Value, A::Error> {
+        let mut out = Map::new();
+        while let Some(key) = map.next_key::<String>()? {
+            let path = join(&self.path, &key);
+            if out.contains_key(&key) {
+                // The tag lets the caller tell this error from a syntax error and rebuild it
+                // with the path; the key follows the path after a second tag.
+                return Err(serde::de::Error::custom(format!("{DUPLICATE_TAG}{path}{DUPLICATE_TAG}{key}")));
+            }
+            let v = map.next_value_seed(StrictSeed { path })?;
+            out.insert(key, v);
+        }
+        Ok(Value::Object(out))
+    }
+}
+
+/// The error for a repeated key, from the tagged serde message (`None` if it is another error).
+fn duplicate_error(text: &str, place: &str) -> Option<Error> {
+    let start = text.find(DUPLICATE_TAG)? + DUPLICATE_TAG.len();
+    let rest = &text[start..];
+    let (path, tail) = rest.split_once(DUPLICATE_TAG)?;
+    // serde_json appends " at line L column C" after the message; the key ends before it.
+    let key = tail.split(" at line ").next().unwrap_or(tail);
+    Some(
+        Error::invalid(path, format!("appears twice in the same object{place}"))
+            .with_hint(format!("keep one \"{key}\": a repeated key is refused because only the last would count")),
+    )
+}
+
+/// Parse JSON text, refusing a key repeated in any object.
+///
+/// # Errors
+/// [`Error::Invalid`] naming the repeated key's path (`waypoints[2].position`) with the line and
+/// column of its second occurrence; `what` names the text in other messages (`the problem is not
+/// valid JSON: ...`).
+pub fn parse_strict(text: &str, what: &str) -> Result<Value, Error> {
+    use serde::de::DeserializeSeed;
+    let mut de = serde_json::Deserializer::from_str(text);
+    let v = StrictSeed { path: String::new() }.deserialize(&mut de).and_then(|v| de.end().map(|()| v));
+    v.map_err(|e| {
+        let place = if e.line() > 0 { format!(" (the second time at line {}, column {})", e.line(), e.column()) } else { String::new() };
+        duplicate_error(&e.to_string(), &place)
+            .unwrap_or_else(|| Error::invalid("", format!("{what} is not valid JSON: {e}")))
+    })
+}
+
+/// Deserialize a `serde_json::Value` refusing a repeated key at any depth (for request fields
+/// that hold a problem: `#[serde(deserialize_with = "strict_value")]`).
+///
+/// # Errors
+/// The deserializer's error, with a message naming the repeated key's path.
+pub fn strict_value<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Value, D::Error> {
+    use serde::de::DeserializeSeed;
+    StrictSeed { path: String::new() }.deserialize(d).map_err(|e| {
+        let text = e.to_string();
+        match duplicate_error(&text, "") {
+            Some(err) => serde::de::Error::custom(err.message()),
+            None => e,
+        }
+    })
+}
+
 /// A short rendering of a JSON value for messages.
 pub fn show(v: &Value) -> String {
     let s = v.to_string();
@@ -21,6 +143,15 @@ pub fn show(v: &Value) -> String {
         format!("{cut}...")
     } else {
         s
+    }
+}
+
+/// What was found instead, said once: `null`, `true`, `the number 3`, `an array [1, 2]`.
+pub fn found(v: &Value) -> String {
+    match v {
+        Value::Null => "null".to_string(),
+        Value::Bool(b) => b.to_string(),
+        other => format!("{} {}", kind(other), show(other)),
     }
 }
 
@@ -54,7 +185,7 @@ impl<'a> Obj<'a> {
             Value::Object(map) => Ok(Obj { path: path.to_string(), map, known: Vec::new() }),
             other => Err(Error::invalid(
                 path,
-                format!("expected an object, found {} {}", kind(other), show(other)),
+                format!("expected an object, found {}", found(other)),
             )),
         }
     }
@@ -109,7 +240,7 @@ pub fn number(v: &Value, path: &str) -> Result<Rat, Error> {
             Error::invalid(path, format!("\"{}\": {e}", shorten(s)))
                 .with_hint("write an integer, a decimal like \"0.75\" or a fraction like \"51/16\"")
         }),
-        other => Err(Error::invalid(path, format!("expected a number, found {} {}", kind(other), show(other)))
+        other => Err(Error::invalid(path, format!("expected a number, found {}", found(other)))
             .with_hint("write an integer, or a string like \"0.75\" or \"51/16\"")),
     }
 }
@@ -137,7 +268,7 @@ pub fn array<'a>(v: &'a Value, path: &str, max: usize) -> Result<&'a Vec<Value>,
     match v {
         Value::Array(a) if a.len() <= max => Ok(a),
         Value::Array(a) => Err(Error::invalid(path, format!("has {} items, more than the limit of {max}", a.len()))),
-        other => Err(Error::invalid(path, format!("expected an array, found {} {}", kind(other), show(other)))),
+        other => Err(Error::invalid(path, format!("expected an array, found {}", found(other)))),
     }
 }
 
@@ -145,12 +276,13 @@ pub fn array<'a>(v: &'a Value, path: &str, max: usize) -> Result<&'a Vec<Value>,
 pub fn vector(v: &Value, path: &str, n: usize, what: &str) -> Result<Vec<Rat>, Error> {
     let a = array(v, path, 64)?;
     if a.len() != n {
-        return Err(Error::invalid(path, format!("has {} numbers, but the dimension is {n}", a.len()))
+        let count = if a.len() == 1 { "1 number".to_string() } else { format!("{} numbers", a.len()) };
+        return Err(Error::invalid(path, format!("has {count}, but the dimension is {n}"))
             .with_hint(format!("give one {what} per axis")));
     }
     a.iter().enumerate().map(|(i, x)| number(x, &index(path, i))).collect()
 }
 
 pub fn string<'a>(v: &'a Value, path: &str) -> Result<&'a str, Error> {
-    v.as_str().ok_or_else(|| Error::invalid(path, format!("expected a string, found {} {}", kind(v), show(v))))
+    v.as_str().ok_or_else(|| Error::invalid(path, format!("expected a string, found {}", found(v))))
 }

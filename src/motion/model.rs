@@ -136,9 +136,7 @@ impl Problem {
     /// [`Error::Invalid`] naming the field path, the value and a hint; [`Error::InField`] with
     /// the line and column inside a region that does not parse.
     pub fn from_json_str(text: &str, budget: &Budget) -> Result<Problem, Error> {
-        let v: Value = serde_json::from_str(text).map_err(|e| {
-            Error::invalid("", format!("the problem is not valid JSON: {e}"))
-        })?;
+        let v: Value = json::parse_strict(text, "the problem")?;
         Problem::from_json(&v, budget)
     }
 
