@@ -117,6 +117,22 @@ impl Error {
     }
 }
 
+impl Error {
+    /// The message without the hint: what is wrong and where (line and column for text, the
+    /// field path for JSON). The wire carries this and [`Error::hint`] separately, so neither is
+    /// said twice; [`Display`](fmt::Display) joins them as `message (hint: ...)`.
+    pub fn message(&self) -> String {
+        match self {
+            Error::Parse { message, span, .. } => format!("{message} at line {}, column {}", span.line, span.column),
+            Error::Invalid { field, message, .. } if field.is_empty() => message.clone(),
+            Error::Invalid { field, message, .. } => format!("{field}: {message}"),
+            Error::Unsupported { what, .. } => format!("unsupported: {what}"),
+            Error::Budget(b) => b.to_string(),
+            Error::InField { field, inner } => format!("{field}: {}", inner.message()),
+        }
+    }
+}
+
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {

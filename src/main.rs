@@ -66,21 +66,20 @@ fn parse_opts_for(args: &[String], allow_digits: bool, allow_qe: bool) -> Result
             "--json" => o.json = true,
             "--digits" if allow_digits => {
                 let v = value("--digits")?;
-                o.digits = Some(v.parse().map_err(|_| format!("--digits takes a natural number, not `{v}`"))?);
+                let d: u32 = v.parse().map_err(|_| format!("--digits takes a natural number, not `{v}`"))?;
+                if d > api::MAX_DIGITS {
+                    return Err(format!("--digits {d} is more than the limit of {}", api::MAX_DIGITS));
+                }
+                o.digits = Some(d);
             }
             "--method" if allow_qe => o.method = Some(value("--method")?),
             "--answer" if allow_qe => o.answer = true,
             "--generic" if allow_qe => o.generic = true,
             "--at" if allow_qe => {
-                let v = value("--at")?;
-                let mut m = std::collections::BTreeMap::new();
-                for part in v.split(',').map(str::trim).filter(|p| !p.is_empty()) {
-                    let Some((name, val)) = part.split_once('=') else {
-                        return Err(format!("--at takes name=value pairs separated by commas (e.g. a=1,b=-2/3), not `{part}`"));
-                    };
-                    m.insert(name.trim().to_string(), val.trim().to_string());
+                if o.at.is_some() {
+                    return Err("--at is given twice: give all values in one --at (e.g. --at a=1,b=-2/3)".to_string());
                 }
-                o.at = Some(m);
+                o.at = Some(parse_at(&value("--at")?)?);
             }
             "--budget" => {
                 let v = value("--budget")?;
@@ -98,6 +97,39 @@ fn parse_opts_for(args: &[String], allow_digits: bool, allow_qe: bool) -> Result
     Ok(o)
 }
 
+/// `--at a=1,b=-2/3`: name=value items separated by commas. Each value is a number of the
+/// formula grammar (one optional sign); an empty item, a name given twice or a malformed value
+/// is an error naming its column in the option's text.
+fn parse_at(text: &str) -> Result<std::collections::BTreeMap<String, String>, String> {
+    let mut m = std::collections::BTreeMap::new();
+    let mut col = 1;
+    for part in text.split(',') {
+        let here = col;
+        col += part.chars().count() + 1;
+        let item = part.trim();
+        if item.is_empty() {
+            return Err(format!("--at has an empty item at column {here} of `{text}` (write name=value items separated by single commas)"));
+        }
+        let Some((name, val)) = item.split_once('=') else {
+            return Err(format!("--at takes name=value items separated by commas (e.g. a=1,b=-2/3), not `{item}` at column {here}"));
+        };
+        let (name, val) = (name.trim(), val.trim());
+        let named = name.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+            && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+        if !named {
+            return Err(format!("--at: `{name}` at column {here} is not a variable name"));
+        }
+        let at_val = here + part.find('=').map_or(0, |i| part[..i + 1].chars().count());
+        if let Err(why) = api::parse_at_value(val) {
+            return Err(format!("--at: the value of `{name}` at column {at_val}: {why}"));
+        }
+        if m.insert(name.to_string(), val.to_string()).is_some() {
+            return Err(format!("--at gives `{name}` twice (again at column {here})"));
+        }
+    }
+    Ok(m)
+}
+
 /// The input text: the positional argument, or standard input for `-` / none.
 fn input(o: &Opts, what: &str) -> Result<String, String> {
     match o.positional.as_slice() {
@@ -113,12 +145,18 @@ fn input(o: &Opts, what: &str) -> Result<String, String> {
     }
 }
 
+/// One line on standard error: the message (with its position), then the hint once.
 fn fail(e: &ApiError) -> ExitCode {
-    match (e.line, e.column, e.message.contains(" at line ")) {
-        (Some(l), Some(c), false) => eprintln!("error: {} at line {l}, column {c}", e.message),
-        _ if e.code == "budget_exceeded" => eprintln!("error: {} (raise it with --budget STEPS)", e.message),
-        _ => eprintln!("error: {}", e.message),
+    let mut line = match (e.line, e.column, e.message.contains(" at line ")) {
+        (Some(l), Some(c), false) => format!("error: {} at line {l}, column {c}", e.message),
+        _ => format!("error: {}", e.message),
+    };
+    match &e.hint {
+        Some(h) => line.push_str(&format!(" (hint: {h})")),
+        None if e.code == "budget_exceeded" => line.push_str(" (raise it with --budget STEPS)"),
+        None => {}
     }
+    eprintln!("{line}");
     ExitCode::from(if e.code == "budget_exceeded" { 3 } else { 2 })
 }
 
@@ -178,7 +216,14 @@ fn cmd_qe(args: &[String]) -> ExitCode {
             ExitCode::SUCCESS
         }
         Ok(r) => {
-            println!("{}", r.result);
+            match &r.parametric_error {
+                // Only the instance at the given values was decided.
+                Some(pe) => {
+                    let hint = pe.hint.as_ref().map(|h| format!(" (hint: {h})")).unwrap_or_default();
+                    println!("not eliminated with parameters: {}{hint}", pe.message);
+                }
+                None => println!("{}", r.result),
+            }
             if o.answer {
                 for a in &r.answers {
                     let vals: Vec<String> = a.values.iter().map(|v| format!("{} = {}", v.variable, v.value)).collect();

@@ -77,8 +77,102 @@ pub struct QeRequest {
     /// Values (exact rationals as text, `"1/2"`) for every free variable: the reply's `at` then
     /// says whether the formula holds there and gives an exact witness point for its outermost
     /// block, with the answers' infinitesimals and infinities resolved to concrete numbers.
-    #[serde(default)]
+    /// A name given twice is refused (as in every JSON object of a request).
+    #[serde(default, deserialize_with = "strict_at")]
     pub at: Option<std::collections::BTreeMap<String, String>>,
+}
+
+/// `at` as a map whose keys may not repeat (serde's map would keep the last silently).
+fn strict_at<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<std::collections::BTreeMap<String, String>>, D::Error> {
+    struct AtVisitor;
+    impl<'de> serde::de::Visitor<'de> for AtVisitor {
+        type Value = Option<std::collections::BTreeMap<String, String>>;
+        fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str("an object of values such as {\"a\": \"1\", \"b\": \"-2/3\"}")
+        }
+        fn visit_none<E>(self) -> Result<Self::Value, E> {
+            Ok(None)
+        }
+        fn visit_unit<E>(self) -> Result<Self::Value, E> {
+            Ok(None)
+        }
+        fn visit_some<D: serde::Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
+            d.deserialize_map(self)
+        }
+        fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+            let mut out = std::collections::BTreeMap::new();
+            while let Some(k) = map.next_key::<String>()? {
+                let v: String = map.next_value()?;
+                if out.insert(k.clone(), v).is_some() {
+                    return Err(serde::de::Error::custom(format!("at.{k}: the value of `{k}` is given twice")));
+                }
+            }
+            Ok(Some(out))
+        }
+    }
+    d.deserialize_option(AtVisitor)
+}
+
+/// A value for `at` (and the CLI's `--at`): a number of the formula grammar with at most one
+/// sign: an integer, a finite decimal or a fraction (`3`, `-0.25`, `-3/4`; not `--1`, `.5`,
+/// `1/0`).
+///
+/// # Errors
+/// A message saying what is wrong with the text (for the caller to place).
+pub fn parse_at_value(text: &str) -> Result<Rat, String> {
+    let t = text.trim();
+    let body = t.strip_prefix(['-', '+']).unwrap_or(t);
+    let decimal = |s: &str| {
+        let (i, f) = s.split_once('.').unwrap_or((s, "0"));
+        !i.is_empty() && !f.is_empty() && i.bytes().all(|b| b.is_ascii_digit()) && f.bytes().all(|b| b.is_ascii_digit())
+    };
+    let well_formed = match body.split_once('/') {
+        Some((n, d)) => decimal(n) && decimal(d),
+        None => decimal(body),
+    };
+    if t.is_empty() {
+        return Err("the value is empty".to_string());
+    }
+    if !well_formed {
+        return Err(format!("\"{}\" is not a number (one optional sign, then an integer, a decimal such as 0.25 or a fraction such as 3/4)", shorten_text(t)));
+    }
+    Rat::parse(t).map_err(|e| format!("\"{}\": {e}", shorten_text(t)))
+}
+
+fn shorten_text(s: &str) -> String {
+    if s.chars().count() > 40 {
+        format!("{}...", s.chars().take(37).collect::<String>())
+    } else {
+        s.to_string()
+    }
+}
+
+/// The names written in formula text (identifiers that are not keywords), even those whose
+/// terms cancel (`x - x`): `at` may give them a value.
+fn written_names(src: &str) -> std::collections::BTreeSet<&str> {
+    const KEYWORDS: [&str; 7] = ["ex", "all", "not", "and", "or", "true", "false"];
+    let b = src.as_bytes();
+    let mut out = std::collections::BTreeSet::new();
+    let mut i = 0;
+    while i < b.len() {
+        if b[i].is_ascii_digit() {
+            while i < b.len() && (b[i].is_ascii_digit() || b[i] == b'.') {
+                i += 1;
+            }
+        } else if b[i].is_ascii_alphabetic() || b[i] == b'_' {
+            let start = i;
+            while i < b.len() && (b[i].is_ascii_alphanumeric() || b[i] == b'_') {
+                i += 1;
+            }
+            let name = &src[start..i];
+            if !KEYWORDS.contains(&name) {
+                out.insert(name);
+            }
+        } else {
+            i += 1;
+        }
+    }
+    out
 }
 
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -104,6 +198,10 @@ pub struct QeReply {
     pub method: String,
     /// With `at`: the formula at those values of the free variables.
     pub at: Option<AtReply>,
+    /// With `at`, when the instance was decided but the formula with parameters could not be
+    /// eliminated (`unsupported`, "needs CAD", or `budget_exceeded`): that error, and `result`
+    /// is its code instead of a formula.
+    pub parametric_error: Option<ApiError>,
     /// Budget steps spent.
     pub steps: u64,
 }
@@ -160,7 +258,8 @@ pub struct Witness {
 pub struct ApiError {
     /// `parse_error`, `invalid_input`, `unsupported`, `budget_exceeded`.
     pub code: String,
-    /// One line, lowercase, naming the problem (and its place for text).
+    /// One line, lowercase, naming the problem (and its place for text); the hint is not in it
+    /// (it is `hint`), so a client shows each once.
     pub message: String,
     pub line: Option<u32>,
     pub column: Option<u32>,
@@ -177,7 +276,7 @@ impl ApiError {
     pub fn from_error(e: &Error, src: Option<&str>) -> ApiError {
         let mut a = ApiError {
             code: e.code().to_string(),
-            message: e.to_string(),
+            message: e.message(),
             line: None,
             column: None,
             end_column: None,
@@ -232,7 +331,7 @@ pub const QE_DEFAULT_STEPS: u64 = 5_000_000;
 pub fn roots(req: &RootsRequest) -> Result<RootsReply, ApiError> {
     let digits = req.digits.unwrap_or(DEFAULT_DIGITS);
     if digits > MAX_DIGITS {
-        return Err(ApiError::invalid("digits", format!("digits is {digits}, more than the limit of {MAX_DIGITS}")));
+        return Err(ApiError::invalid("digits", format!("{digits} is more than the limit of {MAX_DIGITS}")));
     }
     let budget = budget_of(req.budget);
     let src = req.poly.as_str();
@@ -286,32 +385,35 @@ pub fn roots(req: &RootsRequest) -> Result<RootsReply, ApiError> {
 }
 
 /// The formula with its free variables replaced by the request's `at` values; every free
-/// variable needs one, and only free variables may have one.
-fn at_values(f: &crate::logic::Formula, values: &std::collections::BTreeMap<String, String>) -> Result<crate::logic::Formula, ApiError> {
+/// variable needs one, and only free variables may have one (or names written in the formula
+/// whose terms cancel, such as `x` in `x - x + y > 0`).
+fn at_values(
+    f: &crate::logic::Formula,
+    src: &str,
+    values: &std::collections::BTreeMap<String, String>,
+) -> Result<crate::logic::Formula, ApiError> {
     use crate::poly::Var;
     let free = f.free_vars();
+    let bound = f.bound_vars();
+    let written = written_names(src);
     let names: Vec<&str> = free.iter().map(|v| v.name()).collect();
     let mut map = std::collections::HashMap::new();
     for (name, text) in values {
         let field = format!("at.{name}");
-        let Some(&v) = free.iter().find(|v| v.name() == name.as_str()) else {
+        let cancelled = written.contains(name.as_str()) && !bound.iter().any(|b| b.name() == name.as_str());
+        if !free.iter().any(|v| v.name() == name.as_str()) && !cancelled {
             let known = if names.is_empty() { "the formula has none".to_string() } else { names.join(", ") };
+            let why = if bound.iter().any(|b| b.name() == name.as_str()) { "is bound by a quantifier, not free" } else { "does not occur in the formula" };
             return Err(ApiError::from_error(
-                &Error::invalid(&field, format!("`{name}` is not a free variable of the formula (free variables: {known})"))
-                    .with_hint("give values for free variables only"),
+                &Error::invalid(&field, format!("`{name}` {why} (free variables: {known})"))
+                    .with_hint(format!("leave `{name}` out of the values")),
                 None,
             ));
-        };
-        let budget = Budget::new(1_000_000);
-        let value = crate::poly::parse::parse_poly(text, &budget).ok().and_then(|p| p.as_constant());
-        let Some(r) = value else {
-            return Err(ApiError::from_error(
-                &Error::invalid(&field, format!("\"{text}\" is not an exact rational number"))
-                    .with_hint("write an integer, a fraction such as -3/4, or a finite decimal such as 0.25"),
-                None,
-            ));
-        };
-        map.insert(v, r);
+        }
+        let r = parse_at_value(text).map_err(|m| ApiError::from_error(&Error::invalid(&field, m), None))?;
+        if let Some(&v) = free.iter().find(|v| v.name() == name.as_str()) {
+            map.insert(v, r);
+        }
     }
     let missing: Vec<&str> = free.iter().filter(|v| !map.contains_key(*v)).map(|v: &Var| v.name()).collect();
     if !missing.is_empty() {
@@ -351,7 +453,82 @@ pub fn qe(req: &QeRequest) -> Result<QeReply, ApiError> {
     let f = parse_formula(src, &budget).map_err(|e| ApiError::from_error(&e, Some(src)))?;
     let opts = QeOptions { method, answers: req.answer, generic: req.generic };
     let one_variable = method == Method::Auto && f.is_closed() && f.all_vars().len() <= 1;
-    let out = eliminate(&f, &opts, &budget).map_err(|e| ApiError::from_error(&e, Some(src)))?;
+    let points = |pt: &Vec<(crate::poly::Var, crate::algebraic::Real)>| -> Vec<PointValue> {
+        pt.iter()
+            .map(|(v, r)| PointValue {
+                variable: v.name().to_string(),
+                exact: r.to_string(),
+                approx: r.to_decimal(DEFAULT_DIGITS as usize),
+            })
+            .collect()
+    };
+    // `at`: the values are substituted first and the instance decided on its own, so it is
+    // answered whatever the parametric elimination can do (a parametric "needs CAD" or budget
+    // overrun is then reported in `parametric_error`, not as the reply's error).
+    let instance = match &req.at {
+        None => None,
+        Some(values) => {
+            let closed = at_values(&f, src, values)?;
+            let exact = QeOptions { method, answers: false, generic: false };
+            Some((closed.clone(), eliminate(&closed, &exact, &budget)))
+        }
+    };
+    let mut at = None;
+    let mut instance_error = None;
+    if let Some((_, decided)) = &instance {
+        match decided {
+            Ok(o) => {
+                let truth = match o.result {
+                    crate::logic::Formula::True => true,
+                    crate::logic::Formula::False => false,
+                    ref other => {
+                        return Err(ApiError::from_error(
+                            &Error::unsupported(format!("the formula at the given values did not reduce to true or false (got `{other}`)"), None),
+                            None,
+                        ))
+                    }
+                };
+                at = Some(AtReply { truth, point: o.point.as_ref().map(points), method: o.method.clone() });
+            }
+            Err(e @ Error::Unsupported { .. }) => instance_error = Some(e.clone()),
+            Err(e) => return Err(ApiError::from_error(&e.clone().in_field("at"), None)),
+        }
+    }
+    let out = match eliminate(&f, &opts, &budget) {
+        Ok(out) => out,
+        Err(e) if at.is_some() && matches!(e, Error::Unsupported { .. } | Error::Budget(_)) => {
+            let pe = ApiError::from_error(&e, Some(src));
+            return Ok(QeReply {
+                result: pe.code.clone(),
+                truth: None,
+                witness: None,
+                answers: Vec::new(),
+                assumptions: Vec::new(),
+                point: None,
+                method: "the formula with parameters was not eliminated (see parametric_error); the instance at the given values was decided".to_string(),
+                at,
+                parametric_error: Some(pe),
+                steps: budget.spent(),
+            });
+        }
+        Err(e) => return Err(ApiError::from_error(&e, Some(src))),
+    };
+    // The instance needs CAD but the parametric result exists: evaluate it at the values.
+    if let (Some(e), Some(values)) = (&instance_error, &req.at) {
+        let mut vals = std::collections::HashMap::new();
+        for (k, v) in values {
+            if let (Some(var), Ok(r)) = (f.free_vars().into_iter().find(|x| x.name() == k.as_str()), parse_at_value(v)) {
+                vals.insert(var, r);
+            }
+        }
+        match out.result.eval(&|v| vals.get(&v).cloned()) {
+            Some(truth) => {
+                let method = format!("the parametric result evaluated at the values (no point: the instance alone {})", e.message());
+                at = Some(AtReply { truth, point: None, method });
+            }
+            None => return Err(ApiError::from_error(&e.clone().in_field("at"), None)),
+        }
+    }
     let truth = match out.result {
         crate::logic::Formula::True => Some(true),
         crate::logic::Formula::False => Some(false),
@@ -385,35 +562,7 @@ pub fn qe(req: &QeRequest) -> Result<QeReply, ApiError> {
                 .collect(),
         })
         .collect();
-    let points = |pt: &Vec<(crate::poly::Var, crate::algebraic::Real)>| -> Vec<PointValue> {
-        pt.iter()
-            .map(|(v, r)| PointValue {
-                variable: v.name().to_string(),
-                exact: r.to_string(),
-                approx: r.to_decimal(DEFAULT_DIGITS as usize),
-            })
-            .collect()
-    };
     let point = out.point.as_ref().map(points);
-    let at = match &req.at {
-        None => None,
-        Some(values) => {
-            let closed = at_values(&f, values)?;
-            let exact = QeOptions { method, answers: false, generic: false };
-            let o = eliminate(&closed, &exact, &budget).map_err(|e| ApiError::from_error(&e.in_field("at"), None))?;
-            let truth = match o.result {
-                crate::logic::Formula::True => true,
-                crate::logic::Formula::False => false,
-                ref other => {
-                    return Err(ApiError::from_error(
-                        &Error::unsupported(format!("the formula at the given values did not reduce to true or false (got `{other}`)"), None),
-                        None,
-                    ))
-                }
-            };
-            Some(AtReply { truth, point: o.point.as_ref().map(points), method: o.method })
-        }
-    };
     Ok(QeReply {
         result: out.result.to_string(),
         truth,
@@ -423,6 +572,7 @@ pub fn qe(req: &QeRequest) -> Result<QeReply, ApiError> {
         point,
         method: out.method,
         at,
+        parametric_error: None,
         steps: budget.spent(),
     })
 }
@@ -435,6 +585,7 @@ pub fn qe(req: &QeRequest) -> Result<QeReply, ApiError> {
 #[serde(deny_unknown_fields)]
 pub struct PlanRequest {
     /// The problem file: a JSON object (or its text).
+    #[serde(deserialize_with = "crate::motion::json::strict_value")]
     pub problem: serde_json::Value,
     #[serde(default)]
     pub budget: Option<u64>,
@@ -445,6 +596,7 @@ pub struct PlanRequest {
 #[serde(deny_unknown_fields)]
 pub struct VerifyRequest {
     /// The problem file with a `"trajectory"` field.
+    #[serde(deserialize_with = "crate::motion::json::strict_value")]
     pub problem: serde_json::Value,
     #[serde(default)]
     pub budget: Option<u64>,
@@ -452,9 +604,9 @@ pub struct VerifyRequest {
 
 fn problem_value(v: &serde_json::Value) -> Result<serde_json::Value, ApiError> {
     match v {
-        serde_json::Value::String(s) => serde_json::from_str(s).map_err(|e| {
-            ApiError::from_error(&Error::invalid("", format!("the problem is not valid JSON: {e}")), None)
-        }),
+        serde_json::Value::String(s) => {
+            crate::motion::json::parse_strict(s, "the problem").map_err(|e| ApiError::from_error(&e, None))
+        }
         other => Ok(other.clone()),
     }
 }
@@ -522,6 +674,7 @@ pub fn verify(req: &VerifyRequest) -> Result<serde_json::Value, ApiError> {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FormulaRequest {
+    #[serde(deserialize_with = "crate::motion::json::strict_value")]
     pub problem: serde_json::Value,
     /// `8`, `9`, `10`, `11`, `12` or `segment`.
     pub form: String,

@@ -120,6 +120,19 @@ impl Formula {
         sorted_by_name(out)
     }
 
+    /// The variables named by a quantifier (whether or not they occur), sorted by name.
+    pub fn bound_vars(&self) -> Vec<Var> {
+        fn walk(f: &Formula, out: &mut HashSet<Var>) {
+            if let Formula::Exists(vs, _) | Formula::Forall(vs, _) = f {
+                out.extend(vs.iter().copied());
+            }
+            f.children().into_iter().for_each(|c| walk(c, out));
+        }
+        let mut out = HashSet::new();
+        walk(self, &mut out);
+        sorted_by_name(out)
+    }
+
     /// Every variable that occurs in an atom or is named by a quantifier, sorted by name.
     pub fn all_vars(&self) -> Vec<Var> {
         fn walk(f: &Formula, out: &mut HashSet<Var>) {

@@ -286,6 +286,18 @@ impl FormulaParser<'_> {
         if cur == TokenKind::Name && matches!(lower.as_str(), "ex" | "all" | "not" | "and" | "or" | "true" | "false") {
             return Some(format!("keywords are lowercase: {lower}"));
         }
+        // A misspelt keyword reads as a name: say which keyword it is near.
+        if cur == TokenKind::Name {
+            if let Some(k) = crate::poly::parse::keyword_near(text) {
+                return Some(format!("did you mean `{k}`? `{text}` is read as a variable name"));
+            }
+        }
+        if prev.kind == TokenKind::Name {
+            let before = self.p.text(&prev);
+            if let Some(k) = crate::poly::parse::keyword_near(before) {
+                return Some(format!("did you mean `{k}`? `{before}` is read as a variable name"));
+            }
+        }
         let touching = self.p.touches_previous();
         if prev.kind == TokenKind::Number
             && touching

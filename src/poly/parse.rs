@@ -153,6 +153,37 @@ impl TokenKind {
     }
 }
 
+/// The keyword a name is one edit away from (a letter added, dropped, changed, or two
+/// neighbours swapped), for a "did you mean" hint: `andd` -> `and`, `nto` -> `not`. Names of
+/// one or two letters are left alone unless the keyword is longer (`an` -> `and`), so `ox`
+/// stays a variable.
+pub(crate) fn keyword_near(name: &str) -> Option<&'static str> {
+    const KEYWORDS: [&str; 7] = ["and", "or", "not", "ex", "all", "true", "false"];
+    let n = name.to_ascii_lowercase();
+    if KEYWORDS.contains(&n.as_str()) {
+        return None;
+    }
+    KEYWORDS.into_iter().find(|k| n.len() >= 2 && (n.len() >= 3 || k.len() > n.len()) && one_edit(n.as_bytes(), k.as_bytes()))
+}
+
+/// Whether `a` and `b` differ by exactly one insertion, deletion, substitution or swap of
+/// neighbours (optimal string alignment distance 1).
+fn one_edit(a: &[u8], b: &[u8]) -> bool {
+    let (la, lb) = (a.len(), b.len());
+    if la.abs_diff(lb) > 1 || a == b {
+        return false;
+    }
+    let p = a.iter().zip(b).take_while(|(x, y)| x == y).count();
+    let (ra, rb) = (&a[p..], &b[p..]);
+    match la.cmp(&lb) {
+        std::cmp::Ordering::Equal => {
+            ra[1..] == rb[1..] || (ra.len() >= 2 && ra[0] == rb[1] && ra[1] == rb[0] && ra[2..] == rb[2..])
+        }
+        std::cmp::Ordering::Greater => ra[1..] == *rb,
+        std::cmp::Ordering::Less => *ra == rb[1..],
+    }
+}
+
 /// Sentinel for "no matching parenthesis".
 const NO_PARTNER: u32 = u32::MAX;
 
