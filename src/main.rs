@@ -239,6 +239,9 @@ fn cmd_qe(args: &[String]) -> ExitCode {
                         .map(|p| if p.exact == p.approx { format!("{} = {}", p.variable, p.exact) } else { format!("{} = {} (approx {})", p.variable, p.exact, p.approx) })
                         .collect();
                     println!("point: {}", vals.join(", "));
+                } else if let Some((_, why)) = r.method.split_once("no witness point: ") {
+                    // The reply says why there is none (README: when that can happen).
+                    println!("point: none ({})", why.split("; ").next().unwrap_or(why));
                 }
             }
             for a in &r.assumptions {

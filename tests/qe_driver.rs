@@ -667,8 +667,13 @@ fn witness_points_are_exact_and_verified() {
     assert_eq!(x.sign_of(&UPoly::new(vec![Rat::from_i64(-2), Rat::zero(), Rat::one()])), qeplan::arith::Sign::Zero);
     let shifted = UPoly::new(vec![y - Rat::from_i64(5), Rat::one()]);
     assert_eq!(x.sign_of(&shifted), qeplan::arith::Sign::Positive);
-    // Two irrational coordinates: no point, and the method says why.
+    // Two independent irrational coordinates: one point per group of variables.
     let out = qe("ex x, y: x^2 = 2 and y^2 = 3");
+    assert_eq!(out.result, Formula::True);
+    let pt = out.point.expect("a point from the two independent groups");
+    assert!(pt.iter().all(|(_, r)| !r.is_rational()));
+    // Two coupled irrational coordinates: no point, and the method says why.
+    let out = qe("ex x, y: x^2 = 2 and y^3 = x*y + 1");
     assert_eq!(out.result, Formula::True);
     assert!(out.point.is_none());
     assert!(out.method.contains("no witness point") && out.method.contains("irrational"), "{}", out.method);
@@ -864,4 +869,170 @@ fn zero_tests_do_not_block_degree_reduction() {
         let at = |v: Var| pt.get(&v).cloned();
         assert_eq!(out.result.eval(&at), want.eval(&at), "at {pt:?}: {}", out.result);
     }
+}
+
+/// Regression (issue 9): `ex x, y: y < 0 and y^3 - 1/3*x^2*y = 3/2 - y + 3*x` was true with no
+/// point. Cause: the point chose `x` first, which needed `ex y` eliminated with `y` of degree 3
+/// (needs CAD). Fix: the point also tries the reverse of the elimination order (`y` first, then
+/// `x` by the one-variable decision), and a sample search.
+#[test]
+fn witness_point_when_the_written_order_needs_cad() {
+    let s = "ex x, y: y < 0 and y^3 - 1/3*x^2*y = 3/2 - y + 3*x";
+    let out = qe_with(s, &answers_opts());
+    assert_eq!(out.result, Formula::True);
+    let pt = out.point.unwrap_or_else(|| panic!("no point: {}", out.method));
+    let m = f("y < 0 and y^3 - 1/3*x^2*y = 3/2 - y + 3*x");
+    assert_eq!(point_holds(&m, &pt), Some(true), "{pt:?}");
+}
+
+/// Exact truth of the quantifier-free `m` at a point: rational coordinates substituted, each
+/// atom then in at most one variable decided by the sign at its algebraic value; `None` when an
+/// atom keeps two irrational coordinates.
+fn point_holds(m: &Formula, pt: &[(Var, Real)]) -> Option<bool> {
+    fn go(phi: &Formula, pt: &[(Var, Real)]) -> Option<bool> {
+        match phi {
+            Formula::True => Some(true),
+            Formula::False => Some(false),
+            Formula::Atom(a) => {
+                let mut p = a.poly.clone();
+                for (v, r) in pt {
+                    if let Some(q) = r.as_rat() {
+                        if p.contains_var(*v) {
+                            p = p.subst_rat(*v, q);
+                        }
+                    }
+                }
+                let left = p.vars();
+                match left.as_slice() {
+                    [] => Some(a.rel.holds(p.as_constant().expect("constant").sign())),
+                    [y] => {
+                        let r = &pt.iter().find(|(v, _)| v == y)?.1;
+                        Some(a.rel.holds(r.sign_of(&p.to_upoly(*y).expect("univariate"))))
+                    }
+                    _ => None,
+                }
+            }
+            Formula::And(v) => v.iter().try_fold(true, |acc, c| Some(acc & go(c, pt)?)),
+            Formula::Or(v) => v.iter().try_fold(false, |acc, c| Some(acc | go(c, pt)?)),
+            Formula::Not(c) => go(c, pt).map(|b| !b),
+            _ => panic!("unexpected {phi}"),
+        }
+    }
+    go(&nnf(m), pt)
+}
+
+/// A random polynomial in `vars` with small integer coefficients and total degree at most 3.
+fn small_poly(g: &mut Gen, vars: &[&str]) -> String {
+    let mut terms = Vec::new();
+    for _ in 0..g.range(1, 4) {
+        let c = *g.pick(&[1i64, -1, 2, -2, 3, -3, 1, 5]);
+        let mut mono = vec![c.to_string()];
+        let mut deg = 0;
+        for v in vars {
+            let e = g.range(0, 3 - deg);
+            deg += e;
+            match e {
+                0 => {}
+                1 => mono.push(v.to_string()),
+                e => mono.push(format!("{v}^{e}")),
+            }
+        }
+        terms.push(mono.join("*"));
+    }
+    let k = g.range(-3, 3);
+    format!("{} + {k}", terms.join(" + "))
+}
+
+/// Property (issue 9, the witness promise): a true closed `ex` sentence with answers has an
+/// exact point that satisfies the matrix, or the method says why there is none, which happens
+/// only when two coupled coordinates must both be irrational.
+#[test]
+fn random_true_closed_ex_sentences_have_verified_points() {
+    let mut g = Gen::new("random_true_closed_ex_sentences_have_verified_points", 9188);
+    let (mut with_point, mut without, mut verified) = (0, 0, 0);
+    for _ in 0..cases(120) {
+        let vars: &[&str] = if g.chance(1, 4) { &["x", "y", "z"] } else { &["x", "y"] };
+        let n = g.range(1, 3);
+        let atoms: Vec<String> = (0..n)
+            .map(|_| {
+                let rel = *g.pick(&["=", "<", "<=", ">", ">=", "<>", "="]);
+                format!("{} {rel} {}", small_poly(&mut g, vars), small_poly(&mut g, vars))
+            })
+            .collect();
+        let join = if g.chance(1, 5) { " or " } else { " and " };
+        let matrix = atoms.join(join);
+        let s = format!("ex {}: {matrix}", vars.join(", "));
+        let out = match eliminate(&f(&s), &answers_opts(), &Budget::new(3_000_000)) {
+            Ok(o) => o,
+            // Needs CAD or too costly for the result itself: no promise.
+            Err(Error::Unsupported { .. } | Error::Budget(_)) => continue,
+            Err(e) => panic!("{s}: {e}"),
+        };
+        if out.result != Formula::True {
+            continue;
+        }
+        match &out.point {
+            Some(pt) => {
+                with_point += 1;
+                if let Some(h) = point_holds(&f(&matrix), pt) {
+                    assert!(h, "{s}: the point {pt:?} does not satisfy the matrix");
+                    verified += 1;
+                }
+            }
+            None => {
+                without += 1;
+                assert!(
+                    out.method.contains("no witness point") && (out.method.contains("irrational") || out.method.contains("budget")),
+                    "{s}: true without a point, and the reason is not the documented one: {}",
+                    out.method
+                );
+            }
+        }
+    }
+    eprintln!("true sentences: {with_point} with a point ({verified} verified here), {without} without");
+    assert!(with_point > 0 && verified > 0);
+}
+
+/// Issue 14 item 5: `at` substitutes first and decides the instance even when the formula with
+/// parameters needs CAD; that part is reported in `parametric_error`, not as the reply's error.
+#[test]
+fn at_decides_the_instance_when_the_parametric_formula_needs_cad() {
+    use std::collections::BTreeMap;
+    let at: BTreeMap<String, String> = [("p", "0"), ("q", "0"), ("r", "-1")].iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+    let reply = api::qe(&QeRequest { formula: "all x: x^4 + p*x^2 + q*x + r >= 0".into(), at: Some(at), ..QeRequest::default() })
+        .expect("the instance is decided");
+    let a = reply.at.expect("at reply");
+    assert!(!a.truth);
+    let pt = a.point.expect("counterexample");
+    assert_eq!((pt[0].variable.as_str(), pt[0].exact.as_str()), ("x", "0"));
+    let pe = reply.parametric_error.expect("the parametric part is reported");
+    assert_eq!(pe.code, "unsupported");
+    assert!(pe.message.contains("needs CAD"), "{}", pe.message);
+    assert_eq!(reply.result, "unsupported");
+}
+
+/// Issue 9: `at` values use the formula number grammar (one sign); a variable written in the
+/// formula whose terms cancel may get a value; a bound variable may not.
+#[test]
+fn at_values_are_strict_numbers_and_may_name_cancelled_variables() {
+    use std::collections::BTreeMap;
+    let run = |formula: &str, at: &[(&str, &str)]| {
+        let at: BTreeMap<String, String> = at.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+        api::qe(&QeRequest { formula: formula.into(), at: Some(at), ..QeRequest::default() })
+    };
+    let r = run("x - x + y > 0", &[("x", "1"), ("y", "2")]).expect("x cancels but is written");
+    assert!(r.at.expect("at").truth);
+    for bad in ["--1", "+-1", "1/0", ".5", "5.", "1e3", "x+1", "", "1//2", "- 1"] {
+        let e = run("ex x: a*x > 1", &[("a", bad)]).unwrap_err();
+        assert_eq!(e.field.as_deref(), Some("at.a"), "{bad:?}: {e:?}");
+    }
+    for good in ["-1", "+2", "3/4", "-0.25", "-3/4"] {
+        run("ex x: a*x > 1", &[("a", good)]).unwrap_or_else(|e| panic!("{good}: {e:?}"));
+    }
+    let e = run("ex x: x - x + y > 0", &[("x", "1"), ("y", "1")]).unwrap_err();
+    assert_eq!(e.field.as_deref(), Some("at.x"));
+    assert!(e.message.contains("bound"), "{}", e.message);
+    // The request's `at` may not repeat a name.
+    let e = serde_json::from_str::<QeRequest>(r#"{"formula": "a > 0", "at": {"a": "1", "a": "2"}}"#).unwrap_err();
+    assert!(e.to_string().contains("twice"), "{e}");
 }

@@ -118,10 +118,21 @@ pub fn eliminate(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOut
 
     // The outermost block, with answers.
     let mut answers = Vec::new();
+    let mut point_orders: Vec<Vec<Var>> = Vec::new();
     let result = match blocks.first().cloned() {
         None => matrix.clone(),
         Some((Quantifier::Exists, vars)) => {
             let ds = d.exists(&vars, &matrix, opts.answers)?;
+            // The reverse of each true disjunct's elimination order: choosing the point's
+            // values in that order repeats steps that are known to succeed.
+            for (guard, vals) in &ds {
+                if *guard == Formula::True {
+                    let order: Vec<Var> = vals.iter().rev().map(|(v, _)| *v).filter(|v| vars.contains(v)).collect();
+                    if !point_orders.contains(&order) {
+                        point_orders.push(order);
+                    }
+                }
+            }
             if opts.answers {
                 for (guard, vals) in &ds {
                     let mut values: Vec<(Var, TestValue)> = vals.iter().rev().cloned().collect();
@@ -159,11 +170,13 @@ pub fn eliminate(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOut
                 Quantifier::Exists => (matrix.clone(), presolved_eqs.clone()),
                 Quantifier::Forall => (nnf(&matrix.clone().not()), Vec::new()),
             };
-            match d.point(&vars, &m, &presolved, &eqs, &outer_vars) {
+            match d.point(&vars, &m, &presolved, &eqs, &outer_vars, &point_orders, 0) {
                 Ok(Ok(pt)) => point = Some(pt),
                 Ok(Err(why)) => d.notes.push(format!("no witness point: {why}")),
                 // The result stands; only the point's sub-eliminations hit a limit.
                 Err(Error::Unsupported { what, .. }) => d.notes.push(format!("no witness point: {what}")),
+                // The result is known; only the search for its point ran out of work.
+                Err(Error::Budget(b)) => d.notes.push(format!("no witness point: {b} (a larger budget may find one)")),
                 Err(e) => return Err(e),
             }
         }
@@ -545,6 +558,12 @@ impl Driver<'_> {
     /// An exact point for `ex vars: m` (closed, true), as described in the module header; the
     /// presolved variables get their values from their equations. `Ok(Err(why))` when no point
     /// can be given.
+    ///
+    /// Tried in turn: the written order, then the reverse of each true disjunct's elimination
+    /// order (`hints`), then the written order reversed, each moving a variable forced to an
+    /// irrational value last; a sub-elimination that needs CAD only ends that order. Last, a
+    /// search ([`Self::point_search`]): rational sample values for all variables but one, the
+    /// last decided by the one-variable decision. Every point is verified exactly.
     fn point(
         &mut self,
         vars: &[Var],
@@ -552,13 +571,115 @@ impl Driver<'_> {
         presolved: &[(Var, RootTerm)],
         eqs: &[Formula],
         order: &[Var],
+        hints: &[Vec<Var>],
+        depth: u8,
     ) -> Result<std::result::Result<Vec<(Var, Real)>, String>> {
-        // A variable forced to an irrational value is moved last and the choice redone (the
-        // last variable may be algebraic): at most one try per variable.
+        let mut orders: Vec<Vec<Var>> = vec![vars.to_vec()];
+        let reversed: Vec<Var> = vars.iter().rev().copied().collect();
+        for h in hints.iter().chain(std::iter::once(&reversed)) {
+            // A hint lists the variables it eliminated; the others (absent) go first.
+            let mut o: Vec<Var> = vars.iter().copied().filter(|v| !h.contains(v)).collect();
+            o.extend(h.iter().copied().filter(|v| vars.contains(v)));
+            if !orders.contains(&o) {
+                orders.push(o);
+            }
+        }
+        // Why no point: an irrational value that would have to be substituted is the real
+        // obstacle, so it is preferred to a sub-elimination that needed CAD.
+        let mut why: Option<String> = None;
+        let mut why_cad: Option<String> = None;
+        for o in &orders {
+            match self.point_moving_irrational(o, m, presolved, eqs, order) {
+                Ok(Ok(pt)) => return Ok(Ok(pt)),
+                Ok(Err(w)) => {
+                    why.get_or_insert(w);
+                }
+                Err(Error::Unsupported { what, .. }) => {
+                    why_cad.get_or_insert(what);
+                }
+                Err(e) => return Err(e),
+            }
+        }
+        let why = why.or(why_cad);
+        if let Some(pt) = self.point_search(vars, m, presolved, eqs, order)? {
+            return Ok(Ok(pt));
+        }
+        if depth < 2 && presolved.is_empty() {
+            if let Some(pt) = self.point_by_parts(vars, m, order, depth + 1)? {
+                return Ok(Ok(pt));
+            }
+        }
+        Ok(Err(why.unwrap_or_else(|| "no value was found".to_string())))
+    }
+
+    /// A point from the parts of `m`: a true disjunct on its own, or a conjunction whose atoms
+    /// share no variable across groups, one point per group (each group may then have its own
+    /// irrational coordinate: `x^2 = 2 and y^2 = 3`). Each part's point is verified exactly, and
+    /// the groups' formulas have disjoint variables, so together they verify `m`.
+    fn point_by_parts(&mut self, vars: &[Var], m: &Formula, order: &[Var], depth: u8) -> Result<Option<Vec<(Var, Real)>>> {
+        if let Formula::Or(ds) = m {
+            for d in ds {
+                let sub: Vec<Var> = d.all_vars().into_iter().filter(|v| vars.contains(v)).collect();
+                if let Ok(pt) = self.point(&sub, d, &[], &[], &sub, &[], depth)? {
+                    return Ok(Some(assemble(order, &pt)));
+                }
+            }
+            return Ok(None);
+        }
+        let parts: Vec<Formula> = match m {
+            Formula::And(v) => v.clone(),
+            _ => return Ok(None),
+        };
+        // Group the conjuncts by shared variables.
+        let mut groups: Vec<(Vec<Var>, Vec<Formula>)> = Vec::new();
+        for p in parts {
+            let pv = p.all_vars();
+            let (mut joined, rest): (Vec<_>, Vec<_>) = groups.into_iter().partition(|(gv, _)| gv.iter().any(|v| pv.contains(v)));
+            groups = rest;
+            let mut g = (pv, vec![p]);
+            for (gv, gf) in joined.drain(..) {
+                g.0.extend(gv);
+                g.1.extend(gf);
+            }
+            g.0.sort_by_key(|v| v.name());
+            g.0.dedup();
+            groups.push(g);
+        }
+        if groups.len() < 2 {
+            return Ok(None);
+        }
+        let mut pt: Vec<(Var, Real)> = Vec::new();
+        for (gv, gf) in groups {
+            let sub: Vec<Var> = gv.into_iter().filter(|v| vars.contains(v)).collect();
+            match self.point(&sub, &Formula::and(gf), &[], &[], &sub, &[], depth)? {
+                Ok(p) => pt.extend(p),
+                Err(_) => return Ok(None),
+            }
+        }
+        Ok(Some(assemble(order, &pt)))
+    }
+
+    /// [`Self::point_in_order`] in the order `vars`, moving a variable forced to an irrational
+    /// value last and trying again (the last variable may be algebraic): at most one try per
+    /// variable.
+    fn point_moving_irrational(
+        &mut self,
+        vars: &[Var],
+        m: &Formula,
+        presolved: &[(Var, RootTerm)],
+        eqs: &[Formula],
+        order: &[Var],
+    ) -> Result<std::result::Result<Vec<(Var, Real)>, String>> {
         let mut vs = vars.to_vec();
         let mut why = String::new();
         for _ in 0..vars.len().max(1) {
-            match self.point_in_order(&vs, m, presolved, eqs, order)? {
+            let tried = match self.point_in_order(&vs, m, presolved, eqs, order) {
+                // After a move, a sub-elimination that needs CAD leaves the irrational value as
+                // the reason.
+                Err(Error::Unsupported { .. }) if !why.is_empty() => return Ok(Err(why)),
+                other => other?,
+            };
+            match tried {
                 Ok(pt) => return Ok(Ok(pt)),
                 Err((Some(y), w)) if vs.last() != Some(&y) => {
                     vs.retain(|&v| v != y);
@@ -569,6 +690,52 @@ impl Driver<'_> {
             }
         }
         Ok(Err(why))
+    }
+
+    /// The fallback search: for each variable `y` as the last, the others take rational values
+    /// from [`SEARCH_VALUES`] (at most [`SEARCH_TRIES`] combinations per `y`), and the
+    /// one-variable decision picks `y` in what is left. `None` when no combination works: a
+    /// witness then needs two irrational coordinates at once, or values outside the samples.
+    fn point_search(
+        &mut self,
+        vars: &[Var],
+        m: &Formula,
+        presolved: &[(Var, RootTerm)],
+        eqs: &[Formula],
+        order: &[Var],
+    ) -> Result<Option<Vec<(Var, Real)>>> {
+        let budget = self.budget;
+        let values: Vec<Rat> = SEARCH_VALUES.iter().map(|&(n, d)| Rat::frac(n, d)).collect();
+        for &y in vars.iter().rev() {
+            let others: Vec<Var> = vars.iter().copied().filter(|&v| v != y).collect();
+            // Combination c gives the j-th other variable the j-th digit of c in base |values|.
+            let total = values.len().checked_pow(others.len() as u32).unwrap_or(usize::MAX).min(SEARCH_TRIES);
+            for c in 0..total {
+                budget.spend("witness search", 1 + others.len() as u64)?;
+                let mut rest = c;
+                let mut rats: BTreeMap<Var, Rat> = BTreeMap::new();
+                for &v in &others {
+                    rats.insert(v, values[rest % values.len()].clone());
+                    rest /= values.len();
+                }
+                let phi = subst_rats(m, &rats);
+                if !phi.all_vars().iter().all(|&v| v == y) {
+                    continue;
+                }
+                let Some(r) = pick_cell(y, &phi, budget)? else { continue };
+                let last = match r.as_rat() {
+                    Some(q) => {
+                        rats.insert(y, q.clone());
+                        None
+                    }
+                    None => Some((y, r)),
+                };
+                if let Ok(pt) = self.finish_point(rats, last, m, presolved, eqs, order)? {
+                    return Ok(Some(pt));
+                }
+            }
+        }
+        Ok(None)
     }
 
     /// [`Self::point`] with the variables chosen in the order `vars`; a failure names the
@@ -614,6 +781,21 @@ impl Driver<'_> {
                 }
             }
         }
+        self.finish_point(rats, last, m, presolved, eqs, order)
+    }
+
+    /// The presolved variables from their equations, exact verification of the equations and
+    /// the matrix, and the point in the block's written order.
+    fn finish_point(
+        &mut self,
+        mut rats: BTreeMap<Var, Rat>,
+        last: Option<(Var, Real)>,
+        m: &Formula,
+        presolved: &[(Var, RootTerm)],
+        eqs: &[Formula],
+        order: &[Var],
+    ) -> Result<PointTry> {
+        let budget = self.budget;
         for (x, t) in presolved.iter().rev() {
             let lookup = |v: Var| rats.get(&v).cloned();
             match (t.a.eval(&lookup), t.d.eval(&lookup)) {
@@ -654,6 +836,18 @@ impl Driver<'_> {
         Ok(Ok(pt))
     }
 }
+
+/// The point in the variable order `order`, from values by variable (a variable without one
+/// does not occur: any value, 0).
+fn assemble(order: &[Var], pt: &[(Var, Real)]) -> Vec<(Var, Real)> {
+    order.iter().map(|&v| (v, pt.iter().find(|(w, _)| *w == v).map_or_else(Real::zero, |(_, r)| r.clone()))).collect()
+}
+
+/// The rational values the fallback witness search tries, simplest first.
+const SEARCH_VALUES: [(i64, i64); 13] = [(0, 1), (1, 1), (-1, 1), (2, 1), (-2, 1), (1, 2), (-1, 2), (3, 1), (-3, 1), (1, 3), (-1, 3), (10, 1), (-10, 1)];
+
+/// Combinations of [`SEARCH_VALUES`] the witness search tries per choice of the last variable.
+const SEARCH_TRIES: usize = 400;
 
 /// The variables in the order virtual substitution tries them: least maximal degree, then
 /// fewest atoms.
