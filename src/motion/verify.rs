@@ -72,7 +72,7 @@ pub struct Approach {
     pub polynomial: String,
     pub segment: usize,
     pub time: ExactValue,
-    /// The value of `p` there (exact when the time is rational).
+    /// The value of `p` there, exactly (a rational, or `root(P, (lo, hi))`).
     pub value: ExactValue,
 }
 
@@ -124,51 +124,113 @@ pub fn shift_real(r: &Real, c: &Rat) -> Real {
     Real::from_root(&shifted, lo + c, hi + c)
 }
 
-/// Position at a real time, as decimal strings (exact fractions when the time is rational).
+/// Position at a real time, as decimal strings (exact fractions when the time is rational; for
+/// an algebraic time `~` and the decimal of the exact value there).
 pub(crate) fn position_at(position: &[UPoly], time: &Real) -> Vec<String> {
     match time.as_rat() {
         Some(q) => position.iter().map(|p| p.eval(q).to_string()).collect(),
         None => {
-            let approx = Rat::parse(&time.to_decimal(30)).unwrap_or_else(|_| Rat::zero());
-            position.iter().map(|p| format!("~{}", p.eval(&approx).to_decimal(DIGITS))).collect()
+            // Display only: the time's isolating interval is refined far below the printed
+            // digits and each coordinate bounded over it (no decimal is parsed back).
+            time.refine_to(&Rat::new(crate::arith::Int::one(), crate::arith::Int::from(10u32).pow(DIGITS as u32 + 10)));
+            let (lo, hi) = time.enclosure();
+            position
+                .iter()
+                .map(|p| {
+                    let (a, b) = enclose(p, &lo, &hi);
+                    format!("~{}", ((a + b) / Rat::from_i64(2)).to_decimal(DIGITS))
+                })
+                .collect()
         }
     }
 }
 
-/// The extreme (max if `max`) of `p` on `[0, t]`, exact where the extreme point is rational.
-pub fn extreme(p: &UPoly, t: &Rat, max: bool, budget: &Budget) -> Result<(Real, ExactValue)> {
+/// An enclosure `[a, b]` of `p` over `[lo, hi]`: the Taylor expansion at the midpoint `m` with
+/// radius `r`, `|p(m + s) - p(m)| <= sum_{k >= 1} |p_k| r^k`.
+fn enclose(p: &UPoly, lo: &Rat, hi: &Rat) -> (Rat, Rat) {
+    let two = Rat::from_i64(2);
+    let m = (lo + hi) / two.clone();
+    let r = (hi - lo) / two;
+    let taylor = p.shift(&m);
+    let c = taylor.coeffs();
+    let Some(c0) = c.first().cloned() else { return (Rat::zero(), Rat::zero()) };
+    let mut e = Rat::zero();
+    let mut rk = Rat::one();
+    for ck in &c[1..] {
+        rk = &rk * &r;
+        e += &ck.abs() * &rk;
+    }
+    (&c0 - &e, &c0 + &e)
+}
+
+/// `p(c)` as an exact real: a root of `Res_t(q(t), y - p(t))` for the defining polynomial `q`
+/// of `c`, picked by refining `c` until the enclosure of `p` over its interval meets one root.
+///
+/// # Errors
+/// [`Error::Budget`] from the resultant, root isolation or refinement.
+pub fn value_at(p: &UPoly, c: &Real, budget: &Budget) -> Result<Real> {
+    if let Some(q) = c.as_rat() {
+        return Ok(Real::from_rat(p.eval(q)));
+    }
+    let q = UPoly::from(c.defining_poly().expect("invariant: irrational reals have a defining polynomial"));
+    let (t, y) = (Var::new("t"), Var::new("value_of_p"));
+    let diff = &MPoly::var(y) - &MPoly::from_upoly(p, t);
+    let res = MPoly::from_upoly(&q, t).resultant_budgeted(&diff, t, budget)?;
+    let ru = res.to_upoly(y).expect("invariant: the resultant is a polynomial in y alone");
+    let roots: Vec<Real> = Real::roots_of(&ru, budget)?.into_iter().map(|(r, _)| r).collect();
+    if roots.len() == 1 {
+        return Ok(roots[0].clone());
+    }
+    let mut width = c.width();
+    loop {
+        budget.spend("verification", 1)?;
+        let (lo, hi) = c.enclosure();
+        let (a, b) = enclose(p, &lo, &hi);
+        let hits: Vec<&Real> = roots
+            .iter()
+            .filter(|r| r.cmp_rat(&a) != std::cmp::Ordering::Less && r.cmp_rat(&b) != std::cmp::Ordering::Greater)
+            .collect();
+        if let [one] = hits.as_slice() {
+            return Ok((*one).clone());
+        }
+        width = width / Rat::from_i64(16);
+        c.refine_budgeted(&width, budget)?;
+    }
+}
+
+/// `|r|`.
+fn abs_real(r: &Real) -> Real {
+    if r.sign() == crate::arith::Sign::Negative { r.neg() } else { r.clone() }
+}
+
+/// The extreme (max if `max`) of `p` on `[0, t]`: where it is reached and the value, both
+/// exact; candidates (the ends and the critical points inside) are compared as exact reals.
+///
+/// # Errors
+/// [`Error::Budget`].
+pub fn extreme(p: &UPoly, t: &Rat, max: bool, budget: &Budget) -> Result<(Real, Real)> {
+    use std::cmp::Ordering;
     let mut cands: Vec<Real> = vec![Real::from_rat(Rat::zero()), Real::from_rat(t.clone())];
     let dp = p.derivative();
     if !dp.is_zero() {
         for (r, _) in Real::roots_of(&dp, budget)? {
-            if r > Real::from_rat(Rat::zero()) && r < Real::from_rat(t.clone()) {
+            if r.cmp_rat(&Rat::zero()) == Ordering::Greater && r.cmp_rat(t) == Ordering::Less {
                 cands.push(r);
             }
         }
     }
-    // Compare candidate values: exactly among rational points, by close approximation for
-    // algebraic ones (this only chooses what to report; every decision is made exactly).
-    let mut best: Option<(Real, Rat, bool)> = None;
+    let mut best: Option<(Real, Real)> = None;
     for c in cands {
-        let (v, exact) = match c.as_rat() {
-            Some(q) => (p.eval(q), true),
-            None => (p.eval(&Rat::parse(&c.to_decimal(40)).unwrap_or_else(|_| Rat::zero())), false),
-        };
+        let v = value_at(p, &c, budget)?;
         let better = match &best {
             None => true,
-            Some((_, bv, _)) => if max { v > *bv } else { v < *bv },
+            Some((_, bv)) => v.cmp_budgeted(bv, budget)? == if max { Ordering::Greater } else { Ordering::Less },
         };
         if better {
-            best = Some((c, v, exact));
+            best = Some((c, v));
         }
     }
-    let (c, v, exact) = best.expect("two candidates at least");
-    let value = if exact {
-        ExactValue::rat(&v)
-    } else {
-        ExactValue { exact: format!("the value at t = {c}"), approx: v.to_decimal(DIGITS) }
-    };
-    Ok((c, value))
+    Ok(best.expect("two candidates at least"))
 }
 
 struct Ctx<'a> {
@@ -248,6 +310,8 @@ pub fn verify(problem: &Problem, traj: &Trajectory, budget: &Budget) -> Result<R
     let mut patterns = Vec::with_capacity(n);
     let mut start_time = Rat::zero();
     let mut nearest: Vec<Option<Approach>> = vec![None; problem.obstacles.len()];
+    // The exact value of each nearest approach, and whether larger is nearer.
+    let mut nearest_value: Vec<Option<(Real, bool)>> = vec![None; problem.obstacles.len()];
     for (i, seg) in traj.segments.iter().enumerate() {
         budget.spend("verification", 1)?;
         let zero = Rat::zero();
@@ -330,28 +394,18 @@ pub fn verify(problem: &Problem, traj: &Trajectory, budget: &Budget) -> Result<R
                 ]);
                 let (_, vmax) = extreme(p, &seg.duration, true, budget)?;
                 let (_, vmin) = extreme(p, &seg.duration, false, budget)?;
-                let vmax_r = Rat::parse(&vmax.exact).ok();
-                let vmin_r = Rat::parse(&vmin.exact).ok();
-                // The worst excursion: the larger |value| side that leaves the bounds.
-                let worst = match (&vmax_r, &vmin_r) {
-                    (Some(a), Some(b)) => Some(if a.abs() >= b.abs() { vmax.clone() } else { vmin.clone() }),
-                    _ => Some(vmax.clone()),
-                };
+                // The worst value: the largest |value| on the segment, compared exactly.
+                let (amax, amin) = (abs_real(&vmax), abs_real(&vmin));
+                let larger = if amax.cmp_budgeted(&amin, budget)? == std::cmp::Ordering::Less { amin } else { amax };
+                let worst_abs = Some(ExactValue::of(&larger));
                 let var = problem.variables[axis];
                 let name = format!("{field}[{axis}]");
                 let (lo_s, hi_s) = (lo.to_string(), hi.to_string());
-                let (maxs, mins) = (vmax.clone(), vmin.clone());
-                let worst_abs = match (&vmax_r, &vmin_r) {
-                    (Some(a), Some(b)) => {
-                        let m = if a.abs() >= b.abs() { a.abs() } else { b.abs() };
-                        Some(ExactValue::rat(&m))
-                    }
-                    _ => worst,
-                };
+                let (maxs, mins) = (show(&vmax), show(&vmin));
                 let what = move |first: &Real| {
                     format!(
                         "segment {i}: {} on axis {var} leaves [{lo_s}, {hi_s}] from t = {} (~{}); on this segment it ranges over [{}, {}]",
-                        deriv_name(j), first, first.to_decimal(6), show(&mins), show(&maxs)
+                        deriv_name(j), first, first.to_decimal(6), mins, maxs
                     )
                 };
                 cx.forall(i, seg, &start_time, &phi, name, &what, worst_abs)?;
@@ -372,13 +426,16 @@ pub fn verify(problem: &Problem, traj: &Trajectory, budget: &Budget) -> Result<R
             cx.forall(i, seg, &start_time, &phi, format!("obstacles[{oi}] \"{}\"", ob.name), &|first: &Real| {
                 format!("segment {i}: first contact with obstacle \"{name}\" ({src}) at t = {first} (~{})", first.to_decimal(6))
             }, None)?;
-            if let Some(a) = approach(ob, &problem.variables, seg, i, budget)? {
-                let replace = match &nearest[oi] {
+            if let Some((a, v)) = approach(ob, &problem.variables, seg, i, budget)? {
+                // The nearest approach over all segments: compared as exact reals (the max for
+                // `p >= 0`-style regions, see `approach`).
+                let replace = match &nearest_value[oi] {
                     None => true,
-                    Some(b) => value_lt(&a.value, &b.value),
+                    Some((b, max)) => v.cmp_budgeted(b, budget)? == if *max { std::cmp::Ordering::Greater } else { std::cmp::Ordering::Less },
                 };
                 if replace {
                     nearest[oi] = Some(a);
+                    nearest_value[oi] = Some((v, matches!(ob.formula, Formula::Atom(ref at) if matches!(at.rel, Rel::Ge | Rel::Gt))));
                 }
             }
         }
@@ -408,23 +465,16 @@ pub fn verify(problem: &Problem, traj: &Trajectory, budget: &Budget) -> Result<R
     })
 }
 
-fn show(v: &ExactValue) -> String {
-    if Rat::parse(&v.exact).is_ok() { v.exact.clone() } else { format!("~{}", v.approx) }
-}
-
-fn value_lt(a: &ExactValue, b: &ExactValue) -> bool {
-    match (Rat::parse(&a.exact), Rat::parse(&b.exact)) {
-        (Ok(x), Ok(y)) => x < y,
-        _ => {
-            let x = Rat::parse(&a.approx).unwrap_or_else(|_| Rat::zero());
-            let y = Rat::parse(&b.approx).unwrap_or_else(|_| Rat::zero());
-            x < y
-        }
+/// An exact value for a message: the rational itself, or `~` and its decimal.
+fn show(v: &Real) -> String {
+    match v.as_rat() {
+        Some(q) => q.to_string(),
+        None => format!("~{}", v.to_decimal(DIGITS)),
     }
 }
 
 /// The minimum of a single-atom region's polynomial along one segment.
-fn approach(ob: &Region, vars: &[Var], seg: &Segment, i: usize, budget: &Budget) -> Result<Option<Approach>> {
+fn approach(ob: &Region, vars: &[Var], seg: &Segment, i: usize, budget: &Budget) -> Result<Option<(Approach, Real)>> {
     let Formula::Atom(a) = &ob.formula else { return Ok(None) };
     let t = time_var();
     let Formula::Atom(along_atom) = along(&ob.formula, vars, &seg.position, t) else { return Ok(None) };
@@ -432,7 +482,8 @@ fn approach(ob: &Region, vars: &[Var], seg: &Segment, i: usize, budget: &Budget)
     // For `p >= 0`-style regions the robot stays where p < 0: the interesting extreme is the max.
     let max = matches!(a.rel, Rel::Ge | Rel::Gt);
     let (time, value) = extreme(&u, &seg.duration, max, budget)?;
-    Ok(Some(Approach { obstacle: ob.name.clone(), polynomial: a.poly.to_string(), segment: i, time: ExactValue::of(&time), value }))
+    let approach = Approach { obstacle: ob.name.clone(), polynomial: a.poly.to_string(), segment: i, time: ExactValue::of(&time), value: ExactValue::of(&value) };
+    Ok(Some((approach, value)))
 }
 
 /// The velocity sign pattern of one segment: per axis `+` (v >= 0 throughout), `-` (v <= 0),
