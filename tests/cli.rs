@@ -191,3 +191,80 @@ fn qe_at_values_of_the_free_variables() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("name=value"), "{}", stderr(&o));
 }
+
+/// Regression (issue 9): `--at a=--1`, `a=1,a=2` and `a=1,,` were accepted silently, and
+/// `--at x=1,y=2 'x - x + y > 0'` was refused because `x` cancels. Cause: values went through
+/// the polynomial parser and items through a map. Fix: the number grammar (one sign), an error
+/// with its column for an empty item or a repeated name, and written names may get a value.
+#[test]
+fn at_values_are_strict_and_may_name_cancelled_variables() {
+    for (at, needle) in [
+        ("a=--1", "column 3"),
+        ("a=1,a=2", "`a` twice"),
+        ("a=1,,", "empty item at column 5"),
+        ("a=1,b", "column 5"),
+        ("a=1/0", "zero"),
+        ("a=", "empty"),
+        ("2a=1", "not a variable name"),
+    ] {
+        let o = run(&["qe", "--at", at, "ex x: a*x > 1"], None);
+        assert_eq!(o.status.code(), Some(2), "{at}: {}", stdout(&o));
+        let e = stderr(&o);
+        assert_eq!(e.trim_end().lines().count(), 1, "{at}: {e}");
+        assert!(e.contains(needle), "{at}: {e} lacks {needle}");
+    }
+    let o = run(&["qe", "--at", "x=1,y=2", "x - x + y > 0"], None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).contains("at x = 1, y = 2: true"), "{}", stdout(&o));
+}
+
+/// Issue 14 item 5: `--at` decides the instance even when the formula with parameters needs CAD.
+#[test]
+fn at_decides_the_instance_past_needs_cad() {
+    let o = run(&["qe", "--at", "p=0,q=0,r=-1", "all x: x^4 + p*x^2 + q*x + r >= 0"], None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("at p = 0, q = 0, r = -1: false"), "{out}");
+    assert!(out.contains("counterexample: x = 0"), "{out}");
+    assert!(out.contains("needs CAD"), "{out}");
+    let o = run(&["qe", "--json", "--at", "p=0,q=0,r=-1", "all x: x^4 + p*x^2 + q*x + r >= 0"], None);
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["parametric_error"]["code"], "unsupported");
+    assert_eq!(v["at"]["truth"], false);
+}
+
+/// Issue 9: messages say each thing once; the hint is printed once, after the message.
+#[test]
+fn messages_name_the_option_and_say_the_hint_once() {
+    let o = run(&["roots", "--digits", "100000", "x"], None);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--digits 100000 is more than the limit of 1000"), "{}", stderr(&o));
+    let o = run(&["qe", "x <= 1/4 andd y > 0"], None);
+    let e = stderr(&o);
+    assert!(e.contains("did you mean `and`?"), "{e}");
+    assert!(!e.contains("as in 4*andd"), "{e}");
+    let o = run(&["qe", "x ** 2 > 0"], None);
+    assert_eq!(stderr(&o).matches("use ^ for powers").count(), 1, "{}", stderr(&o));
+}
+
+/// Issue 9: a problem file with a repeated key is refused, naming the key's path and line.
+#[test]
+fn plan_refuses_a_repeated_key() {
+    let text = br#"{"dimension": 1, "start": {"position": ["0"]}, "goal": {"position": ["1"]},
+  "obstacles": [{"name": "wall", "region": "x >= 1/2 and x <= 3/4"}],
+  "obstacles": []}"#;
+    let o = run(&["plan", "-"], Some(text));
+    assert_eq!(o.status.code(), Some(2), "{}", stdout(&o));
+    let e = stderr(&o);
+    assert!(e.contains("obstacles: appears twice") && e.contains("line 3"), "{e}");
+}
+
+/// The witness promise on the command line (issue 9).
+#[test]
+fn answer_prints_the_witness_point() {
+    let o = run(&["qe", "--answer", "ex x, y: y < 0 and y^3 - 1/3*x^2*y = 3/2 - y + 3*x"], None);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).contains("point: x = "), "{}", stdout(&o));
+    let o = run(&["qe", "--answer", "ex x, y: x^2 = 2 and y^3 = x*y + 1"], None);
+    assert!(stdout(&o).contains("point: none ("), "{}", stdout(&o));
+}

@@ -225,6 +225,13 @@ fn bad_formulas_report_position() {
             Some("scientific notation is not supported: write 10^5 as a power")),
         ("x > 0 AND y > 0", "unexpected `AND`; expected `and`, `or`, `==>`, `<==>` or the end of the formula", 1, 7,
             Some("keywords are lowercase: and")),
+        // Regression (issue 14): a misspelt keyword got "write `*` for products, as in 4*andd".
+        ("x <= 1/4 andd y > 0", "unexpected `andd`; expected `and`, `or`, `==>`, `<==>` or the end of the formula", 1, 10,
+            Some("did you mean `and`? `andd` is read as a variable name")),
+        ("nott x > 0", "unexpected `x`; expected a relation (=, <>, <, <=, >, >=)", 1, 6,
+            Some("did you mean `not`? `nott` is read as a variable name")),
+        ("x > 0 o y > 0", "unexpected `o`; expected `and`, `or`, `==>`, `<==>` or the end of the formula", 1, 7,
+            Some("write `*` for products, as in 0*o")),
         ("x > 0 && y > 0", "unknown operator `&&`", 1, 7, Some("use and")),
         ("x > 0 || y > 0", "unknown operator `||`", 1, 7, Some("use or")),
         ("x > 0 => y > 0", "unknown operator `=>`", 1, 7, None),
