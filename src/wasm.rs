@@ -58,10 +58,11 @@ pub fn roots(request: JsValue) -> Result<JsValue, JsValue> {
 /// Eliminates quantifiers (decides a closed formula).
 ///
 /// Given `{formula: string, method?: "auto" | "vs", answer?: boolean, generic?: boolean,
-/// budget?: number}`, returns `{result, truth, witness: {variable, kind, exact, interval, approx}
-/// | null, answers: [{guard, values: [{variable, value}]}], assumptions: [string],
-/// point: [{variable, exact, approx}] | null, method, steps}` (the same JSON as `qeplan qe
-/// --json`).
+/// at?: {name: string}, budget?: number}`, returns `{result, truth, witness: {variable, kind,
+/// exact, interval, approx} | null, answers: [{guard, values: [{variable, value}]}],
+/// assumptions: [string], point: [{variable, exact, approx}] | null, method, at, parametric_error,
+/// steps}` (the same JSON as `qeplan qe --json`). With `at`, the instance is decided even when the
+/// formula with parameters is not: `parametric_error` then holds that error object.
 ///
 /// # Errors
 /// Throws an error object (see the module header); an unknown `method` is `invalid_input` with
