@@ -232,6 +232,9 @@ fn bad_formulas_report_position() {
             Some("did you mean `not`? `nott` is read as a variable name")),
         ("x > 0 o y > 0", "unexpected `o`; expected `and`, `or`, `==>`, `<==>` or the end of the formula", 1, 7,
             Some("write `*` for products, as in 0*o")),
+        // The hint adds to the message instead of restating it (issue 9).
+        ("ex x, x: x > 0", "variable `x` appears twice after `ex`", 1, 7,
+            Some("drop the second `x`, or rename it if another variable was meant")),
         ("x > 0 && y > 0", "unknown operator `&&`", 1, 7, Some("use and")),
         ("x > 0 || y > 0", "unknown operator `||`", 1, 7, Some("use or")),
         ("x > 0 => y > 0", "unknown operator `=>`", 1, 7, None),

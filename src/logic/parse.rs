@@ -207,7 +207,7 @@ impl FormulaParser<'_> {
             let v = Var::new(self.p.text(&t));
             if vars.contains(&v) {
                 return Err(Error::parse(format!("variable `{v}` appears twice after `{word}`"), self.p.span(&t))
-                    .with_hint("list each quantified variable once"));
+                    .with_hint(format!("drop the second `{v}`, or rename it if another variable was meant")));
             }
             vars.push(v);
             if self.p.peek() != TokenKind::Comma {

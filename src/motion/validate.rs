@@ -84,7 +84,7 @@ pub fn validate(p: &Problem, budget: &Budget) -> Result<(), Error> {
                 field.clone(),
                 format!("has the same state as {}: a segment of zero length", p.state_field(i - 1)),
             )
-            .with_hint("remove the repeated waypoint"));
+            .with_hint(if field.starts_with("waypoints") { "remove the repeated waypoint" } else { "move the goal away from the last point before it" }));
         }
     }
     Ok(())
