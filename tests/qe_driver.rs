@@ -981,6 +981,7 @@ fn random_true_closed_ex_sentences_have_verified_points() {
             }
             None => {
                 without += 1;
+                eprintln!("no point: {s}");
                 assert!(
                     out.method.contains("no witness point") && (out.method.contains("irrational") || out.method.contains("budget")),
                     "{s}: true without a point, and the reason is not the documented one: {}",
