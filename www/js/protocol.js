@@ -97,8 +97,10 @@ export class SolverError extends Error {
 
 /**
  * "message at line L, column C" (or the message alone when there is no position). The solver's
- * messages usually carry the position and a "(hint: ...)" already; neither is repeated. With
- * `{ hint: false }` the hint suffix is dropped, for a page that shows `hint` on its own line.
+ * messages often carry the position already; it is not repeated. Since issue 9 the solver's
+ * `message` never contains the hint (it is only in `hint`), so the hint is appended once here;
+ * the stripping below only matters for replies of older builds. With `{ hint: false }` the
+ * hint is left out, for a page that shows `hint` on its own line.
  */
 export function formatApiError(error, { hint = true } = {}) {
   const e = toApiError(error);
