@@ -33,10 +33,17 @@
 //!    `ex y_(i+1) ... y_k: M` with the values already chosen substituted is eliminated to a
 //!    formula in `y_i` alone, and the one-variable decision picks a true cell, preferring a
 //!    rational sample; so infinitesimal and infinite test values never need resolving. An
-//!    irrational value is allowed only for the last variable (substituting algebraic numbers
-//!    into the later steps is not implemented: the point is then `None` and `method` says why).
-//!    The point is verified exactly against the block's matrix (rational evaluation, and exact
-//!    sign evaluation of univariate polynomials at the algebraic value).
+//!    irrational value is allowed only for the last variable (a variable forced to one is moved
+//!    last). When the written order fails (a sub-elimination needs CAD, or two values would be
+//!    irrational), the reverse of each true disjunct's elimination order is tried (it repeats
+//!    steps known to succeed), then the written order reversed, then a search: rational sample
+//!    values for all variables but one, the last decided by the one-variable decision; then
+//!    each disjunct alone, and groups of conjuncts that share no variable, one point per group
+//!    (each with its own irrational coordinate). Substituting an algebraic value into the other
+//!    variables is not implemented, so two coupled irrational coordinates leave the point
+//!    `None`, and `method` says why. Every point is verified exactly against the block's matrix
+//!    (rational evaluation, and exact sign evaluation of univariate polynomials at the
+//!    algebraic value).
 //!
 //! Degree above 2 in every remaining variable of a disjunct needs CAD, which is not in this
 //! release; the error names the variable and atom.
@@ -693,7 +700,7 @@ impl Driver<'_> {
     }
 
     /// The fallback search: for each variable `y` as the last, the others take rational values
-    /// from [`SEARCH_VALUES`] (at most [`SEARCH_TRIES`] combinations per `y`), and the
+    /// from [`SEARCH_VALUES`] (at most [`SEARCH_TRIES`] combinations in all), and the
     /// one-variable decision picks `y` in what is left. `None` when no combination works: a
     /// witness then needs two irrational coordinates at once, or values outside the samples.
     fn point_search(
@@ -706,10 +713,12 @@ impl Driver<'_> {
     ) -> Result<Option<Vec<(Var, Real)>>> {
         let budget = self.budget;
         let values: Vec<Rat> = SEARCH_VALUES.iter().map(|&(n, d)| Rat::frac(n, d)).collect();
+        // Split the tries over the choices of the last variable, so many variables cost no more.
+        let per_last = (SEARCH_TRIES / vars.len().max(1)).max(values.len());
         for &y in vars.iter().rev() {
             let others: Vec<Var> = vars.iter().copied().filter(|&v| v != y).collect();
             // Combination c gives the j-th other variable the j-th digit of c in base |values|.
-            let total = values.len().checked_pow(others.len() as u32).unwrap_or(usize::MAX).min(SEARCH_TRIES);
+            let total = values.len().checked_pow(others.len() as u32).unwrap_or(usize::MAX).min(per_last);
             for c in 0..total {
                 budget.spend("witness search", 1 + others.len() as u64)?;
                 let mut rest = c;
@@ -846,8 +855,9 @@ fn assemble(order: &[Var], pt: &[(Var, Real)]) -> Vec<(Var, Real)> {
 /// The rational values the fallback witness search tries, simplest first.
 const SEARCH_VALUES: [(i64, i64); 13] = [(0, 1), (1, 1), (-1, 1), (2, 1), (-2, 1), (1, 2), (-1, 2), (3, 1), (-3, 1), (1, 3), (-1, 3), (10, 1), (-10, 1)];
 
-/// Combinations of [`SEARCH_VALUES`] the witness search tries per choice of the last variable.
-const SEARCH_TRIES: usize = 400;
+/// Combinations of [`SEARCH_VALUES`] the witness search tries in all (split over the choices
+/// of the last variable, at least one pass over the values each).
+const SEARCH_TRIES: usize = 600;
 
 /// The variables in the order virtual substitution tries them: least maximal degree, then
 /// fewest atoms.
