@@ -1037,3 +1037,34 @@ fn at_values_are_strict_numbers_and_may_name_cancelled_variables() {
     let e = serde_json::from_str::<QeRequest>(r#"{"formula": "a > 0", "at": {"a": "1", "a": "2"}}"#).unwrap_err();
     assert!(e.to_string().contains("twice"), "{e}");
 }
+
+/// Regression: `ex x, y: x + y = 0 and y^2 = 2` was true with no point ("rational-function
+/// values at algebraic numbers are not implemented"). Cause: `x` is presolved from its linear
+/// equation and its value depends on the irrational `y`. Fix: with a constant pivot that value
+/// is a polynomial in `y`, evaluated exactly (`value_at`), and the check substitutes it.
+#[test]
+fn presolved_variables_follow_an_irrational_coordinate() {
+    use qeplan::arith::Sign;
+    use std::cmp::Ordering;
+    let b = Budget::unlimited();
+    let point = |s: &str| -> HashMap<String, Real> {
+        let out = qe_with(s, &answers_opts());
+        assert_eq!(out.result, Formula::True, "{s}");
+        let pt = out.point.unwrap_or_else(|| panic!("{s}: no point: {}", out.method));
+        pt.into_iter().map(|(v, r)| (v.name().to_string(), r)).collect()
+    };
+    let zero_of = |r: &Real, c: &[i64]| r.sign_of(&UPoly::from_i64s(c)) == Sign::Zero;
+    // x = -y, y^2 = 2.
+    let p = point("ex x, y: x + y = 0 and y^2 = 2");
+    assert!(zero_of(&p["y"], &[-2, 0, 1]));
+    assert_eq!(p["x"].cmp_budgeted(&p["y"].neg(), &b).unwrap(), Ordering::Equal);
+    // x = 2y + 1, y^2 = 2: (x - 1)^2 = 8 and x - 1 has the sign of y.
+    let p = point("ex x, y: x = 2*y + 1 and y^2 = 2");
+    assert!(zero_of(&p["y"], &[-2, 0, 1]) && zero_of(&p["x"], &[-7, -2, 1]));
+    assert_eq!(p["x"].cmp_rat(&Rat::one()), if p["y"].sign() == Sign::Positive { Ordering::Greater } else { Ordering::Less });
+    // x = y, z = 2x > 0, x^2 = 3.
+    let p = point("ex x, y, z: x - y = 0 and z = 2*x and x^2 = 3 and z > 0");
+    assert!(zero_of(&p["x"], &[-3, 0, 1]) && zero_of(&p["z"], &[-12, 0, 1]));
+    assert_eq!(p["x"].cmp_budgeted(&p["y"], &b).unwrap(), Ordering::Equal);
+    assert_eq!((p["x"].sign(), p["z"].sign()), (Sign::Positive, Sign::Positive));
+}

@@ -14,6 +14,7 @@ use crate::budget::Budget;
 use crate::error::{Error, Result};
 use crate::logic::{Atom, Formula};
 use crate::poly::{MPoly, UPoly, Var};
+use crate::qe::driver::{enclose, value_at};
 use crate::qe::{decide_interval, Decision, Quantifier};
 use serde::Serialize;
 
@@ -142,59 +143,6 @@ pub(crate) fn position_at(position: &[UPoly], time: &Real) -> Vec<String> {
                 })
                 .collect()
         }
-    }
-}
-
-/// An enclosure `[a, b]` of `p` over `[lo, hi]`: the Taylor expansion at the midpoint `m` with
-/// radius `r`, `|p(m + s) - p(m)| <= sum_{k >= 1} |p_k| r^k`.
-fn enclose(p: &UPoly, lo: &Rat, hi: &Rat) -> (Rat, Rat) {
-    let two = Rat::from_i64(2);
-    let m = (lo + hi) / two.clone();
-    let r = (hi - lo) / two;
-    let taylor = p.shift(&m);
-    let c = taylor.coeffs();
-    let Some(c0) = c.first().cloned() else { return (Rat::zero(), Rat::zero()) };
-    let mut e = Rat::zero();
-    let mut rk = Rat::one();
-    for ck in &c[1..] {
-        rk = &rk * &r;
-        e += &ck.abs() * &rk;
-    }
-    (&c0 - &e, &c0 + &e)
-}
-
-/// `p(c)` as an exact real: a root of `Res_t(q(t), y - p(t))` for the defining polynomial `q`
-/// of `c`, picked by refining `c` until the enclosure of `p` over its interval meets one root.
-///
-/// # Errors
-/// [`Error::Budget`] from the resultant, root isolation or refinement.
-pub fn value_at(p: &UPoly, c: &Real, budget: &Budget) -> Result<Real> {
-    if let Some(q) = c.as_rat() {
-        return Ok(Real::from_rat(p.eval(q)));
-    }
-    let q = UPoly::from(c.defining_poly().expect("invariant: irrational reals have a defining polynomial"));
-    let (t, y) = (Var::new("t"), Var::new("value_of_p"));
-    let diff = &MPoly::var(y) - &MPoly::from_upoly(p, t);
-    let res = MPoly::from_upoly(&q, t).resultant_budgeted(&diff, t, budget)?;
-    let ru = res.to_upoly(y).expect("invariant: the resultant is a polynomial in y alone");
-    let roots: Vec<Real> = Real::roots_of(&ru, budget)?.into_iter().map(|(r, _)| r).collect();
-    if roots.len() == 1 {
-        return Ok(roots[0].clone());
-    }
-    let mut width = c.width();
-    loop {
-        budget.spend("verification", 1)?;
-        let (lo, hi) = c.enclosure();
-        let (a, b) = enclose(p, &lo, &hi);
-        let hits: Vec<&Real> = roots
-            .iter()
-            .filter(|r| r.cmp_rat(&a) != std::cmp::Ordering::Less && r.cmp_rat(&b) != std::cmp::Ordering::Greater)
-            .collect();
-        if let [one] = hits.as_slice() {
-            return Ok((*one).clone());
-        }
-        width = width / Rat::from_i64(16);
-        c.refine_budgeted(&width, budget)?;
     }
 }
 

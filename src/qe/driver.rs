@@ -805,13 +805,35 @@ impl Driver<'_> {
         order: &[Var],
     ) -> Result<PointTry> {
         let budget = self.budget;
+        // Presolved variables whose value depends on the irrational last coordinate `y`: their
+        // value as a polynomial in `y` (constant pivots give rational-coefficient polynomials).
+        let mut exprs: Vec<(Var, UPoly)> = Vec::new();
         for (x, t) in presolved.iter().rev() {
             let lookup = |v: Var| rats.get(&v).cloned();
             match (t.a.eval(&lookup), t.d.eval(&lookup)) {
-                (Some(n), Some(dn)) if !dn.is_zero() => {
+                (Some(n), Some(dn)) if !dn.is_zero() && t.b.is_zero() => {
                     rats.insert(*x, n / dn);
+                    continue;
                 }
-                _ => {
+                _ => {}
+            }
+            let in_last = last.as_ref().and_then(|(y, _)| {
+                if !t.b.is_zero() {
+                    return None;
+                }
+                let d = subst_rats_poly(&t.d, &rats).as_constant().filter(|d| !d.is_zero())?;
+                let mut a = subst_rats_poly(&t.a, &rats);
+                for (v, e) in &exprs {
+                    if a.contains_var(*v) {
+                        a = a.subst(*v, &MPoly::from_upoly(e, *y));
+                    }
+                }
+                let u = if a.vars().iter().all(|v| v == y) { a.to_upoly(*y)? } else { return None };
+                Some(u.scale(&(Rat::one() / d)))
+            });
+            match in_last {
+                Some(u) => exprs.push((*x, u)),
+                None => {
                     return Ok(Err((
                         None,
                         format!(
@@ -822,22 +844,35 @@ impl Driver<'_> {
                 }
             }
         }
-        // Verify exactly: the solved equations and the matrix.
+        // Verify exactly: the solved equations and the matrix (the presolved variables that
+        // depend on `y` replaced by their polynomials in `y`).
         let mut check = eqs.to_vec();
         check.push(m.clone());
-        let full = Formula::and(check);
+        let mut full = subst_rats(&Formula::and(check), &rats);
+        if let Some((y, _)) = &last {
+            full = fold_constants(&full.map_atoms(&mut |a: &Atom| {
+                let mut p = a.poly.clone();
+                for (v, e) in &exprs {
+                    if p.contains_var(*v) {
+                        p = p.subst(*v, &MPoly::from_upoly(e, *y));
+                    }
+                }
+                Formula::atom(p, a.rel)
+            }));
+        }
         let ok = match &last {
             None => full.eval(&|v| rats.get(&v).cloned()) == Some(true),
-            Some((y, r)) => holds_at(&subst_rats(&full, &rats), *y, r, budget)?,
+            Some((y, r)) => holds_at(&full, *y, r, budget)?,
         };
         if !ok {
             return Ok(Err((None, "the computed point failed exact verification (a bug; please report it)".to_string())));
         }
         let mut pt = Vec::with_capacity(order.len());
         for &v in order {
-            match (&last, rats.get(&v)) {
-                (Some((y, r)), _) if *y == v => pt.push((v, r.clone())),
-                (_, Some(q)) => pt.push((v, Real::from_rat(q.clone()))),
+            match (&last, rats.get(&v), exprs.iter().find(|(w, _)| *w == v)) {
+                (Some((y, r)), _, _) if *y == v => pt.push((v, r.clone())),
+                (_, Some(q), _) => pt.push((v, Real::from_rat(q.clone()))),
+                (Some((_, r)), None, Some((_, e))) => pt.push((v, value_at(e, r, budget)?)),
                 // Does not occur: any value.
                 _ => pt.push((v, Real::zero())),
             }
@@ -858,6 +893,63 @@ const SEARCH_VALUES: [(i64, i64); 13] = [(0, 1), (1, 1), (-1, 1), (2, 1), (-2, 1
 /// Combinations of [`SEARCH_VALUES`] the witness search tries in all (split over the choices
 /// of the last variable, at least one pass over the values each).
 const SEARCH_TRIES: usize = 600;
+
+/// An enclosure `[a, b]` of `p` over `[lo, hi]`: the Taylor expansion at the midpoint `m` with
+/// radius `r`, `|p(m + s) - p(m)| <= sum_{k >= 1} |p_k| r^k`.
+pub fn enclose(p: &UPoly, lo: &Rat, hi: &Rat) -> (Rat, Rat) {
+    let two = Rat::from_i64(2);
+    let m = (lo + hi) / two.clone();
+    let r = (hi - lo) / two;
+    let taylor = p.shift(&m);
+    let c = taylor.coeffs();
+    let Some(c0) = c.first().cloned() else { return (Rat::zero(), Rat::zero()) };
+    let mut e = Rat::zero();
+    let mut rk = Rat::one();
+    for ck in &c[1..] {
+        rk = &rk * &r;
+        e += &ck.abs() * &rk;
+    }
+    (&c0 - &e, &c0 + &e)
+}
+
+/// `p(c)` as an exact real: a root of `Res_t(q(t), y - p(t))` for the defining polynomial `q`
+/// of `c`, picked by refining `c` until the enclosure of `p` over its interval meets one root.
+///
+/// # Errors
+/// [`Error::Budget`] from the resultant, root isolation or refinement.
+///
+/// # Complexity
+/// One resultant of degree `deg q` in `y`, its root isolation, and refinement of `c` until the
+/// roots of the resultant near `p(c)` are told apart.
+pub fn value_at(p: &UPoly, c: &Real, budget: &Budget) -> Result<Real> {
+    if let Some(q) = c.as_rat() {
+        return Ok(Real::from_rat(p.eval(q)));
+    }
+    let q = UPoly::from(c.defining_poly().expect("invariant: irrational reals have a defining polynomial"));
+    let (t, y) = (Var::new("t_of_value"), Var::new("value_of_p"));
+    let diff = &MPoly::var(y) - &MPoly::from_upoly(p, t);
+    let res = MPoly::from_upoly(&q, t).resultant_budgeted(&diff, t, budget)?;
+    let ru = res.to_upoly(y).expect("invariant: the resultant is a polynomial in y alone");
+    let roots: Vec<Real> = Real::roots_of(&ru, budget)?.into_iter().map(|(r, _)| r).collect();
+    if roots.len() == 1 {
+        return Ok(roots[0].clone());
+    }
+    let mut width = c.width();
+    loop {
+        budget.spend("verification", 1)?;
+        let (lo, hi) = c.enclosure();
+        let (a, b) = enclose(p, &lo, &hi);
+        let hits: Vec<&Real> = roots
+            .iter()
+            .filter(|r| r.cmp_rat(&a) != std::cmp::Ordering::Less && r.cmp_rat(&b) != std::cmp::Ordering::Greater)
+            .collect();
+        if let [one] = hits.as_slice() {
+            return Ok((*one).clone());
+        }
+        width = width / Rat::from_i64(16);
+        c.refine_budgeted(&width, budget)?;
+    }
+}
 
 /// The variables in the order virtual substitution tries them: least maximal degree, then
 /// fewest atoms.
@@ -903,6 +995,17 @@ fn subst_rats(m: &Formula, rats: &BTreeMap<Var, Rat>) -> Formula {
         }
         Formula::atom(p, a.rel)
     }))
+}
+
+/// `p` with the given rational values substituted.
+fn subst_rats_poly(p: &MPoly, rats: &BTreeMap<Var, Rat>) -> MPoly {
+    let mut p = p.clone();
+    for (v, q) in rats {
+        if p.contains_var(*v) {
+            p = p.subst_rat(*v, q);
+        }
+    }
+    p
 }
 
 /// Whether the quantifier-free `phi` (no variable but `y`) holds at `y = r`, exactly.
