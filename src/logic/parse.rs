@@ -207,7 +207,7 @@ impl FormulaParser<'_> {
             let v = Var::new(self.p.text(&t));
             if vars.contains(&v) {
                 return Err(Error::parse(format!("variable `{v}` appears twice after `{word}`"), self.p.span(&t))
-                    .with_hint("list each quantified variable once"));
+                    .with_hint(format!("drop the second `{v}`, or rename it if another variable was meant")));
             }
             vars.push(v);
             if self.p.peek() != TokenKind::Comma {
@@ -285,6 +285,18 @@ impl FormulaParser<'_> {
         let lower = text.to_ascii_lowercase();
         if cur == TokenKind::Name && matches!(lower.as_str(), "ex" | "all" | "not" | "and" | "or" | "true" | "false") {
             return Some(format!("keywords are lowercase: {lower}"));
+        }
+        // A misspelt keyword reads as a name: say which keyword it is near.
+        if cur == TokenKind::Name {
+            if let Some(k) = crate::poly::parse::keyword_near(text) {
+                return Some(format!("did you mean `{k}`? `{text}` is read as a variable name"));
+            }
+        }
+        if prev.kind == TokenKind::Name {
+            let before = self.p.text(&prev);
+            if let Some(k) = crate::poly::parse::keyword_near(before) {
+                return Some(format!("did you mean `{k}`? `{before}` is read as a variable name"));
+            }
         }
         let touching = self.p.touches_previous();
         if prev.kind == TokenKind::Number
