@@ -118,8 +118,12 @@ fn the_budget_applies_to_each_request() {
     let e = Replanner::new().replan(&PlanRequest { problem: p.clone(), budget: Some(10) }).unwrap_err();
     assert_eq!(e.code, "budget_exceeded");
     let mut r = Replanner::new();
-    r.replan(&request(&p)).unwrap();
-    let again = r.replan(&PlanRequest { problem: p, budget: Some(1000) }).unwrap();
+    let first = r.replan(&request(&p)).unwrap();
+    let full = first["steps"].as_u64().unwrap();
+    // The budget is per request: a second request with the first one's cost as its budget
+    // succeeds, plans nothing (every segment is cached) and costs less (validation and the
+    // velocity patterns are still paid).
+    let again = r.replan(&PlanRequest { problem: p, budget: Some(full) }).unwrap();
     assert_eq!(again["replanned"], json!([]));
-    assert!(again["steps"].as_u64().unwrap() <= 1000);
+    assert!(again["steps"].as_u64().unwrap() < full, "{} of {full}", again["steps"]);
 }
