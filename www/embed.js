@@ -9,13 +9,11 @@
 import { encodeFragment, parseProblemText } from './js/state.js';
 
 const checker = new URL('./index.html', import.meta.url);
-const frames = new Map(); // contentWindow -> iframe
-
-window.addEventListener('message', (event) => {
-  const frame = frames.get(event.source);
-  const h = event.data && event.data.qeplanHeight;
-  if (frame && typeof h === 'number' && Number.isFinite(h)) frame.style.height = `${Math.min(Math.max(h + 4, 200), 5000)}px`;
-});
+// The iframe's height: data-height (CSS pixels, 200 to 5000) or this default. The checker fills
+// it (compact: the canvas beside the verdict and the plots); it used to grow itself to its
+// content, 1.2-1.3k px at 1280 px wide, overriding data-height.
+export const DEFAULT_HEIGHT = 480;
+export const embedHeight = (text) => (Number(text) > 0 ? Math.min(Math.max(Number(text), 200), 5000) : DEFAULT_HEIGHT);
 
 async function mount(div) {
   const say = (text) => { const p = document.createElement('p'); p.textContent = text; div.replaceChildren(p); };
@@ -34,11 +32,11 @@ async function mount(div) {
   iframe.title = div.dataset.title || 'qeplan: an exact motion-planning feasibility check';
   iframe.src = checker.href + encodeFragment(problem, { embed: true });
   iframe.style.width = '100%';
+  iframe.style.boxSizing = 'border-box';
   iframe.style.border = '1px solid #d4d8dc';
   iframe.style.borderRadius = '6px';
-  iframe.style.height = `${Number(div.dataset.height) > 0 ? Number(div.dataset.height) : 640}px`;
+  iframe.style.height = `${embedHeight(div.dataset.height)}px`;
   div.replaceChildren(iframe);
-  frames.set(iframe.contentWindow, iframe);
 }
 
-for (const div of document.querySelectorAll('[data-qeplan]')) mount(div);
+if (typeof document !== 'undefined') for (const div of document.querySelectorAll('[data-qeplan]')) mount(div);

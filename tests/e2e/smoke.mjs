@@ -67,7 +67,10 @@ let passed = 0;
 let failed = 0;
 let browser;
 
+// E2E_ONLY=regex runs only the checks whose names match (and the first, which loads the page).
+const only = process.env.E2E_ONLY ? new RegExp(process.env.E2E_ONLY) : null;
 async function check(name, fn) {
+  if (only && passed + failed > 0 && !only.test(name)) return;
   try {
     await fn();
     passed++;
@@ -160,6 +163,28 @@ try {
     expect(fold.bottom <= fold.h, `the verdict ends at ${fold.bottom} px, below the ${fold.h} px window`);
     expect((await page.textContent('#verdict-chip')) === 'feasible' && await page.isVisible('#verdict-chip'), 'no verdict chip at the top');
     await shot('01-worked-example-desktop');
+  });
+
+  // Element rectangles (getBoundingClientRect) of a page, for the layout checks.
+  const rects = (p, sel) => p.evaluate((ids) => ids.map((q) => { const r = document.querySelector(q).getBoundingClientRect(); return { q, top: r.top, bottom: r.bottom, left: r.left, right: r.right, w: innerWidth, h: innerHeight }; }), sel);
+  const inView = (list) => list.filter((r) => !(r.top >= 0 && r.left >= 0 && r.bottom <= r.h + 0.5 && r.right <= r.w + 0.5 && r.bottom > r.top)).map((r) => `${r.q} at ${Math.round(r.left)},${Math.round(r.top)}-${Math.round(r.right)},${Math.round(r.bottom)} (window ${r.w}x${r.h})`);
+
+  await check('layout: at 1280x800 and 1920x1080 the canvas, the verdict, the plots and the editor are on the first screen', async () => {
+    for (const [w, h] of [[1280, 800], [1920, 1080]]) {
+      await page.setViewportSize({ width: w, height: h });
+      await page.evaluate(() => window.scrollTo(0, 0));
+      await page.waitForTimeout(150);
+      const out = inView(await rects(page, ['#workspace', '#verdict', '#verdict-word', '#plot', '#time', '#points', '#solve']));
+      expect(out.length === 0, `off the first screen: ${out.join('; ')}`);
+      const [canvas, plot] = await rects(page, ['#workspace', '#plot']);
+      expect(canvas.right - canvas.left >= 420 && plot.bottom - plot.top >= 280, `canvas ${canvas.right - canvas.left} px wide, plots ${plot.bottom - plot.top} px high`);
+      await shot(`00-layout-${w}x${h}`, page, false);
+    }
+    // The plots fold away (a details element) and come back.
+    await page.click('#plots-box > summary');
+    expect(await page.isHidden('#plot'), 'the plots did not fold');
+    await page.click('#plots-box > summary');
+    await page.setViewportSize({ width: 1280, height: 900 });
   });
 
   const EXAMPLES = [
@@ -513,8 +538,16 @@ try {
       expect(await f.evaluate(() => document.body.dataset.embed === '1' && getComputedStyle(document.querySelector('.panel')).display === 'none'), 'editing chrome is shown');
     }
     expect(words.join() === 'infeasible,feasible', `embedded verdicts ${words}`);
+    // Compact: the default height, or data-height, is kept (the frames used to grow to 1.2-1.3k
+    // px), and the canvas, the verdict and the plots are all inside the frame.
+    const heights = await p3.$$eval('iframe', (fs) => fs.map((f) => Math.round(f.getBoundingClientRect().height)));
+    expect(heights.join() === '480,420', `embed heights ${heights}`);
+    for (const f of frames) {
+      const out = inView(await rects(f, ['#workspace', '#verdict-word', '#plot']));
+      expect(out.length === 0, `in the embed, off the frame: ${out.join('; ')}`);
+    }
     await p3.waitForTimeout(200);
-    await shot('07-embed', p3);
+    await shot('07-embed', p3, false);
     await p3.close();
   });
 

@@ -167,11 +167,6 @@ document.addEventListener('keydown', (e) => {
   if (e.key === 'Escape' && (page.solver.busy() || (page.console.busy && !$('panel-qe').hidden))) { e.preventDefault(); cancel(); }
 });
 
-// Embedded: tell the parent page our height (a number only).
-if (embed && window.parent !== window) {
-  new ResizeObserver(() => window.parent.postMessage({ qeplanHeight: document.documentElement.scrollHeight }, '*')).observe(document.body);
-}
-
 // A read-only hook for the end-to-end tests and the benchmark: world to CSS pixels of the canvas.
 window.qeplanPage = Object.freeze({
   stats: () => ({ ...page.ws.stats }),

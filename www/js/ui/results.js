@@ -119,9 +119,14 @@ export class Results {
     chip.textContent = word;
     chip.setAttribute('aria-label', `verdict: ${word}; go to the reason`);
     $('verdict-reason').textContent = reason;
+    // A long reason scrolls inside the box: then the keyboard can reach it to scroll it.
+    const box = $('verdict-reason');
+    if (box.scrollHeight > box.clientHeight + 1) { box.tabIndex = 0; box.setAttribute('role', 'region'); box.setAttribute('aria-label', 'the reason (scrolls)'); } else { box.removeAttribute('tabindex'); box.removeAttribute('role'); box.removeAttribute('aria-label'); }
     for (const id of ['verdict-caret', 'verdict-hint']) { $(id).hidden = true; $(id).replaceChildren(); }
   }
   setTiming(text) { $('verdict-time').textContent = text; }
+  /** The plots and the table are of the last full solve, not of the scene shown (dimmed). */
+  setStale(on) { for (const id of ['results', 'insight']) $(id).dataset.stale = on ? '1' : '0'; }
   setExports(on) { for (const id of EXPORTS) $(id).disabled = !on; }
 
   /** The canvas drops the last verdict's colours and robot (an error, a stale or bad scene). */
@@ -155,14 +160,14 @@ export class Results {
     if ($('verdict').dataset.verdict === 'none') return;
     this.setVerdict('none', 'not solved', 'The scene changed since the last solve (live re-solve is off): press Solve (Ctrl+Enter).');
     this.setTiming('');
-    $('results').dataset.stale = this.result ? '1' : '0';
+    this.setStale(Boolean(this.result));
     this.clearCanvas();
     this.setExports(false);
   }
 
   showError(error) {
     const e = error.apiError ?? { code: CODES.internalError, message: String(error) };
-    $('results').dataset.stale = this.result ? '1' : '0'; // the plots and table are of the last good solve
+    this.setStale(Boolean(this.result)); // the plots and table are of the last good solve
     // The canvas must not keep the last good solve's colours and "first contact" mark under an
     // error banner, and the exports (of a scene no longer shown) wait for the next good solve.
     this.clearCanvas();
@@ -213,7 +218,7 @@ export class Results {
     this.setVerdict(words.kind, words.word, words.reason);
     this.result = { op, reply, view: shown.view, problem: sentProblem };
     // A live preview leaves the plots and the table of the last full solve: say so.
-    $('results').dataset.stale = reply.live ? '1' : '0';
+    this.setStale(Boolean(reply.live));
     ws.setResult({ segments: shown.view.segments, decisions: shown.decisions, contact: shown.contact, marks: shown.marks });
     if (ws.frame) { cancelAnimationFrame(ws.frame); ws.frame = 0; }
     ws.draw();
