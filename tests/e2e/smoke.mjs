@@ -661,6 +661,86 @@ try {
     expect(focusedAfter === 'move waypoint 2 earlier', `focus after reordering: ${focusedAfter}`);
   });
 
+  await check('scene editing: each obstacle kind moves and resizes on the canvas with exact formulas; undo and redo; New scene', async () => {
+    const scene = { version: 1, dimension: 2, start: { position: ['0', '0'] }, goal: { position: ['12', '0'] }, obstacles: [
+      { name: 'disk', region: '(x-2)^2 + (y-2)^2 <= 1' }, { name: 'box', region: '4 <= x <= 5 and 0 <= y <= 1' },
+      { name: 'ellipse', region: '1/4*(x - 7)^2 + (y - 1)^2 <= 1/4' }, { name: 'wall', region: 'y - 3 >= 0' },
+      { name: 'triangle', region: 'y - 4 >= 0 and -2*x - y + 24 >= 0 and 2*x - y - 12 >= 0' }, { name: 'blob', region: 'x^4 + (y - 4)^4 <= 1/16' }] };
+    const n0 = await seq();
+    await page.setInputFiles('#import-file', { name: 'kinds.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(scene)) });
+    await afterSolve(n0);
+    await page.selectOption('#snap', '1/4');
+    const region = (i) => page.inputValue(`#obstacles > li:nth-child(${i + 1}) .region`);
+    const handle = async (id) => (await page.evaluate(() => window.qeplanPage.handles())).find((h) => h.id === id)?.at;
+    // [obstacle, a point inside it, the body's drag, the handle, where it goes, formula after the move, after the resize]
+    const CASES = [
+      [0, [2, 2], [1 / 2, 0], 'radius', [4, 2], '(x - 5/2)^2 + (y - 2)^2 <= 1', '(x - 5/2)^2 + (y - 2)^2 <= 9/4'],
+      [1, [4.5, 0.5], [0, 1 / 2], 'corner11', [6, 2], '4 <= x <= 5 and 1/2 <= y <= 3/2', '4 <= x <= 6 and 1/2 <= y <= 2'],
+      [2, [7, 1], [1 / 2, 0], 'rx', [19 / 2, 1], '1/4*(x - 15/2)^2 + (y - 1)^2 <= 1/4', '1/4*(x - 15/2)^2 + 4*(y - 1)^2 <= 1'],
+      [4, [9, 4.5], [1 / 2, 0], 'v2', [19 / 2, 7], 'y - 4 >= 0 and -2*x - y + 25 >= 0 and 2*x - y - 13 >= 0', 'y - 4 >= 0 and -6*x - 2*y + 71 >= 0 and 6*x - 2*y - 43 >= 0'],
+      [5, [0, 4], [1 / 2, 0], null, null, '(x - 1/2)^4 + (y - 4)^4 <= 1/16', null],
+    ];
+    for (const [i, inside, [dx, dy], id, to, moved, resized] of CASES) {
+      await dragWorld(inside, [inside[0] + dx, inside[1] + dy], 6);
+      expect((await page.evaluate(() => window.qeplanPage.selectedObstacle())) === i, `obstacle ${i} not selected`);
+      expect((await page.getAttribute(`#obstacles > li:nth-child(${i + 1})`, 'aria-current')) === 'true', `obstacle ${i}'s row not marked`);
+      expect((await region(i)) === moved, `obstacle ${i} moved: ${await region(i)}`);
+      if (!id) continue;
+      await dragWorld(await handle(id), to, 6);
+      expect((await region(i)) === resized, `obstacle ${i} resized: ${await region(i)}`);
+    }
+    // The half-plane: picked near its line, moved, then one end of its line dragged (exact either way).
+    await dragWorld([10, 3], [10, 3.5], 6);
+    expect((await region(3)) === '2*y - 7 >= 0', `the half-plane moved: ${await region(3)}`);
+    const [px, py] = await handle('p');
+    await dragWorld(await handle('q'), [px + 2, py + 1], 6);
+    const wall = await region(3);
+    expect(/^-?x? ?[-+]? ?\d*\*?y? ?[-+]? ?\d* >= 0$/.test(wall) && wall !== '2*y - 7 >= 0', `the half-plane's line end: ${wall}`);
+    // Shift+arrows move the selected obstacle by one snap step (the keyboard path).
+    await page.focus('#workspace');
+    await page.keyboard.press('Escape');
+    await page.keyboard.press('o');
+    await page.keyboard.press('Shift+ArrowLeft');
+    expect((await region(0)) === '(x - 9/4)^2 + (y - 2)^2 <= 9/4', `Shift+Left on the disk: ${await region(0)}`);
+    await shot('11-obstacle-handles', page, false);
+    // Undo and redo, by keys and buttons.
+    await page.keyboard.press('Control+z');
+    expect((await region(0)) === '(x - 5/2)^2 + (y - 2)^2 <= 9/4', `undo: ${await region(0)}`);
+    for (let k = 0; k < 10; k++) await page.click('#undo'); // back over the other eleven edits but the disk's move
+    expect((await region(0)) === '(x - 5/2)^2 + (y - 2)^2 <= 1', `undo x11: ${await region(0)}`);
+    await page.focus('#workspace');
+    await page.keyboard.press('Control+y');
+    expect((await region(0)) === '(x - 5/2)^2 + (y - 2)^2 <= 9/4', `redo: ${await region(0)}`);
+    await page.keyboard.press('Control+Shift+z');
+    expect((await region(1)) === '4 <= x <= 5 and 1/2 <= y <= 3/2', `redo again: ${await region(1)}`);
+    // New scene: start and goal only; undo brings the scene back.
+    await page.click('#new-scene');
+    expect(await page.locator('#points > li').count() === 2 && await page.locator('#obstacles > li').count() === 0, 'New scene left points or obstacles');
+    await page.click('#undo');
+    expect(await page.locator('#obstacles > li').count() === 6, 'undo after New scene');
+    await page.click('#redo');
+    expect(await page.locator('#obstacles > li').count() === 0 && !(await page.isDisabled('#undo')) && await page.isDisabled('#redo'), 'redo after New scene');
+  });
+
+  await check('a waypoint velocity is edited in the list, drawn as an arrow, kept by a share link', async () => {
+    await loadExample('figure3-waypoint');
+    const vx = '#points > li:nth-child(2) input[data-deriv="velocity"][data-axis2="0"]';
+    const n = await seq();
+    await page.fill(vx, '1/2');
+    await afterSolve(n);
+    await page.waitForTimeout(100);
+    expect((await page.evaluate(() => window.qeplanPage.stats().arrows)) === 1, 'no velocity arrow on the canvas');
+    await page.click('#share');
+    const p2 = await context.newPage();
+    p2.on('pageerror', (e) => problems.push(`pageerror (velocity link): ${e}`));
+    await p2.goto(page.url());
+    await afterSolve(0, p2);
+    const back = await p2.inputValue(vx);
+    const vy = await p2.inputValue(vx.replace('axis2="0"', 'axis2="1"'));
+    await p2.close();
+    expect(back === '1/2' && vy === '0', `velocity after the link: ${back}, ${vy}`);
+  });
+
   await check('readable at 360 px: no horizontal scrolling', async () => {
     await page.setViewportSize({ width: 360, height: 780 });
     await loadExample('figure1-direct');

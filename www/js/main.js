@@ -7,7 +7,8 @@
 import { SolverClient } from './client.js';
 import { CODES, formatApiError, formatMs } from './protocol.js';
 import { SCENES } from './scenes.js';
-import { Scene } from './scene.js';
+import { History } from './history.js';
+import { Scene, blankProblem } from './scene.js';
 import { SolveQueue } from './solve.js';
 import { decodeFragment } from './state.js';
 import { Canvas } from './ui/canvas.js';
@@ -30,8 +31,10 @@ const page = {
    * The scene changed: redraw and (live re-solve on) solve again, else mark the verdict out of
    * date. `scene: false` for what is not part of the scene but changes its solve (the work budget).
    */
-  edited(kind, delay, { scene = true } = {}) {
+  edited(kind, delay, { scene = true, key = null } = {}) {
     if (scene) page.files.unnameExample();
+    // One undo step per edit; a drag's live moves are one step, recorded when it ends.
+    if (scene && kind !== 'live') page.record(key);
     page.ws.render();
     clearTimeout(page.editTimer);
     if (!$('live').checked) { page.results.markOutOfDate(); return; }
@@ -40,16 +43,49 @@ const page = {
   },
   /** Another scene: every panel shows it; solved unless `solve` is false. */
   setProblem(p, { solve = true, hide = [] } = {}) {
+    page.show(p, hide);
+    page.results.reset();
+    page.ws.fitScene();
+    $('formula-texts').replaceChildren();
+    // Loading a scene is an edit too (an example picked by mistake is undone).
+    page.record();
+    if (solve) page.solver.request('full');
+  },
+  /** The panels and the canvas show problem `p` (hiding obstacles `hide`). */
+  show(p, hide) {
     page.scene.load(p, { hide });
     page.ws.selected = -1;
+    page.ws.selectedObstacle = -1;
     page.editor.render();
     page.settings.render();
-    page.results.reset();
     page.ws.invalidateRegions();
-    page.ws.fitScene();
     page.updateSlice();
-    $('formula-texts').replaceChildren();
-    if (solve) page.solver.request('full');
+  },
+  // ----- undo and redo (history.js) ------------------------------------------------------------
+  snapshot: () => JSON.stringify({ problem: page.scene.problem, hidden: [...page.scene.hidden].sort((a, b) => a - b) }),
+  record(key = null) {
+    if (page.history.record(page.snapshot(), { key })) page.updateHistory();
+  },
+  updateHistory() {
+    $('undo').disabled = !page.history.canUndo();
+    $('redo').disabled = !page.history.canRedo();
+  },
+  /** Undo (d = -1) or redo (d = 1): the scene as it was, solved again (or marked out of date). */
+  step(d) {
+    const state = d < 0 ? page.history.undo() : page.history.redo();
+    if (state === null) return;
+    const { problem, hidden } = JSON.parse(state);
+    page.show(problem, hidden);
+    page.updateHistory();
+    page.files.unnameExample();
+    status.textContent = d < 0 ? 'undone' : 'redone';
+    if ($('live').checked) page.solver.request('full'); else page.results.markOutOfDate();
+  },
+  /** New scene: start and goal only, the settings kept; an edit (undo brings the old scene back). */
+  newScene() {
+    page.show(blankProblem(page.scene.problem), []);
+    page.ws.fitScene();
+    page.edited('full', 0);
   },
   updateSlice() {
     const { scene } = page;
@@ -137,6 +173,7 @@ page.settings = new SettingsPanel(page);
 page.canvas = new Canvas(page);
 page.ws = page.canvas.ws;
 page.files = new Files(page);
+page.history = new History(page.snapshot());
 page.console = new QeConsole(page);
 
 // ----- tabs, in-page links, buttons and keys -------------------------------------------------
@@ -157,24 +194,38 @@ for (const a of document.querySelectorAll('a.skip, #verdict-chip')) a.addEventLi
   target.scrollIntoView({ block: 'nearest' });
 });
 
+const isTextField = (t) => t instanceof HTMLTextAreaElement || (t instanceof HTMLInputElement && ['text', 'number', 'search', ''].includes(t.type));
 const cancel = () => { page.solver.dropQueued(); page.client.cancel(); };
 $('solve').addEventListener('click', () => page.solver.request('full'));
+$('new-scene').addEventListener('click', () => page.newScene());
+$('undo').addEventListener('click', () => page.step(-1));
+$('redo').addEventListener('click', () => page.step(1));
 $('cancel').addEventListener('click', cancel);
 $('live').addEventListener('change', () => { if ($('live').checked) page.solver.request('full'); });
 document.addEventListener('keydown', (e) => {
   if (e.defaultPrevented) return;
   if (e.key === 'Enter' && (e.ctrlKey || e.metaKey) && !$('panel-scene').hidden) { e.preventDefault(); page.solver.request('full'); }
+  // Ctrl+Z, Ctrl+Shift+Z, Ctrl+Y: the scene's undo and redo, except in a text field (its own undo).
+  const z = e.key === 'z' || e.key === 'Z', y = e.key === 'y' || e.key === 'Y';
+  if ((e.ctrlKey || e.metaKey) && !e.altKey && (z || y) && !$('panel-scene').hidden && !isTextField(e.target)) {
+    e.preventDefault();
+    page.step(z && !e.shiftKey ? -1 : 1);
+  }
   if (e.key === 'Escape' && (page.solver.busy() || (page.console.busy && !$('panel-qe').hidden))) { e.preventDefault(); cancel(); }
 });
 
 // A read-only hook for the end-to-end tests and the benchmark: world to CSS pixels of the canvas.
 window.qeplanPage = Object.freeze({
   stats: () => ({ ...page.ws.stats }),
+  handles: () => (page.ws.selectedObstacle >= 0 ? page.ws.host.handles(page.ws.selectedObstacle).map((h) => ({ id: h.id, at: [...h.at] })) : []),
+  selectedObstacle: () => page.ws.selectedObstacle,
   canvasDecisions: () => (page.ws.result ? [...page.ws.result.decisions] : null),
   toScreen: (x, y) => { const r = $('workspace').getBoundingClientRect(); const v = page.ws.view; return [r.left + v.width / 2 + (x - v.cx) * v.scale, r.top + v.height / 2 - (y - v.cy) * v.scale]; },
 });
 
 // ----- start ---------------------------------------------------------------------------------
 if (!page.files.loadFragment({ atStart: true })) page.files.loadDefault();
+page.history.reset(page.snapshot()); // the scene the page opens with is where undo stops
+page.updateHistory();
 page.solver.start();
 window.addEventListener('resize', () => page.results.renderPlots());

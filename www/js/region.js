@@ -31,7 +31,8 @@ const UNKNOWN_OPS = [['<==>', null], ['<=>', 'use <==> for equivalence'], ['<=='
 const KEYWORDS = new Set(['ex', 'all', 'not', 'and', 'or', 'true', 'false']);
 const RELS = ['<==>', '==>', '<=', '>=', '<>', '!=', '=', '<', '>'];
 
-function tokenize(src) {
+/** The tokens of a formula (kind, text, line, column, end; an `eof` last); throws {api} on a lexical error. */
+export function tokenize(src) {
   const toks = [];
   let line = 1, col = 1, i = 0;
   const chars = Array.from(src);

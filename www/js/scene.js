@@ -44,6 +44,44 @@ export class Scene {
     p.position = Array.isArray(p.position) ? [...p.position] : [];
     p.position[a] = text;
   }
+  /** The chain's length (the problem's `integrators`, 2 when left out). */
+  integrators() {
+    return Number.isInteger(this.problem.integrators) ? this.problem.integrators : 2;
+  }
+  /**
+   * The derivative fields a point has in this chain: [['velocity', 'v'], ['higher 0', 'a'], ...]
+   * (1 integrator: none; 3: velocity and acceleration; 4: and jerk).
+   */
+  derivativeFields() {
+    const n = this.integrators();
+    return [['velocity', 'v'], ['higher 0', 'a'], ['higher 1', 'j']].slice(0, Math.max(0, n - 1));
+  }
+  /** Axis `a` of derivative field `field` ('velocity' or 'higher k') of point `i`, as text ('' when left out: 0). */
+  derivative(i, field, a) {
+    const p = this.points()[i];
+    const v = field === 'velocity' ? p?.velocity : p?.higher?.[Number(field.split(' ')[1])];
+    return Array.isArray(v) && v[a] !== undefined ? String(v[a]) : '';
+  }
+  /**
+   * Sets axis `a` of a derivative field of point `i` to `text` (exact; '' is 0). A vector that
+   * is all zero is left out of the file again (the solver's default), so is an all-zero `higher`.
+   */
+  setDerivative(i, field, a, text) {
+    const p = this.points()[i];
+    const n = this.dimension();
+    const zero = (x) => x === undefined || x === null || /^\s*[+-]?0*(\.0*)?\s*$/.test(String(x)) || String(x).trim() === '';
+    const fill = (v) => Array.from({ length: n }, (_, k) => (Array.isArray(v) && v[k] !== undefined ? String(v[k]) : '0'));
+    if (field === 'velocity') {
+      const v = fill(p.velocity);
+      v[a] = String(text).trim() || '0';
+      if (v.every(zero)) delete p.velocity; else p.velocity = v;
+      return;
+    }
+    const k = Number(field.split(' ')[1]);
+    const h = Array.from({ length: this.integrators() - 2 }, (_, j) => fill(p.higher?.[j]));
+    h[k][a] = String(text).trim() || '0';
+    if (h.every((v) => v.every(zero))) delete p.higher; else p.higher = h;
+  }
   /** Moves point `i` to `q` ([Rat, Rat]) in the drawing plane; other axes keep their values. */
   movePoint(i, q) {
     const pt = this.points()[i];
@@ -139,6 +177,21 @@ export class Scene {
     }
     return typeof v === 'string' ? v : null;
   }
+}
+
+/**
+ * A new scene from `problem`: its settings (dimension, variables, integrators, input degree,
+ * initial acceleration, bounds) with a start at the origin and a goal at (4, 3) (other axes 0),
+ * nothing else: no waypoints, obstacles, workspace, durations or trajectory.
+ */
+export function blankProblem(problem) {
+  const keep = ['version', 'dimension', 'variables', 'integrators', 'input_degree', 'initial_acceleration', 'velocity_bounds', 'acceleration_bounds'];
+  const out = {};
+  for (const k of keep) if (problem?.[k] !== undefined) out[k] = structuredClone(problem[k]);
+  const n = new Scene(problem).dimension();
+  out.start = { position: Array.from({ length: n }, () => '0') };
+  out.goal = { position: ['4', '3', '0'].slice(0, n) };
+  return out;
 }
 
 /** A region written in x and y, in the variables `vars` (x -> vars[0], y -> vars[1]). */

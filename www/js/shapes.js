@@ -15,7 +15,13 @@ const rel = (closed, op) => (closed ? `${op}=` : op);
 /** A disk {(x, y) : (x - cx)^2 + (y - cy)^2 <= r^2} (open: <). */
 export function diskFormula(center, r, closed = true) {
   if (cmp(r, ZERO) <= 0) throw new RangeError('the radius must be positive');
-  return `${sq('x', center[0])} + ${sq('y', center[1])} ${rel(closed, '<')} ${toText(mul(r, r))}`;
+  return diskFormulaSq(center, mul(r, r), closed);
+}
+
+/** The same disk from its squared radius `r2` (a disk whose radius is not rational keeps it exactly). */
+export function diskFormulaSq(center, r2, closed = true) {
+  if (cmp(r2, ZERO) <= 0) throw new RangeError('the radius must be positive');
+  return `${sq('x', center[0])} + ${sq('y', center[1])} ${rel(closed, '<')} ${toText(r2)}`;
 }
 
 /** An axis-aligned box [x0, x1] x [y0, y1] (corners in any order). */
@@ -30,7 +36,13 @@ export function boxFormula(a, b, closed = true) {
 /** An axis-aligned ellipse with semi-axes rx, ry: ry^2 (x-cx)^2 + rx^2 (y-cy)^2 <= rx^2 ry^2. */
 export function ellipseFormula(center, rx, ry, closed = true) {
   if (cmp(rx, ZERO) <= 0 || cmp(ry, ZERO) <= 0) throw new RangeError('the semi-axes must be positive');
-  const a = mul(ry, ry), b = mul(rx, rx);
+  return ellipseFormulaSq(center, mul(rx, rx), mul(ry, ry), closed);
+}
+
+/** The same ellipse from its squared semi-axes (rx2 along x, ry2 along y). */
+export function ellipseFormulaSq(center, rx2, ry2, closed = true) {
+  if (cmp(rx2, ZERO) <= 0 || cmp(ry2, ZERO) <= 0) throw new RangeError('the semi-axes must be positive');
+  const a = ry2, b = rx2;
   return `${coef(a, sq('x', center[0]))} + ${coef(b, sq('y', center[1]))} ${rel(closed, '<')} ${toText(mul(a, b))}`;
 }
 

@@ -1,13 +1,15 @@
 // The canvas and its tools: the tool bar (a radio group), the Workspace (ui/workspace.js) wired
 // to the scene, and the obstacles the shape tools draw, as exact formulas (shapes.js).
 import { approxNumber } from '../format.js';
-import { mul, neg, parseRat, rat, sub, toNumber } from '../rational.js';
+import { mul, neg, parseRat, rat, snap, sub, toNumber } from '../rational.js';
+import { compileRegion } from '../region.js';
+import { dragHandle, recognizeShape, shapeFormula, shapeHandles, translateRegion, translateShape } from '../shape-edit.js';
 import { boxFormula, diskFormula, ellipseFormula, halfPlaneFormula, polygonFormula } from '../shapes.js';
 import { Workspace } from './workspace.js';
 import { $, el } from './dom.js';
 
 export const TOOLS = Object.freeze([
-  ['select', 'Move / pan', 'drag a point to move it; drag elsewhere to pan; wheel zooms'],
+  ['select', 'Move / pan', 'drag a point to move it; click an obstacle to select it, drag it to move it, drag its handles to resize it; drag elsewhere to pan; wheel zooms'],
   ['waypoint', 'Waypoint', 'click to add a waypoint on the nearest segment; drag to move'],
   ['disk', 'Disk', 'press at the centre, drag to the radius'],
   ['box', 'Box', 'drag from one corner to the opposite one'],
@@ -69,7 +71,7 @@ export class Canvas {
         // While dragging the banner changes tens of times a second: a screen reader would read
         // every live preview. aria-busy holds the announcements until the full solve after the release.
         if (phase === 'drag') $('verdict').setAttribute('aria-busy', 'true'); else $('verdict').removeAttribute('aria-busy');
-        page.edited(phase === 'drag' ? 'live' : 'full', phase === 'key' ? 150 : 0);
+        page.edited(phase === 'drag' ? 'live' : 'full', phase === 'key' ? 150 : 0, { key: phase === 'key' ? `nudge ${i}` : null });
       },
       addPoint: (seg, q) => {
         const i = scene().insertWaypoint(seg, q);
@@ -80,6 +82,11 @@ export class Canvas {
       removePoint: (i) => page.editor.removePoint(i),
       select: (i) => { scene().selected = i; page.editor.markSelected(); },
       addObstacle: (kind, shape) => this.addShape(kind, shape),
+      obstacleAt: (x, y, pxPerUnit) => this.obstacleAt(x, y, pxPerUnit),
+      handles: (i) => { const sh = this.shapeOf(i); return sh ? shapeHandles(sh) : []; },
+      dragObstacle: (i, drag, phase) => this.dragObstacle(i, drag, phase),
+      selectObstacle: (i) => page.editor.markObstacle(i),
+      velocities: () => scene().points().map((p) => (Array.isArray(p?.velocity) ? p.velocity.map((c) => approxNumber(String(c))) : null)),
       cursor: (text) => { $('cursor').textContent = text; },
       hint: (text) => { $('tool-hint').textContent = text; },
     });
@@ -125,5 +132,70 @@ export class Canvas {
     this.page.editor.renderObstacles();
     this.ws.invalidateRegions();
     this.page.edited('full', 0);
+  }
+  // ----- obstacles on the canvas (shape-edit.js) ---------------------------------------------
+  /** Obstacle `i` as a shape the tools make, or null (a free formula: it can only be moved). */
+  shapeOf(i) {
+    const { scene } = this.page;
+    const region = scene.obstacles()[i]?.region;
+    const c = this.shapeCache;
+    if (c && c.index === i && c.region === region) return c.shape;
+    const v = this.ws.view, step = this.snapStep();
+    // A half-plane's handles are two points of its line, the first the one nearest the view's centre.
+    const shape = scene.dimension() === 2 ? recognizeShape(region, scene.variables(), [snap(v.cx, step), snap(v.cy, step)]) : null;
+    this.shapeCache = { index: i, region, shape };
+    return shape;
+  }
+
+  /** The topmost shown obstacle containing the world point (x, y), or -1; a half-plane only near its line. */
+  obstacleAt(x, y, pxPerUnit) {
+    const { scene } = this.page;
+    const vars = scene.variables();
+    const obs = scene.obstacles();
+    for (let i = obs.length - 1; i >= 0; i--) {
+      if (scene.hidden.has(i) || typeof obs[i]?.region !== 'string') continue;
+      const sh = this.shapeOf(i);
+      if (sh?.kind === 'halfplane') {
+        const [px, py] = sh.p.map(toNumber), [qx, qy] = sh.q.map(toNumber);
+        const d = Math.abs((qx - px) * (y - py) - (qy - py) * (x - px)) / Math.hypot(qx - px, qy - py);
+        if (d * pxPerUnit <= 8) return i;
+        continue;
+      }
+      const c = compileRegion(obs[i].region, vars);
+      const env = { [vars[0]]: x, [vars[1] ?? 'y']: y };
+      if (vars[2]) env[vars[2]] = this.ws.host.zSlice();
+      if (!c.error && c.test(env)) return i;
+    }
+    return -1;
+  }
+
+  /**
+   * Moves obstacle `i` by `drag.to - drag.from`, or its handle `drag.handle` to `drag.to`, from
+   * the obstacle as it was when the drag began (so a drag is one exact substitution, not many).
+   */
+  dragObstacle(i, drag, phase) {
+    const { scene } = this.page;
+    const o = scene.obstacles()[i];
+    if (!o) return;
+    if (!drag.start) drag.start = { region: o.region, shape: this.shapeOf(i) };
+    const { region, shape } = drag.start;
+    const vars = scene.variables();
+    const d = [sub(drag.to[0], drag.from[0]), sub(drag.to[1], drag.from[1]), rat(0)];
+    let text, next = null;
+    try {
+      if (drag.handle !== null) next = dragHandle(shape, drag.handle, drag.to, this.snapStep());
+      else if (shape) next = translateShape(shape, d);
+      text = next ? shapeFormula(next, vars) : translateRegion(region, vars, d);
+    } catch (e) {
+      $('tool-hint').textContent = `not moved: ${e.message}`; // a degenerate shape: the last good one stays
+      return;
+    }
+    o.region = text;
+    this.page.editor.updateObstacleRow(i);
+    this.ws.invalidateRegions();
+    if (phase === 'drag') $('verdict').setAttribute('aria-busy', 'true'); else $('verdict').removeAttribute('aria-busy');
+    // The handles follow the drag (a half-plane's line ends stay where they were dragged to).
+    this.shapeCache = { index: i, region: text, shape: next };
+    this.page.edited(phase === 'drag' ? 'live' : 'full', phase === 'key' ? 150 : 0, { key: phase === 'key' ? `nudge obstacle ${i}` : null });
   }
 }

@@ -38,7 +38,7 @@ export class Editor {
       const c = text.trim() ? compileRegion(text, this.page.scene.variables()) : {};
       showSourceError($('workspace-error'), text, c.error);
       this.page.ws.invalidateRegions();
-      this.page.edited('full', 300);
+      this.page.edited('full', 300, { key: 'workspace' });
     });
   }
 
@@ -75,10 +75,25 @@ export class Editor {
           this.pointProblem(`${name} ${v}`, r ? null : coordinateProblem(`${name} ${v}`, input.value, String(scene.points()[i]?.position?.[a] ?? '')));
           if (!r) return;
           scene.setCoordinate(i, a, toText(r));
-          this.page.edited('full', 250);
+          this.page.edited('full', 250, { key: `point ${i} ${a}` });
         });
         return el('label', { class: 'check' }, el('span', { text: v, ariaHidden: 'true' }), input);
       });
+      // The velocity (and for longer chains the acceleration, jerk) at the point: exact text, empty is 0.
+      const derivs = scene.derivativeFields().map(([field, short]) => el('span', { class: 'deriv' }, el('span', { text: short, ariaHidden: 'true', title: field === 'velocity' ? 'velocity' : short === 'a' ? 'acceleration' : 'jerk' }),
+        ...names.map((v, a) => {
+          const what = `${name} ${field === 'velocity' ? 'velocity' : short === 'a' ? 'acceleration' : 'jerk'} ${v}`;
+          const input = el('input', { type: 'text', value: scene.derivative(i, field, a), placeholder: '0', ariaLabel: what, spellcheck: false, dataDeriv: field, dataAxis2: String(a) });
+          input.addEventListener('input', () => {
+            const r = input.value.trim() === '' ? rat(0) : parseRat(input.value);
+            input.setAttribute('aria-invalid', String(!r));
+            this.pointProblem(what, r ? null : coordinateProblem(what, input.value, scene.derivative(i, field, a) || '0'));
+            if (!r) return;
+            scene.setDerivative(i, field, a, toText(r));
+            this.page.edited('full', 250, { key: `${field} ${i} ${a}` });
+          });
+          return input;
+        })));
       const wp = i > 0 && i < n - 1;
       const move = (d) => () => {
         scene.moveWaypoint(i, d);
@@ -94,7 +109,8 @@ export class Editor {
         wp ? el('button', { type: 'button', class: 'icon', text: '↑', ariaLabel: `move ${name} earlier`, disabled: i === 1, dataMove: '-1', onclick: move(-1) }) : null,
         wp ? el('button', { type: 'button', class: 'icon', text: '↓', ariaLabel: `move ${name} later`, disabled: i === n - 2, dataMove: '1', onclick: move(1) }) : null,
         wp ? el('button', { type: 'button', class: 'icon', text: '✕', ariaLabel: `delete ${name}`, onclick: () => this.removePoint(i) }) : null,
-        el('button', { type: 'button', class: 'icon', text: '◎', ariaLabel: `select ${name} on the canvas`, onclick: () => { this.page.ws.select(i); $('workspace').focus(); } }));
+        el('button', { type: 'button', class: 'icon', text: '◎', ariaLabel: `select ${name} on the canvas`, onclick: () => { this.page.ws.select(i); $('workspace').focus(); } }),
+        derivs.length ? el('div', { class: 'derivs' }, ...derivs) : null);
     }));
     if (n > MAX_ROWS) $('points').append(el('li', { class: 'hint', text: `… and ${n - MAX_ROWS} more points up to the goal, not listed (select them on the canvas with N and P, or edit the file)` }));
   }
@@ -128,7 +144,7 @@ export class Editor {
     const obs = Array.isArray(scene.problem.obstacles) ? scene.problem.obstacles : [];
     $('obstacles').replaceChildren(...obs.map((o, i) => {
       const name = el('input', { type: 'text', class: 'oname', value: String(o?.name ?? ''), ariaLabel: `obstacle ${i + 1} name`, spellcheck: false });
-      name.addEventListener('input', () => { scene.problem.obstacles[i].name = name.value; this.page.edited('full', 400); });
+      name.addEventListener('input', () => { scene.problem.obstacles[i].name = name.value; this.page.edited('full', 400, { key: `name ${i}` }); });
       const region = el('input', { type: 'text', class: 'region', value: String(o?.region ?? ''), ariaLabel: `obstacle ${i + 1} region formula`, spellcheck: false });
       const err = el('div', { class: 'src-error', role: 'alert' });
       err.hidden = true;
@@ -140,18 +156,28 @@ export class Editor {
         kind.textContent = regionKind(c);
       };
       check();
-      region.addEventListener('input', () => { scene.problem.obstacles[i].region = region.value; check(); ws.invalidateRegions(); this.page.edited('full', 300); });
+      region.addEventListener('input', () => { scene.problem.obstacles[i].region = region.value; check(); ws.invalidateRegions(); this.page.edited('full', 300, { key: `region ${i}` }); });
       const hide = el('input', { type: 'checkbox', checked: scene.hidden.has(i), ariaLabel: `hide obstacle ${i + 1} (it is still checked)` });
-      hide.addEventListener('change', () => { scene.setHidden(i, hide.checked); ws.invalidateRegions(); });
+      hide.addEventListener('change', () => { scene.setHidden(i, hide.checked); ws.invalidateRegions(); this.page.record(); });
+      const pick = el('button', { type: 'button', class: 'icon', text: '◎', ariaLabel: `select obstacle ${i + 1} on the canvas (then Shift with arrows moves it)`, onclick: () => { ws.selectObstacle(i); $('workspace').focus(); } });
       const del = el('button', { type: 'button', class: 'icon', text: '✕', ariaLabel: `delete obstacle ${i + 1}` });
-      del.addEventListener('click', () => { scene.removeObstacle(i); this.renderObstacles(); ws.invalidateRegions(); this.page.edited('full', 0); });
+      del.addEventListener('click', () => { scene.removeObstacle(i); ws.selectObstacle(-1); this.renderObstacles(); ws.invalidateRegions(); this.page.edited('full', 0); });
       return el('li', {},
         el('div', { class: 'row' }, el('span', { class: 'swatch', ariaHidden: 'true' }), name, kind,
-          el('label', { class: 'check' }, hide, el('span', { text: 'hide' })), del),
+          el('label', { class: 'check' }, hide, el('span', { text: 'hide' })), pick, del),
         region, err);
     }));
     // Swatch colours through the CSSOM (no inline style attribute, which the CSP would refuse).
     [...$('obstacles').querySelectorAll('.swatch')].forEach((s, i) => { s.style.background = PALETTE[i % PALETTE.length]; });
+  }
+  /** Obstacle `i` changed on the canvas: its formula field shows the new text. */
+  updateObstacleRow(i) {
+    const input = $('obstacles').children[i]?.querySelector('.region');
+    if (input) { input.value = String(this.page.scene.obstacles()[i]?.region ?? ''); input.setAttribute('aria-invalid', 'false'); }
+  }
+  /** The row of the obstacle selected on the canvas is marked (-1: none). */
+  markObstacle(i) {
+    [...$('obstacles').children].forEach((li, k) => li.setAttribute('aria-current', String(k === i)));
   }
   showRegionError(i, error) {
     const row = $('obstacles').children[i];

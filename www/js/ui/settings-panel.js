@@ -31,7 +31,8 @@ export class SettingsPanel {
     this.page = page;
     this.problems = new Map(); // by field: what cannot be used, in words
     const problem = () => this.page.scene.problem;
-    $('integrators').addEventListener('change', () => { problem().integrators = Number($('integrators').value); this.page.edited('full', 0); });
+    // The points list shows a velocity (and the higher derivatives) per point as the chain has them.
+    $('integrators').addEventListener('change', () => { problem().integrators = Number($('integrators').value); this.page.editor.renderPoints(); this.page.edited('full', 0); });
     $('input-degree').addEventListener('change', () => {
       const v = $('input-degree').value;
       if (v === '') delete problem().input_degree; else problem().input_degree = Number(v);
@@ -107,7 +108,7 @@ export class SettingsPanel {
     this.problem(key, r.problem);
     if (r.problem) return;
     if (r.bounds) this.page.scene.problem[key] = r.bounds; else delete this.page.scene.problem[key];
-    this.page.edited('full', 300);
+    this.page.edited('full', 300, { key });
   }
 
   readDurations() {
@@ -120,6 +121,6 @@ export class SettingsPanel {
     $('durations').setAttribute('aria-invalid', String(problems.length > 0));
     this.problem('durations', problems.join('; ') || null);
     p.durations = durations;
-    this.page.edited('full', 300);
+    this.page.edited('full', 300, { key: 'durations' });
   }
 }

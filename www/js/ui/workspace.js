@@ -3,7 +3,7 @@
 // first contact point, the robot; pointer and keyboard editing. It edits the problem through the
 // callbacks it is given and never decides anything.
 import { boundarySegments, compileRegion, crossingOf, rasterize } from '../region.js';
-import { add, neg, parseRat, snap, toNumber, toText } from '../rational.js';
+import { add, neg, parseRat, rat, snap, toNumber, toText } from '../rational.js';
 import { approxNumber, evalPoly } from '../format.js';
 import { fit, gridStep, makeView, pan, toScreen, toWorld, visibleBox, zoomAt } from '../view.js';
 
@@ -19,7 +19,10 @@ export class Workspace {
    * `host` gives: problem() the current problem; variables(); hidden() a Set of obstacle indexes;
    * tool(); snapStep() a Rat; closed(); zSlice(); and is told: movePoint(i, [Rat, Rat], phase),
    * addPoint(segmentIndex, [Rat, Rat]) -> point index, removePoint(i), select(i),
-   * addObstacle(kind, shape), cursor(text), hint(text).
+   * addObstacle(kind, shape), cursor(text), hint(text); and for obstacles on the canvas:
+   * obstacleAt(x, y, pxPerUnit) -> index or -1 (floats), handles(i) -> [{id, at: [x, y]}],
+   * dragObstacle(i, {handle, from, to}, phase) (from, to: snapped [Rat, Rat]; handle null moves
+   * it), selectObstacle(i), velocities() -> per point a float vector or null (arrows).
    */
   constructor(canvas, host) {
     this.canvas = canvas;
@@ -27,6 +30,7 @@ export class Workspace {
     this.host = host;
     this.view = makeView(600, 450, 2.5, 2.5, 80);
     this.selected = -1;
+    this.selectedObstacle = -1;
     this.drag = null;
     this.draft = null; // shape being drawn
     this.poly = []; // polygon corners so far
@@ -106,8 +110,38 @@ export class Workspace {
     this.drawGrid();
     this.drawPath();
     this.drawDraft();
+    this.drawArrows();
     this.drawMarkers();
+    this.drawHandles();
     this.drawRobot();
+  }
+
+  /** Each point's velocity as an arrow from it (one time unit long: the point it would reach at that speed). */
+  drawArrows() {
+    const { ctx, view: v } = this;
+    const vel = this.host.velocities?.() ?? [];
+    ctx.strokeStyle = '#0f766e'; ctx.fillStyle = '#0f766e'; ctx.lineWidth = 2;
+    this.points().forEach(([x, y], i) => {
+      const w = vel[i];
+      if (!w || !Number.isFinite(x) || !Number.isFinite(y) || (w[0] === 0 && (w[1] ?? 0) === 0)) return;
+      const [ax, ay] = toScreen(v, x, y), [bx, by] = toScreen(v, x + w[0], y + (w[1] ?? 0));
+      const len = Math.hypot(bx - ax, by - ay) || 1, ux = (bx - ax) / len, uy = (by - ay) / len;
+      ctx.beginPath(); ctx.moveTo(ax, ay); ctx.lineTo(bx, by); ctx.stroke();
+      ctx.beginPath(); ctx.moveTo(bx, by); ctx.lineTo(bx - 9 * ux + 5 * uy, by - 9 * uy - 5 * ux); ctx.lineTo(bx - 9 * ux - 5 * uy, by - 9 * uy + 5 * ux); ctx.closePath(); ctx.fill();
+    });
+    this.stats.arrows = vel.filter((w) => w && (w[0] !== 0 || (w[1] ?? 0) !== 0)).length;
+  }
+
+  /** The selected obstacle's handles: squares to drag (centre, radius, corners, axes, line ends). */
+  drawHandles() {
+    if (this.selectedObstacle < 0) return;
+    const { ctx, view: v } = this;
+    ctx.lineWidth = 2;
+    for (const h of this.host.handles(this.selectedObstacle)) {
+      const [sx, sy] = toScreen(v, h.at[0], h.at[1]);
+      ctx.fillStyle = '#fff'; ctx.strokeStyle = '#111827';
+      ctx.beginPath(); ctx.rect(sx - 5, sy - 5, 10, 10); ctx.fill(); ctx.stroke();
+    }
   }
 
   drawRobot() {
@@ -382,8 +416,30 @@ export class Workspace {
 
   select(i) {
     this.selected = i;
+    if (i >= 0) this.selectObstacle(-1);
     this.host.select(i);
     this.render();
+  }
+
+  /** Selects obstacle `i` (-1: none); a selected obstacle shows its handles. */
+  selectObstacle(i) {
+    if (i === this.selectedObstacle) return;
+    this.selectedObstacle = i;
+    if (i >= 0 && this.selected >= 0) { this.selected = -1; this.host.select(-1); }
+    this.host.selectObstacle(i);
+    this.render();
+  }
+
+  /** The handle of the selected obstacle under a screen point, or null. */
+  hitHandle(sx, sy) {
+    if (this.selectedObstacle < 0) return null;
+    let best = null, bestD = HIT;
+    for (const h of this.host.handles(this.selectedObstacle)) {
+      const [px, py] = toScreen(this.view, h.at[0], h.at[1]);
+      const d = Math.hypot(px - sx, py - sy);
+      if (d <= bestD) { best = h.id; bestD = d; }
+    }
+    return best;
   }
 
   cursorText(q) {
@@ -402,7 +458,14 @@ export class Workspace {
       const q = this.snapped(sx, sy);
       const hit = this.hit(sx, sy);
       try { c.setPointerCapture(e.pointerId); } catch { /* a synthetic pointer has nothing to capture */ }
-      if ((tool === 'select' || tool === 'waypoint') && hit >= 0) {
+      const handle = tool === 'select' ? this.hitHandle(sx, sy) : null;
+      const obstacle = tool === 'select' && handle === null && hit < 0 ? this.host.obstacleAt(...toWorld(this.view, sx, sy), this.view.scale) : -1;
+      if (handle !== null) {
+        this.drag = { kind: 'obstacle', index: this.selectedObstacle, handle, from: q, moved: false };
+      } else if (obstacle >= 0) {
+        this.selectObstacle(obstacle);
+        this.drag = { kind: 'obstacle', index: obstacle, handle: null, from: q, moved: false };
+      } else if ((tool === 'select' || tool === 'waypoint') && hit >= 0) {
         this.select(hit);
         this.drag = { kind: 'point', index: hit, moved: false };
       } else if (tool === 'waypoint') {
@@ -410,6 +473,7 @@ export class Workspace {
         this.select(i);
         this.drag = { kind: 'point', index: i, moved: true };
       } else if (tool === 'select') {
+        this.selectObstacle(-1);
         this.drag = { kind: 'pan', x: sx, y: sy };
       } else if (tool === 'polygon') {
         if (this.poly.length >= 3) {
@@ -432,6 +496,11 @@ export class Workspace {
         d.moved = true;
         this.host.movePoint(d.index, q, 'drag');
         this.render();
+      } else if (d?.kind === 'obstacle') {
+        if (toText(q[0]) === toText(d.to?.[0] ?? d.from[0]) && toText(q[1]) === toText(d.to?.[1] ?? d.from[1])) return;
+        d.moved = true;
+        d.to = q;
+        this.host.dragObstacle(d.index, d, 'drag');
       } else if (d?.kind === 'pan') {
         this.view = pan(this.view, sx - d.x, sy - d.y);
         d.x = sx; d.y = sy;
@@ -448,6 +517,7 @@ export class Workspace {
       const d = this.drag;
       this.drag = null;
       if (d?.kind === 'point' && d.moved) this.host.movePoint(d.index, null, 'end');
+      if (d?.kind === 'obstacle' && d.moved) this.host.dragObstacle(d.index, d, 'end');
       if (this.draft) {
         const dr = this.draft;
         this.draft = null;
@@ -490,12 +560,22 @@ export class Workspace {
     const stepPx = 40;
     const step = this.host.snapStep();
     const k = e.key;
+    if (k === 'Escape' && this.selectedObstacle >= 0 && !this.poly.length) { this.selectObstacle(-1); e.preventDefault(); return; }
+    if ((k === 'o' || k === 'O') && (this.host.problem().obstacles ?? []).length) {
+      const m = this.host.problem().obstacles.length, dir = e.shiftKey ? -1 : 1;
+      this.selectObstacle(((this.selectedObstacle < 0 ? (dir > 0 ? -1 : 0) : this.selectedObstacle) + dir + m) % m);
+      e.preventDefault();
+      return;
+    }
     if (k === 'Escape' && this.poly.length) { this.poly = []; this.host.hint('polygon cancelled'); this.render(); e.preventDefault(); return; }
     if (k === 'Enter' && this.poly.length >= 3) { this.closePolygon(); e.preventDefault(); return; }
     if (k.startsWith('Arrow')) {
       const dx = k === 'ArrowLeft' ? -1 : k === 'ArrowRight' ? 1 : 0;
       const dy = k === 'ArrowUp' ? 1 : k === 'ArrowDown' ? -1 : 0;
-      if (e.shiftKey && this.selected >= 0) {
+      if (e.shiftKey && this.selectedObstacle >= 0) {
+        const mv = (s) => (s === 0 ? rat(0) : s > 0 ? step : neg(step));
+        this.host.dragObstacle(this.selectedObstacle, { handle: null, from: [rat(0), rat(0)], to: [mv(dx), mv(dy)] }, 'key');
+      } else if (e.shiftKey && this.selected >= 0) {
         const p = this.host.problem();
         const list = [p.start, ...(p.waypoints ?? []), p.goal];
         const pos = list[this.selected]?.position ?? [];
