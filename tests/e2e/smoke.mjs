@@ -15,6 +15,8 @@ import { mkdirSync, readFileSync } from 'node:fs';
 import net from 'node:net';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { derivativeExact, evalExact } from '../../www/js/format.js';
+import { parseRat, sub, toText } from '../../www/js/rational.js';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 const artifacts = path.join(root, 'tests/e2e/artifacts');
@@ -174,7 +176,7 @@ try {
       await page.setViewportSize({ width: w, height: h });
       await page.evaluate(() => window.scrollTo(0, 0));
       await page.waitForTimeout(150);
-      const out = inView(await rects(page, ['#workspace', '#verdict', '#verdict-word', '#plot', '#time', '#points', '#solve']));
+      const out = inView(await rects(page, ['#workspace', '#verdict', '#verdict-word', '#plot', '#plot-readout', '#time', '#points', '#solve']));
       expect(out.length === 0, `off the first screen: ${out.join('; ')}`);
       const [canvas, plot] = await rects(page, ['#workspace', '#plot']);
       expect(canvas.right - canvas.left >= 420 && plot.bottom - plot.top >= 280, `canvas ${canvas.right - canvas.left} px wide, plots ${plot.bottom - plot.top} px high`);
@@ -739,6 +741,43 @@ try {
     const vy = await p2.inputValue(vx.replace('axis2="0"', 'axis2="1"'));
     await p2.close();
     expect(back === '1/2' && vy === '0', `velocity after the link: ${back}, ${vy}`);
+  });
+
+  await check('plots: the hover read-out gives exact x, v, a at an exact time, as the table\'s coefficients do; the animation time is marked', async () => {
+    await loadExample('worked-example');
+    const box = await page.$eval('#plot', (c) => { const r = c.getBoundingClientRect(); return [r.left, r.top, r.width]; });
+    let compared = 0;
+    for (const f of [0.3, 0.75]) {
+      await page.mouse.move(box[0] + 46 + f * (box[2] - 56), box[1] + 40);
+      const text = await page.textContent('#plot-readout');
+      const m = /^t = (\S+)(?: [=≈] \S+)? \(segment (\d+), local time (\S+)/.exec(text);
+      expect(m, `read-out ${text}`);
+      const seg = Number(m[2]);
+      const coeff = await page.$eval(`#segments tbody tr:nth-child(${seg}) pre`, (pre) => pre.textContent);
+      const t0 = (await page.$$eval('#segments tbody tr', (rows) => rows.map((r) => r.children[4].querySelector('.exact').textContent.replace('−', '-')))).slice(0, seg - 1);
+      const local = sub(parseRat(m[1]), t0.reduce((acc, d) => ({ n: acc.n * parseRat(d).d + parseRat(d).n * acc.d, d: acc.d * parseRat(d).d }), parseRat('0')));
+      expect(toText(parseRat(m[3])) === toText(parseRat(`${local.n}/${local.d}`)), `local time ${m[3]} vs ${local.n}/${local.d}`);
+      for (const [axis, name] of [['x', 'x'], ['y', 'y']]) {
+        const cs = /position (\w): \[(.*)\]/g;
+        let c;
+        while ((c = cs.exec(coeff))) {
+          if (c[1] !== axis) continue;
+          const poly = c[2].split(', ').map(parseRat);
+          const want = [evalExact(poly, parseRat(m[3])), evalExact(derivativeExact(poly), parseRat(m[3])), evalExact(derivativeExact(derivativeExact(poly)), parseRat(m[3]))].map(toText);
+          const got = ['', 'v', 'a'].map((p) => new RegExp(`(?:^| )${p}${name} = (\\S+?)[, ]`).exec(`${text} `)?.[1]);
+          expect(got.join() === want.join(), `at t = ${m[1]}: ${name} ${got} vs the table's ${want}`);
+          compared++;
+        }
+      }
+    }
+    expect(compared === 4, `compared ${compared} axes with the table`);
+    await page.mouse.move(box[0] + 46 + 0.3 * (box[2] - 56), box[1] + 40);
+    await shot('12-plot-hover', page, false);
+    // Keyboard: the focused plot moves its read-out with the arrows.
+    await page.focus('#plot');
+    await page.keyboard.press('End');
+    expect(/^t = 11\.6|^t = 58\/5/.test(await page.textContent('#plot-readout')) || /segment 3/.test(await page.textContent('#plot-readout')), `End: ${await page.textContent('#plot-readout')}`);
+    await page.mouse.move(0, 0);
   });
 
   await check('readable at 360 px: no horizontal scrolling', async () => {

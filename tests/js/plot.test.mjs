@@ -27,3 +27,37 @@ test('bound lines carry their values, exact as the problem wrote them', () => {
   assert.deepEqual(boundLabels(null, null, ['x']), []);
   assert.equal(fmt(1e-5), '1.00e-5');
 });
+
+import { exactAndDecimal, exactStateAt, hoverTime, trajectoryView } from '../../www/js/format.js';
+import { readoutText } from '../../www/js/ui/results.js';
+import { timeAtPixel } from '../../www/js/ui/plot.js';
+import { parseRat, toText } from '../../www/js/rational.js';
+
+test('the exact state at a rational time: the segment, its local time, x, v, a as rationals', () => {
+  const segs = [{ duration: '2', position: [['1', '0', '1/2']] }, { duration: '1/2', position: [['3', '2', '-1']] }];
+  const s = exactStateAt(segs, parseRat('9/4'));
+  assert.deepEqual([s.segment, toText(s.local), toText(s.pos[0]), toText(s.vel[0]), toText(s.acc[0])], [1, '1/4', '55/16', '3/2', '-2']);
+  assert.equal(exactStateAt(segs, parseRat('2')).segment, 0); // a boundary belongs to the segment it ends
+  assert.equal(toText(exactStateAt(segs, parseRat('9')).local), '1/2'); // clamped
+  assert.equal(exactStateAt([{ duration: 'sqrt(6)', position: [['1']] }], parseRat('1')), null);
+  assert.equal(exactStateAt([{ duration: '1', position: [['root(x^2 - 2, (1, 2))']] }], parseRat('1')), null);
+});
+
+test('hover times are exact decimals about a pixel apart; values are shown exact with decimals', () => {
+  assert.equal(toText(hoverTime(3.4789, 11.6, 400)), '87/25');
+  assert.equal(toText(hoverTime(-1, 5, 400)), '0');
+  assert.equal(toText(hoverTime(0.123456, 0.5, 1000)), '247/2000'); // 0.1235: 2000 px per unit, four decimals
+  assert.equal(exactAndDecimal(parseRat('55/16')), '55/16 = 3.4375');
+  assert.equal(exactAndDecimal(parseRat('1/3')), '1/3 ≈ 0.3333');
+  assert.equal(exactAndDecimal(parseRat('-2')), '-2');
+  assert.equal(timeAtPixel(46, 556, 10), 0);
+  assert.equal(timeAtPixel(546, 556, 10), 10);
+  assert.equal(timeAtPixel(9999, 556, 10), 10);
+});
+
+test('the read-out names the segment from 1 and gives x, v, a per axis; decimals only when not rational', () => {
+  const segs = [{ duration: '2', position: [['1', '0', '1/2'], ['0']] }];
+  assert.equal(readoutText(segs, trajectoryView(segs), parseRat('1'), ['x', 'y']), 't = 1 (segment 1, local time 1) · x = 3/2 = 1.5, y = 0 · vx = 1, vy = 0 · ax = 1, ay = 0');
+  const alg = [{ duration: '2', position: [['root(x^2 - 2, (1, 2))', '1']] }];
+  assert.match(readoutText(alg, { segments: [{ index: 0, t0: 0, T: 2, pos: [[1.414, 1]], vel: [[1]], acc: [[0]] }], total: 2 }, parseRat('1'), ['x']), /^t ≈ 1 \(segment 1; not all numbers are rational: decimals only\) · x ≈ 2\.414/);
+});

@@ -1,6 +1,6 @@
 // Formatting of the solver's exact numbers for people: fractions, decimals, algebraic numbers,
 // and the trajectory exports (JSON, CSV). Pure functions, tested with node --test.
-import { parseRat, toDecimal } from './rational.js';
+import { ZERO, add, cmp, mul, parseRat, rat, sub, toDecimal, toText } from './rational.js';
 
 /**
  * Splits an exact number as the solver writes it into parts for display:
@@ -131,4 +131,57 @@ export function verdictWords(reply) {
   // ("Segment 0: unknown: the boundary velocities ..." read the word twice).
   const words = tidyNumbers(reason.replace(/^(feasible|infeasible|unknown):\s*/, '').replace(/^(segment \d+(?: \([^)]*\))?:\s*)(?:feasible|infeasible|unknown):\s*/i, '$1'));
   return { verdict, words: words.charAt(0).toUpperCase() + words.slice(1) };
+}
+
+/** The derivative of a polynomial with exact rational coefficients (lowest degree first). */
+export const derivativeExact = (cs) => cs.slice(1).map((c, i) => mul(c, rat(i + 1)));
+/** Evaluates a polynomial with exact rational coefficients at the rational t (Horner). */
+export function evalExact(cs, t) {
+  let v = ZERO;
+  for (let i = cs.length - 1; i >= 0; i--) v = add(mul(v, t), cs[i]);
+  return v;
+}
+
+/**
+ * The exact state at the rational global time `t` of a trajectory whose durations and
+ * coefficients are exact rationals (plan's `segments`): {segment, t0, local, pos, vel, acc} with
+ * Rats (t clamped to the trajectory), or null when some number is not a rational (then only
+ * the float read-out is honest).
+ */
+export function exactStateAt(segments, t) {
+  let t0 = ZERO;
+  const list = segments ?? [];
+  for (let i = 0; i < list.length; i++) {
+    const s = list[i];
+    const T = parseRat(String(s?.duration ?? ''));
+    if (!T || !Array.isArray(s.position)) return null;
+    if (cmp(t, add(t0, T)) <= 0 || i === list.length - 1) {
+      const pos = s.position.map((axis) => axis.map((c) => parseRat(String(c))));
+      if (pos.some((axis) => axis.some((c) => !c))) return null;
+      let local = sub(t, t0);
+      if (cmp(local, ZERO) < 0) local = ZERO;
+      if (cmp(local, T) > 0) local = T;
+      const vel = pos.map(derivativeExact), acc = vel.map(derivativeExact);
+      const at = (axes) => axes.map((cs) => evalExact(cs, local));
+      return { segment: i, t0, local, pos: at(pos), vel: at(vel), acc: at(acc) };
+    }
+    t0 = add(t0, T);
+  }
+  return null;
+}
+
+/** The hovered time as an exact decimal: t rounded to 1/10^k, the finest step still about a pixel on a plot of `total`. */
+export function hoverTime(t, total, pixels = 500) {
+  const k = Math.max(0, Math.min(6, Math.ceil(Math.log10(pixels / Math.max(total, 1e-9)))));
+  const den = 10n ** BigInt(k);
+  const r = rat(BigInt(Math.round(Math.min(Math.max(t, 0), total) * Number(den))), den);
+  return r;
+}
+
+/** "51/16 ≈ 3.1875" (an exact value and its decimal; the decimal alone when it is exact). */
+export function exactAndDecimal(r, digits = 4) {
+  const text = toText(r), dec = toDecimal(r, digits);
+  if (r.d === 1n || dec === text) return text;
+  const exactDec = toDecimal(r, 12);
+  return parseRat(exactDec) && cmp(parseRat(exactDec), r) === 0 ? `${text} = ${exactDec}` : `${text} ≈ ${dec}`;
 }

@@ -5,6 +5,13 @@ import { evalPoly } from '../format.js';
 import { gridStep } from '../view.js';
 
 const AXIS_COLORS = ['#2457a6', '#c2410c', '#047857'];
+const LEFT = 46, RIGHT = 10; // the panels' margins (labels on the left)
+
+/** The time under the horizontal CSS pixel `x` of a plot `widthPx` wide showing [0, total] (clamped). */
+export function timeAtPixel(x, widthPx, total) {
+  const f = (x - LEFT) / Math.max(1, widthPx - LEFT - RIGHT);
+  return Math.min(Math.max(f, 0), 1) * total;
+}
 
 /**
  * The time axis' labelled ticks for a plot `widthPx` wide showing [0, total]: multiples of a
@@ -37,9 +44,10 @@ export function boundLabels(bounds, texts, names) {
 
 /**
  * Draws `view` (format.trajectoryView) on `canvas`; `bounds` = {vel: [[lo, hi] | null], acc:
- * [...]} as floats, `boundTexts` the same as the problem's exact text (for the labels).
+ * [...]} as floats, `boundTexts` the same as the problem's exact text (for the labels); `time`
+ * the animation's time (a line and a dot on every curve), `hover` the hovered time (dotted).
  */
-export function drawPlots(canvas, view, { bounds = {}, boundTexts = {}, names = ['x', 'y', 'z'], time = null } = {}) {
+export function drawPlots(canvas, view, { bounds = {}, boundTexts = {}, names = ['x', 'y', 'z'], time = null, hover = null } = {}) {
   const dpr = window.devicePixelRatio || 1;
   const r = canvas.getBoundingClientRect();
   const W = Math.max(100, Math.round(r.width)), H = Math.max(100, Math.round(r.height));
@@ -59,7 +67,7 @@ export function drawPlots(canvas, view, { bounds = {}, boundTexts = {}, names = 
   }
   const total = view.total;
   const panels = [['position', 'pos', null, null], ['velocity', 'vel', bounds.vel, boundTexts.vel], ['acceleration', 'acc', bounds.acc, boundTexts.acc]];
-  const left = 46, right = 10, gap = 18, top = 6;
+  const left = LEFT, right = RIGHT, gap = 18, top = 6;
   const ph = (H - top - gap * panels.length) / panels.length;
   const dim = live[0].pos.length;
   panels.forEach(([title, key, bnd, bndTexts], p) => {
@@ -125,6 +133,18 @@ export function drawPlots(canvas, view, { bounds = {}, boundTexts = {}, names = 
     if (time !== null) {
       ctx.strokeStyle = '#111827';
       ctx.beginPath(); ctx.moveTo(X(time), y0); ctx.lineTo(X(time), y0 + ph); ctx.stroke();
+      // Where each curve is at that time: the robot on the canvas is at these values.
+      const s = live.find((g) => time <= g.t0 + g.T) ?? live[live.length - 1];
+      const local = Math.min(Math.max(time - s.t0, 0), s.T);
+      for (let a = 0; a < dim; a++) {
+        ctx.fillStyle = AXIS_COLORS[a % 3];
+        ctx.beginPath(); ctx.arc(X(time), Y(evalPoly(s[key][a] ?? [], local)), 3.5, 0, 2 * Math.PI); ctx.fill();
+      }
+    }
+    if (hover !== null) {
+      ctx.strokeStyle = '#6b7280'; ctx.setLineDash([2, 3]);
+      ctx.beginPath(); ctx.moveTo(X(hover), y0); ctx.lineTo(X(hover), y0 + ph); ctx.stroke();
+      ctx.setLineDash([]);
     }
     if (p === panels.length - 1) {
       ctx.fillStyle = '#6b7280';

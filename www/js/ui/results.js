@@ -2,9 +2,9 @@
 // they name marked, the canvas colours, the segments table, the plots and the animation. The
 // words come from pure functions below (tested with node --test); the DOM parts draw them.
 import { CODES, caretLines, formatApiError } from '../protocol.js';
-import { approxNumber, decimalOf, fractionParts, shortAlgebraic, stateAt, tidyNumbers, trajectoryView, verdictWords } from '../format.js';
+import { approxNumber, decimalOf, exactAndDecimal, exactStateAt, fractionParts, hoverTime, shortAlgebraic, stateAt, tidyNumbers, trajectoryView, verdictWords } from '../format.js';
 import { fieldTarget } from '../scene.js';
-import { drawPlots } from './plot.js';
+import { drawPlots, timeAtPixel } from './plot.js';
 import { $, copyButton, el, showCaret } from './dom.js';
 
 export const DEFAULT_BUDGET = '50000000'; // the solver's default work budget (api::budget_of)
@@ -92,6 +92,24 @@ export function issueLines(result) {
 /** The animation's read-out: "t ≈ 1.50 · x ≈ 1.25, y ≈ 0.75". */
 export const timeLabel = (t, pos, names) => `t ≈ ${t.toFixed(2)} · ${pos.map((p, a) => `${names[a]} ≈ ${p.toFixed(2)}`).join(', ')}`;
 
+/**
+ * The plots' read-out at the exact time `t` (a Rat): time, then position, velocity and
+ * acceleration per axis, each exact (the rational polynomial evaluated at t) with its decimal;
+ * floats, marked ≈, when the trajectory's numbers are not all rationals.
+ */
+export function readoutText(segments, view, t, names) {
+  const s = exactStateAt(segments, t);
+  const segWord = (i, local) => `segment ${i + 1}, local time ${local}`;
+  if (s) {
+    const each = (prefix, vals) => vals.map((v, a) => `${prefix}${names[a] ?? a} = ${exactAndDecimal(v)}`).join(', ');
+    return `t = ${exactAndDecimal(t)} (${segWord(s.segment, exactAndDecimal(s.local))}) · ${each('', s.pos)} · ${each('v', s.vel)} · ${each('a', s.acc)}`;
+  }
+  const f = stateAt(view, Number(t.n) / Number(t.d));
+  if (!f) return '';
+  const each = (prefix, vals) => vals.map((v, a) => `${prefix}${names[a] ?? a} ≈ ${Number(v.toPrecision(6))}`).join(', ');
+  return `t ≈ ${Number(f.t.toPrecision(6))} (segment ${f.segment + 1}; not all numbers are rational: decimals only) · ${each('', f.pos)} · ${each('v', f.vel)} · ${each('a', f.acc)}`;
+}
+
 export class Results {
   /** `page` gives scene, ws (the canvas) and editor (region errors). */
   constructor(page) {
@@ -101,6 +119,21 @@ export class Results {
     this.playing = false;
     this.lastFrame = 0;
     $('play').addEventListener('click', () => this.setPlaying(!this.playing));
+    // The plots' read-out: the pointer's time, or arrow keys on the focused plot (Home, End).
+    this.hoverT = null;
+    const plot = $('plot');
+    plot.addEventListener('pointermove', (e) => { const r = plot.getBoundingClientRect(); this.hover(timeAtPixel(e.clientX - r.left, r.width, this.result?.view?.total ?? 0)); });
+    plot.addEventListener('pointerleave', () => this.hover(null));
+    plot.addEventListener('blur', () => this.hover(null));
+    plot.addEventListener('keydown', (e) => {
+      const total = this.result?.view?.total ?? 0;
+      if (!(total > 0)) return;
+      const step = total / 100, t = this.hoverT ?? this.animTime;
+      const to = { ArrowRight: t + step, ArrowLeft: t - step, Home: 0, End: total }[e.key];
+      if (to === undefined) return;
+      e.preventDefault();
+      this.hover(Math.min(Math.max(to, 0), total));
+    });
     $('time').addEventListener('input', () => {
       this.setPlaying(false);
       this.animTime = (Number($('time').value) / 1000) * (this.result?.view?.total ?? 0);
@@ -146,6 +179,8 @@ export class Results {
   /** A new scene: no result, nothing drawn from the last one. */
   reset() {
     this.result = null;
+    this.hoverT = null;
+    $('plot-readout').textContent = '';
     this.clearCanvas();
     this.resetTime();
     this.renderTable();
@@ -269,7 +304,22 @@ export class Results {
       boundTexts: { vel: each(p.velocity_bounds, String), acc: each(p.acceleration_bounds, String) },
       names: this.page.scene.variables(),
       time: this.result ? this.animTime : null,
+      hover: this.result ? this.hoverT : null,
     });
+  }
+  /** Shows the exact values at the float time t (rounded to an exact decimal), or hides them (null). */
+  hover(t) {
+    const total = this.result?.view?.total ?? 0;
+    const box = $('plot-readout');
+    if (t === null || !(total > 0)) {
+      this.hoverT = null;
+      box.textContent = '';
+    } else {
+      const exact = hoverTime(t, total, $('plot').getBoundingClientRect().width);
+      this.hoverT = Number(exact.n) / Number(exact.d);
+      box.textContent = readoutText(resultSegments(this.result), this.result.view, exact, this.page.scene.variables());
+    }
+    this.renderPlots();
   }
   setupAnimation() {
     const total = this.result?.view?.total ?? 0;
