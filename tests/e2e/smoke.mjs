@@ -155,8 +155,8 @@ try {
     const copyNames = await page.$$eval('#segments button.icon', (bs) => bs.map((b) => b.getAttribute('aria-label')));
     expect(copyNames.includes('copy the coefficients of segment 1') && new Set(copyNames).size === copyNames.length, `copy buttons ${copyNames}`);
     await page.click('#segments tbody tr:first-child details summary');
-    await page.click('#segments button[aria-label="copy the coefficients of segment 0"]');
-    await page.waitForFunction(() => /copied the coefficients of segment 0|could not copy/.test(document.querySelector('#status').textContent));
+    await page.click('#segments button[aria-label="copy the coefficients of segment 1"]');
+    await page.waitForFunction(() => /copied the coefficients of segment 1|could not copy/.test(document.querySelector('#status').textContent));
     await page.click('#segments tbody tr:first-child details summary');
     await page.evaluate(() => window.scrollTo(0, 0)); // the checks below use the window's first screen
     // The verdict is on the first screen (it used to start below the fold at 1280 x 900), and
@@ -190,10 +190,10 @@ try {
   });
 
   const EXAMPLES = [
-    ['worked-example', 'feasible', /3 segment/, /sqrt\(24\)/],
+    ['worked-example', 'feasible', /3 segment/, /2\*sqrt\(6\)[\s\S]*T\^2 >= 24/],
     ['worked-example-paper-numbers', '5 violations', /acceleration on axis x leaves \[-1, 1\]/, /worst 24[\s\S]*"--", but its velocity pattern is "-\+"/],
     ['figure3-waypoint', 'feasible', /2 segment/, /sqrt\(39\)/],
-    ['figure1-direct', 'infeasible', /meets obstacle "disk"[\s\S]*no duration can fix it/, /obstacles\[0\] "disk"/],
+    ['figure1-direct', 'infeasible', /meets obstacle "disk"[\s\S]*no duration can fix it/, /obstacle 1 "disk"[\s\S]*the root of [^x]*s\^8[^x]* = 0 with s in \(0\.317612415187, 0\.317612415188\)/],
     ['tangent-closed', 'infeasible', /closed disk touching the path/, /infeasible/],
     ['tangent-open', 'feasible', /1 segment/, /feasible/],
     ['space-3d', 'feasible', /2 segment/, /\+0\+/],
@@ -293,7 +293,7 @@ try {
     await page.fill('#obstacles > li:last-child .oname', '<img src=x onerror=alert(1)>');
     await page.click('#solve');
     await page.waitForFunction(() => document.querySelector('#verdict').dataset.verdict === 'error');
-    expect(/obstacles\[2\]\.region/.test(await page.textContent('#verdict-reason')), 'the region error does not name its field');
+    expect(/obstacle 3's region/.test(await page.textContent('#verdict-reason')), 'the region error does not name its field');
     // Under an error the canvas drops the last solve's verdict colours and contact mark, and its exports.
     expect(await page.evaluate(() => window.qeplanPage.canvasDecisions()) === null, 'the canvas still shows the previous verdict under an error');
     expect(await page.isDisabled('#export-csv'), 'the stale trajectory can still be exported after an error');
@@ -778,6 +778,24 @@ try {
     await page.keyboard.press('End');
     expect(/^t = 11\.6|^t = 58\/5/.test(await page.textContent('#plot-readout')) || /segment 3/.test(await page.textContent('#plot-readout')), `End: ${await page.textContent('#plot-readout')}`);
     await page.mouse.move(0, 0);
+  });
+
+  await check('explanations in a student\'s notation: numbered from 1, the root in s with its interval, one time base, long formulas folded', async () => {
+    const v = await loadExample('tangent-closed');
+    expect(/^Segment 1 /.test(v.reason) && /s = t\/T = the root of 6\*s\^4 - 8\*s\^3 \+ 1 = 0 with s in \(0\.\d+, 0\.\d+\), s ≈ 0\.61427/.test(v.reason) && !/root\(|\bx\^/.test(v.reason), `reason ${v.reason}`);
+    const issues = await page.textContent('#violations');
+    expect(/obstacle 1 "closed disk/.test(issues) && !/at t ≈/.test(issues), `issue lines mix time bases: ${issues}`);
+    await shot('13-explanation', page, false);
+    // A point inside an obstacle with a long formula: the formula is folded behind "show formula".
+    const scene = { version: 1, dimension: 2, start: { position: ['0', '0'] }, goal: { position: ['3', '1'] }, obstacles: [
+      { name: 'L wall', region: '(-x + 4 >= 0 and 3*x - 2*y - 4 >= 0 and x + 2*y - 4 >= 0) or (y + 1 >= 0 and -2*x - y + 6 >= 0 and 2*x - y - 2 >= 0)' }] };
+    const n = await seq();
+    await page.setInputFiles('#import-file', { name: 'inside.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(scene)) });
+    await afterSolve(n);
+    const fold = await page.$eval('#verdict-reason', (r) => ({ text: r.textContent, folded: r.querySelector('details.fold:not([open]) summary')?.textContent, code: r.querySelector('details.fold code')?.checkVisibility() }));
+    expect(fold.folded === 'show formula' && fold.code === false && /obstacle 1 "L wall"/.test(fold.text), `fold ${JSON.stringify(fold)}`);
+    await page.click('#verdict-reason details.fold summary');
+    expect(await page.$eval('#verdict-reason details.fold code', (c) => c.checkVisibility()), 'show formula does not open');
   });
 
   await check('readable at 360 px: no horizontal scrolling', async () => {

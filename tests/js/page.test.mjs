@@ -49,7 +49,7 @@ test('fractions and decimals for display', () => {
   assert.equal(verdictWords({ feasible: false, reason: 'infeasible: segment 1 ((1, 1) -> (4, 4)): the path meets "unknown: x"' }).words, 'Segment 1 ((1, 1) -> (4, 4)): the path meets "unknown: x"');
   assert.equal(verdictWords(null).verdict, 'unknown');
   assert.equal(verdictWords({ feasible: false, reason: 'infeasible: at s = root(2*x^2 - 1, (51535560800360308737/72057594037927936, 12883890200090077/18014398509481984)) of it; t = root(x^2 - 2, (1, 3/2))' }).words,
-    'At s = root(2*x^2 - 1, (…)) of it; t = root(x^2 - 2, (1, 3/2))');
+    'At s = root(2*x^2 - 1, (51535560800360308737/72057594037927936, 12883890200090077/18014398509481984)) of it; t = root(x^2 - 2, (1, 3/2))'); // numbers as the solver wrote them: explain.js rewrites them
 });
 
 test('trajectory view, sampling and exports', () => {

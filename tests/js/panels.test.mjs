@@ -85,7 +85,7 @@ test('results: error banners, verify verdicts, canvas colours, table rows and is
   assert.equal(rows[1].decision, 'checks hold');
   assert.equal(rows[0].pattern, '+- (actual +-)');
   assert.equal(rows[0].coefficients.split('\n')[0], 'position x: [1, 0, 0, 2, -3/2]');
-  assert.deepEqual(issueLines(result), ['acceleration_bounds[0]: segment 0: acceleration on axis x leaves [-1, 1] — at t ≈ 0.5 — worst 12', 'pattern: wrong label']);
+  assert.deepEqual(issueLines(result), ['acceleration_bounds[0]: segment 1: acceleration on axis x leaves [-1, 1] — at t ≈ 0.5 — worst 12', 'pattern: wrong label']);
 
   const planned = { feasible: false, segments: [{ decision: 'infeasible', duration: '3', from: ['1', '1'], to: ['4', '4'], min_duration: { exact: 'sqrt(6)', approx: '2.449' }, parameter_set: { formula: 'false', exact: true } }],
     infeasibility: { segment: 0, constraint: 'obstacles[0] "disk"', message: 'meets the disk', first_contact: { time: { exact: '1', approx: '1' }, position: ['2', '1'] } }, why_no_duration_fixes_it: 'the path is the same' };
@@ -93,7 +93,7 @@ test('results: error banners, verify verdicts, canvas colours, table rows and is
   assert.deepEqual([c.decisions, c.contact], [['infeasible'], [2, 1]]);
   const prow = segmentRows({ op: 'plan', reply: planned }, ['x', 'y'], [])[0];
   assert.deepEqual([prow.path, prow.decision, prow.minimal], ['(1, 1) → (4, 4)', 'infeasible', ['sqrt(6)', '2.449']]);
-  assert.deepEqual(issueLines({ op: 'plan', reply: planned }), ['obstacles[0] "disk": meets the disk — at t ≈ 1', 'the path is the same']);
+  assert.deepEqual(issueLines({ op: 'plan', reply: planned }), ['obstacle 1 "disk": meets the disk — at t ≈ 1', 'the path is the same']);
   assert.equal(timeLabel(1.234, [1, 0.5], ['x', 'y']), 't ≈ 1.23 · x ≈ 1.00, y ≈ 0.50');
   assert.deepEqual(parsePos(['7']), [7, 0]);
   assert.equal(parsePos([]), null);

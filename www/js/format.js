@@ -129,7 +129,8 @@ export function verdictWords(reply) {
   const reason = String(reply.reason ?? '');
   // The banner already says the verdict: drop it from the front, and from after "segment N: "
   // ("Segment 0: unknown: the boundary velocities ..." read the word twice).
-  const words = tidyNumbers(reason.replace(/^(feasible|infeasible|unknown):\s*/, '').replace(/^(segment \d+(?: \([^)]*\))?:\s*)(?:feasible|infeasible|unknown):\s*/i, '$1'));
+  // The numbers stay as the solver wrote them: the page rewrites them for people (explain.js).
+  const words = reason.replace(/^(feasible|infeasible|unknown):\s*/, '').replace(/^(segment \d+(?: \([^)]*\))?:\s*)(?:feasible|infeasible|unknown):\s*/i, '$1');
   return { verdict, words: words.charAt(0).toUpperCase() + words.slice(1) };
 }
 

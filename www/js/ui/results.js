@@ -3,6 +3,7 @@
 // words come from pure functions below (tested with node --test); the DOM parts draw them.
 import { CODES, caretLines, formatApiError } from '../protocol.js';
 import { approxNumber, decimalOf, exactAndDecimal, exactStateAt, fractionParts, hoverTime, shortAlgebraic, stateAt, tidyNumbers, trajectoryView, verdictWords } from '../format.js';
+import { parameterConditions, studentMessage, studentNumber, studentText } from '../explain.js';
 import { fieldTarget } from '../scene.js';
 import { drawPlots, timeAtPixel } from './plot.js';
 import { $, copyButton, el, showCaret } from './dom.js';
@@ -29,7 +30,7 @@ export function verifyWords(reply) {
   const first = reply.violations?.[0];
   return reply.ok
     ? { kind: 'feasible', word: 'certified', reason: 'The trajectory meets every condition of the problem, checked exactly for all times.' }
-    : { kind: 'infeasible', word: `${n} violation${n === 1 ? '' : 's'}`, reason: `The trajectory breaks the problem's conditions. First: ${tidyNumbers(first?.message ?? '')}` };
+    : { kind: 'infeasible', word: `${n} violation${n === 1 ? '' : 's'}`, reason: `The trajectory breaks the problem's conditions. First: ${first?.message ?? ''}` };
 }
 
 // A position as the canvas draws it: [x, y], with y = 0 in 1-D.
@@ -63,6 +64,7 @@ export function segmentRows(result, names, points) {
     for (const k of ['position', 'velocity', 'input']) if (Array.isArray(s[k])) s[k].forEach((c, a) => lines.push(`${k} ${names[a] ?? a}: [${c.join(', ')}]`));
     return {
       index: i,
+      number: i + 1, // as the editor and the messages number them
       path: `(${from.join(', ')}) → (${to.join(', ')})`,
       decision: s.decision ?? ((result.reply.violations ?? []).some((v) => v.segment === i) ? 'violations' : 'checks hold'),
       rowDecision: s.decision ?? '',
@@ -71,7 +73,8 @@ export function segmentRows(result, names, points) {
       minimal: s.min_duration ? [s.min_duration.exact, s.min_duration.approx] : null,
       coefficients: lines.join('\n'),
       parameterSet: s.parameter_set ?? null,
-      reason: s.reason ?? null,
+      reason: s.reason ? studentText(s.reason) : null,
+      conditions: s.parameter_set ? parameterConditions(s.parameter_set.formula) : null,
     };
   });
 }
@@ -81,11 +84,12 @@ export function issueLines(result) {
   const items = result.op === 'verify' ? result.reply.violations ?? [] : result.reply.infeasibility ? [result.reply.infeasibility] : [];
   const out = items.map((v) => {
     const t = v.global_time ?? v.time ?? v.first_contact?.time;
-    const when = t ? ` — at t ≈ ${t.approx}` : '';
-    const worst = v.worst ? ` — worst ${v.worst.exact}` : '';
-    return tidyNumbers(`${v.constraint}: ${v.message}${when}${worst}`);
+    // One time base per line: a message that names the fraction s = t/T gets no time t beside it.
+    const when = t && !/s = t\/T/.test(v.message ?? '') ? ` — at t ≈ ${t.approx}` : '';
+    const worst = v.worst ? ` — worst ${studentNumber(v.worst.exact)}` : '';
+    return tidyNumbers(studentText(`${v.constraint}: ${v.message}${when}${worst}`));
   });
-  if (result.reply.why_no_duration_fixes_it) out.push(result.reply.why_no_duration_fixes_it);
+  if (result.reply.why_no_duration_fixes_it) out.push(tidyNumbers(studentText(result.reply.why_no_duration_fixes_it)));
   return out;
 }
 
@@ -151,7 +155,9 @@ export class Results {
     chip.hidden = kind === 'none';
     chip.textContent = word;
     chip.setAttribute('aria-label', `verdict: ${word}; go to the reason`);
-    $('verdict-reason').textContent = reason;
+    // In the editor's numbering and a student's notation; a long formula folded (explain.js).
+    $('verdict-reason').replaceChildren(...studentMessage(reason).map((part) => (part.formula === undefined ? document.createTextNode(tidyNumbers(part.text))
+      : el('details', { class: 'fold' }, el('summary', { text: 'show formula' }), el('code', { text: part.formula })))));
     // A long reason scrolls inside the box: then the keyboard can reach it to scroll it.
     const box = $('verdict-reason');
     if (box.scrollHeight > box.clientHeight + 1) { box.tabIndex = 0; box.setAttribute('role', 'region'); box.setAttribute('aria-label', 'the reason (scrolls)'); } else { box.removeAttribute('tabindex'); box.removeAttribute('role'); box.removeAttribute('aria-label'); }
@@ -278,13 +284,16 @@ export class Results {
     const { scene } = this.page;
     for (const r of segmentRows(this.result, scene.variables(), scene.points())) {
       const ps = r.parameterSet;
+      // The parameter set as its conditions, one a line, each once (the strongest bound on T only).
+      const cond = r.conditions ?? [];
       const det = el('details', {}, el('summary', { text: 'coefficients (lowest degree first, local time)' }),
-        el('pre', { text: r.coefficients }), copyButton('copy', r.coefficients, `the coefficients of segment ${r.index}`),
-        ps ? el('p', { text: `parameter set (${ps.exact ? 'exact' : 'not exact'}): ${ps.variables ?? ''}` }) : null,
-        ps ? el('pre', { text: ps.formula }) : null, ps ? copyButton('copy', ps.formula, `the parameter set of segment ${r.index}`) : null,
+        el('pre', { text: r.coefficients }), copyButton('copy', r.coefficients, `the coefficients of segment ${r.number}`),
+        ps ? el('p', { text: `parameter set (${ps.exact ? 'exact' : 'not exact'}): ${ps.variables ?? ''}; all of` }) : null,
+        ps ? el('ul', { class: 'conditions' }, ...cond.map((c) => el('li', { text: c }))) : null,
+        ps ? copyButton('copy', cond.join(' and '), `the parameter set of segment ${r.number}`) : null,
         r.reason ? el('p', { text: r.reason }) : null);
       body.append(el('tr', { dataDecision: r.rowDecision },
-        el('td', { text: String(r.index) }),
+        el('td', { text: String(r.number) }),
         el('td', { text: r.path }),
         el('td', { text: r.decision }),
         el('td', { class: 'exact', text: r.pattern }),
@@ -366,7 +375,7 @@ function exactCell(exact, approx) {
   const main = parts.kind === 'fraction'
     // Drawn stacked; the hidden slash keeps "51/16" for copying and for screen readers.
     ? el('span', { class: 'exact' }, parts.sign, el('span', { class: 'frac-v' }, el('span', { text: parts.num }), el('span', { class: 'slash', text: '/' }), el('span', { text: parts.den })))
-    : el('span', { class: 'exact', text: shortAlgebraic(parts.text, 40), title: String(exact ?? '') });
+    : el('span', { class: 'exact', text: shortAlgebraic(studentNumber(parts.text), 40), title: String(exact ?? '') });
   const dec = decimalOf(exact, approx);
   return el('td', {}, main, dec && dec !== String(exact) ? el('span', { class: 'dec', text: dec }) : null);
 }
