@@ -798,6 +798,31 @@ try {
     expect(await page.$eval('#verdict-reason details.fold code', (c) => c.checkVisibility()), 'show formula does not open');
   });
 
+  await check('sliders: a disk\'s radius and a waypoint coordinate bound to sliders move exactly and re-solve', async () => {
+    await loadExample('figure3-waypoint');
+    await page.click('#sliders-box > summary');
+    await page.selectOption('#param-pick', { label: 'obstacle 1 "disk" radius' });
+    await page.click('#add-slider');
+    const n = await seq();
+    await page.keyboard.press('ArrowRight'); // the new slider has the focus
+    await afterSolve(n);
+    const region = await page.inputValue('#obstacles > li:nth-child(1) .region');
+    const out = await page.textContent('#sliders li:nth-child(1) output');
+    expect(region === '(x - 2)^2 + (y - 2)^2 <= 25/16' && out === '= 5/4 (1.25)', `radius slider: ${region}, ${out}`);
+    await page.selectOption('#param-pick', { label: 'waypoint 1 x' });
+    await page.click('#add-slider');
+    await page.keyboard.press('ArrowLeft');
+    await page.waitForFunction(() => document.querySelector('#points > li:nth-child(2) input[data-axis="0"]').value === '3');
+    await page.waitForFunction(() => document.querySelector('#status').dataset.busy !== '1');
+    const v = await verdict();
+    log('with radius 5/4 and the waypoint at x = 3:', v.word);
+    expect(['feasible', 'infeasible'].includes(v.word), `after the sliders: ${v.word} ${v.reason}`);
+    await shot('14-sliders', page, false);
+    await page.click('#undo');
+    expect((await page.inputValue('#points > li:nth-child(2) input[data-axis="0"]')) === '51/16', 'undo after a slider');
+    expect((await page.textContent('#sliders li:nth-child(2) output')) === '= 51/16 (3.1875)', 'the slider does not follow the undo');
+  });
+
   await check('readable at 360 px: no horizontal scrolling', async () => {
     await page.setViewportSize({ width: 360, height: 780 });
     await loadExample('figure1-direct');

@@ -16,6 +16,7 @@ import { QeConsole } from './ui/console.js';
 import { Editor } from './ui/editor.js';
 import { Files } from './ui/files.js';
 import { Results } from './ui/results.js';
+import { ParamsPanel } from './ui/params-panel.js';
 import { SettingsPanel } from './ui/settings-panel.js';
 import { $ } from './ui/dom.js';
 
@@ -35,6 +36,8 @@ const page = {
     if (scene) page.files.unnameExample();
     // One undo step per edit; a drag's live moves are one step, recorded when it ends.
     if (scene && kind !== 'live') page.record(key);
+    // Sliders show their parameters' values after any other edit (a typed coordinate, a drag).
+    if (kind !== 'live' && !String(key ?? '').startsWith('slider') && page.params?.sliders.length) page.params.render();
     page.ws.render();
     clearTimeout(page.editTimer);
     if (!$('live').checked) { page.results.markOutOfDate(); return; }
@@ -44,6 +47,7 @@ const page = {
   /** Another scene: every panel shows it; solved unless `solve` is false. */
   setProblem(p, { solve = true, hide = [] } = {}) {
     page.show(p, hide);
+    page.params.reset();
     page.results.reset();
     page.ws.fitScene();
     $('formula-texts').replaceChildren();
@@ -60,6 +64,7 @@ const page = {
     page.settings.render();
     page.ws.invalidateRegions();
     page.updateSlice();
+    page.params?.render();
   },
   // ----- undo and redo (history.js) ------------------------------------------------------------
   snapshot: () => JSON.stringify({ problem: page.scene.problem, hidden: [...page.scene.hidden].sort((a, b) => a - b) }),
@@ -175,6 +180,7 @@ page.ws = page.canvas.ws;
 page.files = new Files(page);
 page.history = new History(page.snapshot());
 page.console = new QeConsole(page);
+page.params = new ParamsPanel(page);
 
 // ----- tabs, in-page links, buttons and keys -------------------------------------------------
 $('tab-scene').addEventListener('click', () => page.selectTab('scene'));
