@@ -8,6 +8,7 @@
 //   live      verdict updates per second while a waypoint is dragged, 10 waypoints, 10 obstacles (>= 30 /s);
 //             pointer events are dispatched in the page every 8 ms, and every one moves the waypoint
 //   full      Solve pressed -> drawn for that 10 x 10 scene (the whole-problem plan, for comparison)
+//   obstacle  dragging an obstacle of that scene: verdict updates per second, frame times (median, p95)
 //   wasm      www/pkg/qeplan_bg.wasm size and gzip -9 size                                      (< 1.5 MB)
 // Medians over the runs; the last line is the figures as JSON.
 import { chromiumPath } from '../tests/e2e/browser.mjs';
@@ -122,6 +123,44 @@ try {
     await page.waitForTimeout(600);
   }
   out.live_updates_per_s = median(rates);
+
+  // 3b. Dragging an obstacle (disk 5, centre (5, 6)) in the same scene for 3 s: verdict updates
+  // per second and the page's frame times (requestAnimationFrame intervals) while it moves; each
+  // move makes the formula again and re-rasterises the regions.
+  {
+    const [sx, sy] = await page.evaluate(() => window.qeplanPage.toScreen(5, 6));
+    const m = await page.evaluate(([x, y]) => new Promise((resolve) => {
+      const c = document.querySelector('#workspace');
+      const fire = (type, px, py) => c.dispatchEvent(new PointerEvent(type, { clientX: px, clientY: py, button: 0, buttons: 1, pointerId: 1, bubbles: true, isPrimary: true, pointerType: 'mouse' }));
+      const frames = [];
+      let last = performance.now(), on = true;
+      const tick = (t) => { frames.push(t - last); last = t; if (on) requestAnimationFrame(tick); };
+      requestAnimationFrame(tick);
+      fire('pointerdown', x, y);
+      const n0 = Number(document.body.dataset.solveSeq);
+      const s0 = { ...window.qeplanPage.stats() };
+      const t0 = performance.now();
+      let k = 0;
+      const step = () => {
+        k++;
+        fire('pointermove', x + 40 * Math.sin(k / 7), y + 20 * (0.5 - 0.5 * Math.cos(k / 9)));
+        if (performance.now() - t0 < 3000) { setTimeout(step, 8); return; }
+        const secs = (performance.now() - t0) / 1000;
+        const s1 = window.qeplanPage.stats();
+        on = false;
+        fire('pointerup', x, y);
+        resolve({ moves: k, solves: Number(document.body.dataset.solveSeq) - n0, secs, frames, rasters: s1.regionBuilds - s0.regionBuilds, rasterMs: s1.lastRegionMs, drawMs: (s1.drawMs - s0.drawMs) / Math.max(1, s1.draws - s0.draws) });
+      };
+      step();
+    }), [sx, sy]);
+    const fr = [...m.frames].sort((a, b) => a - b);
+    out.obstacle_drag_updates_per_s = m.solves / m.secs;
+    out.obstacle_drag_frame_ms_median = median(fr);
+    out.obstacle_drag_frame_ms_p95 = fr[Math.floor(fr.length * 0.95)];
+    out.obstacle_drag_draw_ms = m.drawMs;
+    out.obstacle_drag_rasters_per_s = m.rasters / m.secs;
+    await page.waitForTimeout(500);
+  }
   await ctx.close();
 
   // 4. Size.
@@ -140,6 +179,7 @@ console.log(`  load to first verdict + plot            ${f1(out.first_verdict_ms
 console.log(`  solve to plot, 3-segment worked example ${f1(out.solve_to_plot_ms)} ms      target < 100 ms    ${out.solve_to_plot_ms < 100 ? 'ok' : 'MISSED'}`);
 console.log(`  live re-solve while dragging, 10 + 10   ${f1(out.live_updates_per_s)} updates/s (${out.drag_events_per_s} pointer moves/s)   target >= 30   ${out.live_updates_per_s >= 30 ? 'ok' : 'MISSED'}`);
 console.log(`  full solve to plot of that scene        ${f1(out.full_solve_10x10_ms)} ms`);
+console.log(`  dragging an obstacle in that scene      ${f1(out.obstacle_drag_updates_per_s)} updates/s; frames ${f1(out.obstacle_drag_frame_ms_median)} ms median, ${f1(out.obstacle_drag_frame_ms_p95)} ms p95; canvas draw ${f1(out.obstacle_drag_draw_ms)} ms; ${f1(out.obstacle_drag_rasters_per_s)} region rasters/s`);
 console.log(`  wasm                                    ${mb(out.wasm_bytes)} (${mb(out.wasm_gzip_bytes)} gzip -9)   target < 1.5 MB   ${out.wasm_bytes < 1.5e6 ? 'ok' : 'MISSED'}`);
 console.log(JSON.stringify(out));
 process.exit(0);
