@@ -724,7 +724,7 @@ try {
     expect(await page.locator('#obstacles > li').count() === 0 && !(await page.isDisabled('#undo')) && await page.isDisabled('#redo'), 'redo after New scene');
   });
 
-  await check('a waypoint velocity is edited in the list, drawn as an arrow, kept by a share link', async () => {
+  await check('a waypoint velocity is edited in the list, drawn as an arrow, kept by the exported file and a share link', async () => {
     await loadExample('figure3-waypoint');
     const vx = '#points > li:nth-child(2) input[data-deriv="velocity"][data-axis2="0"]';
     const n = await seq();
@@ -732,6 +732,9 @@ try {
     await afterSolve(n);
     await page.waitForTimeout(100);
     expect((await page.evaluate(() => window.qeplanPage.stats().arrows)) === 1, 'no velocity arrow on the canvas');
+    const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#export')]);
+    const file = JSON.parse(readFileSync(await dl.path(), 'utf8'));
+    expect(JSON.stringify(file.waypoints[0].velocity) === '["1/2","0"]', `exported velocity ${JSON.stringify(file.waypoints[0])}`);
     await page.click('#share');
     const p2 = await context.newPage();
     p2.on('pageerror', (e) => problems.push(`pageerror (velocity link): ${e}`));

@@ -3,6 +3,7 @@ import test from 'node:test';
 import assert from 'node:assert/strict';
 import { parameterConditions, parseUnivariate, quadraticRoot, radicalText, squarePart, studentMessage, studentNumber, studentText } from '../../www/js/explain.js';
 import { parseRat, rat, toText } from '../../www/js/rational.js';
+import { issueLines } from '../../www/js/ui/results.js';
 
 test('square parts and radicals', () => {
   assert.deepEqual(squarePart(0n), [1n, 0n]);
@@ -48,4 +49,10 @@ test('parameter sets: each condition once, only the strongest bound on each powe
   assert.deepEqual(parameterConditions('false'), ['false']);
   assert.deepEqual(parameterConditions('T > 0 or a0 = 0'), ['T > 0 or a0 = 0']); // not a conjunction: whole
   assert.deepEqual(parameterConditions('T > 0 and (x - 1)^2 >= 0'), ['T > 0 and (x - 1)^2 >= 0']); // parentheses inside an atom: whole
+});
+
+test('issue lines keep one time base: no whole-motion time beside a message that names its own', () => {
+  const reply = { violations: [{ constraint: 'velocity_bounds[0]', segment: 1, message: 'segment 1: velocity on axis x leaves [-1, 1] from t = 1/2 (~0.5)', time: { approx: '0.5' }, global_time: { approx: '3.5' } },
+    { constraint: 'pattern', segment: 0, message: 'wrong label', global_time: { approx: '1.25' } }] };
+  assert.deepEqual(issueLines({ op: 'verify', reply }), ['velocity_bounds[0]: segment 2: velocity on axis x leaves [-1, 1] from t = 1/2 (≈ 0.5)', 'pattern: wrong label — at t ≈ 1.25']);
 });

@@ -149,7 +149,10 @@ export function studentMessage(text, { fold = 48 } = {}) {
   // Algebraic numbers: the polynomial in the variable the sentence names (s = t/T, not x).
   s = s.replace(new RegExp(`(s = t/T = |T = |t = )?root\\(([^()]*), \\((${NUM}), (${NUM})\\)\\)`, 'g'),
     (_, lead, poly, lo, hi) => `${lead ?? ''}${rootWords(poly, lo, hi, lead === 's = t/T = ' ? 's' : lead === 'T = ' ? 'T' : lead === 't = ' ? 't' : 'x')}`);
-  s = s.replace(/\((~[-\d.]+(?:, ~[-\d.]+)*)\)/g, (_, inner) => `≈ (${inner.split(', ').map((x) => String(Number(Number(x.slice(1)).toPrecision(5)))).join(', ')})`);
+  s = s.replace(/\((~[-\d.]+(?:, ~[-\d.]+)*)\)/g, (_, inner) => {
+    const xs = inner.split(', ').map((x) => String(Number(Number(x.slice(1)).toPrecision(5))));
+    return xs.length === 1 ? `(≈ ${xs[0]})` : `≈ (${xs.join(', ')})`;
+  });
   // Long formulas after an obstacle's name: their own part.
   const parts = [];
   const re = /("[^"]*") \(/g;

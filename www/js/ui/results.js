@@ -84,8 +84,9 @@ export function issueLines(result) {
   const items = result.op === 'verify' ? result.reply.violations ?? [] : result.reply.infeasibility ? [result.reply.infeasibility] : [];
   const out = items.map((v) => {
     const t = v.global_time ?? v.time ?? v.first_contact?.time;
-    // One time base per line: a message that names the fraction s = t/T gets no time t beside it.
-    const when = t && !/s = t\/T/.test(v.message ?? '') ? ` — at t ≈ ${t.approx}` : '';
+    // One time base per line: a message that names a time already (the fraction s = t/T, or the
+    // segment's own t) gets no other time beside it (it used to add the whole motion's time).
+    const when = t && !/s = t\/T|\bt = /.test(v.message ?? '') ? ` — at t ≈ ${t.approx}` : '';
     const worst = v.worst ? ` — worst ${studentNumber(v.worst.exact)}` : '';
     return tidyNumbers(studentText(`${v.constraint}: ${v.message}${when}${worst}`));
   });

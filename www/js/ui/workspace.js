@@ -240,22 +240,39 @@ export class Workspace {
     const extra = vars.length > 2 ? { [vars[2]]: this.host.zSlice() } : {};
     // Regions use the problem's own variable names; the raster samples as (x, y).
     const layers = [];
+    // Layers are kept per formula and view: dragging one obstacle re-rasterises that one only.
+    const viewKey = [v.cx, v.cy, v.scale, v.width, v.height, JSON.stringify(extra), vars.join()].join('|');
+    const old = this.layerCache?.viewKey === viewKey ? this.layerCache.map : new Map();
+    const fresh = new Map();
+    const layer = (text, make) => {
+      const hit = old.get(text) ?? fresh.get(text);
+      const L = hit ?? make();
+      if (L) fresh.set(text, L);
+      return L;
+    };
     const compile = (text) => compileRegion(text, vars);
     const wrap = (test) => {
       if (vars[0] === 'x' && (vars.length < 2 || vars[1] === 'y')) return test;
       const e = { ...extra };
       return (pt) => { e[vars[0]] = pt.x; if (vars.length > 1) e[vars[1]] = pt.y; return test(e); };
     };
+    const raster = (text) => layer(text, () => {
+      const c = compile(text);
+      if (c.error) return null;
+      const test = wrap(c.test);
+      const grid = rasterize(test, cols, rows, toW, extra);
+      return { grid, closedness: c.closedness, segs: boundarySegments(grid, cols, rows, crossingOf(test, toW, extra)) };
+    });
     if (typeof p.workspace === 'string' && p.workspace.trim()) {
-      const c = compile(p.workspace);
-      if (!c.error) layers.push({ test: wrap(c.test), grid: rasterize(wrap(c.test), cols, rows, toW, extra), color: '#9ca3af', alpha: 0.35, invert: true, closedness: c.closedness });
+      const L = raster(p.workspace);
+      if (L) layers.push({ ...L, color: '#9ca3af', alpha: 0.35, invert: true });
     }
     (p.obstacles ?? []).forEach((o, i) => {
       if (hidden.has(i) || typeof o?.region !== 'string') return;
-      const c = compile(o.region);
-      if (c.error) return;
-      layers.push({ test: wrap(c.test), grid: rasterize(wrap(c.test), cols, rows, toW, extra), color: PALETTE[i % PALETTE.length], alpha: 0.3, closedness: c.closedness });
+      const L = raster(o.region);
+      if (L) layers.push({ ...L, color: PALETTE[i % PALETTE.length], alpha: 0.3 });
     });
+    this.layerCache = { viewKey, map: fresh };
     if (layers.length === 0) return { image: null, cols, rows, outlines: [] };
     const image = new OffscreenCanvas(cols, rows);
     const g = image.getContext('2d');
@@ -273,7 +290,7 @@ export class Workspace {
       px[4 * k] = r; px[4 * k + 1] = gg; px[4 * k + 2] = b; px[4 * k + 3] = hit ? 255 : 0;
     }
     g.putImageData(data, 0, 0);
-    const outlines = layers.map((L) => ({ color: L.color, closedness: L.closedness, segs: boundarySegments(L.grid, cols, rows, crossingOf(L.test, toW, extra)) }));
+    const outlines = layers.map((L) => ({ color: L.color, closedness: L.closedness, segs: L.segs }));
     return { image, cols, rows, outlines };
   }
 
