@@ -15,6 +15,8 @@ test('the time axis has labelled ticks at 1-2-5 steps, not only 0 and the end', 
     assert.ok((total - ticks.at(-1)) * (w / total) >= 60, `${total}: ${ticks}`);
     for (let k = 1; k < ticks.length; k++) assert.ok((ticks[k] - ticks[k - 1]) * (w / total) >= 50);
   }
+  // The tangent scene (t = 4.9 on a 340 px plot): the tick 4 sat on the end label "t = 4.9".
+  assert.deepEqual(timeTicks(4.9, 340), [0, 1, 2, 3]);
   assert.deepEqual(timeTicks(0, 600), []);
   assert.deepEqual(timeTicks(NaN, 600), []);
 });

@@ -23,7 +23,7 @@ export function timeTicks(total, widthPx, minPx = 50) {
   const out = [];
   for (let k = 0; k * step <= total + 1e-9 * total; k++) {
     const t = Number((k * step).toPrecision(12));
-    if ((total - t) * (widthPx / total) < 60 && t !== 0) continue;
+    if ((total - t) * (widthPx / total) < 70 && t !== 0) continue; // the end label ("t = 4.9") starts 60 px before the end; a tick label 6 px either side of its tick
     out.push(t);
   }
   return out;
