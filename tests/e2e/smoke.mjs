@@ -545,7 +545,7 @@ try {
     const heights = await p3.$$eval('iframe', (fs) => fs.map((f) => Math.round(f.getBoundingClientRect().height)));
     expect(heights.join() === '480,420', `embed heights ${heights}`);
     for (const f of frames) {
-      const out = inView(await rects(f, ['#workspace', '#verdict-word', '#plot']));
+      const out = inView(await rects(f, ['#workspace', '#verdict-word', '#plot', '#play', '#time']));
       expect(out.length === 0, `in the embed, off the frame: ${out.join('; ')}`);
     }
     await p3.waitForTimeout(200);
