@@ -112,6 +112,7 @@ export class Canvas {
     this.tool = id;
     for (const b of $('tools').children) { b.setAttribute('aria-checked', String(b.dataset.tool === id)); b.tabIndex = b.dataset.tool === id ? 0 : -1; }
     $('tool-hint').textContent = toolHint(id);
+    $('workspace').style.cursor = ''; // the drawing tools' crosshair (the select tool sets its own as the pointer moves)
     this.ws.poly = [];
     this.ws.render();
   }
@@ -161,7 +162,11 @@ export class Canvas {
         if (d * pxPerUnit <= 8) return i;
         continue;
       }
-      const c = compileRegion(obs[i].region, vars);
+      // Compiled once per formula (picking runs on every pointer move, for the cursor).
+      if (!this.compiled || this.compiled.size > 200) this.compiled = new Map();
+      const key = `${vars.join()}|${obs[i].region}`;
+      if (!this.compiled.has(key)) this.compiled.set(key, compileRegion(obs[i].region, vars));
+      const c = this.compiled.get(key);
       const env = { [vars[0]]: x, [vars[1] ?? 'y']: y };
       if (vars[2]) env[vars[2]] = this.ws.host.zSlice();
       if (!c.error && c.test(env)) return i;

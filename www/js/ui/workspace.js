@@ -528,6 +528,11 @@ export class Workspace {
       } else if (this.poly.length) {
         this.hover = q;
         this.render();
+      } else if (this.host.tool() === 'select') {
+        // What a press here would take: a handle, a point, an obstacle, or the view.
+        const what = this.hitHandle(sx, sy) !== null ? 'nwse-resize' : this.hit(sx, sy) >= 0 ? 'grab'
+          : this.host.obstacleAt(...toWorld(this.view, sx, sy), this.view.scale) >= 0 ? 'move' : 'default';
+        if (c.style.cursor !== what) c.style.cursor = what;
       }
     });
     const end = (e) => {
