@@ -37,18 +37,13 @@ export class History {
   canUndo() { return this.past.length > 0; }
   canRedo() { return this.future.length > 0; }
   /** The state to go back to, or null. */
-  undo() {
-    if (!this.canUndo()) return null;
-    this.future.push(this.current);
-    this.current = this.past.pop();
-    this.lastKey = null;
-    return this.current;
-  }
+  undo() { return this.step(this.past, this.future); }
   /** The state undone last, or null. */
-  redo() {
-    if (!this.canRedo()) return null;
-    this.past.push(this.current);
-    this.current = this.future.pop();
+  redo() { return this.step(this.future, this.past); }
+  step(from, to) {
+    if (from.length === 0) return null;
+    to.push(this.current);
+    this.current = from.pop();
     this.lastKey = null;
     return this.current;
   }
