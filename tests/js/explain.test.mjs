@@ -36,6 +36,8 @@ test('messages: numbered as the editor numbers, the root in s with its interval,
   assert.equal(studentText(m), 'segment 1 ((1, 1) -> (4, 4)): it meets obstacle "disk" ((x-2)^2 + (y-2)^2 <= 1) first at the fraction s = t/T = the root of 6*s^4 - 8*s^3 + 1 = 0 with s in (0.614272431867, 0.614272431868), s ≈ 0.614272 of the segment, position ≈ (1.2929, 1.2929)');
   assert.equal(studentText('the fixed duration 1 is below the minimal duration sqrt(48)'), 'the fixed duration 1 is below the minimal duration 4*sqrt(3) ≈ 6.9282');
   assert.equal(studentText('T = root(x^2 - 8, (2, 3))'), 'T = 2*sqrt(2) ≈ 2.82843');
+  assert.equal(studentText('from t = root(18*x^2 - 12*x + 1, (0, 1/5)) (~0.097631); on segment 0'), 'from t = (2 - sqrt(2))/6 ≈ 0.0976311; on segment 1'); // one decimal
+  assert.equal(studentText('trajectory.segments[2].pattern: segment 2 is labelled'), 'trajectory.segment 3\'s pattern: segment 3 is labelled');
   assert.equal(studentText('obstacles[2] "wall" and waypoints[0].position and waypoint 3'), 'obstacle 3 "wall" and waypoint 1\'s position and waypoint 4');
   const long = studentMessage('goal.position: (4, 0) lies inside obstacle 0 "L wall" ((-x + 4 >= 0 and 3*x - 2*y - 4 >= 0) or (y + 1 >= 0 and -2*x - y + 6 >= 0)) (hint: move it)');
   assert.deepEqual(long, [{ text: 'goal.position: (4, 0) lies inside obstacle 1 "L wall" ' }, { formula: '(-x + 4 >= 0 and 3*x - 2*y - 4 >= 0) or (y + 1 >= 0 and -2*x - y + 6 >= 0)' }, { text: ' (hint: move it)' }]);

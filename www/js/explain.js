@@ -144,10 +144,11 @@ export function studentMessage(text, { fold = 48 } = {}) {
   let s = String(text ?? '');
   // The solver counts from 0; the editor (and the plots' read-out) from 1.
   s = s.replace(/\b(segment|obstacle|waypoint) (\d+)\b/gi, (_, w, i) => `${w} ${Number(i) + 1}`)
-    .replace(/\b(obstacle|waypoint)s\[(\d+)\](?:\.(\w+))?/g, (_, w, i, field) => `${w} ${Number(i) + 1}${field ? `'s ${field}` : ''}`);
+    .replace(/\b(obstacle|waypoint|segment)s\[(\d+)\](?:\.(\w+))?/g, (_, w, i, field) => `${w} ${Number(i) + 1}${field ? `'s ${field}` : ''}`);
   s = s.replace(new RegExp(`(?:(${NUM})\\*)?sqrt\\((${NUM})\\)(?:/(\\d+))?`, 'g'), (m) => `${studentNumber(m)} ≈ ${approxRadical(m)}`);
   // Algebraic numbers: the polynomial in the variable the sentence names (s = t/T, not x).
-  s = s.replace(new RegExp(`(s = t/T = |T = |t = )?root\\(([^()]*), \\((${NUM}), (${NUM})\\)\\)`, 'g'),
+  // (The solver's own decimal after it, "(~0.0976...)", is dropped: the rewrite carries one.)
+  s = s.replace(new RegExp(`(s = t/T = |T = |t = )?root\\(([^()]*), \\((${NUM}), (${NUM})\\)\\)(?: \\(~[-\\d.]+\\))?`, 'g'),
     (_, lead, poly, lo, hi) => `${lead ?? ''}${rootWords(poly, lo, hi, lead === 's = t/T = ' ? 's' : lead === 'T = ' ? 'T' : lead === 't = ' ? 't' : 'x')}`);
   s = s.replace(/\((~[-\d.]+(?:, ~[-\d.]+)*)\)/g, (_, inner) => {
     const xs = inner.split(', ').map((x) => String(Number(Number(x.slice(1)).toPrecision(5))));

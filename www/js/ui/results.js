@@ -73,7 +73,7 @@ export function segmentRows(result, names, points) {
       minimal: s.min_duration ? [s.min_duration.exact, s.min_duration.approx] : null,
       coefficients: lines.join('\n'),
       parameterSet: s.parameter_set ?? null,
-      reason: s.reason ? studentText(s.reason) : null,
+      reason: s.reason ? studentText(s.reason.replace(/^(feasible|infeasible|unknown):\s*/, '')) : null, // the row says the decision
       conditions: s.parameter_set ? parameterConditions(s.parameter_set.formula) : null,
     };
   });
