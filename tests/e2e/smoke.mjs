@@ -15,6 +15,8 @@ import { mkdirSync, readFileSync } from 'node:fs';
 import net from 'node:net';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { derivativeExact, evalExact } from '../../www/js/format.js';
+import { parseRat, sub, toText } from '../../www/js/rational.js';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 const artifacts = path.join(root, 'tests/e2e/artifacts');
@@ -67,7 +69,10 @@ let passed = 0;
 let failed = 0;
 let browser;
 
+// E2E_ONLY=regex runs only the checks whose names match (and the first, which loads the page).
+const only = process.env.E2E_ONLY ? new RegExp(process.env.E2E_ONLY) : null;
 async function check(name, fn) {
+  if (only && passed + failed > 0 && !only.test(name)) return;
   try {
     await fn();
     passed++;
@@ -150,8 +155,8 @@ try {
     const copyNames = await page.$$eval('#segments button.icon', (bs) => bs.map((b) => b.getAttribute('aria-label')));
     expect(copyNames.includes('copy the coefficients of segment 1') && new Set(copyNames).size === copyNames.length, `copy buttons ${copyNames}`);
     await page.click('#segments tbody tr:first-child details summary');
-    await page.click('#segments button[aria-label="copy the coefficients of segment 0"]');
-    await page.waitForFunction(() => /copied the coefficients of segment 0|could not copy/.test(document.querySelector('#status').textContent));
+    await page.click('#segments button[aria-label="copy the coefficients of segment 1"]');
+    await page.waitForFunction(() => /copied the coefficients of segment 1|could not copy/.test(document.querySelector('#status').textContent));
     await page.click('#segments tbody tr:first-child details summary');
     await page.evaluate(() => window.scrollTo(0, 0)); // the checks below use the window's first screen
     // The verdict is on the first screen (it used to start below the fold at 1280 x 900), and
@@ -162,11 +167,33 @@ try {
     await shot('01-worked-example-desktop');
   });
 
+  // Element rectangles (getBoundingClientRect) of a page, for the layout checks.
+  const rects = (p, sel) => p.evaluate((ids) => ids.map((q) => { const r = document.querySelector(q).getBoundingClientRect(); return { q, top: r.top, bottom: r.bottom, left: r.left, right: r.right, w: innerWidth, h: innerHeight }; }), sel);
+  const inView = (list) => list.filter((r) => !(r.top >= 0 && r.left >= 0 && r.bottom <= r.h + 0.5 && r.right <= r.w + 0.5 && r.bottom > r.top)).map((r) => `${r.q} at ${Math.round(r.left)},${Math.round(r.top)}-${Math.round(r.right)},${Math.round(r.bottom)} (window ${r.w}x${r.h})`);
+
+  await check('layout: at 1280x800 and 1920x1080 the canvas, the verdict, the plots and the editor are on the first screen', async () => {
+    for (const [w, h] of [[1280, 800], [1920, 1080]]) {
+      await page.setViewportSize({ width: w, height: h });
+      await page.evaluate(() => window.scrollTo(0, 0));
+      await page.waitForTimeout(150);
+      const out = inView(await rects(page, ['#workspace', '#verdict', '#verdict-word', '#plot', '#plot-readout', '#time', '#points', '#solve']));
+      expect(out.length === 0, `off the first screen: ${out.join('; ')}`);
+      const [canvas, plot] = await rects(page, ['#workspace', '#plot']);
+      expect(canvas.right - canvas.left >= 420 && plot.bottom - plot.top >= 280, `canvas ${canvas.right - canvas.left} px wide, plots ${plot.bottom - plot.top} px high`);
+      await shot(`00-layout-${w}x${h}`, page, false);
+    }
+    // The plots fold away (a details element) and come back.
+    await page.click('#plots-box > summary');
+    expect(await page.isHidden('#plot'), 'the plots did not fold');
+    await page.click('#plots-box > summary');
+    await page.setViewportSize({ width: 1280, height: 900 });
+  });
+
   const EXAMPLES = [
-    ['worked-example', 'feasible', /3 segment/, /sqrt\(24\)/],
+    ['worked-example', 'feasible', /3 segment/, /2\*sqrt\(6\)[\s\S]*T\^2 >= 24/],
     ['worked-example-paper-numbers', '5 violations', /acceleration on axis x leaves \[-1, 1\]/, /worst 24[\s\S]*"--", but its velocity pattern is "-\+"/],
     ['figure3-waypoint', 'feasible', /2 segment/, /sqrt\(39\)/],
-    ['figure1-direct', 'infeasible', /meets obstacle "disk"[\s\S]*no duration can fix it/, /obstacles\[0\] "disk"/],
+    ['figure1-direct', 'infeasible', /meets obstacle "disk"[\s\S]*no duration can fix it/, /obstacle 1 "disk"[\s\S]*the root of [^x]*s\^8[^x]* = 0 with s in \(0\.317612415187, 0\.317612415188\)/],
     ['tangent-closed', 'infeasible', /closed disk touching the path/, /infeasible/],
     ['tangent-open', 'feasible', /1 segment/, /feasible/],
     ['space-3d', 'feasible', /2 segment/, /\+0\+/],
@@ -266,7 +293,7 @@ try {
     await page.fill('#obstacles > li:last-child .oname', '<img src=x onerror=alert(1)>');
     await page.click('#solve');
     await page.waitForFunction(() => document.querySelector('#verdict').dataset.verdict === 'error');
-    expect(/obstacles\[2\]\.region/.test(await page.textContent('#verdict-reason')), 'the region error does not name its field');
+    expect(/obstacle 3's region/.test(await page.textContent('#verdict-reason')), 'the region error does not name its field');
     // Under an error the canvas drops the last solve's verdict colours and contact mark, and its exports.
     expect(await page.evaluate(() => window.qeplanPage.canvasDecisions()) === null, 'the canvas still shows the previous verdict under an error');
     expect(await page.isDisabled('#export-csv'), 'the stale trajectory can still be exported after an error');
@@ -513,8 +540,16 @@ try {
       expect(await f.evaluate(() => document.body.dataset.embed === '1' && getComputedStyle(document.querySelector('.panel')).display === 'none'), 'editing chrome is shown');
     }
     expect(words.join() === 'infeasible,feasible', `embedded verdicts ${words}`);
+    // Compact: the default height, or data-height, is kept (the frames used to grow to 1.2-1.3k
+    // px), and the canvas, the verdict and the plots are all inside the frame.
+    const heights = await p3.$$eval('iframe', (fs) => fs.map((f) => Math.round(f.getBoundingClientRect().height)));
+    expect(heights.join() === '480,420', `embed heights ${heights}`);
+    for (const f of frames) {
+      const out = inView(await rects(f, ['#workspace', '#verdict-word', '#plot', '#play', '#time']));
+      expect(out.length === 0, `in the embed, off the frame: ${out.join('; ')}`);
+    }
     await p3.waitForTimeout(200);
-    await shot('07-embed', p3);
+    await shot('07-embed', p3, false);
     await p3.close();
   });
 
@@ -626,6 +661,169 @@ try {
     expect(order === '1 19/12 3/2 3/2', `order after moving: ${order}`);
     const focusedAfter = await page.evaluate(() => document.activeElement.getAttribute('aria-label'));
     expect(focusedAfter === 'move waypoint 2 earlier', `focus after reordering: ${focusedAfter}`);
+  });
+
+  await check('scene editing: each obstacle kind moves and resizes on the canvas with exact formulas; undo and redo; New scene', async () => {
+    const scene = { version: 1, dimension: 2, start: { position: ['0', '0'] }, goal: { position: ['12', '0'] }, obstacles: [
+      { name: 'disk', region: '(x-2)^2 + (y-2)^2 <= 1' }, { name: 'box', region: '4 <= x <= 5 and 0 <= y <= 1' },
+      { name: 'ellipse', region: '1/4*(x - 7)^2 + (y - 1)^2 <= 1/4' }, { name: 'wall', region: 'y - 3 >= 0' },
+      { name: 'triangle', region: 'y - 4 >= 0 and -2*x - y + 24 >= 0 and 2*x - y - 12 >= 0' }, { name: 'blob', region: 'x^4 + (y - 4)^4 <= 1/16' }] };
+    const n0 = await seq();
+    await page.setInputFiles('#import-file', { name: 'kinds.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(scene)) });
+    await afterSolve(n0);
+    await page.selectOption('#snap', '1/4');
+    const region = (i) => page.inputValue(`#obstacles > li:nth-child(${i + 1}) .region`);
+    const handle = async (id) => (await page.evaluate(() => window.qeplanPage.handles())).find((h) => h.id === id)?.at;
+    // [obstacle, a point inside it, the body's drag, the handle, where it goes, formula after the move, after the resize]
+    const CASES = [
+      [0, [2, 2], [1 / 2, 0], 'radius', [4, 2], '(x - 5/2)^2 + (y - 2)^2 <= 1', '(x - 5/2)^2 + (y - 2)^2 <= 9/4'],
+      [1, [4.5, 0.5], [0, 1 / 2], 'corner11', [6, 2], '4 <= x <= 5 and 1/2 <= y <= 3/2', '4 <= x <= 6 and 1/2 <= y <= 2'],
+      [2, [7, 1], [1 / 2, 0], 'rx', [19 / 2, 1], '1/4*(x - 15/2)^2 + (y - 1)^2 <= 1/4', '1/4*(x - 15/2)^2 + 4*(y - 1)^2 <= 1'],
+      [4, [9, 4.5], [1 / 2, 0], 'v2', [19 / 2, 7], 'y - 4 >= 0 and -2*x - y + 25 >= 0 and 2*x - y - 13 >= 0', 'y - 4 >= 0 and -6*x - 2*y + 71 >= 0 and 6*x - 2*y - 43 >= 0'],
+      [5, [0, 4], [1 / 2, 0], null, null, '(x - 1/2)^4 + (y - 4)^4 <= 1/16', null],
+    ];
+    for (const [i, inside, [dx, dy], id, to, moved, resized] of CASES) {
+      await dragWorld(inside, [inside[0] + dx, inside[1] + dy], 6);
+      expect((await page.evaluate(() => window.qeplanPage.selectedObstacle())) === i, `obstacle ${i} not selected`);
+      expect((await page.getAttribute(`#obstacles > li:nth-child(${i + 1})`, 'aria-current')) === 'true', `obstacle ${i}'s row not marked`);
+      expect((await region(i)) === moved, `obstacle ${i} moved: ${await region(i)}`);
+      if (!id) continue;
+      await dragWorld(await handle(id), to, 6);
+      expect((await region(i)) === resized, `obstacle ${i} resized: ${await region(i)}`);
+    }
+    // The half-plane: picked near its line, moved, then one end of its line dragged (exact either way).
+    await dragWorld([10, 3], [10, 3.5], 6);
+    expect((await region(3)) === '2*y - 7 >= 0', `the half-plane moved: ${await region(3)}`);
+    const [px, py] = await handle('p');
+    await dragWorld(await handle('q'), [px + 2, py + 1], 6);
+    const wall = await region(3);
+    expect(/^-?x? ?[-+]? ?\d*\*?y? ?[-+]? ?\d* >= 0$/.test(wall) && wall !== '2*y - 7 >= 0', `the half-plane's line end: ${wall}`);
+    // Shift+arrows move the selected obstacle by one snap step (the keyboard path).
+    await page.focus('#workspace');
+    await page.keyboard.press('Escape');
+    await page.keyboard.press('o');
+    await page.keyboard.press('Shift+ArrowLeft');
+    expect((await region(0)) === '(x - 9/4)^2 + (y - 2)^2 <= 9/4', `Shift+Left on the disk: ${await region(0)}`);
+    await shot('11-obstacle-handles', page, false);
+    // Undo and redo, by keys and buttons.
+    await page.keyboard.press('Control+z');
+    expect((await region(0)) === '(x - 5/2)^2 + (y - 2)^2 <= 9/4', `undo: ${await region(0)}`);
+    for (let k = 0; k < 10; k++) await page.click('#undo'); // back over the other eleven edits but the disk's move
+    expect((await region(0)) === '(x - 5/2)^2 + (y - 2)^2 <= 1', `undo x11: ${await region(0)}`);
+    await page.focus('#workspace');
+    await page.keyboard.press('Control+y');
+    expect((await region(0)) === '(x - 5/2)^2 + (y - 2)^2 <= 9/4', `redo: ${await region(0)}`);
+    await page.keyboard.press('Control+Shift+z');
+    expect((await region(1)) === '4 <= x <= 5 and 1/2 <= y <= 3/2', `redo again: ${await region(1)}`);
+    // New scene: start and goal only; undo brings the scene back.
+    await page.click('#new-scene');
+    expect(await page.locator('#points > li').count() === 2 && await page.locator('#obstacles > li').count() === 0, 'New scene left points or obstacles');
+    await page.click('#undo');
+    expect(await page.locator('#obstacles > li').count() === 6, 'undo after New scene');
+    await page.click('#redo');
+    expect(await page.locator('#obstacles > li').count() === 0 && !(await page.isDisabled('#undo')) && await page.isDisabled('#redo'), 'redo after New scene');
+  });
+
+  await check('a waypoint velocity is edited in the list, drawn as an arrow, kept by the exported file and a share link', async () => {
+    await loadExample('figure3-waypoint');
+    const vx = '#points > li:nth-child(2) input[data-deriv="velocity"][data-axis2="0"]';
+    const n = await seq();
+    await page.fill(vx, '1/2');
+    await afterSolve(n);
+    await page.waitForTimeout(100);
+    expect((await page.evaluate(() => window.qeplanPage.stats().arrows)) === 1, 'no velocity arrow on the canvas');
+    const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#export')]);
+    const file = JSON.parse(readFileSync(await dl.path(), 'utf8'));
+    expect(JSON.stringify(file.waypoints[0].velocity) === '["1/2","0"]', `exported velocity ${JSON.stringify(file.waypoints[0])}`);
+    await page.click('#share');
+    const p2 = await context.newPage();
+    p2.on('pageerror', (e) => problems.push(`pageerror (velocity link): ${e}`));
+    await p2.goto(page.url());
+    await afterSolve(0, p2);
+    const back = await p2.inputValue(vx);
+    const vy = await p2.inputValue(vx.replace('axis2="0"', 'axis2="1"'));
+    await p2.close();
+    expect(back === '1/2' && vy === '0', `velocity after the link: ${back}, ${vy}`);
+  });
+
+  await check('plots: the hover read-out gives exact x, v, a at an exact time, as the table\'s coefficients do; the animation time is marked', async () => {
+    await loadExample('worked-example');
+    const box = await page.$eval('#plot', (c) => { const r = c.getBoundingClientRect(); return [r.left, r.top, r.width]; });
+    let compared = 0;
+    for (const f of [0.3, 0.75]) {
+      await page.mouse.move(box[0] + 46 + f * (box[2] - 56), box[1] + 40);
+      const text = await page.textContent('#plot-readout');
+      const m = /^t = (\S+)(?: [=≈] \S+)? \(segment (\d+), local time (\S+)/.exec(text);
+      expect(m, `read-out ${text}`);
+      const seg = Number(m[2]);
+      const coeff = await page.$eval(`#segments tbody tr:nth-child(${seg}) pre`, (pre) => pre.textContent);
+      const t0 = (await page.$$eval('#segments tbody tr', (rows) => rows.map((r) => r.children[4].querySelector('.exact').textContent.replace('−', '-')))).slice(0, seg - 1);
+      const local = sub(parseRat(m[1]), t0.reduce((acc, d) => ({ n: acc.n * parseRat(d).d + parseRat(d).n * acc.d, d: acc.d * parseRat(d).d }), parseRat('0')));
+      expect(toText(parseRat(m[3])) === toText(parseRat(`${local.n}/${local.d}`)), `local time ${m[3]} vs ${local.n}/${local.d}`);
+      for (const [axis, name] of [['x', 'x'], ['y', 'y']]) {
+        const cs = /position (\w): \[(.*)\]/g;
+        let c;
+        while ((c = cs.exec(coeff))) {
+          if (c[1] !== axis) continue;
+          const poly = c[2].split(', ').map(parseRat);
+          const want = [evalExact(poly, parseRat(m[3])), evalExact(derivativeExact(poly), parseRat(m[3])), evalExact(derivativeExact(derivativeExact(poly)), parseRat(m[3]))].map(toText);
+          const got = ['', 'v', 'a'].map((p) => new RegExp(`(?:^| )${p}${name} = (\\S+?)[, ]`).exec(`${text} `)?.[1]);
+          expect(got.join() === want.join(), `at t = ${m[1]}: ${name} ${got} vs the table's ${want}`);
+          compared++;
+        }
+      }
+    }
+    expect(compared === 4, `compared ${compared} axes with the table`);
+    await page.mouse.move(box[0] + 46 + 0.3 * (box[2] - 56), box[1] + 40);
+    await shot('12-plot-hover', page, false);
+    // Keyboard: the focused plot moves its read-out with the arrows.
+    await page.focus('#plot');
+    await page.keyboard.press('End');
+    expect(/^t = 11\.6|^t = 58\/5/.test(await page.textContent('#plot-readout')) || /segment 3/.test(await page.textContent('#plot-readout')), `End: ${await page.textContent('#plot-readout')}`);
+    await page.mouse.move(0, 0);
+  });
+
+  await check('explanations in a student\'s notation: numbered from 1, the root in s with its interval, one time base, long formulas folded', async () => {
+    const v = await loadExample('tangent-closed');
+    expect(/^Segment 1 /.test(v.reason) && /s = t\/T = the root of 6\*s\^4 - 8\*s\^3 \+ 1 = 0 with s in \(0\.\d+, 0\.\d+\), s ≈ 0\.61427/.test(v.reason) && !/root\(|\bx\^/.test(v.reason), `reason ${v.reason}`);
+    const issues = await page.textContent('#violations');
+    expect(/obstacle 1 "closed disk/.test(issues) && !/at t ≈/.test(issues), `issue lines mix time bases: ${issues}`);
+    await shot('13-explanation', page, false);
+    // A point inside an obstacle with a long formula: the formula is folded behind "show formula".
+    const scene = { version: 1, dimension: 2, start: { position: ['0', '0'] }, goal: { position: ['3', '1'] }, obstacles: [
+      { name: 'L wall', region: '(-x + 4 >= 0 and 3*x - 2*y - 4 >= 0 and x + 2*y - 4 >= 0) or (y + 1 >= 0 and -2*x - y + 6 >= 0 and 2*x - y - 2 >= 0)' }] };
+    const n = await seq();
+    await page.setInputFiles('#import-file', { name: 'inside.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(scene)) });
+    await afterSolve(n);
+    const fold = await page.$eval('#verdict-reason', (r) => ({ text: r.textContent, folded: r.querySelector('details.fold:not([open]) summary')?.textContent, code: r.querySelector('details.fold code')?.checkVisibility() }));
+    expect(fold.folded === 'show formula' && fold.code === false && /obstacle 1 "L wall"/.test(fold.text), `fold ${JSON.stringify(fold)}`);
+    await page.click('#verdict-reason details.fold summary');
+    expect(await page.$eval('#verdict-reason details.fold code', (c) => c.checkVisibility()), 'show formula does not open');
+  });
+
+  await check('sliders: a disk\'s radius and a waypoint coordinate bound to sliders move exactly and re-solve', async () => {
+    await loadExample('figure3-waypoint');
+    await page.click('#sliders-box > summary');
+    await page.selectOption('#param-pick', { label: 'obstacle 1 "disk" radius' });
+    await page.click('#add-slider');
+    const n = await seq();
+    await page.keyboard.press('ArrowRight'); // the new slider has the focus
+    await afterSolve(n);
+    const region = await page.inputValue('#obstacles > li:nth-child(1) .region');
+    const out = await page.textContent('#sliders li:nth-child(1) output');
+    expect(region === '(x - 2)^2 + (y - 2)^2 <= 25/16' && out === '= 5/4 (1.25)', `radius slider: ${region}, ${out}`);
+    await page.selectOption('#param-pick', { label: 'waypoint 1 x' });
+    await page.click('#add-slider');
+    await page.keyboard.press('ArrowLeft');
+    await page.waitForFunction(() => document.querySelector('#points > li:nth-child(2) input[data-axis="0"]').value === '3');
+    await page.waitForFunction(() => document.querySelector('#status').dataset.busy !== '1');
+    const v = await verdict();
+    log('with radius 5/4 and the waypoint at x = 3:', v.word);
+    expect(['feasible', 'infeasible'].includes(v.word), `after the sliders: ${v.word} ${v.reason}`);
+    await shot('14-sliders', page, false);
+    await page.click('#undo');
+    expect((await page.inputValue('#points > li:nth-child(2) input[data-axis="0"]')) === '51/16', 'undo after a slider');
+    expect((await page.textContent('#sliders li:nth-child(2) output')) === '= 51/16 (3.1875)', 'the slider does not follow the undo');
   });
 
   await check('readable at 360 px: no horizontal scrolling', async () => {

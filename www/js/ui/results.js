@@ -2,9 +2,10 @@
 // they name marked, the canvas colours, the segments table, the plots and the animation. The
 // words come from pure functions below (tested with node --test); the DOM parts draw them.
 import { CODES, caretLines, formatApiError } from '../protocol.js';
-import { approxNumber, decimalOf, fractionParts, shortAlgebraic, stateAt, tidyNumbers, trajectoryView, verdictWords } from '../format.js';
+import { approxNumber, decimalOf, exactAndDecimal, exactStateAt, fractionParts, hoverTime, shortAlgebraic, stateAt, tidyNumbers, trajectoryView, verdictWords } from '../format.js';
+import { parameterConditions, studentMessage, studentNumber, studentText } from '../explain.js';
 import { fieldTarget } from '../scene.js';
-import { drawPlots } from './plot.js';
+import { drawPlots, timeAtPixel } from './plot.js';
 import { $, copyButton, el, showCaret } from './dom.js';
 
 export const DEFAULT_BUDGET = '50000000'; // the solver's default work budget (api::budget_of)
@@ -29,7 +30,7 @@ export function verifyWords(reply) {
   const first = reply.violations?.[0];
   return reply.ok
     ? { kind: 'feasible', word: 'certified', reason: 'The trajectory meets every condition of the problem, checked exactly for all times.' }
-    : { kind: 'infeasible', word: `${n} violation${n === 1 ? '' : 's'}`, reason: `The trajectory breaks the problem's conditions. First: ${tidyNumbers(first?.message ?? '')}` };
+    : { kind: 'infeasible', word: `${n} violation${n === 1 ? '' : 's'}`, reason: `The trajectory breaks the problem's conditions. First: ${first?.message ?? ''}` };
 }
 
 // A position as the canvas draws it: [x, y], with y = 0 in 1-D.
@@ -63,6 +64,7 @@ export function segmentRows(result, names, points) {
     for (const k of ['position', 'velocity', 'input']) if (Array.isArray(s[k])) s[k].forEach((c, a) => lines.push(`${k} ${names[a] ?? a}: [${c.join(', ')}]`));
     return {
       index: i,
+      number: i + 1, // as the editor and the messages number them
       path: `(${from.join(', ')}) → (${to.join(', ')})`,
       decision: s.decision ?? ((result.reply.violations ?? []).some((v) => v.segment === i) ? 'violations' : 'checks hold'),
       rowDecision: s.decision ?? '',
@@ -71,7 +73,8 @@ export function segmentRows(result, names, points) {
       minimal: s.min_duration ? [s.min_duration.exact, s.min_duration.approx] : null,
       coefficients: lines.join('\n'),
       parameterSet: s.parameter_set ?? null,
-      reason: s.reason ?? null,
+      reason: s.reason ? studentText(s.reason.replace(/^(feasible|infeasible|unknown):\s*/, '')) : null, // the row says the decision
+      conditions: s.parameter_set ? parameterConditions(s.parameter_set.formula) : null,
     };
   });
 }
@@ -81,16 +84,36 @@ export function issueLines(result) {
   const items = result.op === 'verify' ? result.reply.violations ?? [] : result.reply.infeasibility ? [result.reply.infeasibility] : [];
   const out = items.map((v) => {
     const t = v.global_time ?? v.time ?? v.first_contact?.time;
-    const when = t ? ` — at t ≈ ${t.approx}` : '';
-    const worst = v.worst ? ` — worst ${v.worst.exact}` : '';
-    return tidyNumbers(`${v.constraint}: ${v.message}${when}${worst}`);
+    // One time base per line: a message that names a time already (the fraction s = t/T, or the
+    // segment's own t) gets no other time beside it (it used to add the whole motion's time).
+    const when = t && !/s = t\/T|\bt = /.test(v.message ?? '') ? ` — at t ≈ ${t.approx}` : '';
+    const worst = v.worst ? ` — worst ${studentNumber(v.worst.exact)}` : '';
+    return tidyNumbers(studentText(`${v.constraint}: ${v.message}${when}${worst}`));
   });
-  if (result.reply.why_no_duration_fixes_it) out.push(result.reply.why_no_duration_fixes_it);
+  if (result.reply.why_no_duration_fixes_it) out.push(tidyNumbers(studentText(result.reply.why_no_duration_fixes_it)));
   return out;
 }
 
 /** The animation's read-out: "t ≈ 1.50 · x ≈ 1.25, y ≈ 0.75". */
 export const timeLabel = (t, pos, names) => `t ≈ ${t.toFixed(2)} · ${pos.map((p, a) => `${names[a]} ≈ ${p.toFixed(2)}`).join(', ')}`;
+
+/**
+ * The plots' read-out at the exact time `t` (a Rat): time, then position, velocity and
+ * acceleration per axis, each exact (the rational polynomial evaluated at t) with its decimal;
+ * floats, marked ≈, when the trajectory's numbers are not all rationals.
+ */
+export function readoutText(segments, view, t, names) {
+  const s = exactStateAt(segments, t);
+  const segWord = (i, local) => `segment ${i + 1}, local time ${local}`;
+  if (s) {
+    const each = (prefix, vals) => vals.map((v, a) => `${prefix}${names[a] ?? a} = ${exactAndDecimal(v)}`).join(', ');
+    return `t = ${exactAndDecimal(t)} (${segWord(s.segment, exactAndDecimal(s.local))}) · ${each('', s.pos)} · ${each('v', s.vel)} · ${each('a', s.acc)}`;
+  }
+  const f = stateAt(view, Number(t.n) / Number(t.d));
+  if (!f) return '';
+  const each = (prefix, vals) => vals.map((v, a) => `${prefix}${names[a] ?? a} ≈ ${Number(v.toPrecision(6))}`).join(', ');
+  return `t ≈ ${Number(f.t.toPrecision(6))} (segment ${f.segment + 1}; not all numbers are rational: decimals only) · ${each('', f.pos)} · ${each('v', f.vel)} · ${each('a', f.acc)}`;
+}
 
 export class Results {
   /** `page` gives scene, ws (the canvas) and editor (region errors). */
@@ -101,6 +124,21 @@ export class Results {
     this.playing = false;
     this.lastFrame = 0;
     $('play').addEventListener('click', () => this.setPlaying(!this.playing));
+    // The plots' read-out: the pointer's time, or arrow keys on the focused plot (Home, End).
+    this.hoverT = null;
+    const plot = $('plot');
+    plot.addEventListener('pointermove', (e) => { const r = plot.getBoundingClientRect(); this.hover(timeAtPixel(e.clientX - r.left, r.width, this.result?.view?.total ?? 0)); });
+    plot.addEventListener('pointerleave', () => this.hover(null));
+    plot.addEventListener('blur', () => this.hover(null));
+    plot.addEventListener('keydown', (e) => {
+      const total = this.result?.view?.total ?? 0;
+      if (!(total > 0)) return;
+      const step = total / 100, t = this.hoverT ?? this.animTime;
+      const to = { ArrowRight: t + step, ArrowLeft: t - step, Home: 0, End: total }[e.key];
+      if (to === undefined) return;
+      e.preventDefault();
+      this.hover(Math.min(Math.max(to, 0), total));
+    });
     $('time').addEventListener('input', () => {
       this.setPlaying(false);
       this.animTime = (Number($('time').value) / 1000) * (this.result?.view?.total ?? 0);
@@ -118,10 +156,17 @@ export class Results {
     chip.hidden = kind === 'none';
     chip.textContent = word;
     chip.setAttribute('aria-label', `verdict: ${word}; go to the reason`);
-    $('verdict-reason').textContent = reason;
+    // In the editor's numbering and a student's notation; a long formula folded (explain.js).
+    $('verdict-reason').replaceChildren(...studentMessage(reason).map((part) => (part.formula === undefined ? document.createTextNode(tidyNumbers(part.text))
+      : el('details', { class: 'fold' }, el('summary', { text: 'show formula' }), el('code', { text: part.formula })))));
+    // A long reason scrolls inside the box: then the keyboard can reach it to scroll it.
+    const box = $('verdict-reason');
+    if (box.scrollHeight > box.clientHeight + 1) { box.tabIndex = 0; box.setAttribute('role', 'region'); box.setAttribute('aria-label', 'the reason (scrolls)'); } else { box.removeAttribute('tabindex'); box.removeAttribute('role'); box.removeAttribute('aria-label'); }
     for (const id of ['verdict-caret', 'verdict-hint']) { $(id).hidden = true; $(id).replaceChildren(); }
   }
   setTiming(text) { $('verdict-time').textContent = text; }
+  /** The plots and the table are of the last full solve, not of the scene shown (dimmed). */
+  setStale(on) { for (const id of ['results', 'insight']) $(id).dataset.stale = on ? '1' : '0'; }
   setExports(on) { for (const id of EXPORTS) $(id).disabled = !on; }
 
   /** The canvas drops the last verdict's colours and robot (an error, a stale or bad scene). */
@@ -141,6 +186,8 @@ export class Results {
   /** A new scene: no result, nothing drawn from the last one. */
   reset() {
     this.result = null;
+    this.hoverT = null;
+    $('plot-readout').textContent = '';
     this.clearCanvas();
     this.resetTime();
     this.renderTable();
@@ -155,14 +202,14 @@ export class Results {
     if ($('verdict').dataset.verdict === 'none') return;
     this.setVerdict('none', 'not solved', 'The scene changed since the last solve (live re-solve is off): press Solve (Ctrl+Enter).');
     this.setTiming('');
-    $('results').dataset.stale = this.result ? '1' : '0';
+    this.setStale(Boolean(this.result));
     this.clearCanvas();
     this.setExports(false);
   }
 
   showError(error) {
     const e = error.apiError ?? { code: CODES.internalError, message: String(error) };
-    $('results').dataset.stale = this.result ? '1' : '0'; // the plots and table are of the last good solve
+    this.setStale(Boolean(this.result)); // the plots and table are of the last good solve
     // The canvas must not keep the last good solve's colours and "first contact" mark under an
     // error banner, and the exports (of a scene no longer shown) wait for the next good solve.
     this.clearCanvas();
@@ -213,7 +260,7 @@ export class Results {
     this.setVerdict(words.kind, words.word, words.reason);
     this.result = { op, reply, view: shown.view, problem: sentProblem };
     // A live preview leaves the plots and the table of the last full solve: say so.
-    $('results').dataset.stale = reply.live ? '1' : '0';
+    this.setStale(Boolean(reply.live));
     ws.setResult({ segments: shown.view.segments, decisions: shown.decisions, contact: shown.contact, marks: shown.marks });
     if (ws.frame) { cancelAnimationFrame(ws.frame); ws.frame = 0; }
     ws.draw();
@@ -238,13 +285,16 @@ export class Results {
     const { scene } = this.page;
     for (const r of segmentRows(this.result, scene.variables(), scene.points())) {
       const ps = r.parameterSet;
+      // The parameter set as its conditions, one a line, each once (the strongest bound on T only).
+      const cond = r.conditions ?? [];
       const det = el('details', {}, el('summary', { text: 'coefficients (lowest degree first, local time)' }),
-        el('pre', { text: r.coefficients }), copyButton('copy', r.coefficients, `the coefficients of segment ${r.index}`),
-        ps ? el('p', { text: `parameter set (${ps.exact ? 'exact' : 'not exact'}): ${ps.variables ?? ''}` }) : null,
-        ps ? el('pre', { text: ps.formula }) : null, ps ? copyButton('copy', ps.formula, `the parameter set of segment ${r.index}`) : null,
+        el('pre', { text: r.coefficients }), copyButton('copy', r.coefficients, `the coefficients of segment ${r.number}`),
+        ps ? el('p', { text: `parameter set (${ps.exact ? 'exact' : 'not exact'}): ${ps.variables ?? ''}; all of` }) : null,
+        ps ? el('ul', { class: 'conditions' }, ...cond.map((c) => el('li', { text: c }))) : null,
+        ps ? copyButton('copy', cond.join(' and '), `the parameter set of segment ${r.number}`) : null,
         r.reason ? el('p', { text: r.reason }) : null);
       body.append(el('tr', { dataDecision: r.rowDecision },
-        el('td', { text: String(r.index) }),
+        el('td', { text: String(r.number) }),
         el('td', { text: r.path }),
         el('td', { text: r.decision }),
         el('td', { class: 'exact', text: r.pattern }),
@@ -264,7 +314,22 @@ export class Results {
       boundTexts: { vel: each(p.velocity_bounds, String), acc: each(p.acceleration_bounds, String) },
       names: this.page.scene.variables(),
       time: this.result ? this.animTime : null,
+      hover: this.result ? this.hoverT : null,
     });
+  }
+  /** Shows the exact values at the float time t (rounded to an exact decimal), or hides them (null). */
+  hover(t) {
+    const total = this.result?.view?.total ?? 0;
+    const box = $('plot-readout');
+    if (t === null || !(total > 0)) {
+      this.hoverT = null;
+      box.textContent = '';
+    } else {
+      const exact = hoverTime(t, total, $('plot').getBoundingClientRect().width);
+      this.hoverT = Number(exact.n) / Number(exact.d);
+      box.textContent = readoutText(resultSegments(this.result), this.result.view, exact, this.page.scene.variables());
+    }
+    this.renderPlots();
   }
   setupAnimation() {
     const total = this.result?.view?.total ?? 0;
@@ -311,7 +376,7 @@ function exactCell(exact, approx) {
   const main = parts.kind === 'fraction'
     // Drawn stacked; the hidden slash keeps "51/16" for copying and for screen readers.
     ? el('span', { class: 'exact' }, parts.sign, el('span', { class: 'frac-v' }, el('span', { text: parts.num }), el('span', { class: 'slash', text: '/' }), el('span', { text: parts.den })))
-    : el('span', { class: 'exact', text: shortAlgebraic(parts.text, 40), title: String(exact ?? '') });
+    : el('span', { class: 'exact', text: shortAlgebraic(studentNumber(parts.text), 40), title: String(exact ?? '') });
   const dec = decimalOf(exact, approx);
   return el('td', {}, main, dec && dec !== String(exact) ? el('span', { class: 'dec', text: dec }) : null);
 }
