@@ -90,18 +90,21 @@ test('formatApiError: message at line L, column C, else field or stage', () => {
   assert.equal(formatApiError(apiError('unsupported', 'two variables', { line: null, column: null })), 'two variables');
 });
 
-test('formatApiError does not repeat a position or hint the solver already wrote', () => {
-  const e = apiError('parse_error', 'division by zero at line 1, column 3 (hint: the divisor is the constant polynomial 0)',
+test('formatApiError: the wire keeps message and hint apart; the hint is added once, or left out', () => {
+  // Since issue 9 the solver's message never contains the hint; the page adds it once.
+  const e = apiError('parse_error', 'division by zero at line 1, column 3',
     { line: 1, column: 3, end_column: 4, hint: 'the divisor is the constant polynomial 0' });
-  assert.equal(formatApiError(e), e.message);
+  assert.equal(formatApiError(e), 'division by zero at line 1, column 3 (hint: the divisor is the constant polynomial 0)');
   assert.equal(formatApiError(e, { hint: false }), 'division by zero at line 1, column 3');
   const bare = apiError('parse_error', 'empty formula', { line: 1, column: 1, hint: 'type a formula' });
   assert.equal(formatApiError(bare), 'empty formula at line 1, column 1 (hint: type a formula)');
   assert.equal(formatApiError(bare, { hint: false }), 'empty formula at line 1, column 1');
-  // `unsupported` (needs CAD) ends with its alternative in plain parentheses: the console printed it twice.
-  const cad = apiError('unsupported', 'quantifier elimination needs CAD: `x` has degree 5 (give values to some parameters)', { hint: 'give values to some parameters' });
-  assert.equal(formatApiError(cad, { hint: false }), 'quantifier elimination needs CAD: `x` has degree 5');
-  assert.equal(formatApiError(cad), 'quantifier elimination needs CAD: `x` has degree 5 (hint: give values to some parameters)');
+  const cad = apiError('unsupported', 'unsupported: quantifier elimination needs CAD: `x` has degree 5', { hint: 'give values to some parameters' });
+  assert.equal(formatApiError(cad, { hint: false }), cad.message);
+  assert.equal(formatApiError(cad), 'unsupported: quantifier elimination needs CAD: `x` has degree 5 (hint: give values to some parameters)');
+  // A message that happens to end like its hint is the solver's text, shown as it is (no string surgery).
+  const echo = apiError('invalid_input', 'x (give values)', { hint: 'give values' });
+  assert.equal(formatApiError(echo, { hint: false }), 'x (give values)');
   const staged = apiError('budget_exceeded', 'work budget of 10 steps ran out during parsing', { stage: 'parsing' });
   assert.equal(formatApiError(staged), 'work budget of 10 steps ran out during parsing');
 });

@@ -98,18 +98,14 @@ export class SolverError extends Error {
 
 /**
  * "message at line L, column C" (or the message alone when there is no position). The solver's
- * messages often carry the position already; it is not repeated. Since issue 9 the solver's
- * `message` never contains the hint (it is only in `hint`), so the hint is appended once here;
- * the stripping below only matters for replies of older builds. With `{ hint: false }` the
- * hint is left out, for a page that shows `hint` on its own line.
+ * messages often carry the position already; it is not repeated. The solver's `message` never
+ * contains the hint (it is only in `hint`, issue 9), so the hint is appended once here; with
+ * `{ hint: false }` it is left out, for a page that shows `hint` on its own line.
  */
 export function formatApiError(error, { hint = true } = {}) {
   const e = toApiError(error);
   let text = e.message;
   const hintSuffix = typeof e.hint === 'string' && e.hint !== '' ? ` (hint: ${e.hint})` : null;
-  if (hintSuffix && text.endsWith(hintSuffix)) text = text.slice(0, -hintSuffix.length);
-  // `unsupported` messages end with their alternative in plain parentheses, which is also `hint`.
-  else if (hintSuffix && text.endsWith(` (${e.hint})`)) text = text.slice(0, -(e.hint.length + 3));
   if (Number.isInteger(e.line) && Number.isInteger(e.column)) {
     if (!text.includes(`at line ${e.line}, column ${e.column}`)) text += ` at line ${e.line}, column ${e.column}`;
   } else if (Number.isInteger(e.column)) {
