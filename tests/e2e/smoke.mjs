@@ -592,7 +592,11 @@ try {
     await page.waitForFunction(() => /at a = 1, b = 0, c = 1: false/.test(document.querySelector('#qe-output').textContent), null, { timeout: TIMEOUT });
     await page.fill('#qe-at', 'a = zz');
     out = await decide('ex x: a*x + b = 0');
-    expect(/not of the form name = number/.test(out) && await page.isVisible('#qe-at-error'), `bad at: got ${out.slice(0, 160)}`);
+    expect(/a: "zz" is not a number/.test(out) && await page.isVisible('#qe-at-error'), `bad at: got ${out.slice(0, 160)}`);
+    // The API's number grammar (issue 9): `.5` is refused at the field, as the solver refuses it.
+    await page.fill('#qe-at', 'a = .5, b = 1');
+    out = await decide('ex x: a*x + b = 0');
+    expect(/a: "\.5" is not a number/.test(await page.textContent('#qe-at-error')) && await page.getAttribute('#qe-at', 'aria-invalid') === 'true', `.5: got ${out.slice(0, 160)}`);
     await page.fill('#qe-at', 'a = 0');
     out = await decide('ex x: a*x + b = 0');
     expect(/no value for the free variable b/.test(await page.textContent('#qe-at-error')), `missing at value: got ${out.slice(0, 160)}`);

@@ -256,7 +256,17 @@ test('QE console: the "at values" field becomes the request\'s `at` map, and the
   assert.deepEqual(parseAtValues('a=1 b=-2/3'), { at: { a: '1', b: '-2/3' } });
   assert.deepEqual(parseAtValues('a = 0.5; c2 = 7'), { at: { a: '0.5', c2: '7' } });
   assert.deepEqual(parseAtValues('b = 1 / 3'), { at: { b: '1/3' } });
-  assert.match(parseAtValues('a = x').error, /"a = x" is not of the form name = number/);
+  assert.match(parseAtValues('a = x').error, /^a: "x" is not a number \(one optional sign/);
+  assert.match(parseAtValues('= 2').error, /"= 2" is not of the form name = number/);
+  // The API's number grammar (api::parse_at_value, issue 9): one optional sign, no bare `.5`.
+  assert.deepEqual(parseAtValues('a = +3, b = -0.25, c = -3/4, d = 1.5/2'), { at: { a: '+3', b: '-0.25', c: '-3/4', d: '1.5/2' } });
+  for (const bad of ['.5', '--1', '+-1', '1.', '1/', '/2', '1e3', '0x10', '- 1', '1/-2']) {
+    assert.match(parseAtValues(`a = ${bad}`).error ?? '', /^a: ".*" is not a number/, bad);
+  }
+  assert.match(parseAtValues('a = 1/0').error, /^a: "1\/0" divides by zero/);
+  assert.match(parseAtValues('a = 1/0.00').error, /divides by zero/);
+  assert.match(parseAtValues('a = 1,, b = 2').error, /item 2 is empty/);
+  assert.match(parseAtValues('a = 1,').error, /item 2 is empty/);
   assert.match(parseAtValues('a = 1, a = 2').error, /a is given twice/);
   assert.match(parseAtValues('__proto__ = 1, = 2').error, /"= 2"/);
   const keys = parseAtValues('constructor = 1').at;

@@ -29,20 +29,34 @@ export async function decideWith(send, formula, extras, state) {
   return { reply, note: asked ? 'this solver build does not take method, answer, generic or at values yet: decided with its defaults' : null };
 }
 
+// A value in the API's grammar (api::parse_at_value): one optional sign, then an integer, a
+// finite decimal or a fraction of those (`3`, `-0.25`, `-3/4`; not `--1`, `.5`, `1/0`).
+const AT_NUMBER = /^[+-]?\d+(?:\.\d+)?(?:\/\d+(?:\.\d+)?)?$/;
+const AT_ITEM = /^([A-Za-z_][A-Za-z0-9_]*)\s*=\s*(.*)$/s;
+
 /**
  * The console's "at values" field, `a = 1, b = -2/3` (also `a=1 b=2`, `;` separators), as the
  * request's `at` map {a: "1", b: "-2/3"}: {at} (null for an empty field) or {error} naming the
- * bad part. Values stay text: the solver reads them exactly (integers, decimals, fractions).
+ * bad part. Values stay text: the solver reads them exactly. The page refuses what the solver
+ * refuses (an empty item, a name given twice, a value outside its number grammar), so the
+ * mistake is named at the field before anything is sent.
  */
 export function parseAtValues(text) {
   const src = String(text ?? '').trim();
   if (!src) return { at: null };
   const at = {};
-  for (const part of src.split(/[,;]|\s+(?=[A-Za-z_][A-Za-z0-9_]*\s*=)/).map((p) => p.trim()).filter(Boolean)) {
-    const m = /^([A-Za-z_][A-Za-z0-9_]*)\s*=\s*([+-]?(?:\d+(?:\.\d+)?|\.\d+)(?:\s*\/\s*\d+)?)$/.exec(part);
+  const parts = src.split(/\s*[,;]\s*|\s+(?=[A-Za-z_][A-Za-z0-9_]*\s*=)/).map((p) => p.trim());
+  for (const [i, part] of parts.entries()) {
+    if (!part) return { error: `item ${i + 1} is empty (a separator with nothing before or after it)` };
+    const m = AT_ITEM.exec(part);
     if (!m) return { error: `"${part}" is not of the form name = number (like a = 1 or b = -2/3)` };
+    const value = m[2].trim().replace(/\s*\/\s*/, '/'); // `1 / 3` is sent as 1/3
+    if (!AT_NUMBER.test(value)) {
+      return { error: `${m[1]}: "${value}" is not a number (one optional sign, then an integer, a decimal such as 0.25 or a fraction such as 3/4)` };
+    }
+    if (/^0+(?:\.0+)?$/.test(value.split('/')[1] ?? '1')) return { error: `${m[1]}: "${value}" divides by zero` };
     if (Object.hasOwn(at, m[1])) return { error: `${m[1]} is given twice` };
-    at[m[1]] = m[2].replace(/\s+/g, '');
+    at[m[1]] = value;
   }
   return { at };
 }
