@@ -5,7 +5,7 @@ import assert from 'node:assert/strict';
 import { add, fromNumber, parseRat, rat, snap, toDecimal, toNumber, toText } from '../../www/js/rational.js';
 import { decimalOf, fractionParts, shortAlgebraic, stateAt, trajectoryCsv, trajectoryJson, trajectoryView, verdictWords } from '../../www/js/format.js';
 import { fit, gridStep, makeView, pan, toScreen, toWorld, zoomAt } from '../../www/js/view.js';
-import { decodeFragment, encodeFragment, parseProblemText, safeCopy } from '../../www/js/state.js';
+import { decodeFragment, encodeFragment, parseProblemText, repeatedKey, repeatedKeyError, safeCopy } from '../../www/js/state.js';
 import { boxFormula, diskFormula, ellipseFormula, halfPlaneFormula, lineThrough, linearText, polygonFormula, polygonProblem, triangulate } from '../../www/js/shapes.js';
 import { boundarySegments, compileRegion, rasterize } from '../../www/js/region.js';
 import { SCENES } from '../../www/js/scenes.js';
@@ -128,6 +128,35 @@ test('hostile fragments and files are refused or defused, never thrown', () => {
   assert.match(parseProblemText('{').error, /not JSON/);
   assert.match(parseProblemText('[]').error, /object/);
   assert.throws(() => safeCopy(Array.from({ length: 30000 }, () => 1)), RangeError);
+});
+
+test('a key repeated in any object is refused with the solver\'s words, not kept last-wins (issue 9)', () => {
+  // Symptom: a file with "obstacles" twice loaded with the first list silently dropped (Figure 1
+  // became feasible). Cause: JSON.parse keeps the last of repeated keys. Fix: repeatedKey refuses it.
+  // The expected texts are the wasm solver's own replies to `plan` with this text as `problem`.
+  const figure = '{\n  "dimension": 2,\n  "start": {"position": ["0", "0"]},\n  "goal": {"position": ["1", "1"]},\n  "obstacles": [{"region": "x^2 + y^2 < 1/100"}],\n  "obstacles": []\n}';
+  assert.deepEqual(repeatedKey(figure), { path: 'obstacles', key: 'obstacles', line: 6, column: 13 });
+  assert.deepEqual(repeatedKeyError(repeatedKey(figure)), {
+    message: 'obstacles: appears twice in the same object (the second time at line 6, column 13)',
+    hint: 'keep one "obstacles": a repeated key is refused because only the last would count',
+  });
+  assert.equal(repeatedKeyError(repeatedKey('{"a": {"b": 1, "b": 2}}')).message, 'a.b: appears twice in the same object (the second time at line 1, column 18)');
+  // Paths through arrays; columns in UTF-8 bytes, as serde_json counts them ("é" is two).
+  assert.equal(repeatedKeyError(repeatedKey('{"é": 1, "waypoints": [{"x": 1}, {"position": 1,   "position": 2}]}')).message,
+    'waypoints[1].position: appears twice in the same object (the second time at line 1, column 62)');
+  assert.deepEqual(repeatedKey('[1, "x", [2, {"k": 1}], {"a": 1, "a": 2}]'), { path: '[3].a', key: 'a', line: 1, column: 36 });
+  assert.deepEqual(repeatedKey('{\n\t"a":1,\r\n  "a" : 2}'), { path: 'a', key: 'a', line: 3, column: 6 });
+  assert.deepEqual(repeatedKey('{"a": 1, "a"\n  : 2}'), { path: 'a', key: 'a', line: 2, column: 2 });
+  // Keys compare decoded; braces, quotes and colons inside strings are not structure.
+  assert.deepEqual(repeatedKey('{"a": 1, "\\u0061": 2}'), { path: 'a', key: 'a', line: 1, column: 17 });
+  for (const ok of ['{}', '{"a": {"a": {"a": 1}}, "b": [{"a": 1}, {"a": 2}]}', '{"s": "{\\"s\\": 1, \\"s\\": 2}", "t": "a\\\\", "u": true, "v": null, "w": -1.5e-3}',
+    JSON.stringify({ obstacles: [{ name: 'x, "y": {', region: 'x < 1' }], name: 'obstacles' })]) {
+    assert.equal(repeatedKey(ok), null, ok);
+  }
+  assert.match(parseProblemText(figure).error, /^obstacles: appears twice in the same object \(the second time at line 6, column 13\) \(hint: keep one "obstacles"/);
+  const link = decodeFragment(`#scene=${Buffer.from(figure).toString('base64url')}`);
+  assert.equal(link.problem, null);
+  assert.match(link.error, /^the link's scene: obstacles: appears twice/);
 });
 
 test('obstacle tools write exact formulas', () => {

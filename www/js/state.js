@@ -27,6 +27,83 @@ export function safeCopy(value, depth = 0, budget = { items: MAX_ITEMS }) {
   return null;
 }
 
+/**
+ * The first key repeated inside one object of `text` (valid JSON): {path, key, line, column}, or
+ * null. JSON.parse keeps the last of two equal keys, so `"obstacles"` given twice would silently
+ * drop the first list; the solver refuses such text (motion::json::parse_strict, issue 9), and
+ * this finds the same key at the same place: `path` as the solver names it
+ * (`waypoints[1].position`), and the line and column where serde_json stops reading the second
+ * occurrence (the last character before its ':'), columns counted in UTF-8 bytes as it counts them. Keys are compared decoded
+ * (`"a"` and `"\u0061"` are one key).
+ */
+export function repeatedKey(text) {
+  // One frame per open container: an object's keys seen so far, or an array's next index.
+  const stack = [];
+  let line = 1;
+  let lineStart = 0;
+  const column = (i) => new TextEncoder().encode(text.slice(lineStart, i)).length + 1;
+  const here = () => {
+    const top = stack[stack.length - 1];
+    if (!top) return '';
+    if (top.keys) return top.pending;
+    return `${top.path}[${top.index}]`;
+  };
+  // A value starts inside an array: it takes the next index (the frame counts values).
+  const startValue = () => {
+    const top = stack[stack.length - 1];
+    if (top && !top.keys) top.index += 1;
+  };
+  for (let i = 0; i < text.length; i++) {
+    const c = text[i];
+    if (c === '\n') { line += 1; lineStart = i + 1; continue; }
+    if (c === '{' || c === '[') {
+      startValue();
+      const path = here();
+      stack.push(c === '{' ? { path, keys: new Set(), pending: null, expectKey: true } : { path, index: -1 });
+      // here() of a value inside this array reads index after startValue() bumped it.
+      continue;
+    }
+    if (c === '}' || c === ']') { stack.pop(); continue; }
+    if (c === ',') { const top = stack[stack.length - 1]; if (top?.keys) top.expectKey = true; continue; }
+    if (c === '"') {
+      let j = i + 1;
+      while (text[j] !== '"') j += text[j] === '\\' ? 2 : 1;
+      const top = stack[stack.length - 1];
+      if (top?.keys && top.expectKey) {
+        const key = JSON.parse(text.slice(i, j + 1));
+        top.expectKey = false;
+        top.pending = top.path ? `${top.path}.${key}` : key;
+        if (top.keys.has(key)) {
+          // serde_json places the error where it stopped reading: after the whitespace that
+          // follows the key, just before its ':' (possibly on a later line).
+          let k = j + 1;
+          for (; /\s/.test(text[k]); k++) if (text[k] === '\n') { line += 1; lineStart = k + 1; }
+          return { path: top.pending, key, line, column: column(k) - 1 };
+        }
+        top.keys.add(key);
+      } else {
+        startValue();
+      }
+      i = j;
+      continue;
+    }
+    // A number, true, false or null starts a value; whitespace and ':' do nothing.
+    if (/[-0-9tfn]/.test(c)) {
+      startValue();
+      while (i + 1 < text.length && /[-+.eE0-9a-z]/.test(text[i + 1])) i += 1;
+    }
+  }
+  return null;
+}
+
+/** The solver's words for a repeated key (api `invalid_input`, field `path`), message and hint. */
+export function repeatedKeyError(r) {
+  return {
+    message: `${r.path}: appears twice in the same object (the second time at line ${r.line}, column ${r.column})`,
+    hint: `keep one "${r.key}": a repeated key is refused because only the last would count`,
+  };
+}
+
 /** Parses problem text from a file or a fragment: {problem} or {error} (never throws). */
 export function parseProblemText(text) {
   if (typeof text !== 'string') return { error: 'the problem is not text' };
@@ -36,6 +113,12 @@ export function parseProblemText(text) {
     v = JSON.parse(text);
   } catch (e) {
     return { error: `the file is not JSON: ${e.message}` };
+  }
+  // JSON.parse kept the last of any repeated key: refuse the text, as the solver does.
+  const twice = repeatedKey(text);
+  if (twice) {
+    const e = repeatedKeyError(twice);
+    return { error: `${e.message} (hint: ${e.hint})` };
   }
   if (v === null || typeof v !== 'object' || Array.isArray(v)) return { error: 'the problem must be a JSON object' };
   try {
