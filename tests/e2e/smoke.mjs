@@ -421,7 +421,7 @@ try {
     // silently; the file is refused in the solver's own words (asked here of a worker directly).
     const twice = '{\n  "version": 1,\n  "dimension": 2,\n  "start": {"position": ["0", "0"]},\n  "goal": {"position": ["4", "4"]},\n  "obstacles": [{"name": "disk", "region": "(x - 2)^2 + (y - 2)^2 <= 1"}],\n  "obstacles": []\n}\n';
     await page.setInputFiles('#import-file', { name: 'twice.json', mimeType: 'application/json', buffer: Buffer.from(twice) });
-    await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'import failed');
+    await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'import failed' && /^twice\.json/.test(document.querySelector('#verdict-reason').textContent.trim()));
     const solverSays = await page.evaluate((text) => new Promise((resolve) => {
       const w = new Worker(new URL('js/worker.js', document.baseURI), { type: 'module' });
       w.onmessage = (e) => { if ('id' in e.data) { w.terminate(); resolve(e.data.error?.message ?? 'accepted'); } };
