@@ -506,6 +506,10 @@ try {
     expect(await p2.locator('main script').count() === 0, 'a <script> element was made from the fragment');
     await p2.goto(`${base}index.html#scene=%%%`);
     await p2.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'bad link', null, { timeout: TIMEOUT });
+    // A link whose scene repeats a key (issue 9) is refused, naming the key and where.
+    const twice = Buffer.from('{"dimension": 2, "start": {"position": ["0", "0"]}, "goal": {"position": ["1", "1"], "position": ["2", "2"]}}').toString('base64url');
+    await p2.goto(`${base}index.html#scene=${twice}`);
+    await p2.waitForFunction(() => /goal\.position: appears twice in the same object \(the second time at line 1, column 95\)/.test(document.querySelector('#verdict-reason').textContent), null, { timeout: TIMEOUT });
     await p2.close();
     // Opened fresh, a broken link used to be replaced by the default example, solved: "feasible".
     const p4 = await context.newPage();
