@@ -12,7 +12,7 @@ import { MAX_ROWS, coordinateProblem, regionKind } from '../../www/js/ui/editor.
 import { readBoundFields } from '../../www/js/ui/settings-panel.js';
 import { canvasOf, errorWords, issueLines, parsePos, resultSegments, segmentRows, timeLabel, verifyWords } from '../../www/js/ui/results.js';
 import { badLinkReason, problemFileText, shareUrl } from '../../www/js/ui/files.js';
-import { isAtError, qeErrorWords } from '../../www/js/ui/console.js';
+import { isAtError, qeErrorWords, qeSummary } from '../../www/js/ui/console.js';
 import { attributeName, sourceErrorParts } from '../../www/js/ui/dom.js';
 
 const Q = (a, b) => [parseRat(a), parseRat(b)];
@@ -118,6 +118,36 @@ test('QE console: error heads and hints; at errors go to the at field', () => {
   assert.equal(qeErrorWords({ code: 'parse_error', message: 'm' }).hint, null);
   assert.ok(isAtError({ field: 'at' }) && isAtError({ field: 'at.a' }));
   assert.ok(!isAtError({ field: 'atom' }) && !isAtError({}) && !isAtError(null));
+});
+
+test('QE console: with parametric_error the instance\'s answer is the headline and the parametric failure is beside it', () => {
+  // The wasm solver's reply to {formula: 'all x: x^4 + p*x^2 + q*x + r >= 0', at: {p: '0', q: '0', r: '-1'}}.
+  const reply = {
+    result: 'unsupported', truth: null, witness: null, answers: [], assumptions: [], point: null,
+    method: 'the formula with parameters was not eliminated (see parametric_error); the instance at the given values was decided',
+    at: { truth: false, point: [{ variable: 'x', exact: '0', approx: '0' }], method: 'one-variable decision (exact real root isolation and sign evaluation)' },
+    parametric_error: {
+      code: 'unsupported', message: 'unsupported: quantifier elimination needs CAD: `x` has degree 4 in `x^4 + p*x^2 + q*x + r < 0` (every variable left to eliminate, x, has degree above 2 even after degree reduction), virtual substitution handles degree at most 2, and CAD is not in this release (method auto will hand such formulas to CAD once it lands)',
+      line: null, column: null, end_column: null, field: null, hint: 'give values to some parameters, or reformulate so that `x` occurs with degree at most 2', stage: null,
+    },
+    steps: 636,
+  };
+  const at = { p: '0', q: '0', r: '-1' };
+  const s = qeSummary(reply, at);
+  assert.equal(s.headline, 'false at p = 0, q = 0, r = -1');
+  assert.equal(s.truth, false);
+  assert.equal(s.copy, 'false');
+  assert.equal(s.parametric.head, 'the formula with parameters: needs CAD (not in this release)');
+  assert.equal(s.parametric.text, reply.parametric_error.message);
+  assert.equal(s.parametric.hint, 'hint: give values to some parameters, or reformulate so that `x` occurs with degree at most 2');
+  const budget = qeSummary({ ...reply, at: { ...reply.at, truth: true }, parametric_error: { code: 'budget_exceeded', message: 'work budget of 5000000 steps ran out', stage: 'virtual substitution' } });
+  assert.equal(budget.headline, 'true at the given values');
+  assert.equal(budget.parametric.head, 'the formula with parameters: budget exceeded');
+  assert.match(budget.parametric.hint, /raise the work budget/);
+  // Without parametric_error: the result is the headline, as before.
+  assert.deepEqual(qeSummary({ result: 'a <> 0', truth: null, at: { truth: true, point: null, method: 'm' }, parametric_error: null }),
+    { headline: 'a <> 0', truth: null, copy: 'a <> 0', parametric: null });
+  assert.deepEqual(qeSummary({ result: 'true', truth: true }), { headline: 'true', truth: true, copy: 'true', parametric: null });
 });
 
 test('DOM helpers: attribute names and the marked part of a source line', () => {

@@ -15,6 +15,28 @@ export function qeErrorWords(e) {
   return { head, text: formatApiError(e, { hint: false }), hint };
 }
 
+/**
+ * What the console shows for a qe reply: {headline, truth, copy, parametric}. Usually the
+ * headline is the quantifier-free result. With at values, the solver decides the instance even
+ * when the formula with parameters cannot be eliminated (issue 9): `parametric_error` then holds
+ * that failure and `result` is only its code, so the headline is the instance's answer (its
+ * truth at the values) and `parametric` ({head, text, hint}) says what became of the rest.
+ */
+export function qeSummary(r, at = null) {
+  const pe = r?.parametric_error;
+  if (pe && typeof pe === 'object' && typeof r?.at?.truth === 'boolean') {
+    const where = at && Object.keys(at).length ? ` at ${Object.entries(at).map(([k, v]) => `${k} = ${v}`).join(', ')}` : ' at the given values';
+    const w = qeErrorWords({ code: String(pe.code ?? 'unsupported'), message: String(pe.message ?? ''), ...pe });
+    return {
+      headline: `${r.at.truth}${where}`,
+      truth: r.at.truth,
+      copy: String(r.at.truth),
+      parametric: { head: `the formula with parameters: ${w.head}`, text: w.text, hint: w.hint },
+    };
+  }
+  return { headline: String(r?.result), truth: typeof r?.truth === 'boolean' ? r.truth : null, copy: String(r?.result), parametric: null };
+}
+
 /** Whether an error names the `at` field (`at`, `at.a`), not the formula. */
 export const isAtError = (e) => /^at(\.|$)/.test(e?.field ?? '');
 
@@ -97,13 +119,17 @@ export class QeConsole {
   show(r, wall, note, at = null) {
     const out = $('qe-output');
     out.dataset.state = 'done';
-    if (typeof r.truth === 'boolean') out.dataset.truth = String(r.truth);
+    const sum = qeSummary(r, at);
+    if (sum.truth !== null) out.dataset.truth = String(sum.truth);
+    const pe = sum.parametric;
     out.replaceChildren(...[
-      el('p', { class: 'qe-result', text: String(r.result) }),
+      el('p', { class: 'qe-result', text: sum.headline }),
       el('ul', {}, ...qeDetails(r, at).map((t) => el('li', { text: t }))),
+      pe ? el('div', { class: 'qe-parametric' }, el('p', { class: 'qe-parametric-head', text: pe.head }), el('p', { text: pe.text }),
+        pe.hint ? el('p', { class: 'hint', text: pe.hint }) : null) : null,
       note ? el('p', { class: 'hint', text: note }) : null,
       el('p', { class: 'timing', text: `decided in ${formatMs(wall)}` }),
-      copyButton('copy', String(r.result), 'the quantifier-free result')].filter(Boolean));
+      copyButton('copy', sum.copy, pe ? 'the answer at the given values' : 'the quantifier-free result')].filter(Boolean));
   }
 
   showError(error, source, wall) {
