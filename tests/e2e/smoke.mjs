@@ -420,14 +420,22 @@ try {
     // A key given twice (issue 9): JSON.parse would keep the last "obstacles" and drop the disk
     // silently; the file is refused in the solver's own words (asked here of a worker directly).
     const twice = '{\n  "version": 1,\n  "dimension": 2,\n  "start": {"position": ["0", "0"]},\n  "goal": {"position": ["4", "4"]},\n  "obstacles": [{"name": "disk", "region": "(x - 2)^2 + (y - 2)^2 <= 1"}],\n  "obstacles": []\n}\n';
+    // A re-solve still owed from an earlier edit may replace the verdict soon after: record
+    // every reason shown (a MutationObserver sees each one) instead of polling for it.
+    await page.evaluate(() => {
+      window.e2eReasons = [];
+      const box = document.querySelector('#verdict-reason');
+      new MutationObserver(() => window.e2eReasons.push(`${document.querySelector('#verdict-word').textContent}|${box.textContent.trim()}`))
+        .observe(box, { childList: true, characterData: true, subtree: true });
+    });
     await page.setInputFiles('#import-file', { name: 'twice.json', mimeType: 'application/json', buffer: Buffer.from(twice) });
-    await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'import failed' && /^twice\.json/.test(document.querySelector('#verdict-reason').textContent.trim()));
+    const shown = await (await page.waitForFunction(() => window.e2eReasons.find((r) => r.startsWith('import failed|twice.json')) ?? null)).jsonValue();
     const solverSays = await page.evaluate((text) => new Promise((resolve) => {
       const w = new Worker(new URL('js/worker.js', document.baseURI), { type: 'module' });
       w.onmessage = (e) => { if ('id' in e.data) { w.terminate(); resolve(e.data.error?.message ?? 'accepted'); } };
       w.postMessage({ id: 1, op: 'plan', request: { problem: text } });
     }), twice);
-    const refused = (await verdict()).reason;
+    const refused = shown.slice('import failed|'.length);
     expect(solverSays === 'obstacles: appears twice in the same object (the second time at line 7, column 13)' && refused.startsWith(`twice.json: ${solverSays} (hint: keep one "obstacles"`) && /unchanged/.test(refused),
       `a repeated key: the page says ${refused}; the solver ${solverSays}`);
     expect((await page.inputValue('#points li:nth-child(1) input[data-axis="0"]')) === before, 'the scene changed after a repeated key');
