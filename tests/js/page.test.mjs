@@ -292,8 +292,8 @@ test('QE console: the "at values" field becomes the request\'s `at` map, and the
   for (const bad of ['.5', '--1', '+-1', '1.', '1/', '/2', '1e3', '0x10', '- 1', '1/-2']) {
     assert.match(parseAtValues(`a = ${bad}`).error ?? '', /^a: ".*" is not a number/, bad);
   }
-  assert.match(parseAtValues('a = 1/0').error, /^a: "1\/0" divides by zero/);
-  assert.match(parseAtValues('a = 1/0.00').error, /divides by zero/);
+  assert.match(parseAtValues('a = 1/0').error, /^a: "1\/0": fraction with zero denominator$/);
+  assert.match(parseAtValues('a = 1/0.00').error, /zero denominator/);
   assert.match(parseAtValues('a = 1,, b = 2').error, /item 2 is empty/);
   assert.match(parseAtValues('a = 1,').error, /item 2 is empty/);
   assert.match(parseAtValues('a = 1, a = 2').error, /a is given twice/);

@@ -54,7 +54,7 @@ export function parseAtValues(text) {
     if (!AT_NUMBER.test(value)) {
       return { error: `${m[1]}: "${value}" is not a number (one optional sign, then an integer, a decimal such as 0.25 or a fraction such as 3/4)` };
     }
-    if (/^0+(?:\.0+)?$/.test(value.split('/')[1] ?? '1')) return { error: `${m[1]}: "${value}" divides by zero` };
+    if (/^0+(?:\.0+)?$/.test(value.split('/')[1] ?? '1')) return { error: `${m[1]}: "${value}": fraction with zero denominator` };
     if (Object.hasOwn(at, m[1])) return { error: `${m[1]} is given twice` };
     at[m[1]] = value;
   }
