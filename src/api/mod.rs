@@ -455,7 +455,6 @@ pub fn qe(req: &QeRequest) -> Result<QeReply, ApiError> {
     let src = req.formula.as_str();
     let f = parse_formula(src, &budget).map_err(|e| ApiError::from_error(&e, Some(src)))?;
     let opts = QeOptions { method, answers: req.answer, generic: req.generic };
-    let one_variable = method == Method::Auto && f.is_closed() && f.all_vars().len() <= 1;
     let points = |pt: &Vec<(crate::poly::Var, crate::algebraic::Real)>| -> Vec<PointValue> {
         pt.iter()
             .map(|(v, r)| PointValue {
@@ -538,9 +537,9 @@ pub fn qe(req: &QeRequest) -> Result<QeReply, ApiError> {
         _ => None,
     };
     // The one-variable decision's point is its witness (true `ex`) or counterexample (false
-    // `all`) for the outermost quantifier.
+    // `all`) for the outermost quantifier: the driver says whether it decided.
     let witness = match (&out.point, truth) {
-        (Some(pt), Some(t)) if one_variable && pt.len() == 1 => {
+        (Some(pt), Some(t)) if out.one_variable && pt.len() == 1 => {
             let (v, p) = &pt[0];
             let (lo, hi) = p.enclosure();
             Some(Witness {

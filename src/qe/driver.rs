@@ -84,6 +84,7 @@ pub fn eliminate(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOut
             assumptions: Vec::new(),
             point: None,
             method: "simplification (the formula has no quantifiers)".to_string(),
+            one_variable: false,
         });
     }
     if opts.method == Method::Auto && f.is_closed() && f.all_vars().len() <= 1 {
@@ -205,7 +206,7 @@ pub fn eliminate(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOut
         }
         (result, kept)
     };
-    Ok(QeOutput { result, answers, assumptions, point, method })
+    Ok(QeOutput { result, answers, assumptions, point, method, one_variable: false })
 }
 
 /// `f` with every atom decided by the (normalised, `p <> 0`) assumptions replaced by its truth
@@ -283,6 +284,7 @@ fn closed_one_variable(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result
         assumptions: Vec::new(),
         point,
         method: "one-variable decision (exact real root isolation and sign evaluation)".to_string(),
+        one_variable: true,
     })
 }
 

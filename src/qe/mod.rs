@@ -99,4 +99,8 @@ pub struct QeOutput {
     pub point: Option<Vec<(Var, Real)>>,
     /// The methods used, in words (for the user).
     pub method: String,
+    /// Whether the exact one-variable decision decided the formula (closed, in at most one
+    /// variable, [`Method::Auto`]): [`QeOutput::point`], when present, is then that decision's
+    /// witness (true `ex`) or earliest counterexample (false `all`) for the outermost quantifier.
+    pub one_variable: bool,
 }
