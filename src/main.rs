@@ -153,7 +153,8 @@ fn fail(e: &ApiError) -> ExitCode {
     };
     match &e.hint {
         Some(h) => line.push_str(&format!(" (hint: {h})")),
-        None if e.code == "budget_exceeded" => line.push_str(" (raise it with --budget STEPS)"),
+        // A size limit (degree, one object's memory) holds whatever the budget: no hint then.
+        None if e.code == "budget_exceeded" && !e.size_limit => line.push_str(" (raise it with --budget STEPS)"),
         None => {}
     }
     eprintln!("{line}");

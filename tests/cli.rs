@@ -108,6 +108,19 @@ fn budget_exhaustion_exits_3_naming_the_stage() {
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     assert!(stderr(&o).contains("budget"), "{}", stderr(&o));
     assert!(stderr(&o).contains("during"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("(raise it with --budget STEPS)"), "{}", stderr(&o));
+}
+
+/// Symptom: a size-limit refusal ("degree too large", "(no budget allows it)") ended with
+/// "(raise it with --budget STEPS)". Cause: the CLI added the hint to every `budget_exceeded`.
+/// Fix: `ApiError::size_limit` (from `BudgetExceeded::is_size_limit`) leaves it out.
+#[test]
+fn size_limit_refusals_do_not_suggest_a_larger_budget() {
+    let o = run(&["qe", "--budget", "1000000000", "ex x, y: y = x^10000 and y^10000 > 2"], None);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(e.contains("degree too large") && e.contains("no budget allows it"), "{e}");
+    assert!(!e.contains("--budget"), "{e}");
 }
 
 #[test]

@@ -272,6 +272,11 @@ pub struct ApiError {
     pub hint: Option<String>,
     /// The stage that ran out of budget.
     pub stage: Option<String>,
+    /// For `budget_exceeded`: a size limit was hit (one object over 128 MiB, a degree over
+    /// 2^24), which no budget raises ([`crate::BudgetExceeded::is_size_limit`]). Not on the wire:
+    /// the message says so in words; the CLI reads it to leave out its "raise the budget" hint.
+    #[serde(skip)]
+    pub size_limit: bool,
 }
 
 impl ApiError {
@@ -286,6 +291,7 @@ impl ApiError {
             field: None,
             hint: e.hint().map(str::to_string),
             stage: None,
+            size_limit: false,
         };
         a.field = e.field().map(str::to_string);
         match e.innermost() {
@@ -298,7 +304,10 @@ impl ApiError {
                     .unwrap_or(0);
                 a.end_column = Some(span.column + width.max(1));
             }
-            Error::Budget(b) => a.stage = Some(b.stage.to_string()),
+            Error::Budget(b) => {
+                a.stage = Some(b.stage.to_string());
+                a.size_limit = b.is_size_limit();
+            }
             _ => {}
         }
         a
