@@ -288,15 +288,12 @@ fn cmd_problem(args: &[String], verify: bool) -> ExitCode {
     };
     let problem = serde_json::Value::String(text);
     let out = if verify {
-        api::verify(&api::VerifyRequest { problem, budget: o.budget })
+        api::verify(&api::VerifyRequest { problem, budget: o.budget }).map(|r| emit_json(&r))
     } else {
-        api::plan(&api::PlanRequest { problem, budget: o.budget })
+        api::plan(&api::PlanRequest { problem, budget: o.budget }).map(|r| emit_json(&r))
     };
     match out {
-        Ok(v) => {
-            emit_json(&v);
-            ExitCode::SUCCESS
-        }
+        Ok(()) => ExitCode::SUCCESS,
         Err(e) => fail(&e),
     }
 }

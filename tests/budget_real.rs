@@ -143,7 +143,7 @@ fn ordinary_fixed_durations_plan() {
     v["durations"] = serde_json::json!(["10", "10"]);
     let p = Problem::from_json(&v, &b).expect("valid");
     let out = qeplan::motion::plan::plan(&p, &b).expect("fits the default budget");
-    assert_eq!(out["feasible"], serde_json::json!(true), "{out}");
+    assert_eq!(out.feasible, Some(true), "{}", out.reason);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -26,7 +26,8 @@ fn scene(name: &str) -> Value {
 }
 
 fn plan(v: Value) -> Value {
-    api::plan(&PlanRequest { problem: v, budget: None }).unwrap_or_else(|e| panic!("{e:?}"))
+    let reply = api::plan(&PlanRequest { problem: v, budget: None }).unwrap_or_else(|e| panic!("{e:?}"));
+    serde_json::to_value(reply).expect("replies serialise")
 }
 
 fn plan_err(v: Value) -> api::ApiError {
@@ -83,7 +84,7 @@ fn rat(v: &Value) -> Rat {
 
 #[test]
 fn verify_reports_the_papers_own_numbers() {
-    let out = api::verify(&VerifyRequest { problem: scene("worked-example-paper-numbers"), budget: None }).unwrap();
+    let out = serde_json::to_value(api::verify(&VerifyRequest { problem: scene("worked-example-paper-numbers"), budget: None }).unwrap()).unwrap();
     assert_eq!(out["ok"], false);
     let v = out["violations"].as_array().unwrap();
     let worst: Vec<(String, u64, String)> = v
@@ -105,6 +106,27 @@ fn verify_reports_the_papers_own_numbers() {
     assert_eq!(out["patterns"], json!(["+-", "++", "-+"]));
     // Every boundary condition of the printed trajectory holds.
     assert!(!v.iter().any(|x| x["constraint"].as_str().unwrap().contains("position")));
+}
+
+/// Symptom (fuzzing): the worked example with `durations` `[10^3200, null, null]` planned
+/// feasible at a budget of 10M steps, but its plan fed back to `verify` was refused:
+/// `trajectory.segments[0].position[0][4]: ... number has 12802 digits, more than the limit of
+/// 10000`. Cause: a trajectory's coefficients were read with the problem file's limit for one
+/// number, and a coefficient over `T^4` has four times the digits of `T`. Fix: a trajectory's
+/// coefficients have their own limit (`api::MAX_COEFFICIENT_DIGITS`), and `plan` refuses to print
+/// a longer one (with an error saying so), so what `plan` prints `verify` reads.
+#[test]
+fn a_plan_with_a_huge_fixed_duration_verifies_when_fed_back() {
+    let mut problem = scene("worked-example");
+    problem["durations"] = json!([format!("1{}", "0".repeat(3200)), null, null]);
+    let out = api::plan(&PlanRequest { problem: problem.clone(), budget: Some(10_000_000) }).unwrap_or_else(|e| panic!("{e:?}"));
+    let out = serde_json::to_value(out).unwrap();
+    assert_eq!(out["feasible"], true, "{}", out["reason"]);
+    let longest = out["segments"][0]["position"][0].as_array().unwrap().iter().map(|c| c.as_str().unwrap().len()).max().unwrap();
+    assert!(longest > Rat::MAX_DIGITS && longest <= api::MAX_COEFFICIENT_DIGITS, "{longest} digits");
+    problem["trajectory"] = out;
+    let report = api::verify(&VerifyRequest { problem, budget: None }).unwrap_or_else(|e| panic!("{e:?}"));
+    assert!(report.report.ok, "{:?}", report.report.violations);
 }
 
 #[test]

@@ -9,7 +9,7 @@ fn scene_text(name: &str) -> String {
 }
 
 fn plan_text(text: &str) -> Result<Value, api::ApiError> {
-    api::plan(&PlanRequest { problem: Value::String(text.to_string()), budget: None })
+    api::plan(&PlanRequest { problem: Value::String(text.to_string()), budget: None }).map(|r| serde_json::to_value(r).expect("replies serialise"))
 }
 
 /// Regression (issue 9): Figure 1 with `"obstacles": [...]` then `"obstacles": []` was planned
@@ -144,7 +144,7 @@ fn verify_reports_exact_worst_values_and_nearest_approaches() {
     let mut problem: Value = serde_json::from_str(&text).unwrap();
     problem["trajectory"] = plan["certificate"].clone();
     problem["trajectory"] = serde_json::json!({"segments": plan["segments"].clone()});
-    let report = api::verify(&VerifyRequest { problem: problem.clone(), budget: None }).unwrap();
+    let report = serde_json::to_value(api::verify(&VerifyRequest { problem: problem.clone(), budget: None }).unwrap()).unwrap();
     assert_eq!(report["ok"], true, "{report}");
     for a in report["nearest_approach"].as_array().unwrap() {
         let exact = a["value"]["exact"].as_str().unwrap();
@@ -152,7 +152,7 @@ fn verify_reports_exact_worst_values_and_nearest_approaches() {
     }
     // Tighten the acceleration bound so it is violated: the worst value is exact.
     problem["acceleration_bounds"] = serde_json::json!([["-1/2", "1/2"], ["-1/2", "1/2"]]);
-    let report = api::verify(&VerifyRequest { problem, budget: None }).unwrap();
+    let report = serde_json::to_value(api::verify(&VerifyRequest { problem, budget: None }).unwrap()).unwrap();
     let v = &report["violations"].as_array().unwrap()[0];
     let worst = v["worst"]["exact"].as_str().unwrap();
     assert!(qeplan::arith::Rat::parse(worst).is_ok() || worst.starts_with("root("), "{worst}");

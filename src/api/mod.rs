@@ -14,7 +14,11 @@ use crate::poly::parse::parse_poly;
 use crate::roots;
 use serde::{Deserialize, Serialize};
 
+mod motion;
 mod replan;
+pub use motion::{
+    ContactReply, FailureReply, InfeasibilityReply, ParameterSetReply, PlanReply, SegmentReply, VerifyReply, MAX_COEFFICIENT_DIGITS,
+};
 pub use replan::{Replanner, REPLAN_CACHE_SEGMENTS};
 
 /// The crate version.
@@ -650,22 +654,20 @@ fn load_problem(v: &serde_json::Value, budget: &Budget) -> Result<crate::motion:
 /// # Errors
 /// `invalid_input` / `parse_error` naming the field (and line/column inside a region);
 /// `budget_exceeded` naming the stage.
-pub fn plan(req: &PlanRequest) -> Result<serde_json::Value, ApiError> {
+pub fn plan(req: &PlanRequest) -> Result<PlanReply, ApiError> {
     let budget = budget_of(req.budget);
     let v = problem_value(&req.problem)?;
     let p = load_problem(&v, &budget)?;
-    let mut out = crate::motion::plan::plan(&p, &budget).map_err(|e| ApiError::from_error(&e, None))?;
-    if let Some(m) = out.as_object_mut() {
-        m.insert("steps".into(), serde_json::json!(budget.spent()));
-    }
-    Ok(out)
+    let err = |e: Error| ApiError::from_error(&e, None);
+    let out = crate::motion::plan::plan(&p, &budget).map_err(err)?;
+    PlanReply::new(&p, out, budget.spent()).map_err(err)
 }
 
 /// Verify a trajectory against a problem, exactly, for all times.
 ///
 /// # Errors
 /// As [`plan`]; also `invalid_input` for a missing or malformed `trajectory`.
-pub fn verify(req: &VerifyRequest) -> Result<serde_json::Value, ApiError> {
+pub fn verify(req: &VerifyRequest) -> Result<VerifyReply, ApiError> {
     let budget = budget_of(req.budget);
     let v = problem_value(&req.problem)?;
     let p = load_problem(&v, &budget)?;
@@ -674,11 +676,7 @@ pub fn verify(req: &VerifyRequest) -> Result<serde_json::Value, ApiError> {
     })?;
     let traj = crate::motion::Trajectory::from_json(traj_v, "trajectory", p.dimension).map_err(|e| ApiError::from_error(&e, None))?;
     let report = crate::motion::verify::verify(&p, &traj, &budget).map_err(|e| ApiError::from_error(&e, None))?;
-    let mut out = serde_json::to_value(&report).expect("serialisable");
-    if let Some(m) = out.as_object_mut() {
-        m.insert("steps".into(), serde_json::json!(budget.spent()));
-    }
-    Ok(out)
+    Ok(VerifyReply { report, steps: budget.spent() })
 }
 
 /// `formula`: one of the paper's formulas for a problem, printed in a chosen syntax.

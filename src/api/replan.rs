@@ -8,13 +8,14 @@
 //! duration. Those are the cache key, read from the validated problem (so `"0.5"` and `"1/2"`
 //! are the same key). While a waypoint is dragged only its two segments miss the cache.
 //!
-//! The reply is the plan's own shape ([`crate::motion::plan::report`]), with `live: true`,
+//! The reply is the plan's own ([`PlanReply`] of [`crate::motion::plan::report`]'s typed
+//! output, built from the cached [`SegmentPlan`]s), with `live: true`,
 //! `certificate: null` (the whole-problem certificate is not run: the full [`super::plan`] is
 //! the answer of record) and `replanned`, the indexes of the segments planned by this request.
 //! The whole problem is validated each time, so an error names the field of the whole problem
 //! (`waypoints[1].position`), as [`super::plan`]'s does.
 
-use super::{budget_of, load_problem, problem_value, ApiError, PlanRequest};
+use super::{budget_of, load_problem, problem_value, ApiError, PlanReply, PlanRequest};
 use crate::motion::plan::{plan_segment, report, SegmentPlan};
 use crate::motion::{Problem, State};
 use std::collections::{HashMap, VecDeque};
@@ -50,7 +51,7 @@ impl Replanner {
     /// # Errors
     /// As [`super::plan`]; a failed request leaves the cache as it was, apart from the
     /// segments planned before the failure.
-    pub fn replan(&mut self, req: &PlanRequest) -> Result<serde_json::Value, ApiError> {
+    pub fn replan(&mut self, req: &PlanRequest) -> Result<PlanReply, ApiError> {
         let budget = budget_of(req.budget);
         let v = problem_value(&req.problem)?;
         let p = load_problem(&v, &budget)?;
@@ -74,13 +75,12 @@ impl Replanner {
             };
             plans.push(plan);
         }
-        let mut out = report(&p, &plans, false, &budget).map_err(err)?;
-        if let Some(m) = out.as_object_mut() {
-            m.insert("live".into(), serde_json::json!(true));
-            m.insert("replanned".into(), serde_json::json!(replanned));
-            m.insert("steps".into(), serde_json::json!(budget.spent()));
-        }
-        Ok(out)
+        let out = report(&p, plans, false, &budget).map_err(err)?;
+        let mut reply = PlanReply::new(&p, out, 0).map_err(err)?;
+        reply.live = Some(true);
+        reply.replanned = Some(replanned);
+        reply.steps = budget.spent();
+        Ok(reply)
     }
 
     fn keep(&mut self, key: String, plan: SegmentPlan) {

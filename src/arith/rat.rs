@@ -207,13 +207,22 @@ impl Rat {
     /// # Errors
     /// Malformed text, a zero denominator, or more than [`Rat::MAX_DIGITS`] digits.
     pub fn parse(s: &str) -> Result<Rat, RatParseError> {
+        Rat::parse_with_limit(s, Rat::MAX_DIGITS)
+    }
+
+    /// [`Rat::parse`] with at most `limit` digits instead of [`Rat::MAX_DIGITS`] (numbers that
+    /// a computation built from user numbers, read back: a trajectory's coefficients).
+    ///
+    /// # Errors
+    /// As [`Rat::parse`], with `limit`.
+    pub fn parse_with_limit(s: &str, limit: usize) -> Result<Rat, RatParseError> {
         let s = s.trim();
         if s.is_empty() {
             return Err(RatParseError::Empty);
         }
         let digits = s.bytes().filter(|b| b.is_ascii_digit()).count();
-        if digits > Rat::MAX_DIGITS {
-            return Err(RatParseError::TooLong { digits, limit: Rat::MAX_DIGITS });
+        if digits > limit {
+            return Err(RatParseError::TooLong { digits, limit });
         }
         if let Some((a, b)) = s.split_once('/') {
             let n = Rat::parse_decimal(a.trim())?;

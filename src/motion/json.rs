@@ -225,6 +225,12 @@ impl<'a> Obj<'a> {
 
 /// An exact number: a JSON integer, or a string holding an integer, decimal or fraction.
 pub fn number(v: &Value, path: &str) -> Result<Rat, Error> {
+    number_with_limit(v, path, Rat::MAX_DIGITS)
+}
+
+/// [`number`] with at most `limit` digits (a trajectory's coefficients, see
+/// [`super::trajectory::MAX_COEFFICIENT_DIGITS`]).
+pub fn number_with_limit(v: &Value, path: &str, limit: usize) -> Result<Rat, Error> {
     match v {
         Value::Number(n) => {
             if let Some(i) = n.as_i64() {
@@ -236,7 +242,7 @@ pub fn number(v: &Value, path: &str) -> Result<Rat, Error> {
                     .with_hint(format!("write it as a string, e.g. \"{n}\", so it stays exact")))
             }
         }
-        Value::String(s) => Rat::parse(s).map_err(|e| {
+        Value::String(s) => Rat::parse_with_limit(s, limit).map_err(|e| {
             Error::invalid(path, format!("\"{}\": {e}", shorten(s)))
                 .with_hint("write an integer, a decimal like \"0.75\" or a fraction like \"51/16\"")
         }),

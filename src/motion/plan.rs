@@ -1,10 +1,16 @@
 //! The planner: decide each segment (see [`super::segment`]), assemble the trajectory, certify
 //! it with [`super::verify`], and explain infeasibility.
+//!
+//! In the spirit of Ruckig's input / output / trajectory split: the input is the validated
+//! [`Problem`], the output a [`PlanOutput`] in exact values (the verdict, one [`PlannedSegment`]
+//! per segment around its [`SegmentPlan`], the [`Infeasibility`], the certificate), and
+//! [`PlanOutput::trajectory`] the [`Trajectory`] that [`verify::verify`] reads. The wire shape
+//! (strings, field names) is `api`'s (`api::PlanReply`).
 
 use super::model::{Problem, State};
 use super::segment::{self as sg, MinDuration};
-use super::trajectory::{coeff_strings, Segment, Trajectory};
-use super::verify::{self, along, position_at, ExactValue};
+use super::trajectory::{Segment, Trajectory};
+use super::verify::{self, along, position_at};
 use crate::algebraic::Real;
 use crate::arith::{Interval, Rat};
 use crate::budget::Budget;
@@ -12,7 +18,6 @@ use crate::error::Result;
 use crate::logic::Formula;
 use crate::poly::{UPoly, Var};
 use crate::qe::{decide_interval, Quantifier};
-use serde_json::{json, Value};
 
 /// The verdict on one segment.
 #[derive(Debug, Clone, PartialEq)]
@@ -23,7 +28,8 @@ pub enum Verdict {
 }
 
 impl Verdict {
-    fn as_str(&self) -> &'static str {
+    /// The wire word: `feasible`, `infeasible`, `unknown`.
+    pub fn as_str(&self) -> &'static str {
         match self {
             Verdict::Feasible => "feasible",
             Verdict::Infeasible => "infeasible",
@@ -403,61 +409,127 @@ pub fn describe_min(m: &MinDuration) -> (String, String) {
     }
 }
 
-/// The whole plan as JSON (the shape documented in the README).
-pub fn plan(p: &Problem, budget: &Budget) -> Result<Value> {
+/// The planner's output (Ruckig's output parameter, in exact values): the verdict and its
+/// reason, the per-segment plans, the infeasibility explanation and the certificate. The wire
+/// shape (strings for exact numbers, field names) is `api`'s, see `api::PlanReply`.
+#[derive(Debug, Clone)]
+pub struct PlanOutput {
+    /// `Some(true)` feasible (and certified, when certified at all), `Some(false)` some segment
+    /// is infeasible, `None` unknown.
+    pub feasible: Option<bool>,
+    pub reason: String,
+    /// The sum of the durations, when every segment has one.
+    pub total_duration: Option<Rat>,
+    /// One per segment, in order.
+    pub segments: Vec<PlannedSegment>,
+    /// Why the first infeasible segment is infeasible.
+    pub infeasibility: Option<Infeasibility>,
+    /// The [`verify::verify`] report of the whole trajectory (feasible and certified plans).
+    pub certificate: Option<verify::Report>,
+}
+
+/// One segment of a [`PlanOutput`]: its plan, where it runs, and the observed velocity pattern.
+#[derive(Debug, Clone)]
+pub struct PlannedSegment {
+    pub plan: SegmentPlan,
+    /// The positions of its end states.
+    pub from: Vec<Rat>,
+    pub to: Vec<Rat>,
+    /// The velocity sign pattern of the planned path ([`verify::pattern`]), or the signs of the
+    /// displacement when there is no path.
+    pub pattern: String,
+}
+
+/// The first infeasible segment, explained. Its first contact (time and position) is that
+/// segment's [`SegmentPlan::failure`] (one value: an algebraic time refined for printing once).
+#[derive(Debug, Clone)]
+pub struct Infeasibility {
+    pub segment: usize,
+    /// The constraint that fails (`obstacles[0] "disk"`, `bounds`, ...), when known.
+    pub constraint: Option<String>,
+    /// No duration fixes it: the path is the same curve for every duration.
+    pub duration_independent: bool,
+    pub message: String,
+}
+
+impl PlanOutput {
+    /// The planned trajectory (the shape [`verify::verify`] reads), when every segment has a
+    /// duration and a path (feasible plans; infeasible ones drawn at their minimal duration).
+    pub fn trajectory(&self) -> Option<Trajectory> {
+        trajectory_of(self.segments.iter().map(|s| &s.plan))
+    }
+}
+
+fn trajectory_of<'a>(plans: impl Iterator<Item = &'a SegmentPlan>) -> Option<Trajectory> {
+    let segments = plans
+        .map(|s| {
+            Some(Segment {
+                duration: s.duration.clone()?,
+                position: s.position.clone()?,
+                claimed_pattern: None,
+                claimed_velocity: None,
+                claimed_input: None,
+            })
+        })
+        .collect::<Option<Vec<_>>>()?;
+    Some(Trajectory { segments })
+}
+
+/// Plan the whole problem: every segment, then the verdict and its certificate.
+pub fn plan(p: &Problem, budget: &Budget) -> Result<PlanOutput> {
     let states = p.states();
     let mut plans = Vec::with_capacity(p.segment_count());
     for i in 0..p.segment_count() {
         budget.spend("planning", 1)?;
         plans.push(plan_segment(p, i, states[i], states[i + 1], budget)?);
     }
-    report(p, &plans, true, budget)
+    report(p, plans, true, budget)
 }
 
-/// The plan reply for the segment plans of `p` (`plans[i]` of segment `i`, in order). With
+/// The plan output for the segment plans of `p` (`plans[i]` of segment `i`, in order). With
 /// `certify` a feasible plan is certified by [`verify::verify`] as a whole; without it (a live
-/// preview, `api::Replanner`) `certificate` is `null` and the reason says so.
-pub fn report(p: &Problem, plans: &[SegmentPlan], certify: bool, budget: &Budget) -> Result<Value> {
+/// preview, `api::Replanner`) `certificate` is `None` and the reason says so.
+pub fn report(p: &Problem, plans: Vec<SegmentPlan>, certify: bool, budget: &Budget) -> Result<PlanOutput> {
     let states = p.states();
     let all_feasible = plans.iter().all(|s| s.verdict == Verdict::Feasible);
     let infeasible = plans.iter().find(|s| s.verdict == Verdict::Infeasible);
-    let feasible: Value = if all_feasible { json!(true) } else if infeasible.is_some() { json!(false) } else { Value::Null };
+    let mut feasible = if all_feasible { Some(true) } else if infeasible.is_some() { Some(false) } else { None };
     // Certify the assembled trajectory.
-    let mut certificate = Value::Null;
-    let mut verdict_reason;
+    let mut certificate = None;
+    let verdict_reason;
     if all_feasible && !certify {
         verdict_reason = format!(
             "feasible: a trajectory of {} segment(s), each decided exactly (a live preview: the whole-problem certificate is not run)",
             plans.len()
         );
     } else if all_feasible {
-        let traj = Trajectory {
-            segments: plans.iter().map(|s| Segment {
-                duration: s.duration.clone().expect("feasible"),
-                position: s.position.clone().expect("feasible"),
-                claimed_pattern: None, claimed_velocity: None, claimed_input: None,
-            }).collect(),
-        };
+        let traj = trajectory_of(plans.iter()).expect("invariant: feasible segments have a duration and a path");
         let report = verify::verify(p, &traj, budget)?;
-        verdict_reason = format!(
-            "feasible: a trajectory of {} segment(s) with exact rational coefficients; the certificate checks every bound, the workspace and every obstacle for all times exactly",
-            plans.len()
-        );
-        if !report.ok {
+        if report.ok {
+            verdict_reason = format!(
+                "feasible: a trajectory of {} segment(s) with exact rational coefficients; the certificate checks every bound, the workspace and every obstacle for all times exactly",
+                plans.len()
+            );
+        } else {
             // A failed certificate is a bug in the planner; never report such a plan as feasible.
             verdict_reason = format!("internal inconsistency: the planned trajectory failed its certificate ({})", report.violations[0].message);
+            feasible = None;
         }
-        certificate = serde_json::to_value(&report).expect("serialisable");
+        certificate = Some(report);
     } else if let Some(s) = infeasible {
         verdict_reason = format!("infeasible: segment {} ({} -> {}): {}", s.index, fmt_point(states[s.index].position()), fmt_point(states[s.index + 1].position()), s.reason);
     } else {
         let s = plans.iter().find(|s| s.verdict == Verdict::Unknown).expect("some unknown");
         verdict_reason = format!("unknown: segment {}: {}", s.index, s.reason);
     }
-    let feasible = if all_feasible && certify && certificate.get("ok") != Some(&json!(true)) { Value::Null } else { feasible };
-    let mut segs = Vec::with_capacity(plans.len());
-    let mut total = Rat::zero();
-    let mut have_total = true;
+    let infeasibility = infeasible.map(|s| Infeasibility {
+        segment: s.index,
+        constraint: s.failure.as_ref().map(|f| f.constraint.clone()),
+        duration_independent: s.duration_independent,
+        message: s.reason.clone(),
+    });
+    let mut total = Some(Rat::zero());
+    let mut segments = Vec::with_capacity(plans.len());
     for s in plans {
         let from = states[s.index];
         let to = states[s.index + 1];
@@ -472,66 +544,11 @@ pub fn report(p: &Problem, plans: &[SegmentPlan], certify: bool, budget: &Budget
                 crate::arith::Sign::Zero => '0',
             }).collect(),
         };
-        let deriv = |j: usize| -> Value {
-            match &s.position {
-                Some(pos) => Value::Array(pos.iter().map(|q| coeff_strings(&sg::nth_derivative(q, j))).collect()),
-                None => Value::Null,
-            }
+        total = match (total, &s.duration) {
+            (Some(sum), Some(t)) => Some(sum + t),
+            _ => None,
         };
-        match &s.duration {
-            Some(t) => total += t,
-            None => have_total = false,
-        }
-        let md = s.min_duration.as_ref().map(|m| {
-            let (exact, approx) = describe_min(m);
-            json!({"exact": exact, "approx": approx})
-        });
-        let failure = s.failure.as_ref().map(|f| json!({
-            "constraint": f.constraint,
-            "message": f.message,
-            "time": f.time.as_ref().map(ExactValue::of),
-            "position": f.position,
-        }));
-        segs.push(json!({
-            "index": s.index,
-            "from": from.position().iter().map(|x| x.to_string()).collect::<Vec<_>>(),
-            "to": to.position().iter().map(|x| x.to_string()).collect::<Vec<_>>(),
-            "decision": s.verdict.as_str(),
-            "reason": s.reason,
-            "method": s.method,
-            "pattern": pattern,
-            "duration": s.duration.as_ref().map(|t| t.to_string()),
-            "duration_approx": s.duration.as_ref().map(|t| t.to_decimal(12)),
-            "duration_choice": s.duration_choice,
-            "min_duration": md,
-            "input": deriv(p.integrators),
-            "velocity": deriv(1),
-            "position": deriv(0),
-            "parameter_set": {"formula": s.parameter_set, "exact": s.parameter_set_exact,
-                "variables": "T is the segment's duration; a0, a1, ... (b..., c...) are the input coefficients of axis 0 (1, 2), lowest degree first"},
-            "failure": failure,
-            "duration_independent": s.duration_independent,
-        }));
+        segments.push(PlannedSegment { from: from.position().to_vec(), to: to.position().to_vec(), pattern, plan: s });
     }
-    let infeasibility = infeasible.map(|s| json!({
-        "segment": s.index,
-        "constraint": s.failure.as_ref().map(|f| f.constraint.clone()),
-        "first_contact": s.failure.as_ref().and_then(|f| f.time.as_ref().map(|t| json!({
-            "time": ExactValue::of(t),
-            "position": f.position,
-        }))),
-        "why_no_duration_fixes_it": if s.duration_independent {
-            Value::String("the segment's path x(t) = x0 + P(t/T) is the same curve for every duration T; only the speed along it changes".into())
-        } else { Value::Null },
-        "message": s.reason,
-    }));
-    Ok(json!({
-        "version": super::model::FORMAT_VERSION,
-        "feasible": feasible,
-        "reason": verdict_reason,
-        "total_duration": if have_total { Some(total.to_string()) } else { None },
-        "segments": segs,
-        "infeasibility": infeasibility,
-        "certificate": certificate,
-    }))
+    Ok(PlanOutput { feasible, reason: verdict_reason, total_duration: total, segments, infeasibility, certificate })
 }

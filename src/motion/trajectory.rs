@@ -9,7 +9,7 @@ use super::json::{self, Obj};
 use crate::arith::Rat;
 use crate::error::Error;
 use crate::poly::UPoly;
-use serde_json::{json, Value};
+use serde_json::Value;
 
 /// One segment: a duration and, per axis, the position polynomial in local time.
 #[derive(Debug, Clone, PartialEq)]
@@ -46,13 +46,14 @@ pub struct Trajectory {
     pub segments: Vec<Segment>,
 }
 
-/// Coefficient list (lowest degree first) as exact strings.
-pub fn coeff_strings(p: &UPoly) -> Value {
-    if p.is_zero() {
-        return json!(["0"]);
-    }
-    Value::Array(p.coeffs().iter().map(|c| Value::String(c.to_string())).collect())
-}
+/// Most digits (numerator and denominator together) of one coefficient of a trajectory's
+/// polynomials, as `verify` reads them: more than a number of the problem file
+/// ([`Rat::MAX_DIGITS`]), because the planner's coefficients are built from the problem's
+/// numbers (a position coefficient of degree `j` of a segment of duration `T` is a displacement
+/// over `T^j`, and degrees reach `MAX_INTEGRATORS + MAX_INPUT_DEGREE`). `api` refuses, with a
+/// clear error, to print a plan with a longer coefficient, so what `plan` prints `verify` reads.
+pub const MAX_COEFFICIENT_DIGITS: usize =
+    (super::model::MAX_INTEGRATORS as usize + super::model::MAX_INPUT_DEGREE as usize + 4) * Rat::MAX_DIGITS;
 
 fn parse_poly_list(v: &Value, path: &str, dimension: usize) -> Result<Vec<UPoly>, Error> {
     let axes = json::array(v, path, 64)?;
@@ -66,7 +67,7 @@ fn parse_poly_list(v: &Value, path: &str, dimension: usize) -> Result<Vec<UPoly>
         let coeffs = cs
             .iter()
             .enumerate()
-            .map(|(j, c)| json::number(c, &json::index(&p, j)))
+            .map(|(j, c)| json::number_with_limit(c, &json::index(&p, j), MAX_COEFFICIENT_DIGITS))
             .collect::<Result<Vec<_>, _>>()?;
         out.push(UPoly::new(coeffs));
     }
