@@ -1,11 +1,19 @@
-//! The `qeplan` command-line tool.
+//! The `qeplan` command-line tool: a thin layer over [`qeplan::api`] (the same requests and
+//! replies as the wasm build), printing text or JSON.
 //!
 //! ```text
-//! qeplan roots [--json] [--digits N] [--budget STEPS] POLY|-
-//! qeplan qe    [--method auto|vs] [--answer] [--generic] [--at a=1,b=-2/3] [--json] [--budget STEPS] [FORMULA|-]
+//! qeplan roots   [--json] [--digits N] [--budget STEPS] POLY|-
+//! qeplan qe      [--method auto|vs] [--answer] [--generic] [--at a=1,b=-2/3] [--json] [--budget STEPS] [FORMULA|-]
+//! qeplan plan    [--budget STEPS] [FILE|-]
+//! qeplan verify  [--budget STEPS] [FILE|-]
+//! qeplan formula --form 8|9|10|11|12|segment [--syntax qeplan|qepcad|smtlib] [--segment N] [--pattern P] [FILE|-]
+//! qeplan --version | --help
 //! ```
-//! Exit status: 0 success, 2 bad input (one line `error: ...` on standard error), 3 when the
-//! work budget runs out (naming the stage), 70 for an internal error (a bug: please report it).
+//! `plan` and `verify` always print JSON (`plan` exits 0 whatever the verdict); `formula` prints
+//! the formula's text (`--json` for the reply object). Exit status: 0 success, 2 bad input (one
+//! line `error: ...` on standard error, the hint once in parentheses), 3 when the work budget
+//! runs out (naming the stage; "raise it with --budget STEPS" unless a size limit, which no
+//! budget lifts, was hit), 70 for an internal error (a bug: please report it).
 
 use qeplan::api::{self, ApiError, QeRequest, RootsRequest};
 use std::io::{Read, Write};
