@@ -132,3 +132,15 @@ fn the_budget_applies_to_each_request() {
     assert_eq!(again["replanned"], json!([]));
     assert!(again["steps"].as_u64().unwrap() <= small);
 }
+
+/// A live plan is plan's shape plus `live` and `replanned`: fed back to `verify` as the
+/// trajectory (the page exports whichever plan it shows), it is read and verifies.
+#[test]
+fn a_live_plan_fed_back_to_verify_verifies() {
+    let mut p = scene("figure3-waypoint");
+    let live = wire(Replanner::new().replan(&request(&p)).unwrap());
+    assert_eq!(live["live"], json!(true));
+    p["trajectory"] = live;
+    let report = wire(api::verify(&api::VerifyRequest { problem: p, budget: None }).unwrap_or_else(|e| panic!("{e:?}")));
+    assert_eq!(report["ok"], json!(true), "{report}");
+}

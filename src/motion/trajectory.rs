@@ -84,7 +84,8 @@ impl Trajectory {
         let segs_path = o.field("segments");
         let segs = json::array(o.req("segments")?, &segs_path, super::model::MAX_WAYPOINTS + 1)?;
         // plan's output carries other fields (feasible, reason, ...): accept and ignore them.
-        for k in ["feasible", "reason", "version", "infeasibility", "certificate", "total_duration", "steps"] {
+        // (`live` and `replanned` are a live re-plan's, which the page may export too.)
+        for k in ["feasible", "reason", "version", "infeasibility", "certificate", "total_duration", "live", "replanned", "steps"] {
             o.get(k);
         }
         o.finish()?;
