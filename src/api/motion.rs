@@ -142,7 +142,8 @@ impl PlanReply {
     /// The wire form of `out`, the plan of `p`.
     ///
     /// # Errors
-    /// [`Error::Invalid`] when a coefficient is too long to be read back (see [`coeff_strings`]).
+    /// [`Error::Invalid`] when a coefficient has more than [`MAX_COEFFICIENT_DIGITS`] digits (`verify`
+    /// could not read it back).
     pub fn new(p: &Problem, out: PlanOutput, steps: u64) -> Result<PlanReply> {
         // Segments first, then the infeasibility that repeats a segment's failure: an algebraic
         // time prints its isolating interval as refined by the segment's decimal, as before.
