@@ -14,7 +14,11 @@ use crate::poly::parse::parse_poly;
 use crate::roots;
 use serde::{Deserialize, Serialize};
 
+mod motion;
 mod replan;
+pub use motion::{
+    ContactReply, FailureReply, InfeasibilityReply, ParameterSetReply, PlanReply, SegmentReply, VerifyReply, MAX_COEFFICIENT_DIGITS,
+};
 pub use replan::{Replanner, REPLAN_CACHE_SEGMENTS};
 
 /// The crate version.
@@ -272,6 +276,11 @@ pub struct ApiError {
     pub hint: Option<String>,
     /// The stage that ran out of budget.
     pub stage: Option<String>,
+    /// For `budget_exceeded`: a size limit was hit (one object over 128 MiB, a degree over
+    /// 2^24), which no budget raises ([`crate::BudgetExceeded::is_size_limit`]). Not on the wire:
+    /// the message says so in words; the CLI reads it to leave out its "raise the budget" hint.
+    #[serde(skip)]
+    pub size_limit: bool,
 }
 
 impl ApiError {
@@ -286,6 +295,7 @@ impl ApiError {
             field: None,
             hint: e.hint().map(str::to_string),
             stage: None,
+            size_limit: false,
         };
         a.field = e.field().map(str::to_string);
         match e.innermost() {
@@ -298,7 +308,10 @@ impl ApiError {
                     .unwrap_or(0);
                 a.end_column = Some(span.column + width.max(1));
             }
-            Error::Budget(b) => a.stage = Some(b.stage.to_string()),
+            Error::Budget(b) => {
+                a.stage = Some(b.stage.to_string());
+                a.size_limit = b.is_size_limit();
+            }
             _ => {}
         }
         a
@@ -455,7 +468,6 @@ pub fn qe(req: &QeRequest) -> Result<QeReply, ApiError> {
     let src = req.formula.as_str();
     let f = parse_formula(src, &budget).map_err(|e| ApiError::from_error(&e, Some(src)))?;
     let opts = QeOptions { method, answers: req.answer, generic: req.generic };
-    let one_variable = method == Method::Auto && f.is_closed() && f.all_vars().len() <= 1;
     let points = |pt: &Vec<(crate::poly::Var, crate::algebraic::Real)>| -> Vec<PointValue> {
         pt.iter()
             .map(|(v, r)| PointValue {
@@ -538,9 +550,9 @@ pub fn qe(req: &QeRequest) -> Result<QeReply, ApiError> {
         _ => None,
     };
     // The one-variable decision's point is its witness (true `ex`) or counterexample (false
-    // `all`) for the outermost quantifier.
+    // `all`) for the outermost quantifier: the driver says whether it decided.
     let witness = match (&out.point, truth) {
-        (Some(pt), Some(t)) if one_variable && pt.len() == 1 => {
+        (Some(pt), Some(t)) if out.one_variable && pt.len() == 1 => {
             let (v, p) = &pt[0];
             let (lo, hi) = p.enclosure();
             Some(Witness {
@@ -642,22 +654,20 @@ fn load_problem(v: &serde_json::Value, budget: &Budget) -> Result<crate::motion:
 /// # Errors
 /// `invalid_input` / `parse_error` naming the field (and line/column inside a region);
 /// `budget_exceeded` naming the stage.
-pub fn plan(req: &PlanRequest) -> Result<serde_json::Value, ApiError> {
+pub fn plan(req: &PlanRequest) -> Result<PlanReply, ApiError> {
     let budget = budget_of(req.budget);
     let v = problem_value(&req.problem)?;
     let p = load_problem(&v, &budget)?;
-    let mut out = crate::motion::plan::plan(&p, &budget).map_err(|e| ApiError::from_error(&e, None))?;
-    if let Some(m) = out.as_object_mut() {
-        m.insert("steps".into(), serde_json::json!(budget.spent()));
-    }
-    Ok(out)
+    let err = |e: Error| ApiError::from_error(&e, None);
+    let out = crate::motion::plan::plan(&p, &budget).map_err(err)?;
+    PlanReply::new(&p, out, budget.spent()).map_err(err)
 }
 
 /// Verify a trajectory against a problem, exactly, for all times.
 ///
 /// # Errors
 /// As [`plan`]; also `invalid_input` for a missing or malformed `trajectory`.
-pub fn verify(req: &VerifyRequest) -> Result<serde_json::Value, ApiError> {
+pub fn verify(req: &VerifyRequest) -> Result<VerifyReply, ApiError> {
     let budget = budget_of(req.budget);
     let v = problem_value(&req.problem)?;
     let p = load_problem(&v, &budget)?;
@@ -666,11 +676,7 @@ pub fn verify(req: &VerifyRequest) -> Result<serde_json::Value, ApiError> {
     })?;
     let traj = crate::motion::Trajectory::from_json(traj_v, "trajectory", p.dimension).map_err(|e| ApiError::from_error(&e, None))?;
     let report = crate::motion::verify::verify(&p, &traj, &budget).map_err(|e| ApiError::from_error(&e, None))?;
-    let mut out = serde_json::to_value(&report).expect("serialisable");
-    if let Some(m) = out.as_object_mut() {
-        m.insert("steps".into(), serde_json::json!(budget.spent()));
-    }
-    Ok(out)
+    Ok(VerifyReply { report, steps: budget.spent() })
 }
 
 /// `formula`: one of the paper's formulas for a problem, printed in a chosen syntax.
