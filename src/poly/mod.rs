@@ -10,7 +10,7 @@ mod upoly;
 mod var;
 mod zpoly;
 
-pub use mpoly::{MPoly, Monomial};
+pub use mpoly::{MPoly, Monomial, PowBounds};
 pub use print::format_univariate;
 pub use upoly::UPoly;
 pub use var::Var;

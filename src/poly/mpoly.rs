@@ -5,7 +5,7 @@
 //! monomial is the constant term. Two equal polynomials have equal representations.
 
 use crate::arith::Rat;
-use crate::budget::{cost, Budget, BudgetExceeded, MAX_DEGREE};
+use crate::budget::{cost, Budget, BudgetExceeded, MAX_DEGREE, WORDS_PER_STEP};
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::fmt;
 use std::ops::{Add, Mul, Neg, Sub};
@@ -234,9 +234,7 @@ impl MPoly {
     }
     /// Word operations [`MPoly::mul_budgeted`] charges for `self * o`.
     pub fn mul_cost_words(&self, o: &MPoly) -> u128 {
-        let (la, lb) = (self.len() as u64, o.len() as u64);
-        let pairs = u128::from(la) * u128::from(lb);
-        coefficient_factor(self, o) * cost::poly_mul(la, self.max_bits(), lb, o.max_bits()) + pairs * TERM_OP_WORDS
+        mul_words(coefficient_factor(self, o), self.len() as u64, self.max_bits(), o.len() as u64, o.max_bits())
     }
     /// [`MPoly::mul_budgeted`] charged to `stage`.
     ///
@@ -249,7 +247,7 @@ impl MPoly {
         }
         let (ba, bb) = (self.max_bits(), o.max_bits());
         let pairs = u128::from(la) * u128::from(lb);
-        budget.charge_words(stage, coefficient_factor(self, o) * cost::poly_mul(la, ba, lb, bb) + pairs * TERM_OP_WORDS)?;
+        budget.charge_words(stage, mul_words(coefficient_factor(self, o), la, ba, lb, bb))?;
         let terms = pairs.min(MPoly::MAX_TERMS as u128 + 1);
         budget.alloc(stage, terms * term_words(ba.saturating_add(bb)))?;
         let mut p = MPoly::zero();
@@ -301,6 +299,40 @@ impl MPoly {
             }
         }
         Ok(result)
+    }
+    /// Bounds on `self^e` known before any product is computed, for callers that refuse a
+    /// power that cannot fit (the parser, with a message naming the bound) rather than spend
+    /// budget on the first squarings of one that cannot finish.
+    ///
+    /// Given `e >= 1`; returns [`PowBounds`] such that `self^e` has at most `terms` terms and no
+    /// numerator or denominator of more than `bits` bits, and `steps` estimates from below what
+    /// [`MPoly::pow_budgeted`]'s products are charged by [`MPoly::mul_budgeted`]'s cost model:
+    /// every intermediate power of the repeated squaring counted with as many terms as the bound
+    /// allows (dense powers of generic polynomials have them) and coefficients no larger than
+    /// the base's (they grow), so a power refused on `steps` would not finish in that budget.
+    pub fn pow_bounds(&self, e: u32) -> PowBounds {
+        let factor = coefficient_factor(self, self);
+        let bits = self.max_bits();
+        // Term counts past the limit are clamped: mul_budgeted refuses such products anyway.
+        let terms = |k: u32| pow_term_bound(self, k).min(MPoly::MAX_TERMS as f64 + 1.0) as u64;
+        let product = |j: u32, k: u32| mul_words(factor, terms(j), bits, terms(k), bits) as f64 / WORDS_PER_STEP as f64;
+        // Step 1: the products of repeated squaring, as in pow_budgeted.
+        let mut steps = 0.0;
+        let (mut result, mut base, mut rest) = (0u32, 1u32, e);
+        while rest > 0 {
+            if rest & 1 == 1 {
+                if result > 0 {
+                    steps += product(result, base);
+                }
+                result += base;
+            }
+            rest >>= 1;
+            if rest > 0 {
+                steps += product(base, base);
+                base *= 2;
+            }
+        }
+        PowBounds { terms: pow_term_bound(self, e), bits: coefficient_growth(self).saturating_mul(u64::from(e)), steps }
     }
     /// Unbudgeted power, for internal callers with small inputs.
     pub fn pow(&self, e: u32) -> MPoly {
@@ -471,6 +503,61 @@ pub(crate) const RAT_WORDS: u128 = (std::mem::size_of::<Rat>() as u128).div_ceil
 /// arithmetic (monomial merge and allocation, a tree search, a rational normalisation);
 /// calibrated by `bench/budget`.
 pub const TERM_OP_WORDS: u128 = 32;
+
+/// Word operations [`MPoly::mul_budgeted`] charges for a product of `la` and `lb` terms whose
+/// coefficients have at most `ba` and `bb` bits: `factor` big-number products per coefficient
+/// product ([`coefficient_factor`]) and [`TERM_OP_WORDS`] per term product.
+fn mul_words(factor: u128, la: u64, ba: u64, lb: u64, bb: u64) -> u128 {
+    factor * cost::poly_mul(la, ba, lb, bb) + u128::from(la) * u128::from(lb) * TERM_OP_WORDS
+}
+
+/// What [`MPoly::pow_bounds`] knows of a power before computing it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PowBounds {
+    /// Terms of the power, at most (saturating far above any limit).
+    pub terms: f64,
+    /// Bits of each numerator and denominator of the power, at most (saturating).
+    pub bits: u64,
+    /// Steps charged for the products, estimated from below (see [`MPoly::pow_bounds`]).
+    pub steps: f64,
+}
+
+/// An upper bound on the number of terms of `p^k`: the least of the number of multisets of `k`
+/// terms, of monomials of total degree at most `k * deg p`, and of monomials with each degree at
+/// most `k` times that of `p`.
+fn pow_term_bound(p: &MPoly, k: u32) -> f64 {
+    if k == 0 {
+        return 1.0;
+    }
+    // C(a + b, b) by a product of min(a, b) factors, saturating far above any limit.
+    let binomial = |a: f64, b: f64| {
+        let (a, b) = if a < b { (b, a) } else { (a, b) };
+        let mut c = 1.0f64;
+        let mut i = 1.0;
+        while i <= b && c < 1e30 {
+            c = c * (a + i) / i;
+            i += 1.0;
+        }
+        c
+    };
+    let k = f64::from(k);
+    let vars = p.vars();
+    let multisets = binomial(p.len() as f64 - 1.0, k);
+    let dense = binomial(vars.len() as f64, k * f64::from(p.total_degree()));
+    let boxed = vars.iter().fold(1.0f64, |acc, &v| (acc * (k * f64::from(p.degree_in(v)) + 1.0)).min(1e30));
+    multisets.min(dense).min(boxed)
+}
+
+/// Bits per unit of exponent that bound the coefficients of a power of `p`: a coefficient of
+/// `p^e` is `N / D` with `D | lcm(d)^e` and `|N / D| <= (terms * max |n|)^e`, so its size is at
+/// most `e * (log terms + log max |n| + 2 log lcm(d))`, and `lcm(d) <= prod d`. Units count 0.
+fn coefficient_growth(p: &MPoly) -> u64 {
+    let nb = |n: &crate::arith::Int| if n.abs().is_one() { 0 } else { n.bit_len() as u64 };
+    let num = p.terms().map(|(_, c)| nb(&c.numer())).max().unwrap_or(0);
+    let den: u64 = p.terms().map(|(_, c)| nb(&c.denom())).sum();
+    let terms = if p.len() > 1 { 64 - u64::from((p.len() as u64).leading_zeros()) } else { 0 };
+    num + 2 * den + terms
+}
 
 /// Big-number products per coefficient product: one for integers; for fractions two products
 /// and the cross gcds that keep the result in lowest terms (about four products' worth).
