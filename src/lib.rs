@@ -3,12 +3,14 @@
 //! Layers point one way; a module uses only what stands to its left:
 //!
 //! ```text
-//! arith → poly → roots → algebraic → logic → qe → api → wasm (shim)
+//! arith → syntax → poly → roots → algebraic → logic → qe → api → wasm (shim)
 //!           budget and error are used by all
 //! ```
 //!
 //! * [`arith`]: integers, rationals, dyadic rationals, intervals, signs and relations
 //!   (the only module that names the big-number crate).
+//! * [`syntax`]: the lexer and token cursor shared by the polynomial and formula grammars, with
+//!   positions, hints and the limits on the text.
 //! * [`poly`]: dense univariate polynomials over Q and Z, sparse multivariate polynomials over Q,
 //!   gcd, resultants, subresultants, square-free decomposition, parsing and printing.
 //! * [`roots`]: root bounds, Descartes / Vincent–Collins–Akritas isolation, Sturm sequences,
@@ -25,6 +27,7 @@
 pub mod arith;
 pub mod budget;
 pub mod error;
+pub mod syntax;
 pub mod poly;
 pub mod roots;
 pub mod algebraic;

@@ -27,7 +27,7 @@
 //! parentheses that parse back to the same tree.
 //!
 //! # Depth
-//! The parser refuses nesting deeper than [`crate::poly::parse::MAX_DEPTH`], so a parsed
+//! The parser refuses nesting deeper than [`crate::syntax::MAX_DEPTH`], so a parsed
 //! formula's [`Formula::depth`] is at most a few levels more than that, and the recursive
 //! `Drop`, `Clone`, `Display` and [`Formula::eval`] stay far from the stack's end. Trees built by
 //! hand are the builder's responsibility.

@@ -1,17 +1,19 @@
-//! The formula parser: recursive descent over the tokens of [`crate::poly::parse`].
+//! The formula grammar: recursive descent over the tokens of [`crate::syntax`], with the
+//! polynomial parts of atoms read by [`crate::poly::parse`].
 //!
 //! Recursion happens only where the tree nests (parentheses, quantifier bodies), and every such
-//! step first passes [`Parser::enter`], which refuses more than [`MAX_DEPTH`] levels; runs of
+//! step first passes [`Cursor::enter`], which refuses more than [`MAX_DEPTH`] levels; runs of
 //! `not` and chains of `==>` are read in loops and count towards the same limit. So a formula
 //! nested ten thousand deep fails at level 201 with a parse error, never with a stack overflow.
 //!
-//! [`MAX_DEPTH`]: crate::poly::parse::MAX_DEPTH
+//! [`MAX_DEPTH`]: crate::syntax::MAX_DEPTH
 
 use super::{Atom, Formula};
 use crate::budget::Budget;
 use crate::error::Error;
-use crate::poly::parse::{Parser, TokenKind};
+use crate::poly::parse::{difference, polynomial};
 use crate::poly::Var;
+use crate::syntax::{did_you_mean, keyword_hint, Cursor, TokenKind};
 
 // Binding strengths of the binary connectives, weakest first.
 const EQUIV: u8 = 1;
@@ -32,7 +34,7 @@ const IN_GROUP: &str = "`)`, `and`, `or`, `==>` or `<==>`";
 /// # Errors
 /// [`Error::Parse`] with 1-based line and column, byte span, a message naming the offending
 /// token and often a hint; [`Error::Budget`] when expanding a polynomial runs out of steps.
-/// The limits are those of [`crate::poly::parse`].
+/// The limits are those of [`crate::syntax`] and [`crate::poly::parse`].
 ///
 /// # Example
 /// ```
@@ -43,20 +45,21 @@ const IN_GROUP: &str = "`)`, `and`, `or`, `==>` or `<==>`";
 /// assert_eq!(e.to_string(), "unknown operator `**` at line 1, column 3 (hint: use ^ for powers: x^2)");
 /// ```
 pub fn parse_formula(src: &str, budget: &Budget) -> Result<Formula, Error> {
-    let mut p = FormulaParser { p: Parser::new(src, budget)? };
-    if p.p.peek() == TokenKind::Eof {
-        return Err(p.p.error_at_current("empty formula"));
+    let mut p = FormulaParser { c: Cursor::new(src)?, budget };
+    if p.c.peek() == TokenKind::Eof {
+        return Err(p.c.error_at_current("empty formula"));
     }
     let f = p.formula()?;
-    if p.p.peek() != TokenKind::Eof {
+    if p.c.peek() != TokenKind::Eof {
         let hint = p.juxtaposition_hint();
-        return Err(p.p.unexpected(CONNECTIVES, hint.as_deref()));
+        return Err(p.c.unexpected(CONNECTIVES, hint.as_deref()));
     }
     Ok(f)
 }
 
 struct FormulaParser<'a> {
-    p: Parser<'a>,
+    c: Cursor<'a>,
+    budget: &'a Budget,
 }
 
 impl FormulaParser<'_> {
@@ -81,11 +84,11 @@ impl FormulaParser<'_> {
     #[inline(never)]
     fn connectives_after(&mut self, mut f: Formula, chain: bool, min: u8) -> Result<Formula, Error> {
         // Step 1: conj. The conjuncts of a chain `a < b < c` are spliced in.
-        if self.p.peek() == TokenKind::And {
+        if self.c.peek() == TokenKind::And {
             let mut items = Vec::new();
             push_conjunct(&mut items, f, chain);
-            while self.p.peek() == TokenKind::And {
-                self.p.bump();
+            while self.c.peek() == TokenKind::And {
+                self.c.bump();
                 let (g, chain) = self.unary()?;
                 push_conjunct(&mut items, g, chain);
             }
@@ -95,10 +98,10 @@ impl FormulaParser<'_> {
         if min > OR {
             return Ok(f);
         }
-        if self.p.peek() == TokenKind::Or {
+        if self.c.peek() == TokenKind::Or {
             let mut items = vec![f];
-            while self.p.peek() == TokenKind::Or {
-                self.p.bump();
+            while self.c.peek() == TokenKind::Or {
+                self.c.bump();
                 items.push(self.connectives(AND)?);
             }
             f = Formula::Or(items);
@@ -108,26 +111,26 @@ impl FormulaParser<'_> {
         if min > IMPLIES {
             return Ok(f);
         }
-        if self.p.peek() == TokenKind::Implies {
+        if self.c.peek() == TokenKind::Implies {
             let mut parts = vec![f];
-            while self.p.peek() == TokenKind::Implies {
-                self.p.enter()?;
-                self.p.bump();
+            while self.c.peek() == TokenKind::Implies {
+                self.c.enter()?;
+                self.c.bump();
                 parts.push(self.connectives(OR)?);
             }
-            self.p.leave_n(parts.len() - 1);
+            self.c.leave_n(parts.len() - 1);
             f = parts.pop().expect("invariant: at least one operand");
             while let Some(a) = parts.pop() {
                 f = Formula::Implies(Box::new(a), Box::new(f));
             }
         }
         // Step 4: equiv, not associative.
-        if min > EQUIV || self.p.peek() != TokenKind::Equiv {
+        if min > EQUIV || self.c.peek() != TokenKind::Equiv {
             return Ok(f);
         }
-        self.p.bump();
+        self.c.bump();
         let rhs = self.connectives(IMPLIES)?;
-        if self.p.peek() == TokenKind::Equiv {
+        if self.c.peek() == TokenKind::Equiv {
             return Err(self.chained_equivalence());
         }
         Ok(Formula::Equiv(Box::new(f), Box::new(rhs)))
@@ -135,7 +138,7 @@ impl FormulaParser<'_> {
 
     #[cold]
     fn chained_equivalence(&self) -> Error {
-        self.p.error_at_current("chained `<==>` is ambiguous").with_hint("add parentheses: (a <==> b) <==> c")
+        self.c.error_at_current("chained `<==>` is ambiguous").with_hint("add parentheses: (a <==> b) <==> c")
     }
 
     /// `unary := 'not' unary | 'true' | 'false' | '(' formula ')' | quantifier | atom`.
@@ -143,9 +146,9 @@ impl FormulaParser<'_> {
     fn unary(&mut self) -> Result<(Formula, bool), Error> {
         // A run of `not` is read in a loop, each one level deeper.
         let mut nots = 0;
-        while self.p.peek() == TokenKind::Not {
-            self.p.enter()?;
-            self.p.bump();
+        while self.c.peek() == TokenKind::Not {
+            self.c.enter()?;
+            self.c.bump();
             nots += 1;
         }
         let operand = self.operand()?;
@@ -153,7 +156,7 @@ impl FormulaParser<'_> {
     }
 
     fn negate(&mut self, (mut f, chain): (Formula, bool), nots: usize) -> (Formula, bool) {
-        self.p.leave_n(nots);
+        self.c.leave_n(nots);
         for _ in 0..nots {
             f = Formula::Not(Box::new(f));
         }
@@ -162,13 +165,13 @@ impl FormulaParser<'_> {
 
     /// The operand of a unary, after any `not`.
     fn operand(&mut self) -> Result<(Formula, bool), Error> {
-        match self.p.peek() {
+        match self.c.peek() {
             TokenKind::True | TokenKind::False => {
-                let t = self.p.bump();
+                let t = self.c.bump();
                 Ok((if t.kind == TokenKind::True { Formula::True } else { Formula::False }, false))
             }
             TokenKind::Ex | TokenKind::All => Ok((self.quantifier()?, false)),
-            TokenKind::LParen if self.p.at_formula_group() => Ok((self.group()?, false)),
+            TokenKind::LParen if self.c.at_formula_group() => Ok((self.group()?, false)),
             TokenKind::Number | TokenKind::Name | TokenKind::LParen | TokenKind::Plus | TokenKind::Minus => self.atom(),
             _ => Err(self.not_a_formula()),
         }
@@ -176,22 +179,22 @@ impl FormulaParser<'_> {
 
     /// `'(' formula ')'`.
     fn group(&mut self) -> Result<Formula, Error> {
-        let open = self.p.mark();
-        self.p.enter()?;
-        self.p.bump();
+        let open = self.c.mark();
+        self.c.enter()?;
+        self.c.bump();
         let f = self.connectives(EQUIV)?;
-        self.p.close(open, IN_GROUP)?;
-        self.p.leave();
+        self.c.close(open, IN_GROUP)?;
+        self.c.leave();
         Ok(f)
     }
 
     /// `('ex' | 'all') name (',' name)* ':' formula`.
     fn quantifier(&mut self) -> Result<Formula, Error> {
-        self.p.enter()?;
-        let q = self.p.bump();
-        let vars = self.quantified_vars(self.p.text(&q))?;
+        self.c.enter()?;
+        let q = self.c.bump();
+        let vars = self.quantified_vars(self.c.text(&q))?;
         let body = Box::new(self.formula()?);
-        self.p.leave();
+        self.c.leave();
         Ok(if q.kind == TokenKind::Ex { Formula::Exists(vars, body) } else { Formula::Forall(vars, body) })
     }
 
@@ -200,67 +203,63 @@ impl FormulaParser<'_> {
     fn quantified_vars(&mut self, word: &str) -> Result<Vec<Var>, Error> {
         let mut vars: Vec<Var> = Vec::new();
         loop {
-            if self.p.peek() != TokenKind::Name {
+            if self.c.peek() != TokenKind::Name {
                 return Err(self.not_a_variable(word));
             }
-            let t = self.p.bump();
-            let v = Var::new(self.p.text(&t));
+            let t = self.c.bump();
+            let v = Var::new(self.c.text(&t));
             if vars.contains(&v) {
-                return Err(Error::parse(format!("variable `{v}` appears twice after `{word}`"), self.p.span(&t))
+                return Err(Error::parse(format!("variable `{v}` appears twice after `{word}`"), self.c.span(&t))
                     .with_hint(format!("drop the second `{v}`, or rename it if another variable was meant")));
             }
             vars.push(v);
-            if self.p.peek() != TokenKind::Comma {
+            if self.c.peek() != TokenKind::Comma {
                 break;
             }
-            self.p.bump();
+            self.c.bump();
         }
-        if self.p.peek() != TokenKind::Colon {
+        if self.c.peek() != TokenKind::Colon {
             let hint = format!("write `{word} x, y: ...`");
-            return Err(self.p.unexpected("`,` or `:` after the quantified variables", Some(&hint)));
+            return Err(self.c.unexpected("`,` or `:` after the quantified variables", Some(&hint)));
         }
-        self.p.bump();
+        self.c.bump();
         Ok(vars)
     }
 
     #[cold]
     fn not_a_variable(&self, word: &str) -> Error {
-        use TokenKind::*;
-        let hint = match self.p.peek() {
-            Colon => format!("name the quantified variables: `{word} x: ...`"),
-            Ex | All | Not | And | Or | True | False => {
-                format!("`{}` is a reserved word and cannot name a variable", self.p.current_text())
-            }
-            _ => format!("write `{word} x, y: ...`"),
+        let hint = match self.c.peek() {
+            TokenKind::Colon => format!("name the quantified variables: `{word} x: ...`"),
+            _ => self.c.reserved_word_hint().unwrap_or_else(|| format!("write `{word} x, y: ...`")),
         };
-        self.p.unexpected(&format!("a variable name after `{word}`"), Some(&hint))
+        self.c.unexpected(&format!("a variable name after `{word}`"), Some(&hint))
     }
 
     /// `atom := poly rel poly (rel poly)*`; a chain becomes the `And` of its links.
     #[inline(never)]
     fn atom(&mut self) -> Result<(Formula, bool), Error> {
-        let word = self.p.current_text();
-        if self.p.peek() == TokenKind::Name && matches!(word, "exists" | "forall") && self.p.peek_at(1) == TokenKind::Name {
+        let word = self.c.current_text();
+        if self.c.peek() == TokenKind::Name && matches!(word, "exists" | "forall") && self.c.peek_at(1) == TokenKind::Name {
             let short = if word == "exists" { "ex" } else { "all" };
             return Err(self
-                .p
+                .c
                 .error_at_current(format!("`{word}` is not a keyword"))
                 .with_hint(format!("write `{short} x: ...`")));
         }
-        let first = self.p.mark();
-        let mut lhs = self.p.polynomial()?;
-        let TokenKind::Rel(_) = self.p.peek() else {
+        let first = self.c.mark();
+        let mut lhs = polynomial(&mut self.c, self.budget)?;
+        let TokenKind::Rel(_) = self.c.peek() else {
             let hint = self.juxtaposition_hint().or_else(|| {
-                (self.p.peek() == TokenKind::Eof && first == 0)
+                (self.c.peek() == TokenKind::Eof && first == 0)
                     .then(|| "a formula compares polynomials, as in x^2 + y^2 <= 1".to_string())
             });
-            return Err(self.p.unexpected("a relation (=, <>, <, <=, >, >=)", hint.as_deref()));
+            return Err(self.c.unexpected("a relation (=, <>, <, <=, >, >=)", hint.as_deref()));
         };
         let mut atoms = Vec::new();
-        while let TokenKind::Rel(rel) = self.p.peek() {
-            self.p.bump();
-            let rhs = self.p.polynomial()?;
-            let poly = self.p.difference(&lhs, &rhs, first)?;
+        while let TokenKind::Rel(rel) = self.c.peek() {
+            self.c.bump();
+            let rhs = polynomial(&mut self.c, self.budget)?;
+            let poly = difference(&self.c, self.budget, &lhs, &rhs, first)?;
             atoms.push(Formula::Atom(Atom { poly, rel }));
             lhs = rhs;
         }
@@ -269,36 +268,31 @@ impl FormulaParser<'_> {
 
     #[cold]
     fn not_a_formula(&self) -> Error {
-        self.p.unexpected("a formula", None)
+        self.c.unexpected("a formula", None)
     }
 
     /// A hint for two operands side by side (`2x`, `x y`, `1e5`), if that is what the current
     /// token follows.
     fn juxtaposition_hint(&self) -> Option<String> {
-        let cur = self.p.peek();
-        let prev = self.p.previous()?;
+        let cur = self.c.peek();
+        let prev = self.c.previous()?;
         let operand_end = matches!(prev.kind, TokenKind::Number | TokenKind::Name | TokenKind::RParen);
         if !operand_end || !matches!(cur, TokenKind::Number | TokenKind::Name | TokenKind::LParen) {
             return None;
         }
-        let text = self.p.current_text();
-        let lower = text.to_ascii_lowercase();
-        if cur == TokenKind::Name && matches!(lower.as_str(), "ex" | "all" | "not" | "and" | "or" | "true" | "false") {
-            return Some(format!("keywords are lowercase: {lower}"));
-        }
-        // A misspelt keyword reads as a name: say which keyword it is near.
+        let text = self.c.current_text();
+        // A keyword in capitals or misspelt reads as a name: say which keyword it is near.
         if cur == TokenKind::Name {
-            if let Some(k) = crate::poly::parse::keyword_near(text) {
-                return Some(format!("did you mean `{k}`? `{text}` is read as a variable name"));
+            if let Some(h) = keyword_hint(text) {
+                return Some(h);
             }
         }
         if prev.kind == TokenKind::Name {
-            let before = self.p.text(&prev);
-            if let Some(k) = crate::poly::parse::keyword_near(before) {
-                return Some(format!("did you mean `{k}`? `{before}` is read as a variable name"));
+            if let Some(h) = did_you_mean(self.c.text(&prev)) {
+                return Some(h);
             }
         }
-        let touching = self.p.touches_previous();
+        let touching = self.c.touches_previous();
         if prev.kind == TokenKind::Number
             && touching
             && text.len() > 1
@@ -307,7 +301,7 @@ impl FormulaParser<'_> {
         {
             return Some(format!("scientific notation is not supported: write 10^{} as a power", &text[1..]));
         }
-        Some(format!("write `*` for products, as in {}*{}", self.p.text(&prev), text))
+        Some(format!("write `*` for products, as in {}*{}", self.c.text(&prev), text))
     }
 }
 

@@ -23,7 +23,7 @@ fn interner() -> &'static Mutex<Interner> {
 }
 
 impl Var {
-    pub const MAX_NAME_LEN: usize = 64;
+    pub const MAX_NAME_LEN: usize = crate::syntax::MAX_NAME_LEN;
 
     /// The variable called `name` (created on first use).
     pub fn new(name: &str) -> Var {
