@@ -208,7 +208,7 @@ fn bad_formulas_report_position() {
         ("x^y > 0", "exponent must be a natural number, found `y`", 1, 3, None),
         ("x/0 > 0", "division by zero", 1, 3, None),
         ("x/y > 0", "division by a non-constant `y`", 1, 3, None),
-        ("x/(y-y) > 0", "division by zero", 1, 3, Some("the divisor is the constant polynomial 0")),
+        ("x/(y-y) > 0", "division by zero", 1, 3, Some("divide by a non-zero constant, or remove the division")),
         ("x^10001 > 0", "exponent 10001 is more than the limit of 10000", 1, 3, None),
         ("x ≤ 1", "unexpected character `≤` (U+2264)", 1, 3, Some("use <=")),
         ("x ≥ 0 ∧ y > 0", "unexpected character `≥` (U+2265)", 1, 3, Some("use >=")),

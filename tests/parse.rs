@@ -135,7 +135,7 @@ fn bad_polynomials_report_position() {
         ("x^2^3", "chained `^` is ambiguous", 1, 4, Some("write (x^2)^3 or x^(2^3)")),
         ("x/0", "division by zero", 1, 3, None),
         ("x/y", "division by a non-constant `y`", 1, 3, None),
-        ("x/(y-y)", "division by zero", 1, 3, Some("the divisor is the constant polynomial 0")),
+        ("x/(y-y)", "division by zero", 1, 3, Some("divide by a non-zero constant, or remove the division")),
         ("x/(y+1)", "division by a non-constant `(y+1)`", 1, 3, None),
         ("x^10001", "exponent 10001 is more than the limit of 10000", 1, 3, None),
         ("x^99999999999999999999", "exponent 99999999999999999999 is more than the limit of 10000", 1, 3, None),

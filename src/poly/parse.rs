@@ -166,7 +166,7 @@ impl Grammar<'_, '_> {
         let c = match d.as_constant() {
             Some(c) if c.is_zero() => {
                 return Err(Error::parse("division by zero", self.c.span_from(at))
-                    .with_hint("the divisor is the constant polynomial 0"))
+                    .with_hint("divide by a non-zero constant, or remove the division"))
             }
             Some(c) => c,
             None => {
