@@ -13,7 +13,7 @@
 //!
 //! Tokens, positions and the cursor come from [`crate::syntax`], shared with the formula grammar
 //! in [`crate::logic`], which reads the polynomial parts of its atoms through the crate-private
-//! [`polynomial`] and [`difference`].
+//! `polynomial` and `difference`.
 //!
 //! Every polynomial is expanded as it is parsed, under a [`Budget`]: products and powers go
 //! through [`MPoly::mul_budgeted`] / [`MPoly::pow_budgeted`], and degrees and coefficient sizes
