@@ -82,7 +82,7 @@ fn main() {
         let problem: Value = serde_json::from_str(&text).expect("scene JSON");
         let req = PlanRequest { problem: problem.clone(), budget: Some(u64::MAX) };
         let out = match api::plan(&req) {
-            Ok(o) => o,
+            Ok(o) => serde_json::to_value(o).expect("plan reply serializes"),
             Err(e) => {
                 eprintln!("!!! MISMATCH {name}: plan failed: {e:?}");
                 failures += 1;

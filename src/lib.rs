@@ -9,7 +9,7 @@
 //!
 //! The map: [`arith`] holds the exact numbers (`Int`, `Rat`, dyadic rationals, intervals, signs,
 //! relations, unions of rational intervals; the only module that names the big-number crate);
-//! `syntax` the lexer and cursor shared by the polynomial and formula grammars, with positions
+//! [`syntax`] the lexer and cursor shared by the polynomial and formula grammars, with positions
 //! and hints; [`poly`] dense univariate polynomials over Q and Z and sparse multivariate ones
 //! over Q, with gcds, resultants, square-free decomposition and the polynomial grammar;
 //! [`roots`] real root isolation (Descartes / Vincent–Collins–Akritas, Sturm) and refinement;
@@ -31,6 +31,7 @@
 pub mod arith;
 pub mod budget;
 pub mod error;
+pub mod syntax;
 pub mod poly;
 pub mod roots;
 pub mod algebraic;
