@@ -1,4 +1,5 @@
-//! Exact arithmetic: integers, rationals, dyadic rationals, intervals, signs and relations.
+//! Exact arithmetic: integers, rationals, dyadic rationals, intervals, finite unions of
+//! rational intervals ([`RSet`]), signs and relations.
 //!
 //! This is the only module that names the big-number crate (dashu): everything above works with
 //! [`Int`] and [`Rat`]. With the `num` feature, [`Int`] and [`Rat`] convert to and from
@@ -8,6 +9,7 @@ mod int;
 mod rat;
 mod dyadic;
 mod interval;
+mod rset;
 #[cfg(feature = "num")]
 mod num_conv;
 
@@ -15,6 +17,7 @@ pub use dyadic::Dyadic;
 pub use int::Int;
 pub use interval::{Bound, Interval};
 pub use rat::{Rat, RatParseError};
+pub use rset::RSet;
 
 use std::cmp::Ordering;
 use std::fmt;

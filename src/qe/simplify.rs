@@ -52,7 +52,7 @@
 //!
 //! Every step is an equivalence over the reals; no floating-point value takes part.
 
-use crate::arith::{Rat, Rel, Sign};
+use crate::arith::{RSet, Rat, Rel, Sign};
 use crate::budget::Budget;
 use crate::error::Result;
 use crate::logic::{Atom, Formula};
@@ -324,119 +324,6 @@ fn sqfree_decomposition(q: &MPoly, budget: &Budget) -> Option<Vec<(MPoly, u32)>>
     }
 }
 
-// ---------------------------------------------------------------------------------------------
-// Sets of reals with finitely many rational breakpoints.
-
-/// A subset of the reals that is a finite union of points and open intervals with rational
-/// ends: breakpoints `pts` (strictly increasing) and membership of the `2 k + 1` regions
-/// `(-inf, t1), {t1}, (t1, t2), ..., {tk}, (tk, inf)`. Normalised: no breakpoint whose point
-/// and both neighbouring intervals agree.
-#[derive(Clone, PartialEq, Eq, Debug)]
-struct RSet {
-    pts: Vec<Rat>,
-    ins: Vec<bool>,
-}
-
-impl RSet {
-    fn full() -> RSet {
-        RSet { pts: Vec::new(), ins: vec![true] }
-    }
-    /// `{ N : N - t rel 0 }`.
-    fn from_rel(t: Rat, rel: Rel) -> RSet {
-        let ins = vec![rel.holds(Sign::Negative), rel.holds(Sign::Zero), rel.holds(Sign::Positive)];
-        RSet { pts: vec![t], ins }.normalized()
-    }
-    /// `t` if the set is `{t}`.
-    fn single_point(&self) -> Option<Rat> {
-        (self.pts.len() == 1 && self.ins == [false, true, false]).then(|| self.pts[0].clone())
-    }
-    /// `+1` if the set lies in `(0, inf)`, `-1` if in `(-inf, 0)`, else 0.
-    fn strict_sign(&self) -> i32 {
-        if self.subset_of(&RSet::from_rel(Rat::zero(), Rel::Gt)) {
-            1
-        } else if self.subset_of(&RSet::from_rel(Rat::zero(), Rel::Lt)) {
-            -1
-        } else {
-            0
-        }
-    }
-    fn is_empty(&self) -> bool {
-        self.ins.iter().all(|b| !b)
-    }
-    fn is_full(&self) -> bool {
-        self.ins.iter().all(|&b| b)
-    }
-    /// Membership of the regions of the breakpoints `pts` (a superset of `self.pts`).
-    fn refine(&self, pts: &[Rat]) -> Vec<bool> {
-        let mut out = Vec::with_capacity(2 * pts.len() + 1);
-        let mut j = 0; // number of self.pts strictly below the current position
-        for p in pts {
-            // The open interval before p: inside self's region 2j.
-            out.push(self.ins[2 * j]);
-            if j < self.pts.len() && &self.pts[j] == p {
-                out.push(self.ins[2 * j + 1]);
-                j += 1;
-            } else {
-                out.push(self.ins[2 * j]);
-            }
-        }
-        out.push(self.ins[2 * j]);
-        out
-    }
-    fn combine(&self, o: &RSet, op: impl Fn(bool, bool) -> bool) -> RSet {
-        let mut pts: Vec<Rat> = self.pts.iter().chain(o.pts.iter()).cloned().collect();
-        pts.sort();
-        pts.dedup();
-        let (a, b) = (self.refine(&pts), o.refine(&pts));
-        let ins = a.iter().zip(&b).map(|(&x, &y)| op(x, y)).collect();
-        RSet { pts, ins }.normalized()
-    }
-    fn meet(&self, o: &RSet) -> RSet {
-        self.combine(o, |x, y| x && y)
-    }
-    fn join(&self, o: &RSet) -> RSet {
-        self.combine(o, |x, y| x || y)
-    }
-    fn complement(&self) -> RSet {
-        RSet { pts: self.pts.clone(), ins: self.ins.iter().map(|b| !b).collect() }
-    }
-    fn subset_of(&self, o: &RSet) -> bool {
-        self.combine(o, |x, y| !x || y).is_full()
-    }
-    fn normalized(mut self) -> RSet {
-        let mut i = 0;
-        while i < self.pts.len() {
-            let (l, p, r) = (self.ins[2 * i], self.ins[2 * i + 1], self.ins[2 * i + 2]);
-            if l == p && p == r {
-                self.pts.remove(i);
-                self.ins.drain(2 * i + 1..2 * i + 3);
-            } else {
-                i += 1;
-            }
-        }
-        self
-    }
-    /// Maximal runs of regions with membership `want`, as `(first, last)` region indices.
-    fn runs(&self, want: bool) -> Vec<(usize, usize)> {
-        let mut out = Vec::new();
-        let mut start = None;
-        for (i, &b) in self.ins.iter().enumerate() {
-            match (b == want, start) {
-                (true, None) => start = Some(i),
-                (false, Some(s)) => {
-                    out.push((s, i - 1));
-                    start = None;
-                }
-                _ => {}
-            }
-        }
-        if let Some(s) = start {
-            out.push((s, self.ins.len() - 1));
-        }
-        out
-    }
-}
-
 /// The formula `n in set`, as a conjunction (`conj`: the complement's components excluded one
 /// by one) or a disjunction (the set's components).
 fn set_formula(n: &MPoly, set: &RSet, conj: bool) -> Formula {
@@ -449,19 +336,19 @@ fn set_formula(n: &MPoly, set: &RSet, conj: bool) -> Formula {
         if i == 0 {
             None
         } else if i % 2 == 1 {
-            Some((set.pts[(i - 1) / 2].clone(), true))
+            Some((set.breakpoints()[(i - 1) / 2].clone(), true))
         } else {
-            Some((set.pts[i / 2 - 1].clone(), false))
+            Some((set.breakpoints()[i / 2 - 1].clone(), false))
         }
     };
-    let last = set.ins.len() - 1;
+    let last = set.regions().len() - 1;
     let upper = |j: usize| -> Option<(Rat, bool)> {
         if j == last {
             None
         } else if j % 2 == 1 {
-            Some((set.pts[(j - 1) / 2].clone(), true))
+            Some((set.breakpoints()[(j - 1) / 2].clone(), true))
         } else {
-            Some((set.pts[j / 2].clone(), false))
+            Some((set.breakpoints()[j / 2].clone(), false))
         }
     };
     if conj {
@@ -469,7 +356,7 @@ fn set_formula(n: &MPoly, set: &RSet, conj: bool) -> Formula {
         for (i, j) in set.runs(false) {
             // not (n in component i..=j)
             if i == j && i % 2 == 1 {
-                parts.push(atom(&set.pts[(i - 1) / 2], Rel::Ne));
+                parts.push(atom(&set.breakpoints()[(i - 1) / 2], Rel::Ne));
                 continue;
             }
             let lo = lower(i).map(|(t, closed)| atom(&t, if closed { Rel::Lt } else { Rel::Le }));
@@ -481,7 +368,7 @@ fn set_formula(n: &MPoly, set: &RSet, conj: bool) -> Formula {
         let mut parts = Vec::new();
         for (i, j) in set.runs(true) {
             if i == j && i % 2 == 1 {
-                parts.push(atom(&set.pts[(i - 1) / 2], Rel::Eq));
+                parts.push(atom(&set.breakpoints()[(i - 1) / 2], Rel::Eq));
                 continue;
             }
             let lo = lower(i).map(|(t, closed)| atom(&t, if closed { Rel::Ge } else { Rel::Gt }));
@@ -763,7 +650,7 @@ impl Simp<'_> {
         loop {
             let mut change = None;
             'find: for (k, (n, s)) in &groups {
-                if s.pts.len() != 1 || !s.pts[0].is_zero() || n.total_degree() < 2 {
+                if s.breakpoints().len() != 1 || !s.breakpoints()[0].is_zero() || n.total_degree() < 2 {
                     continue;
                 }
                 for (m, sg) in &signs {
@@ -780,11 +667,9 @@ impl Simp<'_> {
             let Some((k, r, sg)) = change else { break };
             let (_, s) = groups.remove(&k).expect("the group just found");
             let rc = r.canonical_associate();
-            let mut ins = s.ins.clone();
-            if (sg < 0) != (lex_lc_sign(&r) != lex_lc_sign(&rc)) {
-                ins.reverse();
-            }
-            let g = set_formula(&rc, &RSet { pts: vec![Rat::zero()], ins }.normalized(), op == Op::And);
+            // `s` has the one breakpoint 0, so reflecting it keeps that breakpoint.
+            let s = if (sg < 0) != (lex_lc_sign(&r) != lex_lc_sign(&rc)) { s.reflected() } else { s };
+            let g = set_formula(&rc, &s, op == Op::And);
             let g = self.simp(&g, false, &Know::new())?;
             if decided(&mut groups, &mut others, g) {
                 return Ok(absorbing);
@@ -793,7 +678,7 @@ impl Simp<'_> {
         // Atom groups against the outer knowledge, then back to formulas.
         let mut members: Vec<Formula> = Vec::new();
         for (n, s) in groups.values() {
-            self.budget.spend(STAGE, s.pts.len() as u64 + 1)?;
+            self.budget.spend(STAGE, s.breakpoints().len() as u64 + 1)?;
             let s = match know.get(n) {
                 Some(k) => {
                     if op == Op::And {
@@ -983,18 +868,6 @@ mod tests {
     fn s(src: &str) -> String {
         let b = Budget::default();
         simplify(&parse_formula(src, &b).unwrap(), &b).unwrap().to_string()
-    }
-
-    #[test]
-    fn sets() {
-        let a = RSet::from_rel(Rat::from_i64(1), Rel::Gt);
-        let b = RSet::from_rel(Rat::from_i64(3), Rel::Lt);
-        let m = a.meet(&b);
-        assert_eq!(m.pts.len(), 2);
-        assert_eq!(m.ins, vec![false, false, true, false, false]);
-        assert!(a.join(&b).is_full());
-        assert!(a.meet(&a.complement()).is_empty());
-        assert!(RSet::from_rel(Rat::from_i64(3), Rel::Gt).subset_of(&a));
     }
 
     #[test]
