@@ -11,6 +11,7 @@ mod var;
 mod zpoly;
 
 pub use mpoly::{MPoly, Monomial};
+pub use linalg::{bareiss_det, div_exact};
 pub use print::format_univariate;
 pub use upoly::UPoly;
 pub use var::Var;
@@ -18,6 +19,8 @@ pub use zpoly::ZPoly;
 
 // Algorithms (each file adds `impl` blocks and free functions to the types above).
 pub mod gcd;
+mod linalg;
+mod order;
 pub mod parse;
 pub mod resultant;
 pub mod sqfree;

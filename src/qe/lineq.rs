@@ -25,7 +25,7 @@ use crate::arith::Rel;
 use crate::budget::Budget;
 use crate::error::Result;
 use crate::logic::{Atom, Formula};
-use crate::poly::{MPoly, Var};
+use crate::poly::{bareiss_det, MPoly, Var};
 
 use super::RootTerm;
 
@@ -330,105 +330,6 @@ fn square_system(phi: &Formula, vars: &[Var]) -> Option<(Vec<usize>, Vec<Var>, V
         .collect();
     let rhs = rows.iter().map(|(_, _, r)| r.clone()).collect();
     Some((rows.iter().map(|r| r.0).collect(), used, matrix, rhs))
-}
-
-/// Graded lexicographic comparison of monomials (total degree, then exponents in variable
-/// order): a monomial order, so the largest term leads in exact division.
-fn grlex(a: &crate::poly::Monomial, b: &crate::poly::Monomial) -> std::cmp::Ordering {
-    a.degree().cmp(&b.degree()).then_with(|| {
-        let (pa, pb) = (a.pairs(), b.pairs());
-        let (mut i, mut j) = (0, 0);
-        loop {
-            match (pa.get(i), pb.get(j)) {
-                (None, None) => return std::cmp::Ordering::Equal,
-                (Some(_), None) => return std::cmp::Ordering::Greater,
-                (None, Some(_)) => return std::cmp::Ordering::Less,
-                (Some(&(va, ea)), Some(&(vb, eb))) => {
-                    if va == vb {
-                        if ea != eb {
-                            return ea.cmp(&eb);
-                        }
-                        i += 1;
-                        j += 1;
-                    } else if va < vb {
-                        // a has the smaller variable, b lacks it.
-                        return std::cmp::Ordering::Greater;
-                    } else {
-                        return std::cmp::Ordering::Less;
-                    }
-                }
-            }
-        }
-    })
-}
-
-fn lead(p: &MPoly) -> Option<(crate::poly::Monomial, crate::arith::Rat)> {
-    p.terms().max_by(|x, y| grlex(x.0, y.0)).map(|(m, c)| (m.clone(), c.clone()))
-}
-
-/// `p / d` when `d` divides `p` exactly (`None` otherwise).
-///
-/// # Errors
-/// [`crate::Error::Budget`] in stage "linear equations" / "polynomial product".
-pub fn div_exact(p: &MPoly, d: &MPoly, budget: &Budget) -> Result<Option<MPoly>> {
-    let Some((dm, dc)) = lead(d) else { return Ok(None) };
-    let mut q = MPoly::zero();
-    let mut r = p.clone();
-    while let Some((rm, rc)) = lead(&r) {
-        budget.spend("linear equations", 1 + d.len() as u64)?;
-        let mut pairs = Vec::new();
-        for &(v, e) in rm.pairs() {
-            let f = dm.pairs().iter().find(|&&(w, _)| w == v).map_or(0, |&(_, k)| k);
-            if f > e {
-                return Ok(None);
-            }
-            pairs.push((v, e - f));
-        }
-        if dm.pairs().iter().any(|&(v, _)| rm.pairs().iter().all(|&(w, _)| w != v)) {
-            return Ok(None);
-        }
-        let t = MPoly::term(&rc / &dc, crate::poly::Monomial::from_pairs(&pairs));
-        r = &r - &t.mul_budgeted(d, budget)?;
-        q = &q + &t;
-    }
-    Ok(Some(q))
-}
-
-/// The determinant by Bareiss' fraction-free elimination (every division exact), rows swapped
-/// to a non-zero pivot, preferring constant pivots.
-///
-/// # Errors
-/// [`crate::Error::Budget`].
-pub fn bareiss_det(mut m: Vec<Vec<MPoly>>, budget: &Budget) -> Result<MPoly> {
-    let n = m.len();
-    let mut negate = false;
-    let mut prev = MPoly::one();
-    for k in 0..n {
-        // Pivot: a constant non-zero entry of column k if any, else any non-zero one.
-        let pick = (k..n)
-            .find(|&r| m[r][k].as_constant().is_some_and(|c| !c.is_zero()))
-            .or_else(|| (k..n).find(|&r| !m[r][k].is_zero()));
-        let Some(r) = pick else { return Ok(MPoly::zero()) };
-        if r != k {
-            m.swap(r, k);
-            negate = !negate;
-        }
-        if k + 1 == n {
-            break;
-        }
-        for i in k + 1..n {
-            for j in k + 1..n {
-                let num = &m[i][j].mul_budgeted(&m[k][k], budget)? - &m[i][k].mul_budgeted(&m[k][j], budget)?;
-                m[i][j] = div_exact(&num, &prev, budget)?.ok_or_else(|| {
-                    crate::Error::unsupported("internal: a Bareiss division was not exact (a bug; please report it)", None)
-                })?;
-            }
-            m[i][k] = MPoly::zero();
-        }
-        prev = m[k][k].clone();
-    }
-    let d = m[n - 1][n - 1].clone();
-    Ok(if negate { -d } else { d })
 }
 
 /// `p rel 0` with `x_i := nums[i] / den` for all `i` at once, cleared of `den` by

@@ -57,7 +57,6 @@ use crate::budget::Budget;
 use crate::error::Result;
 use crate::logic::{Atom, Formula};
 use crate::poly::{MPoly, Monomial, Var};
-use std::cmp::Ordering;
 use std::collections::{BTreeMap, HashMap};
 
 const STAGE: &str = "simplification";
@@ -141,7 +140,7 @@ pub fn normalize_atom(a: &Atom, budget: &Budget) -> Result<Formula> {
     // definite with a constant term and semidefinite without: it vanishes exactly where every
     // monomial does.
     if let Some(definite) = square_sum(&q) {
-        let rel = if lex_lc_sign(p) != lex_lc_sign(&q) { a.rel.flip() } else { a.rel };
+        let rel = if p.lex_leading_sign() != q.lex_leading_sign() { a.rel.flip() } else { a.rel };
         let monomials = content.len() + q.len();
         if definite && content.is_empty() {
             return Ok(constant(rel.holds(Sign::Positive)));
@@ -200,7 +199,7 @@ pub fn normalize_atom(a: &Atom, budget: &Budget) -> Result<Formula> {
     let odd = odd_raw.canonical_associate();
     // p = k * odd * (squares): the sign of k is the sign of the lex-leading coefficients' ratio
     // (lex is a monomial order, so leading terms multiply, and squares lead positively).
-    let flip = lex_lc_sign(p) != lex_lc_sign(&odd);
+    let flip = p.lex_leading_sign() != odd.lex_leading_sign();
     let rel = if flip { a.rel.flip() } else { a.rel };
     let ne = |e: &MPoly| Formula::atom(e.clone(), Rel::Ne);
     let eq = |e: &MPoly| Formula::atom(e.clone(), Rel::Eq);
@@ -255,45 +254,6 @@ fn constant(b: bool) -> Formula {
         Formula::True
     } else {
         Formula::False
-    }
-}
-
-/// The sign of the leading coefficient in the lexicographic order with variables compared by
-/// their index (a monomial order; the sign is independent of which variable order is used
-/// as long as one fixed order is, which is all the callers need within one process).
-fn lex_lc_sign(p: &MPoly) -> Sign {
-    let mut best: Option<(&Monomial, &Rat)> = None;
-    for (m, c) in p.terms() {
-        if best.map_or(true, |(bm, _)| lex_cmp(m, bm) == Ordering::Greater) {
-            best = Some((m, c));
-        }
-    }
-    best.map_or(Sign::Zero, |(_, c)| c.sign())
-}
-
-/// Lexicographic comparison of exponent vectors, the smallest-index variable most significant.
-fn lex_cmp(a: &Monomial, b: &Monomial) -> Ordering {
-    let (a, b) = (a.pairs(), b.pairs());
-    let (mut i, mut j) = (0, 0);
-    loop {
-        match (a.get(i), b.get(j)) {
-            (None, None) => return Ordering::Equal,
-            (Some(_), None) => return Ordering::Greater,
-            (None, Some(_)) => return Ordering::Less,
-            (Some(&(va, ea)), Some(&(vb, eb))) => {
-                if va == vb {
-                    if ea != eb {
-                        return ea.cmp(&eb);
-                    }
-                    i += 1;
-                    j += 1;
-                } else if va < vb {
-                    return Ordering::Greater; // a has va, b has exponent 0 there
-                } else {
-                    return Ordering::Less;
-                }
-            }
-        }
     }
 }
 
@@ -668,7 +628,7 @@ impl Simp<'_> {
             let (_, s) = groups.remove(&k).expect("the group just found");
             let rc = r.canonical_associate();
             // `s` has the one breakpoint 0, so reflecting it keeps that breakpoint.
-            let s = if (sg < 0) != (lex_lc_sign(&r) != lex_lc_sign(&rc)) { s.reflected() } else { s };
+            let s = if (sg < 0) != (r.lex_leading_sign() != rc.lex_leading_sign()) { s.reflected() } else { s };
             let g = set_formula(&rc, &s, op == Op::And);
             let g = self.simp(&g, false, &Know::new())?;
             if decided(&mut groups, &mut others, g) {

@@ -653,7 +653,7 @@ fn cancel_common_factor(num: MPoly, den: MPoly) -> (MPoly, MPoly) {
     if g.as_constant().is_some() {
         return (num, den);
     }
-    match (super::lineq::div_exact(&num, &g, &budget), super::lineq::div_exact(&den, &g, &budget)) {
+    match (crate::poly::div_exact(&num, &g, &budget), crate::poly::div_exact(&den, &g, &budget)) {
         (Ok(Some(n)), Ok(Some(d))) => (n, d),
         _ => (num, den),
     }
