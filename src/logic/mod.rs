@@ -57,6 +57,18 @@ impl Atom {
     pub fn eval(&self, value: &dyn Fn(Var) -> Option<Rat>) -> Option<bool> {
         Some(self.rel.holds(self.poly.eval(value)?.sign()))
     }
+    /// The truth value of a constant atom (`3 < 2` is false); `None` when the polynomial is not
+    /// a constant. The one constant folder: [`Formula::atom_folded`] and
+    /// [`Formula::fold_constants`] call it, and so does every QE step that builds atoms.
+    ///
+    /// ```
+    /// use qeplan::{arith::{Rat, Rel}, logic::Atom, poly::{MPoly, Var}};
+    /// assert_eq!(Atom::new(MPoly::constant(Rat::from_i64(3)), Rel::Lt).constant_truth(), Some(false));
+    /// assert_eq!(Atom::new(MPoly::var(Var::new("x")), Rel::Lt).constant_truth(), None);
+    /// ```
+    pub fn constant_truth(&self) -> Option<bool> {
+        self.poly.as_constant().map(|c| self.rel.holds(c.sign()))
+    }
     /// The atom of the negation: `not (p < 0)` is `p >= 0` (exact over the reals).
     pub fn negate(&self) -> Atom {
         Atom { poly: self.poly.clone(), rel: self.rel.negate() }
@@ -192,31 +204,56 @@ impl Formula {
     /// assert_eq!(f.eval(&|_| None), None);
     /// ```
     pub fn eval(&self, value: &dyn Fn(Var) -> Option<Rat>) -> Option<bool> {
-        Some(match self {
+        let assigned = |a: &&Atom| a.poly.vars().into_iter().all(|v| value(v).is_some());
+        if !self.is_quantifier_free() || !self.atoms().iter().all(assigned) {
+            return None;
+        }
+        self.eval_with(&mut |a: &Atom| a.eval(value).ok_or(())).ok()
+    }
+
+    /// The truth value of a quantifier-free formula given the truth of each atom: the one
+    /// evaluator, which [`Formula::eval`] and the exact decisions of `qe` call.
+    ///
+    /// Given `atom`, the truth of an atom or an error; returns the formula's truth, evaluating
+    /// left to right with short circuits (an `and` stops at its first false member, an `or` at
+    /// its first true one, `a ==> b` skips `b` when `a` is false), so `atom` is asked only about
+    /// atoms that are reached; its first error is returned. A quantifier is a caller bug.
+    ///
+    /// ```
+    /// use qeplan::{logic::parse_formula, Budget};
+    /// let f = parse_formula("x > 0 or y > 0", &Budget::default()).unwrap();
+    /// let mut asked = 0;
+    /// assert_eq!(f.eval_with(&mut |_| { asked += 1; Ok::<_, ()>(true) }), Ok(true));
+    /// assert_eq!(asked, 1);
+    /// ```
+    pub fn eval_with<E>(&self, atom: &mut dyn FnMut(&Atom) -> Result<bool, E>) -> Result<bool, E> {
+        Ok(match self {
             Formula::True => true,
             Formula::False => false,
-            Formula::Atom(a) => a.eval(value)?,
-            Formula::Not(a) => !a.eval(value)?,
-            Formula::And(v) => {
-                let mut r = true;
-                for c in v {
-                    r &= c.eval(value)?;
+            Formula::Atom(a) => atom(a)?,
+            Formula::Not(f) => !f.eval_with(atom)?,
+            Formula::And(fs) => {
+                for f in fs {
+                    if !f.eval_with(atom)? {
+                        return Ok(false);
+                    }
                 }
-                r
+                true
             }
-            Formula::Or(v) => {
-                let mut r = false;
-                for c in v {
-                    r |= c.eval(value)?;
+            Formula::Or(fs) => {
+                for f in fs {
+                    if f.eval_with(atom)? {
+                        return Ok(true);
+                    }
                 }
-                r
+                false
             }
-            Formula::Implies(a, b) => {
-                let (a, b) = (a.eval(value)?, b.eval(value)?);
-                !a || b
+            Formula::Implies(a, b) => !a.eval_with(atom)? || b.eval_with(atom)?,
+            Formula::Equiv(a, b) => a.eval_with(atom)? == b.eval_with(atom)?,
+            Formula::Exists(..) | Formula::Forall(..) => {
+                debug_assert!(false, "invariant: eval_with on a quantified formula");
+                false
             }
-            Formula::Equiv(a, b) => a.eval(value)? == b.eval(value)?,
-            Formula::Exists(..) | Formula::Forall(..) => return None,
         })
     }
 
@@ -328,6 +365,45 @@ impl Formula {
             (Formula::True, b) => b,
             (Formula::False, _) | (_, Formula::True) => Formula::True,
             (a, b) => Formula::Implies(Box::new(a), Box::new(b)),
+        }
+    }
+
+    /// `true` or `false`.
+    pub fn constant(b: bool) -> Formula {
+        if b {
+            Formula::True
+        } else {
+            Formula::False
+        }
+    }
+
+    /// The atom `poly rel 0`, or its truth value when `poly` is a constant.
+    pub fn atom_folded(poly: MPoly, rel: Rel) -> Formula {
+        let a = Atom { poly, rel };
+        match a.constant_truth() {
+            Some(t) => Formula::constant(t),
+            None => Formula::Atom(a),
+        }
+    }
+
+    /// Constant atoms replaced by their truth, `and` / `or` / `not` / quantifiers rebuilt by their
+    /// light simplifying constructors ([`Formula::and`], ...); `==>` and `<==>` are kept as
+    /// written, subformulas included.
+    ///
+    /// ```
+    /// use qeplan::{logic::parse_formula, Budget};
+    /// let f = parse_formula("x > 0 and (0 < 1 or y > 0) and not 2 = 3", &Budget::default()).unwrap();
+    /// assert_eq!(f.fold_constants().to_string(), "x > 0");
+    /// ```
+    pub fn fold_constants(&self) -> Formula {
+        match self {
+            Formula::Atom(a) => a.constant_truth().map_or_else(|| self.clone(), Formula::constant),
+            Formula::And(v) => Formula::and(v.iter().map(Formula::fold_constants).collect()),
+            Formula::Or(v) => Formula::or(v.iter().map(Formula::fold_constants).collect()),
+            Formula::Not(a) => a.fold_constants().not(),
+            Formula::Exists(vs, b) => Formula::exists(vs.clone(), b.fold_constants()),
+            Formula::Forall(vs, b) => Formula::forall(vs.clone(), b.fold_constants()),
+            other => other.clone(),
         }
     }
 

@@ -51,7 +51,7 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use crate::algebraic::Real;
-use crate::arith::{Interval, Rat, Rel, Sign};
+use crate::arith::{Interval, Rat, Rel};
 use crate::budget::Budget;
 use crate::error::{Error, Result};
 use crate::logic::{Atom, Formula};
@@ -59,7 +59,7 @@ use crate::poly::{MPoly, UPoly, Var};
 
 use super::lineq::{self, Search};
 use super::normal::{nnf, prenex};
-use super::onevar::{decompose, eval_formula};
+use super::onevar::decompose;
 use super::vs::{self, VsContext};
 use super::{decide_closed, Answer, Method, QeOptions, QeOutput, Quantifier, RootTerm, TestValue};
 
@@ -318,24 +318,8 @@ fn rational_term(q: &Rat) -> RootTerm {
 
 /// Simplification between steps: constants folded, then the shared simplifier.
 fn simplify(f: &Formula, budget: &Budget) -> Result<Formula> {
-    let folded = fold_constants(f);
+    let folded = f.fold_constants();
     super::simplify::simplify(&folded, budget)
-}
-
-/// Constant atoms replaced by their truth; `and` / `or` rebuilt (flattened, units dropped).
-fn fold_constants(f: &Formula) -> Formula {
-    match f {
-        Formula::Atom(a) => match a.poly.as_constant() {
-            Some(c) => if a.rel.holds(c.sign()) { Formula::True } else { Formula::False },
-            None => f.clone(),
-        },
-        Formula::And(v) => Formula::and(v.iter().map(fold_constants).collect()),
-        Formula::Or(v) => Formula::or(v.iter().map(fold_constants).collect()),
-        Formula::Not(a) => fold_constants(a).not(),
-        Formula::Exists(vs, b) => Formula::exists(vs.clone(), fold_constants(b)),
-        Formula::Forall(vs, b) => Formula::forall(vs.clone(), fold_constants(b)),
-        other => other.clone(),
-    }
 }
 
 /// A disjunct with the variables still to eliminate and the values found so far.
@@ -850,7 +834,7 @@ impl Driver<'_> {
         check.push(m.clone());
         let mut full = subst_rats(&Formula::and(check), &rats);
         if let Some((y, _)) = &last {
-            full = fold_constants(&full.map_atoms(&mut |a: &Atom| {
+            full = Formula::fold_constants(&full.map_atoms(&mut |a: &Atom| {
                 let mut p = a.poly.clone();
                 for (v, e) in &exprs {
                     if p.contains_var(*v) {
@@ -986,7 +970,7 @@ fn needs_cad(phi: &Formula, present: &[Var]) -> Error {
 
 /// `m` with the given rational values substituted (constant atoms folded).
 fn subst_rats(m: &Formula, rats: &BTreeMap<Var, Rat>) -> Formula {
-    fold_constants(&m.map_atoms(&mut |a: &Atom| {
+    Formula::fold_constants(&m.map_atoms(&mut |a: &Atom| {
         let mut p = a.poly.clone();
         for (v, q) in rats {
             if p.contains_var(*v) {
@@ -1010,34 +994,12 @@ fn subst_rats_poly(p: &MPoly, rats: &BTreeMap<Var, Rat>) -> MPoly {
 
 /// Whether the quantifier-free `phi` (no variable but `y`) holds at `y = r`, exactly.
 fn holds_at(phi: &Formula, y: Var, r: &Real, budget: &Budget) -> Result<bool> {
-    let mut err = None;
-    let t = eval_formula(phi, &mut |a: &Atom| {
-        if err.is_some() {
-            return false;
-        }
-        let s = match a.poly.to_upoly_budgeted(y, "one-variable decision", budget) {
-            Err(e) => {
-                err = Some(Error::from(e));
-                Sign::Zero
-            }
-            Ok(Some(u)) => match r.sign_of_budgeted(&u, budget) {
-                Ok(s) => s,
-                Err(e) => {
-                    err = Some(Error::from(e));
-                    Sign::Zero
-                }
-            },
-            Ok(None) => {
-                err = Some(Error::unsupported(format!("atom `{a}` has variables other than `{y}`"), None));
-                Sign::Zero
-            }
+    phi.eval_with(&mut |a: &Atom| {
+        let Some(u) = a.poly.to_upoly_budgeted(y, "one-variable decision", budget)? else {
+            return Err(Error::unsupported(format!("atom `{a}` has variables other than `{y}`"), None));
         };
-        a.rel.holds(s)
-    });
-    match err {
-        Some(e) => Err(e),
-        None => Ok(t),
-    }
+        Ok(a.rel.holds(r.sign_of_budgeted(&u, budget)?))
+    })
 }
 
 /// A point where the quantifier-free `phi` (no variable but `y`) holds, preferring a rational

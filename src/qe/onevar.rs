@@ -13,7 +13,7 @@
 //! in any decision.
 
 use crate::algebraic::Real;
-use crate::arith::{Bound, Interval, Rat, Sign};
+use crate::arith::{Bound, Interval, Rat};
 use crate::budget::Budget;
 use crate::error::{Error, Result};
 use crate::logic::{Atom, Formula};
@@ -208,48 +208,10 @@ fn gap(lo: Option<Real>, hi: Option<Real>, budget: &Budget) -> Result<Cell> {
 /// Truth value of the quantifier-free `phi` on `cell`.
 fn eval_at(phi: &Formula, t: Var, cell: &Cell, budget: &Budget) -> Result<bool> {
     let point = cell.sample();
-    let mut err: Option<Error> = None;
-    let truth = eval_formula(phi, &mut |atom: &Atom| {
-        if err.is_some() {
-            return false;
-        }
-        let s = match univariate(atom, t, budget) {
-            Ok(u) => match point.sign_of_budgeted(&u, budget) {
-                Ok(s) => s,
-                Err(e) => {
-                    err = Some(e.into());
-                    Sign::Zero
-                }
-            },
-            Err(e) => {
-                err = Some(e);
-                Sign::Zero
-            }
-        };
-        atom.rel.holds(s)
-    });
-    match err {
-        Some(e) => Err(e),
-        None => Ok(truth),
-    }
-}
-
-/// Evaluate a quantifier-free formula given the truth of each atom.
-pub(crate) fn eval_formula(phi: &Formula, atom: &mut dyn FnMut(&Atom) -> bool) -> bool {
-    match phi {
-        Formula::True => true,
-        Formula::False => false,
-        Formula::Atom(a) => atom(a),
-        Formula::Not(f) => !eval_formula(f, atom),
-        Formula::And(fs) => fs.iter().all(|f| eval_formula(f, atom)),
-        Formula::Or(fs) => fs.iter().any(|f| eval_formula(f, atom)),
-        Formula::Implies(a, b) => !eval_formula(a, atom) || eval_formula(b, atom),
-        Formula::Equiv(a, b) => eval_formula(a, atom) == eval_formula(b, atom),
-        Formula::Exists(..) | Formula::Forall(..) => {
-            debug_assert!(false, "invariant: eval_formula on a quantified formula");
-            false
-        }
-    }
+    phi.eval_with(&mut |atom: &Atom| {
+        let u = univariate(atom, t, budget)?;
+        Ok(atom.rel.holds(point.sign_of_budgeted(&u, budget)?))
+    })
 }
 
 /// The answer for a closed formula.
@@ -299,8 +261,8 @@ fn closed(f: &Formula, budget: &Budget, outer: bool) -> Result<ClosedDecision> {
     match f {
         Formula::True => plain(true),
         Formula::False => plain(false),
-        Formula::Atom(a) => match a.poly.as_constant() {
-            Some(c) => plain(a.rel.holds(c.sign())),
+        Formula::Atom(a) => match a.constant_truth() {
+            Some(t) => plain(t),
             None => Err(Error::unsupported(format!("atom `{a}` is not closed"), None)),
         },
         Formula::Not(g) => plain(!closed(g, budget, false)?.truth),

@@ -108,8 +108,8 @@ pub fn simplify(f: &Formula, budget: &Budget) -> Result<Formula> {
 pub fn normalize_atom(a: &Atom, budget: &Budget) -> Result<Formula> {
     budget.spend(STAGE, a.poly.len() as u64 + 1)?;
     let p = &a.poly;
-    if let Some(c) = p.as_constant() {
-        return Ok(constant(a.rel.holds(c.sign())));
+    if let Some(t) = a.constant_truth() {
+        return Ok(Formula::constant(t));
     }
     // Monomial content: the least exponent of every variable over all terms.
     let mut content: BTreeMap<Var, u32> = BTreeMap::new();
@@ -143,7 +143,7 @@ pub fn normalize_atom(a: &Atom, budget: &Budget) -> Result<Formula> {
         let rel = if p.lex_leading_sign() != q.lex_leading_sign() { a.rel.flip() } else { a.rel };
         let monomials = content.len() + q.len();
         if definite && content.is_empty() {
-            return Ok(constant(rel.holds(Sign::Positive)));
+            return Ok(Formula::constant(rel.holds(Sign::Positive)));
         }
         if content.is_empty() && monomials <= 8 {
             // q >= 0, and q = 0 iff in every monomial some variable is 0.
@@ -204,7 +204,7 @@ pub fn normalize_atom(a: &Atom, budget: &Budget) -> Result<Formula> {
     let ne = |e: &MPoly| Formula::atom(e.clone(), Rel::Ne);
     let eq = |e: &MPoly| Formula::atom(e.clone(), Rel::Eq);
     let odd_const = odd.as_constant().is_some(); // then odd = 1 > 0
-    let odd_atom = |r: Rel| if odd_const { constant(r.holds(Sign::Positive)) } else { Formula::atom(odd.clone(), r) };
+    let odd_atom = |r: Rel| if odd_const { Formula::constant(r.holds(Sign::Positive)) } else { Formula::atom(odd.clone(), r) };
     let out = match rel {
         Rel::Eq => Formula::or(std::iter::once(odd_atom(Rel::Eq)).chain(even.iter().map(eq)).collect()),
         Rel::Ne => Formula::and(std::iter::once(odd_atom(Rel::Ne)).chain(even.iter().map(ne)).collect()),
@@ -249,13 +249,6 @@ impl NotPushed for Formula {
     }
 }
 
-fn constant(b: bool) -> Formula {
-    if b {
-        Formula::True
-    } else {
-        Formula::False
-    }
-}
 
 /// The square-free decomposition `q = k * prod f_j^j` (distinct `j`, each `f_j` square-free,
 /// canonical, non-constant) by repeated square-free parts; `None` if the budget runs out.
@@ -390,8 +383,8 @@ impl Simp<'_> {
     fn simp(&mut self, f: &Formula, neg: bool, know: &Know) -> Result<Formula> {
         self.budget.spend(STAGE, 1)?;
         Ok(match f {
-            Formula::True => constant(!neg),
-            Formula::False => constant(neg),
+            Formula::True => Formula::constant(!neg),
+            Formula::False => Formula::constant(neg),
             Formula::Not(g) => self.simp(g, !neg, know)?,
             Formula::Atom(a) => {
                 let a = subst_known(if neg { a.negate() } else { a.clone() }, know);
@@ -485,7 +478,7 @@ impl Simp<'_> {
                 _ => flat.push((f, neg)),
             }
         }
-        let absorbing = constant(op == Op::Or);
+        let absorbing = Formula::constant(op == Op::Or);
         // Groups of atoms by key (BTreeMap on the printed key for a deterministic order).
         let mut groups: BTreeMap<String, (MPoly, RSet)> = BTreeMap::new();
         let mut others: Vec<Formula> = Vec::new();

@@ -144,8 +144,8 @@ pub fn eliminate_exists_reduced(x: Var, phi: &Formula, ctx: &mut VsContext, budg
     }
     let phi = if g > 1 || zero_tests {
         let r = phi.map_atoms(&mut |a| match zero_test_power(a, x) {
-            Some(k) => fold_atom(reduce_poly(&a.poly, x, k), a.rel),
-            None => fold_atom(reduce_poly(&a.poly, x, g), a.rel),
+            Some(k) => Formula::atom_folded(reduce_poly(&a.poly, x, k), a.rel),
+            None => Formula::atom_folded(reduce_poly(&a.poly, x, g), a.rel),
         });
         if g > 1 && g % 2 == 0 {
             Formula::and(vec![r, Formula::atom(MPoly::var(x), Rel::Ge)])
@@ -218,20 +218,6 @@ pub fn substitute(phi: &Formula, x: Var, t: &TestValue, budget: &Budget) -> Resu
 // ---------------------------------------------------------------------------------------------
 // Normal form and degree reduction
 
-/// The atom `p rel 0`, or its truth value when `p` is constant.
-fn fold_atom(p: MPoly, rel: Rel) -> Formula {
-    match p.as_constant() {
-        Some(c) => {
-            if rel.holds(c.sign()) {
-                Formula::True
-            } else {
-                Formula::False
-            }
-        }
-        None => Formula::atom(p, rel),
-    }
-}
-
 /// Negation normal form of `f` (`positive = false`: of `not f`), constants folded.
 fn nnf(f: &Formula, positive: bool) -> Result<Formula> {
     Ok(match f {
@@ -239,7 +225,7 @@ fn nnf(f: &Formula, positive: bool) -> Result<Formula> {
         Formula::False => if positive { Formula::False } else { Formula::True },
         Formula::Atom(a) => {
             let a = if positive { a.clone() } else { a.negate() };
-            fold_atom(a.poly, a.rel)
+            Formula::atom_folded(a.poly, a.rel)
         }
         Formula::Not(g) => nnf(g, !positive)?,
         Formula::And(gs) | Formula::Or(gs) => {
@@ -375,7 +361,7 @@ fn atom_roots(p: &MPoly, x: Var, ctx: &mut VsContext, budget: &Budget) -> Result
         // a2 <> 0: the quadratic formula.
         let disc = &mul(a1, a1, budget)? - &mul(a2, a0, budget)?.scale(&Rat::from_i64(4));
         let two_a2 = a2.scale(&Rat::from_i64(2));
-        let guard = Formula::and(vec![nz2.clone(), fold_atom(disc.clone(), Rel::Ge)]);
+        let guard = Formula::and(vec![nz2.clone(), Formula::atom_folded(disc.clone(), Rel::Ge)]);
         if guard != Formula::False {
             if disc.is_zero() {
                 out.push((guard, RootTerm::rational(-a1, two_a2)));
@@ -391,7 +377,7 @@ fn atom_roots(p: &MPoly, x: Var, ctx: &mut VsContext, budget: &Budget) -> Result
     }
     if linear_possible {
         if let Some(nz1) = nonzero(a1, ctx) {
-            let guard = Formula::and(vec![fold_atom(a2.clone(), Rel::Eq), nz1]);
+            let guard = Formula::and(vec![Formula::atom_folded(a2.clone(), Rel::Eq), nz1]);
             if guard != Formula::False {
                 out.push((guard, RootTerm::rational(-a0, a1.clone())));
             }
@@ -442,7 +428,7 @@ fn subst_nnf(phi: &Formula, x: Var, t: &TestValue, budget: &Budget) -> Result<Fo
 fn subst_atom(p: &MPoly, rel: Rel, x: Var, t: &TestValue, budget: &Budget) -> Result<Formula> {
     budget.spend(STAGE, 1 + p.len() as u64)?;
     if p.degree_in(x) == 0 {
-        return Ok(fold_atom(p.clone(), rel));
+        return Ok(Formula::atom_folded(p.clone(), rel));
     }
     match t {
         TestValue::Term(r) => subst_term(p, rel, x, r, budget),
@@ -457,7 +443,7 @@ fn subst_atom(p: &MPoly, rel: Rel, x: Var, t: &TestValue, budget: &Budget) -> Re
 fn subst_term(p: &MPoly, rel: Rel, x: Var, t: &RootTerm, budget: &Budget) -> Result<Formula> {
     let cs = p.coeffs_in(x);
     if cs.len() <= 1 {
-        return Ok(fold_atom(p.clone(), rel));
+        return Ok(Formula::atom_folded(p.clone(), rel));
     }
     let n = cs.len() - 1;
     let has_root = !t.b.is_zero() && !t.c.is_zero();
@@ -495,12 +481,12 @@ fn subst_term(p: &MPoly, rel: Rel, x: Var, t: &RootTerm, budget: &Budget) -> Res
 /// `P + Q sqrt C rel 0` without the root (assuming `C >= 0`).
 fn sqrt_rel(p: &MPoly, q: &MPoly, c: &MPoly, rel: Rel, budget: &Budget) -> Result<Formula> {
     if q.is_zero() || c.is_zero() {
-        return Ok(fold_atom(p.clone(), rel));
+        return Ok(Formula::atom_folded(p.clone(), rel));
     }
     budget.spend(STAGE, 1 + (p.len() + q.len() + c.len()) as u64)?;
     let r = &mul(p, p, budget)? - &mul(&mul(q, q, budget)?, c, budget)?;
     let pq = mul(p, q, budget)?;
-    let at = |p: &MPoly, rel| fold_atom(p.clone(), rel);
+    let at = |p: &MPoly, rel| Formula::atom_folded(p.clone(), rel);
     // P + Q sqrt C = 0 ⟺ P Q <= 0 ∧ R = 0 (for Q = 0 it says P = 0).
     let eq = |pq: &MPoly| and_dedup(vec![at(pq, Rel::Le), at(&r, Rel::Eq)]);
     // P + Q sqrt C < 0.
@@ -530,12 +516,12 @@ fn sqrt_rel(p: &MPoly, q: &MPoly, c: &MPoly, rel: Rel, budget: &Budget) -> Resul
 
 /// All coefficients of `p` in `x` vanish (`p` is zero on an interval).
 fn all_zero(p: &MPoly, x: Var) -> Formula {
-    and_dedup(p.coeffs_in(x).into_iter().map(|c| fold_atom(c, Rel::Eq)).collect())
+    and_dedup(p.coeffs_in(x).into_iter().map(|c| Formula::atom_folded(c, Rel::Eq)).collect())
 }
 
 /// Some coefficient of `p` in `x` is non-zero.
 fn some_nonzero(p: &MPoly, x: Var) -> Formula {
-    or_dedup(p.coeffs_in(x).into_iter().map(|c| fold_atom(c, Rel::Ne)).collect())
+    or_dedup(p.coeffs_in(x).into_iter().map(|c| Formula::atom_folded(c, Rel::Ne)).collect())
 }
 
 /// `(p rel 0)` at `e + epsilon` (`minus = false`) or `e - epsilon` (`minus = true`).
@@ -567,7 +553,7 @@ fn subst_inf(p: &MPoly, rel: Rel, x: Var, minus: bool, budget: &Budget) -> Resul
 fn lt_eps(p: &MPoly, x: Var, e: &RootTerm, minus: bool, budget: &Budget) -> Result<Formula> {
     budget.spend(STAGE, 1 + p.len() as u64)?;
     if p.degree_in(x) == 0 {
-        return Ok(fold_atom(p.clone(), Rel::Lt));
+        return Ok(Formula::atom_folded(p.clone(), Rel::Lt));
     }
     let here_lt = subst_term(p, Rel::Lt, x, e, budget)?;
     if here_lt == Formula::True {
@@ -589,9 +575,9 @@ fn lt_inf(p: &MPoly, x: Var, minus: bool, budget: &Budget) -> Result<Formula> {
     for (k, c) in cs.drain(..).enumerate() {
         let signed = if minus && k % 2 == 1 { -&c } else { c.clone() };
         acc = if k == 0 {
-            fold_atom(signed, Rel::Lt)
+            Formula::atom_folded(signed, Rel::Lt)
         } else {
-            or_dedup(vec![fold_atom(signed, Rel::Lt), and_dedup(vec![fold_atom(c, Rel::Eq), acc])])
+            or_dedup(vec![Formula::atom_folded(signed, Rel::Lt), and_dedup(vec![Formula::atom_folded(c, Rel::Eq), acc])])
         };
     }
     Ok(acc)
