@@ -17,7 +17,7 @@ use qeplan::poly::{bareiss_det, div_exact};
 use qeplan::qe::lineq::{linear_coeffs, subst_atom};
 use qeplan::qe::normal::{nnf, prenex, rename_apart};
 use qeplan::qe::onevar::decompose;
-use qeplan::qe::{decide_closed, eliminate, Method, QeOptions, QeOutput, Quantifier, TestValue};
+use qeplan::qe::{decide_closed, eliminate, DecidedBy, Method, QeOptions, QeOutput, Quantifier, TestValue};
 use qeplan::{Budget, Error};
 use std::collections::HashMap;
 
@@ -1068,4 +1068,22 @@ fn presolved_variables_follow_an_irrational_coordinate() {
     assert!(zero_of(&p["x"], &[-3, 0, 1]) && zero_of(&p["z"], &[-12, 0, 1]));
     assert_eq!(p["x"].cmp_budgeted(&p["y"], &b).unwrap(), Ordering::Equal);
     assert_eq!((p["x"].sign(), p["z"].sign()), (Sign::Positive, Sign::Positive));
+}
+
+/// The output says which procedure decided, so the API can tell the one-variable decision's
+/// witness from a point of the elimination pipeline without re-deriving the dispatch.
+#[test]
+fn output_names_the_procedure_that_decided() {
+    let one = qe("ex x: x^2 = 2 and x > 0");
+    assert_eq!(one.decided_by, DecidedBy::OneVariableDecision);
+    assert!(one.one_variable_witness().is_some_and(|(v, r)| v.name() == "x" && !r.is_rational()));
+    let quantifier_free = qe("x > 0 and x > 1");
+    assert_eq!(quantifier_free.decided_by, DecidedBy::Simplification);
+    assert!(quantifier_free.one_variable_witness().is_none());
+    let two = qe("ex x, y: x + y = 1 and x - 2*y = 3");
+    assert_eq!(two.decided_by, DecidedBy::Elimination);
+    assert!(two.point.is_some() && two.one_variable_witness().is_none());
+    let vs_only = qe_with("ex x: x^2 = 2", &QeOptions { method: Method::Vs, ..QeOptions::default() });
+    assert_eq!(vs_only.decided_by, DecidedBy::Elimination);
+    assert!(vs_only.one_variable_witness().is_none());
 }

@@ -51,17 +51,17 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use crate::algebraic::Real;
-use crate::arith::{Interval, Rat, Rel};
+use crate::arith::{Rat, Rel};
 use crate::budget::Budget;
 use crate::error::{Error, Result};
-use crate::logic::{Atom, Formula};
-use crate::poly::{MPoly, UPoly, Var};
+use crate::logic::Formula;
+use crate::poly::{MPoly, Var};
 
 use super::lineq::{self, Search};
 use super::normal::{nnf, prenex};
-use super::onevar::decompose;
 use super::vs::{self, VsContext};
-use super::{decide_closed, Answer, Method, QeOptions, QeOutput, Quantifier, RootTerm, TestValue};
+pub use super::witness::{enclose, value_at};
+use super::{decide_closed, Answer, DecidedBy, Method, QeOptions, QeOutput, Quantifier, RootTerm, TestValue};
 
 /// Eliminate the quantifiers of `f`.
 ///
@@ -84,6 +84,7 @@ pub fn eliminate(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOut
             assumptions: Vec::new(),
             point: None,
             method: "simplification (the formula has no quantifiers)".to_string(),
+            decided_by: DecidedBy::Simplification,
         });
     }
     if opts.method == Method::Auto && f.is_closed() && f.all_vars().len() <= 1 {
@@ -205,7 +206,7 @@ pub fn eliminate(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOut
         }
         (result, kept)
     };
-    Ok(QeOutput { result, answers, assumptions, point, method })
+    Ok(QeOutput { result, answers, assumptions, point, method, decided_by: DecidedBy::Elimination })
 }
 
 /// `f` with every atom decided by the (normalised, `p <> 0`) assumptions replaced by its truth
@@ -283,6 +284,7 @@ fn closed_one_variable(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result
         assumptions: Vec::new(),
         point,
         method: "one-variable decision (exact real root isolation and sign evaluation)".to_string(),
+        decided_by: DecidedBy::OneVariableDecision,
     })
 }
 
@@ -317,7 +319,7 @@ fn rational_term(q: &Rat) -> RootTerm {
 }
 
 /// Simplification between steps: constants folded, then the shared simplifier.
-fn simplify(f: &Formula, budget: &Budget) -> Result<Formula> {
+pub(super) fn simplify(f: &Formula, budget: &Budget) -> Result<Formula> {
     let folded = f.fold_constants();
     super::simplify::simplify(&folded, budget)
 }
@@ -327,28 +329,26 @@ fn simplify(f: &Formula, budget: &Budget) -> Result<Formula> {
 type Item = (Formula, Vec<Var>, Vec<(Var, TestValue)>, bool);
 
 /// Values of eliminated variables, in order of elimination.
-type Values = Vec<(Var, TestValue)>;
+pub(super) type Values = Vec<(Var, TestValue)>;
 
-/// A witness point, or why none: the variable forced to an irrational value, if that is why.
-type PointTry = std::result::Result<Vec<(Var, Real)>, (Option<Var>, String)>;
 
-struct Driver<'a> {
-    opts: &'a QeOptions,
+pub(super) struct Driver<'a> {
+    pub(super) opts: &'a QeOptions,
     /// The free variables of the input (what generic assumptions may mention).
-    params: Vec<Var>,
-    assumptions: Vec<Formula>,
+    pub(super) params: Vec<Var>,
+    pub(super) assumptions: Vec<Formula>,
     /// Method name -> variables it eliminated.
-    used: BTreeMap<&'static str, BTreeSet<&'static str>>,
-    notes: Vec<String>,
-    budget: &'a Budget,
+    pub(super) used: BTreeMap<&'static str, BTreeSet<&'static str>>,
+    pub(super) notes: Vec<String>,
+    pub(super) budget: &'a Budget,
 }
 
 impl Driver<'_> {
-    fn count(&mut self, method: &'static str, v: Var) {
+    pub(super) fn count(&mut self, method: &'static str, v: Var) {
         self.used.entry(method).or_default().insert(v.name());
     }
 
-    fn method(&self, with_point: bool) -> String {
+    pub(super) fn method(&self, with_point: bool) -> String {
         let order = ["linear equations", "virtual substitution", "one-variable decision"];
         let mut parts: Vec<String> = Vec::new();
         for m in order {
@@ -372,7 +372,7 @@ impl Driver<'_> {
     }
 
     /// `Q vars: phi` as a quantifier-free formula.
-    fn block(&mut self, q: Quantifier, vars: &[Var], phi: &Formula) -> Result<Formula> {
+    pub(super) fn block(&mut self, q: Quantifier, vars: &[Var], phi: &Formula) -> Result<Formula> {
         match q {
             Quantifier::Exists => {
                 let ds = self.exists(vars, phi, false)?;
@@ -388,7 +388,7 @@ impl Driver<'_> {
 
     /// `ex vars: phi` (quantifier-free `phi`) as disjuncts, each with the values of the
     /// variables in order of elimination (when `track`).
-    fn exists(&mut self, vars: &[Var], phi: &Formula, track: bool) -> Result<Vec<(Formula, Values)>> {
+    pub(super) fn exists(&mut self, vars: &[Var], phi: &Formula, track: bool) -> Result<Vec<(Formula, Values)>> {
         let budget = self.budget;
         let mut work: Vec<Item> = vec![(phi.clone(), vars.to_vec(), Vec::new(), false)];
         let mut out = Vec::new();
@@ -418,7 +418,7 @@ impl Driver<'_> {
             if self.opts.method == Method::Auto && present.len() == 1 && occurring == present {
                 let x = present[0];
                 self.count("one-variable decision", x);
-                if let Some(r) = pick_cell(x, &phi, budget)? {
+                if let Some(r) = super::witness::pick_cell(x, &phi, budget)? {
                     if track {
                         match real_term(&r) {
                             Some(t) => vals.push((x, TestValue::Term(t))),
@@ -545,394 +545,6 @@ impl Driver<'_> {
         }
         Ok(out)
     }
-
-    /// An exact point for `ex vars: m` (closed, true), as described in the module header; the
-    /// presolved variables get their values from their equations. `Ok(Err(why))` when no point
-    /// can be given.
-    ///
-    /// Tried in turn: the written order, then the reverse of each true disjunct's elimination
-    /// order (`hints`), then the written order reversed, each moving a variable forced to an
-    /// irrational value last; a sub-elimination that needs CAD only ends that order. Last, a
-    /// search ([`Self::point_search`]): rational sample values for all variables but one, the
-    /// last decided by the one-variable decision. Every point is verified exactly.
-    fn point(
-        &mut self,
-        vars: &[Var],
-        m: &Formula,
-        presolved: &[(Var, RootTerm)],
-        eqs: &[Formula],
-        order: &[Var],
-        hints: &[Vec<Var>],
-        depth: u8,
-    ) -> Result<std::result::Result<Vec<(Var, Real)>, String>> {
-        let mut orders: Vec<Vec<Var>> = vec![vars.to_vec()];
-        let reversed: Vec<Var> = vars.iter().rev().copied().collect();
-        for h in hints.iter().chain(std::iter::once(&reversed)) {
-            // A hint lists the variables it eliminated; the others (absent) go first.
-            let mut o: Vec<Var> = vars.iter().copied().filter(|v| !h.contains(v)).collect();
-            o.extend(h.iter().copied().filter(|v| vars.contains(v)));
-            if !orders.contains(&o) {
-                orders.push(o);
-            }
-        }
-        // Why no point: an irrational value that would have to be substituted is the real
-        // obstacle, so it is preferred to a sub-elimination that needed CAD.
-        let mut why: Option<String> = None;
-        let mut why_cad: Option<String> = None;
-        for o in &orders {
-            match self.point_moving_irrational(o, m, presolved, eqs, order) {
-                Ok(Ok(pt)) => return Ok(Ok(pt)),
-                Ok(Err(w)) => {
-                    why.get_or_insert(w);
-                }
-                Err(Error::Unsupported { what, .. }) => {
-                    why_cad.get_or_insert(what);
-                }
-                Err(e) => return Err(e),
-            }
-        }
-        let why = why.or(why_cad);
-        if let Some(pt) = self.point_search(vars, m, presolved, eqs, order)? {
-            return Ok(Ok(pt));
-        }
-        if depth < 2 && presolved.is_empty() {
-            if let Some(pt) = self.point_by_parts(vars, m, order, depth + 1)? {
-                return Ok(Ok(pt));
-            }
-        }
-        Ok(Err(why.unwrap_or_else(|| "no value was found".to_string())))
-    }
-
-    /// A point from the parts of `m`: a true disjunct on its own, or a conjunction whose atoms
-    /// share no variable across groups, one point per group (each group may then have its own
-    /// irrational coordinate: `x^2 = 2 and y^2 = 3`). Each part's point is verified exactly, and
-    /// the groups' formulas have disjoint variables, so together they verify `m`.
-    fn point_by_parts(&mut self, vars: &[Var], m: &Formula, order: &[Var], depth: u8) -> Result<Option<Vec<(Var, Real)>>> {
-        if let Formula::Or(ds) = m {
-            for d in ds {
-                let sub: Vec<Var> = d.all_vars().into_iter().filter(|v| vars.contains(v)).collect();
-                if let Ok(pt) = self.point(&sub, d, &[], &[], &sub, &[], depth)? {
-                    return Ok(Some(assemble(order, &pt)));
-                }
-            }
-            return Ok(None);
-        }
-        let parts: Vec<Formula> = match m {
-            Formula::And(v) => v.clone(),
-            _ => return Ok(None),
-        };
-        // Group the conjuncts by shared variables.
-        let mut groups: Vec<(Vec<Var>, Vec<Formula>)> = Vec::new();
-        for p in parts {
-            let pv = p.all_vars();
-            let (mut joined, rest): (Vec<_>, Vec<_>) = groups.into_iter().partition(|(gv, _)| gv.iter().any(|v| pv.contains(v)));
-            groups = rest;
-            let mut g = (pv, vec![p]);
-            for (gv, gf) in joined.drain(..) {
-                g.0.extend(gv);
-                g.1.extend(gf);
-            }
-            g.0.sort_by_key(|v| v.name());
-            g.0.dedup();
-            groups.push(g);
-        }
-        if groups.len() < 2 {
-            return Ok(None);
-        }
-        let mut pt: Vec<(Var, Real)> = Vec::new();
-        for (gv, gf) in groups {
-            let sub: Vec<Var> = gv.into_iter().filter(|v| vars.contains(v)).collect();
-            match self.point(&sub, &Formula::and(gf), &[], &[], &sub, &[], depth)? {
-                Ok(p) => pt.extend(p),
-                Err(_) => return Ok(None),
-            }
-        }
-        Ok(Some(assemble(order, &pt)))
-    }
-
-    /// [`Self::point_in_order`] in the order `vars`, moving a variable forced to an irrational
-    /// value last and trying again (the last variable may be algebraic): at most one try per
-    /// variable.
-    fn point_moving_irrational(
-        &mut self,
-        vars: &[Var],
-        m: &Formula,
-        presolved: &[(Var, RootTerm)],
-        eqs: &[Formula],
-        order: &[Var],
-    ) -> Result<std::result::Result<Vec<(Var, Real)>, String>> {
-        let mut vs = vars.to_vec();
-        let mut why = String::new();
-        for _ in 0..vars.len().max(1) {
-            let tried = match self.point_in_order(&vs, m, presolved, eqs, order) {
-                // After a move, a sub-elimination that needs CAD leaves the irrational value as
-                // the reason.
-                Err(Error::Unsupported { .. }) if !why.is_empty() => return Ok(Err(why)),
-                other => other?,
-            };
-            match tried {
-                Ok(pt) => return Ok(Ok(pt)),
-                Err((Some(y), w)) if vs.last() != Some(&y) => {
-                    vs.retain(|&v| v != y);
-                    vs.push(y);
-                    why = w;
-                }
-                Err((_, w)) => return Ok(Err(w)),
-            }
-        }
-        Ok(Err(why))
-    }
-
-    /// The fallback search: for each variable `y` as the last, the others take rational values
-    /// from [`SEARCH_VALUES`] (at most [`SEARCH_TRIES`] combinations in all), and the
-    /// one-variable decision picks `y` in what is left. `None` when no combination works: a
-    /// witness then needs two irrational coordinates at once, or values outside the samples.
-    fn point_search(
-        &mut self,
-        vars: &[Var],
-        m: &Formula,
-        presolved: &[(Var, RootTerm)],
-        eqs: &[Formula],
-        order: &[Var],
-    ) -> Result<Option<Vec<(Var, Real)>>> {
-        let budget = self.budget;
-        let values: Vec<Rat> = SEARCH_VALUES.iter().map(|&(n, d)| Rat::frac(n, d)).collect();
-        // Split the tries over the choices of the last variable, so many variables cost no more.
-        let per_last = (SEARCH_TRIES / vars.len().max(1)).max(values.len());
-        for &y in vars.iter().rev() {
-            let others: Vec<Var> = vars.iter().copied().filter(|&v| v != y).collect();
-            // Combination c gives the j-th other variable the j-th digit of c in base |values|.
-            let total = values.len().checked_pow(others.len() as u32).unwrap_or(usize::MAX).min(per_last);
-            for c in 0..total {
-                budget.spend("witness search", 1 + others.len() as u64)?;
-                let mut rest = c;
-                let mut rats: BTreeMap<Var, Rat> = BTreeMap::new();
-                for &v in &others {
-                    rats.insert(v, values[rest % values.len()].clone());
-                    rest /= values.len();
-                }
-                let phi = subst_rats(m, &rats);
-                if !phi.all_vars().iter().all(|&v| v == y) {
-                    continue;
-                }
-                let Some(r) = pick_cell(y, &phi, budget)? else { continue };
-                let last = match r.as_rat() {
-                    Some(q) => {
-                        rats.insert(y, q.clone());
-                        None
-                    }
-                    None => Some((y, r)),
-                };
-                if let Ok(pt) = self.finish_point(rats, last, m, presolved, eqs, order)? {
-                    return Ok(Some(pt));
-                }
-            }
-        }
-        Ok(None)
-    }
-
-    /// [`Self::point`] with the variables chosen in the order `vars`; a failure names the
-    /// variable forced to an irrational value, if that was the reason.
-    fn point_in_order(
-        &mut self,
-        vars: &[Var],
-        m: &Formula,
-        presolved: &[(Var, RootTerm)],
-        eqs: &[Formula],
-        order: &[Var],
-    ) -> Result<PointTry> {
-        let budget = self.budget;
-        let mut rats: BTreeMap<Var, Rat> = BTreeMap::new();
-        let mut last: Option<(Var, Real)> = None;
-        // The sub-eliminations are not part of the reported method.
-        let mut sub = Driver { opts: self.opts, params: Vec::new(), assumptions: Vec::new(), used: BTreeMap::new(), notes: Vec::new(), budget };
-        for (i, &y) in vars.iter().enumerate() {
-            let phi = subst_rats(m, &rats);
-            let inner = &vars[i + 1..];
-            let psi = if inner.is_empty() {
-                phi
-            } else {
-                let ds = sub.exists(inner, &phi, false)?;
-                simplify(&Formula::or(ds.into_iter().map(|(g, _)| g).collect()), budget)?
-            };
-            let Some(r) = pick_cell(y, &psi, budget)? else {
-                return Ok(Err((None, format!("no value of `{y}` was found (internal inconsistency)"))));
-            };
-            match r.as_rat() {
-                Some(q) => {
-                    rats.insert(y, q.clone());
-                }
-                None if inner.is_empty() => last = Some((y, r)),
-                None => {
-                    return Ok(Err((
-                        Some(y),
-                        format!(
-                            "`{y}` must take an irrational algebraic value ({}) and substituting algebraic values into the remaining variables is not implemented",
-                            r.to_decimal(20)
-                        ),
-                    )))
-                }
-            }
-        }
-        self.finish_point(rats, last, m, presolved, eqs, order)
-    }
-
-    /// The presolved variables from their equations, exact verification of the equations and
-    /// the matrix, and the point in the block's written order.
-    fn finish_point(
-        &mut self,
-        mut rats: BTreeMap<Var, Rat>,
-        last: Option<(Var, Real)>,
-        m: &Formula,
-        presolved: &[(Var, RootTerm)],
-        eqs: &[Formula],
-        order: &[Var],
-    ) -> Result<PointTry> {
-        let budget = self.budget;
-        // Presolved variables whose value depends on the irrational last coordinate `y`: their
-        // value as a polynomial in `y` (constant pivots give rational-coefficient polynomials).
-        let mut exprs: Vec<(Var, UPoly)> = Vec::new();
-        for (x, t) in presolved.iter().rev() {
-            let lookup = |v: Var| rats.get(&v).cloned();
-            match (t.a.eval(&lookup), t.d.eval(&lookup)) {
-                (Some(n), Some(dn)) if !dn.is_zero() && t.b.is_zero() => {
-                    rats.insert(*x, n / dn);
-                    continue;
-                }
-                _ => {}
-            }
-            let in_last = last.as_ref().and_then(|(y, _)| {
-                if !t.b.is_zero() {
-                    return None;
-                }
-                let d = subst_rats_poly(&t.d, &rats).as_constant().filter(|d| !d.is_zero())?;
-                let mut a = subst_rats_poly(&t.a, &rats);
-                for (v, e) in &exprs {
-                    if a.contains_var(*v) {
-                        a = a.subst(*v, &MPoly::from_upoly(e, *y));
-                    }
-                }
-                let u = if a.vars().iter().all(|v| v == y) { a.to_upoly(*y)? } else { return None };
-                Some(u.scale(&(Rat::one() / d)))
-            });
-            match in_last {
-                Some(u) => exprs.push((*x, u)),
-                None => {
-                    return Ok(Err((
-                        None,
-                        format!(
-                            "`{x}` is given by an equation in the irrational value of `{}`, and rational-function values at algebraic numbers are not implemented",
-                            last.as_ref().map_or("?", |(v, _)| v.name())
-                        ),
-                    )))
-                }
-            }
-        }
-        // Verify exactly: the solved equations and the matrix (the presolved variables that
-        // depend on `y` replaced by their polynomials in `y`).
-        let mut check = eqs.to_vec();
-        check.push(m.clone());
-        let mut full = subst_rats(&Formula::and(check), &rats);
-        if let Some((y, _)) = &last {
-            full = Formula::fold_constants(&full.map_atoms(&mut |a: &Atom| {
-                let mut p = a.poly.clone();
-                for (v, e) in &exprs {
-                    if p.contains_var(*v) {
-                        p = p.subst(*v, &MPoly::from_upoly(e, *y));
-                    }
-                }
-                Formula::atom(p, a.rel)
-            }));
-        }
-        let ok = match &last {
-            None => full.eval(&|v| rats.get(&v).cloned()) == Some(true),
-            Some((y, r)) => holds_at(&full, *y, r, budget)?,
-        };
-        if !ok {
-            return Ok(Err((None, "the computed point failed exact verification (a bug; please report it)".to_string())));
-        }
-        let mut pt = Vec::with_capacity(order.len());
-        for &v in order {
-            match (&last, rats.get(&v), exprs.iter().find(|(w, _)| *w == v)) {
-                (Some((y, r)), _, _) if *y == v => pt.push((v, r.clone())),
-                (_, Some(q), _) => pt.push((v, Real::from_rat(q.clone()))),
-                (Some((_, r)), None, Some((_, e))) => pt.push((v, value_at(e, r, budget)?)),
-                // Does not occur: any value.
-                _ => pt.push((v, Real::zero())),
-            }
-        }
-        Ok(Ok(pt))
-    }
-}
-
-/// The point in the variable order `order`, from values by variable (a variable without one
-/// does not occur: any value, 0).
-fn assemble(order: &[Var], pt: &[(Var, Real)]) -> Vec<(Var, Real)> {
-    order.iter().map(|&v| (v, pt.iter().find(|(w, _)| *w == v).map_or_else(Real::zero, |(_, r)| r.clone()))).collect()
-}
-
-/// The rational values the fallback witness search tries, simplest first.
-const SEARCH_VALUES: [(i64, i64); 13] = [(0, 1), (1, 1), (-1, 1), (2, 1), (-2, 1), (1, 2), (-1, 2), (3, 1), (-3, 1), (1, 3), (-1, 3), (10, 1), (-10, 1)];
-
-/// Combinations of [`SEARCH_VALUES`] the witness search tries in all (split over the choices
-/// of the last variable, at least one pass over the values each).
-const SEARCH_TRIES: usize = 600;
-
-/// An enclosure `[a, b]` of `p` over `[lo, hi]`: the Taylor expansion at the midpoint `m` with
-/// radius `r`, `|p(m + s) - p(m)| <= sum_{k >= 1} |p_k| r^k`.
-pub fn enclose(p: &UPoly, lo: &Rat, hi: &Rat) -> (Rat, Rat) {
-    let two = Rat::from_i64(2);
-    let m = (lo + hi) / two.clone();
-    let r = (hi - lo) / two;
-    let taylor = p.shift(&m);
-    let c = taylor.coeffs();
-    let Some(c0) = c.first().cloned() else { return (Rat::zero(), Rat::zero()) };
-    let mut e = Rat::zero();
-    let mut rk = Rat::one();
-    for ck in &c[1..] {
-        rk = &rk * &r;
-        e += &ck.abs() * &rk;
-    }
-    (&c0 - &e, &c0 + &e)
-}
-
-/// `p(c)` as an exact real: a root of `Res_t(q(t), y - p(t))` for the defining polynomial `q`
-/// of `c`, picked by refining `c` until the enclosure of `p` over its interval meets one root.
-///
-/// # Errors
-/// [`Error::Budget`] from the resultant, root isolation or refinement.
-///
-/// # Complexity
-/// One resultant of degree `deg q` in `y`, its root isolation, and refinement of `c` until the
-/// roots of the resultant near `p(c)` are told apart.
-pub fn value_at(p: &UPoly, c: &Real, budget: &Budget) -> Result<Real> {
-    if let Some(q) = c.as_rat() {
-        return Ok(Real::from_rat(p.eval(q)));
-    }
-    let q = UPoly::from(c.defining_poly().expect("invariant: irrational reals have a defining polynomial"));
-    let (t, y) = (Var::new("t_of_value"), Var::new("value_of_p"));
-    let diff = &MPoly::var(y) - &MPoly::from_upoly(p, t);
-    let res = MPoly::from_upoly(&q, t).resultant_budgeted(&diff, t, budget)?;
-    let ru = res.to_upoly(y).expect("invariant: the resultant is a polynomial in y alone");
-    let roots: Vec<Real> = Real::roots_of(&ru, budget)?.into_iter().map(|(r, _)| r).collect();
-    if roots.len() == 1 {
-        return Ok(roots[0].clone());
-    }
-    let mut width = c.width();
-    loop {
-        budget.spend("verification", 1)?;
-        let (lo, hi) = c.enclosure();
-        let (a, b) = enclose(p, &lo, &hi);
-        let hits: Vec<&Real> = roots
-            .iter()
-            .filter(|r| r.cmp_rat(&a) != std::cmp::Ordering::Less && r.cmp_rat(&b) != std::cmp::Ordering::Greater)
-            .collect();
-        if let [one] = hits.as_slice() {
-            return Ok((*one).clone());
-        }
-        width = width / Rat::from_i64(16);
-        c.refine_budgeted(&width, budget)?;
-    }
 }
 
 /// The variables in the order virtual substitution tries them: least maximal degree, then
@@ -966,66 +578,4 @@ fn needs_cad(phi: &Formula, present: &[Var]) -> Error {
         ),
         Some(format!("give values to some parameters, or reformulate so that `{x}` occurs with degree at most 2")),
     )
-}
-
-/// `m` with the given rational values substituted (constant atoms folded).
-fn subst_rats(m: &Formula, rats: &BTreeMap<Var, Rat>) -> Formula {
-    Formula::fold_constants(&m.map_atoms(&mut |a: &Atom| {
-        let mut p = a.poly.clone();
-        for (v, q) in rats {
-            if p.contains_var(*v) {
-                p = p.subst_rat(*v, q);
-            }
-        }
-        Formula::atom(p, a.rel)
-    }))
-}
-
-/// `p` with the given rational values substituted.
-fn subst_rats_poly(p: &MPoly, rats: &BTreeMap<Var, Rat>) -> MPoly {
-    let mut p = p.clone();
-    for (v, q) in rats {
-        if p.contains_var(*v) {
-            p = p.subst_rat(*v, q);
-        }
-    }
-    p
-}
-
-/// Whether the quantifier-free `phi` (no variable but `y`) holds at `y = r`, exactly.
-fn holds_at(phi: &Formula, y: Var, r: &Real, budget: &Budget) -> Result<bool> {
-    phi.eval_with(&mut |a: &Atom| {
-        let Some(u) = a.poly.to_upoly_budgeted(y, "one-variable decision", budget)? else {
-            return Err(Error::unsupported(format!("atom `{a}` has variables other than `{y}`"), None));
-        };
-        Ok(a.rel.holds(r.sign_of_budgeted(&u, budget)?))
-    })
-}
-
-/// A point where the quantifier-free `phi` (no variable but `y`) holds, preferring a rational
-/// one (an open cell's sample or a rational root) over an irrational root; `None` if `phi` holds
-/// nowhere.
-fn pick_cell(y: Var, phi: &Formula, budget: &Budget) -> Result<Option<Real>> {
-    let mut polys: Vec<UPoly> = Vec::new();
-    for a in phi.atoms() {
-        let u = a.poly.to_upoly_budgeted(y, "one-variable decision", budget)?.ok_or_else(|| {
-            Error::unsupported(format!("atom `{a}` has variables other than `{y}`"), None)
-        })?;
-        if u.degree().unwrap_or(0) > 0 && !polys.contains(&u) {
-            polys.push(u);
-        }
-    }
-    let cells = decompose(&polys, &Interval::whole(), budget)?;
-    let mut irrational = None;
-    for c in cells {
-        budget.spend("sign evaluation", 1)?;
-        let s = c.sample();
-        if (s.is_rational() || irrational.is_none()) && holds_at(phi, y, &s, budget)? {
-            if s.is_rational() {
-                return Ok(Some(s));
-            }
-            irrational = Some(s);
-        }
-    }
-    Ok(irrational)
 }

@@ -19,6 +19,7 @@ pub mod normal;
 pub mod onevar;
 pub mod simplify;
 pub mod vs;
+mod witness;
 
 pub use driver::eliminate;
 pub use onevar::{decide_closed, decide_interval, ClosedDecision, Decision, Quantifier};
@@ -99,4 +100,29 @@ pub struct QeOutput {
     pub point: Option<Vec<(Var, Real)>>,
     /// The methods used, in words (for the user).
     pub method: String,
+    /// Which procedure decided: the reply's `witness` is the one-variable decision's
+    /// ([`QeOutput::one_variable_witness`]).
+    pub decided_by: DecidedBy,
+}
+
+/// Which procedure of [`eliminate`] produced a [`QeOutput`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DecidedBy {
+    /// The formula had no quantifiers: it was only simplified.
+    Simplification,
+    /// A closed formula in at most one variable, decided by [`decide_closed`] (method `auto`).
+    OneVariableDecision,
+    /// The elimination pipeline (linear equations, virtual substitution, ...).
+    Elimination,
+}
+
+impl QeOutput {
+    /// The one-variable decision's witness (true `ex`) or counterexample (false `all`) for the
+    /// outermost quantifier: `Some` exactly when that decision decided and gave a point.
+    pub fn one_variable_witness(&self) -> Option<&(Var, Real)> {
+        match (&self.point, self.decided_by) {
+            (Some(pt), DecidedBy::OneVariableDecision) if pt.len() == 1 => pt.first(),
+            _ => None,
+        }
+    }
 }
