@@ -9,7 +9,8 @@ use qeplan::arith::{Rat, Rel};
 use qeplan::logic::{parse_formula, Atom, Formula};
 use qeplan::poly::{MPoly, Monomial, Var};
 use qeplan::qe::decide_closed;
-use qeplan::qe::simplify::{normalize_atom, simplify};
+use qeplan::qe::atom::normalize_atom;
+use qeplan::qe::simplify::simplify;
 use qeplan::{Budget, Error};
 
 fn f(s: &str) -> Formula {

@@ -221,7 +221,7 @@ fn under_assumptions(f: &Formula, assumptions: &[Formula], budget: &Budget) -> R
         .collect();
     let mut failed = None;
     let g = f.map_atoms(&mut |atom| {
-        let n = match super::simplify::normalize_atom(atom, budget) {
+        let n = match super::atom::normalize_atom(atom, budget) {
             Ok(n) => n,
             Err(e) => {
                 failed.get_or_insert(e);
@@ -248,7 +248,7 @@ fn normalize_assumptions(raw: &[Formula], budget: &Budget) -> Result<Vec<Formula
     let mut out: Vec<Formula> = Vec::new();
     for a in raw {
         let n = match a {
-            Formula::Atom(atom) => super::simplify::normalize_atom(atom, budget)?,
+            Formula::Atom(atom) => super::atom::normalize_atom(atom, budget)?,
             other => other.clone(),
         };
         let parts = match n {

@@ -2,7 +2,7 @@
 //!
 //! * [`onevar`]: the exact one-variable decision (a 1-D CAD with exact samples). It decides every
 //!   *closed* formula in one variable ([`decide_closed`]) and "for all / exists t in I".
-//! * [`simplify`]: normal-form atoms and smart simplification of formulas.
+//! * [`atom`]: atoms in normal form and as sets of reals; [`simplify`]: smart simplification.
 //! * Quantifier elimination ([`eliminate`], issue 5): normal forms, simplification, linear
 //!   equations solved first, and Weispfenning's virtual substitution for variables of degree at
 //!   most 2, with answers (witness terms) and generic QE.
@@ -13,6 +13,7 @@
 //! ([`TestValue`]). An [`Answer`] says: under `guard`, the eliminated variables take these values
 //! (innermost-eliminated last, so each value may mention the variables listed before it).
 
+pub mod atom;
 pub mod driver;
 pub mod lineq;
 pub mod normal;
