@@ -551,9 +551,8 @@ pub fn qe(req: &QeRequest) -> Result<QeReply, ApiError> {
     };
     // The one-variable decision's point is its witness (true `ex`) or counterexample (false
     // `all`) for the outermost quantifier: the driver says whether it decided.
-    let witness = match (&out.point, truth) {
-        (Some(pt), Some(t)) if out.one_variable && pt.len() == 1 => {
-            let (v, p) = &pt[0];
+    let witness = match (out.one_variable_witness(), truth) {
+        (Some((v, p)), Some(t)) => {
             let (lo, hi) = p.enclosure();
             Some(Witness {
                 variable: v.name().to_string(),

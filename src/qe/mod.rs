@@ -2,7 +2,7 @@
 //!
 //! * [`onevar`]: the exact one-variable decision (a 1-D CAD with exact samples). It decides every
 //!   *closed* formula in one variable ([`decide_closed`]) and "for all / exists t in I".
-//! * [`simplify`]: normal-form atoms and smart simplification of formulas.
+//! * [`atom`]: atoms in normal form and as sets of reals; [`simplify`]: smart simplification.
 //! * Quantifier elimination ([`eliminate`], issue 5): normal forms, simplification, linear
 //!   equations solved first, and Weispfenning's virtual substitution for variables of degree at
 //!   most 2, with answers (witness terms) and generic QE.
@@ -13,12 +13,14 @@
 //! ([`TestValue`]). An [`Answer`] says: under `guard`, the eliminated variables take these values
 //! (innermost-eliminated last, so each value may mention the variables listed before it).
 
+pub mod atom;
 pub mod driver;
 pub mod lineq;
 pub mod normal;
 pub mod onevar;
 pub mod simplify;
 pub mod vs;
+mod witness;
 
 pub use driver::eliminate;
 pub use onevar::{decide_closed, decide_interval, ClosedDecision, Decision, Quantifier};
@@ -99,8 +101,29 @@ pub struct QeOutput {
     pub point: Option<Vec<(Var, Real)>>,
     /// The methods used, in words (for the user).
     pub method: String,
-    /// Whether the exact one-variable decision decided the formula (closed, in at most one
-    /// variable, [`Method::Auto`]): [`QeOutput::point`], when present, is then that decision's
-    /// witness (true `ex`) or earliest counterexample (false `all`) for the outermost quantifier.
-    pub one_variable: bool,
+    /// Which procedure decided: the reply's `witness` is the one-variable decision's
+    /// ([`QeOutput::one_variable_witness`]).
+    pub decided_by: DecidedBy,
+}
+
+/// Which procedure of [`eliminate`] produced a [`QeOutput`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DecidedBy {
+    /// The formula had no quantifiers: it was only simplified.
+    Simplification,
+    /// A closed formula in at most one variable, decided by [`decide_closed`] (method `auto`).
+    OneVariableDecision,
+    /// The elimination pipeline (linear equations, virtual substitution, ...).
+    Elimination,
+}
+
+impl QeOutput {
+    /// The one-variable decision's witness (true `ex`) or counterexample (false `all`) for the
+    /// outermost quantifier: `Some` exactly when that decision decided and gave a point.
+    pub fn one_variable_witness(&self) -> Option<&(Var, Real)> {
+        match (&self.point, self.decided_by) {
+            (Some(pt), DecidedBy::OneVariableDecision) if pt.len() == 1 => pt.first(),
+            _ => None,
+        }
+    }
 }

@@ -1,23 +1,11 @@
-//! Formula simplification: normal-form atoms and REDLOG-style "smart simplification".
+//! Formula simplification: REDLOG-style "smart simplification" over normal-form atoms.
 //!
 //! [`simplify`] returns a formula equivalent to its input over the reals, smaller or equal in
 //! practice, printed in a deterministic order so that QE answers print small and stable.
 //! Quantifiers are kept: a quantified subformula is simplified inside, never eliminated.
 //!
-//! # Atoms ([`normalize_atom`])
-//! `p rel 0` becomes `q rel' 0` with `q` the canonical associate of `p`
-//! ([`MPoly::canonical_associate`]: integer coefficients of gcd 1, first printed term positive),
-//! `rel'` flipped when the factor is negative. Constant atoms fold to `true` / `false`. Then
-//! *factor parity*: `p = k * O * E1^(2a1) * ... ` where the monomial content and (when cheap) the
-//! square-free decomposition give the odd part `O` (square-free) and the even-multiplicity factors
-//! `Ei`, and only the sign of `O` and the vanishing of the `Ei` matter:
-//! `x^2*y > 0` is `y > 0 and x <> 0`, `x^2 >= 0` is `true`, `(x - y)^2 = 0` is `x - y = 0`.
-//! The square-free decomposition runs under a small local budget; when that runs out only the
-//! monomial content is used (the steps spent are charged to the caller's budget either way).
-//! A *trivial square sum* (every exponent even, every coefficient positive) is positive with a
-//! constant term and otherwise zero exactly where every monomial is: `a^2 + 1 <= 0` is `false`,
-//! `x^2 + y^2 <= 0` is `x = 0 and y = 0`, and such factors drop out of the parity
-//! (`(x^2 + 1)*y > 0` is `y > 0`).
+//! # Atoms
+//! Atoms are first put in normal form ([`super::atom`]).
 //!
 //! # Connectives
 //! `not` is pushed into atoms (and through quantifiers, which turns `ex` into `all`),
@@ -52,25 +40,20 @@
 //!
 //! Every step is an equivalence over the reals; no floating-point value takes part.
 
-use crate::arith::{Rat, Rel, Sign};
+use crate::arith::{RSet, Rat, Rel};
 use crate::budget::Budget;
 use crate::error::Result;
 use crate::logic::{Atom, Formula};
-use crate::poly::{MPoly, Monomial, Var};
-use std::cmp::Ordering;
+use crate::poly::{MPoly, Var};
 use std::collections::{BTreeMap, HashMap};
 
-const STAGE: &str = "simplification";
+use super::atom::{key_of, normalize_atom, set_formula, STAGE};
 
 /// The most rounds of the whole pass [`simplify`] runs before returning.
 pub const MAX_ROUNDS: usize = 8;
 
 /// Junctions with more members than this are not searched for common factors.
 const MAX_FACTOR_MEMBERS: usize = 32;
-
-/// Steps the square-free decomposition of one atom may take before only its monomial content is
-/// used.
-const SQFREE_STEPS: u64 = 200_000;
 
 /// Simplify a formula (see the module documentation). Quantified subformulas are simplified
 /// inside, not eliminated.
@@ -98,417 +81,6 @@ pub fn simplify(f: &Formula, budget: &Budget) -> Result<Formula> {
         cur = next;
     }
     Ok(cur)
-}
-
-/// One atom in normal form: `true`, `false`, an atom `q rel 0` with `q` primitive, integer,
-/// sign-normalised (see [`MPoly::canonical_associate`]), or a small conjunction / disjunction of
-/// such atoms from factor parity (`x^2*y > 0` is `y > 0 and x <> 0`).
-///
-/// # Errors
-/// [`crate::Error::Budget`] if the budget runs out.
-pub fn normalize_atom(a: &Atom, budget: &Budget) -> Result<Formula> {
-    budget.spend(STAGE, a.poly.len() as u64 + 1)?;
-    let p = &a.poly;
-    if let Some(c) = p.as_constant() {
-        return Ok(constant(a.rel.holds(c.sign())));
-    }
-    // Monomial content: the least exponent of every variable over all terms.
-    let mut content: BTreeMap<Var, u32> = BTreeMap::new();
-    let mut first = true;
-    for (m, _) in p.terms() {
-        if first {
-            content = m.pairs().iter().copied().collect();
-            first = false;
-        } else {
-            content.retain(|v, e| {
-                let d = m.degree_in(*v);
-                *e = (*e).min(d);
-                d > 0
-            });
-        }
-    }
-    let q = if content.is_empty() {
-        p.canonical_associate()
-    } else {
-        MPoly::from_terms(p.terms().map(|(m, c)| {
-            let pairs: Vec<(Var, u32)> =
-                m.pairs().iter().map(|&(v, e)| (v, e - content.get(&v).copied().unwrap_or(0))).collect();
-            (c.clone(), Monomial::from_pairs(&pairs))
-        }))
-        .canonical_associate()
-    };
-    // A trivial square sum (every exponent even, every coefficient positive) is positive
-    // definite with a constant term and semidefinite without: it vanishes exactly where every
-    // monomial does.
-    if let Some(definite) = square_sum(&q) {
-        let rel = if lex_lc_sign(p) != lex_lc_sign(&q) { a.rel.flip() } else { a.rel };
-        let monomials = content.len() + q.len();
-        if definite && content.is_empty() {
-            return Ok(constant(rel.holds(Sign::Positive)));
-        }
-        if content.is_empty() && monomials <= 8 {
-            // q >= 0, and q = 0 iff in every monomial some variable is 0.
-            let zero = || {
-                Formula::and(
-                    q.terms()
-                        .map(|(m, _)| Formula::or(m.pairs().iter().map(|&(v, _)| Formula::atom(MPoly::var(v), Rel::Eq)).collect()))
-                        .collect(),
-                )
-            };
-            return Ok(match rel {
-                Rel::Ge => Formula::True,
-                Rel::Lt => Formula::False,
-                Rel::Eq | Rel::Le => zero(),
-                Rel::Ne | Rel::Gt => zero().not_pushed(),
-            });
-        }
-    }
-    // Square-free decomposition of the rest, under a local budget.
-    let mut factors: Vec<(MPoly, u32)> = Vec::new();
-    if q.as_constant().is_none() {
-        let local = Budget::new(SQFREE_STEPS.min(budget.remaining()));
-        let dec = if q.total_degree() >= 2 && q.len() >= 2 && q.len() <= 64 && q.total_degree() <= 16 {
-            sqfree_decomposition(&q, &local)
-        } else {
-            None
-        };
-        budget.spend(STAGE, local.spent())?;
-        factors = dec.unwrap_or_else(|| vec![(q.clone(), 1)]);
-    }
-    for (&v, &e) in &content {
-        factors.push((MPoly::var(v), e));
-    }
-    // Odd part O (a product of distinct factors) and the even-multiplicity factors.
-    let mut odd = MPoly::one();
-    let mut even: Vec<MPoly> = Vec::new();
-    for (f, m) in &factors {
-        match square_sum(f) {
-            Some(true) => continue, // positive everywhere: no influence on the sign
-            Some(false) => {
-                even.push(f.clone()); // >= 0, zero on a set: like a square
-                continue;
-            }
-            None => {}
-        }
-        if m % 2 == 1 {
-            odd = odd.mul_budgeted(f, budget)?;
-        } else {
-            even.push(f.clone());
-        }
-    }
-    let odd_raw = odd;
-    let odd = odd_raw.canonical_associate();
-    // p = k * odd * (squares): the sign of k is the sign of the lex-leading coefficients' ratio
-    // (lex is a monomial order, so leading terms multiply, and squares lead positively).
-    let flip = lex_lc_sign(p) != lex_lc_sign(&odd);
-    let rel = if flip { a.rel.flip() } else { a.rel };
-    let ne = |e: &MPoly| Formula::atom(e.clone(), Rel::Ne);
-    let eq = |e: &MPoly| Formula::atom(e.clone(), Rel::Eq);
-    let odd_const = odd.as_constant().is_some(); // then odd = 1 > 0
-    let odd_atom = |r: Rel| if odd_const { constant(r.holds(Sign::Positive)) } else { Formula::atom(odd.clone(), r) };
-    let out = match rel {
-        Rel::Eq => Formula::or(std::iter::once(odd_atom(Rel::Eq)).chain(even.iter().map(eq)).collect()),
-        Rel::Ne => Formula::and(std::iter::once(odd_atom(Rel::Ne)).chain(even.iter().map(ne)).collect()),
-        Rel::Lt | Rel::Gt => Formula::and(std::iter::once(odd_atom(rel)).chain(even.iter().map(ne)).collect()),
-        Rel::Le | Rel::Ge => Formula::or(std::iter::once(odd_atom(rel)).chain(even.iter().map(eq)).collect()),
-    };
-    Ok(out)
-}
-
-/// For a polynomial whose exponents are all even and coefficients all positive:
-/// `Some(true)` if it has a constant term (then it is positive everywhere), `Some(false)`
-/// otherwise (non-negative, zero where every monomial is). `None` for any other polynomial.
-fn square_sum(p: &MPoly) -> Option<bool> {
-    if p.as_constant().is_some() {
-        return None;
-    }
-    let mut constant_term = false;
-    for (m, c) in p.terms() {
-        if !c.is_positive() || m.pairs().iter().any(|&(_, e)| e % 2 == 1) {
-            return None;
-        }
-        constant_term |= m.is_one();
-    }
-    Some(constant_term)
-}
-
-trait NotPushed {
-    fn not_pushed(self) -> Formula;
-}
-
-impl NotPushed for Formula {
-    /// The negation of an and/or of atoms, pushed to the atoms.
-    fn not_pushed(self) -> Formula {
-        match self {
-            Formula::True => Formula::False,
-            Formula::False => Formula::True,
-            Formula::Atom(a) => Formula::Atom(a.negate()),
-            Formula::And(v) => Formula::or(v.into_iter().map(NotPushed::not_pushed).collect()),
-            Formula::Or(v) => Formula::and(v.into_iter().map(NotPushed::not_pushed).collect()),
-            f => f.not(),
-        }
-    }
-}
-
-fn constant(b: bool) -> Formula {
-    if b {
-        Formula::True
-    } else {
-        Formula::False
-    }
-}
-
-/// The sign of the leading coefficient in the lexicographic order with variables compared by
-/// their index (a monomial order; the sign is independent of which variable order is used
-/// as long as one fixed order is, which is all the callers need within one process).
-fn lex_lc_sign(p: &MPoly) -> Sign {
-    let mut best: Option<(&Monomial, &Rat)> = None;
-    for (m, c) in p.terms() {
-        if best.map_or(true, |(bm, _)| lex_cmp(m, bm) == Ordering::Greater) {
-            best = Some((m, c));
-        }
-    }
-    best.map_or(Sign::Zero, |(_, c)| c.sign())
-}
-
-/// Lexicographic comparison of exponent vectors, the smallest-index variable most significant.
-fn lex_cmp(a: &Monomial, b: &Monomial) -> Ordering {
-    let (a, b) = (a.pairs(), b.pairs());
-    let (mut i, mut j) = (0, 0);
-    loop {
-        match (a.get(i), b.get(j)) {
-            (None, None) => return Ordering::Equal,
-            (Some(_), None) => return Ordering::Greater,
-            (None, Some(_)) => return Ordering::Less,
-            (Some(&(va, ea)), Some(&(vb, eb))) => {
-                if va == vb {
-                    if ea != eb {
-                        return ea.cmp(&eb);
-                    }
-                    i += 1;
-                    j += 1;
-                } else if va < vb {
-                    return Ordering::Greater; // a has va, b has exponent 0 there
-                } else {
-                    return Ordering::Less;
-                }
-            }
-        }
-    }
-}
-
-/// The square-free decomposition `q = k * prod f_j^j` (distinct `j`, each `f_j` square-free,
-/// canonical, non-constant) by repeated square-free parts; `None` if the budget runs out.
-fn sqfree_decomposition(q: &MPoly, budget: &Budget) -> Option<Vec<(MPoly, u32)>> {
-    let mut s_prev = q.square_free_part_budgeted(budget).ok()?; // prod_{i>=1} f_i
-    if &s_prev == q {
-        return Some(vec![(q.clone(), 1)]);
-    }
-    let mut r = q.exact_div(&s_prev)?; // prod f_i^(i-1)
-    let mut out = Vec::new();
-    let mut j = 1u32;
-    loop {
-        budget.spend(STAGE, r.len() as u64 + 1).ok()?;
-        if r.as_constant().is_some() {
-            out.push((s_prev, j));
-            return Some(out);
-        }
-        let s_next = r.square_free_part_budgeted(budget).ok()?; // prod_{i>j} f_i
-        let f = s_prev.exact_div(&s_next)?;
-        if f.as_constant().is_none() {
-            out.push((f.canonical_associate(), j));
-        }
-        r = r.exact_div(&s_next)?;
-        s_prev = s_next;
-        j += 1;
-    }
-}
-
-// ---------------------------------------------------------------------------------------------
-// Sets of reals with finitely many rational breakpoints.
-
-/// A subset of the reals that is a finite union of points and open intervals with rational
-/// ends: breakpoints `pts` (strictly increasing) and membership of the `2 k + 1` regions
-/// `(-inf, t1), {t1}, (t1, t2), ..., {tk}, (tk, inf)`. Normalised: no breakpoint whose point
-/// and both neighbouring intervals agree.
-#[derive(Clone, PartialEq, Eq, Debug)]
-struct RSet {
-    pts: Vec<Rat>,
-    ins: Vec<bool>,
-}
-
-impl RSet {
-    fn full() -> RSet {
-        RSet { pts: Vec::new(), ins: vec![true] }
-    }
-    /// `{ N : N - t rel 0 }`.
-    fn from_rel(t: Rat, rel: Rel) -> RSet {
-        let ins = vec![rel.holds(Sign::Negative), rel.holds(Sign::Zero), rel.holds(Sign::Positive)];
-        RSet { pts: vec![t], ins }.normalized()
-    }
-    /// `t` if the set is `{t}`.
-    fn single_point(&self) -> Option<Rat> {
-        (self.pts.len() == 1 && self.ins == [false, true, false]).then(|| self.pts[0].clone())
-    }
-    /// `+1` if the set lies in `(0, inf)`, `-1` if in `(-inf, 0)`, else 0.
-    fn strict_sign(&self) -> i32 {
-        if self.subset_of(&RSet::from_rel(Rat::zero(), Rel::Gt)) {
-            1
-        } else if self.subset_of(&RSet::from_rel(Rat::zero(), Rel::Lt)) {
-            -1
-        } else {
-            0
-        }
-    }
-    fn is_empty(&self) -> bool {
-        self.ins.iter().all(|b| !b)
-    }
-    fn is_full(&self) -> bool {
-        self.ins.iter().all(|&b| b)
-    }
-    /// Membership of the regions of the breakpoints `pts` (a superset of `self.pts`).
-    fn refine(&self, pts: &[Rat]) -> Vec<bool> {
-        let mut out = Vec::with_capacity(2 * pts.len() + 1);
-        let mut j = 0; // number of self.pts strictly below the current position
-        for p in pts {
-            // The open interval before p: inside self's region 2j.
-            out.push(self.ins[2 * j]);
-            if j < self.pts.len() && &self.pts[j] == p {
-                out.push(self.ins[2 * j + 1]);
-                j += 1;
-            } else {
-                out.push(self.ins[2 * j]);
-            }
-        }
-        out.push(self.ins[2 * j]);
-        out
-    }
-    fn combine(&self, o: &RSet, op: impl Fn(bool, bool) -> bool) -> RSet {
-        let mut pts: Vec<Rat> = self.pts.iter().chain(o.pts.iter()).cloned().collect();
-        pts.sort();
-        pts.dedup();
-        let (a, b) = (self.refine(&pts), o.refine(&pts));
-        let ins = a.iter().zip(&b).map(|(&x, &y)| op(x, y)).collect();
-        RSet { pts, ins }.normalized()
-    }
-    fn meet(&self, o: &RSet) -> RSet {
-        self.combine(o, |x, y| x && y)
-    }
-    fn join(&self, o: &RSet) -> RSet {
-        self.combine(o, |x, y| x || y)
-    }
-    fn complement(&self) -> RSet {
-        RSet { pts: self.pts.clone(), ins: self.ins.iter().map(|b| !b).collect() }
-    }
-    fn subset_of(&self, o: &RSet) -> bool {
-        self.combine(o, |x, y| !x || y).is_full()
-    }
-    fn normalized(mut self) -> RSet {
-        let mut i = 0;
-        while i < self.pts.len() {
-            let (l, p, r) = (self.ins[2 * i], self.ins[2 * i + 1], self.ins[2 * i + 2]);
-            if l == p && p == r {
-                self.pts.remove(i);
-                self.ins.drain(2 * i + 1..2 * i + 3);
-            } else {
-                i += 1;
-            }
-        }
-        self
-    }
-    /// Maximal runs of regions with membership `want`, as `(first, last)` region indices.
-    fn runs(&self, want: bool) -> Vec<(usize, usize)> {
-        let mut out = Vec::new();
-        let mut start = None;
-        for (i, &b) in self.ins.iter().enumerate() {
-            match (b == want, start) {
-                (true, None) => start = Some(i),
-                (false, Some(s)) => {
-                    out.push((s, i - 1));
-                    start = None;
-                }
-                _ => {}
-            }
-        }
-        if let Some(s) = start {
-            out.push((s, self.ins.len() - 1));
-        }
-        out
-    }
-}
-
-/// The formula `n in set`, as a conjunction (`conj`: the complement's components excluded one
-/// by one) or a disjunction (the set's components).
-fn set_formula(n: &MPoly, set: &RSet, conj: bool) -> Formula {
-    let atom = |t: &Rat, rel: Rel| {
-        let q = (n - &MPoly::constant(t.clone())).canonical_associate();
-        Formula::atom(q, rel)
-    };
-    // Region index -> (breakpoint, whether the region is that point).
-    let lower = |i: usize| -> Option<(Rat, bool)> {
-        if i == 0 {
-            None
-        } else if i % 2 == 1 {
-            Some((set.pts[(i - 1) / 2].clone(), true))
-        } else {
-            Some((set.pts[i / 2 - 1].clone(), false))
-        }
-    };
-    let last = set.ins.len() - 1;
-    let upper = |j: usize| -> Option<(Rat, bool)> {
-        if j == last {
-            None
-        } else if j % 2 == 1 {
-            Some((set.pts[(j - 1) / 2].clone(), true))
-        } else {
-            Some((set.pts[j / 2].clone(), false))
-        }
-    };
-    if conj {
-        let mut parts = Vec::new();
-        for (i, j) in set.runs(false) {
-            // not (n in component i..=j)
-            if i == j && i % 2 == 1 {
-                parts.push(atom(&set.pts[(i - 1) / 2], Rel::Ne));
-                continue;
-            }
-            let lo = lower(i).map(|(t, closed)| atom(&t, if closed { Rel::Lt } else { Rel::Le }));
-            let hi = upper(j).map(|(t, closed)| atom(&t, if closed { Rel::Gt } else { Rel::Ge }));
-            parts.push(Formula::or(lo.into_iter().chain(hi).collect()));
-        }
-        Formula::and(parts)
-    } else {
-        let mut parts = Vec::new();
-        for (i, j) in set.runs(true) {
-            if i == j && i % 2 == 1 {
-                parts.push(atom(&set.pts[(i - 1) / 2], Rel::Eq));
-                continue;
-            }
-            let lo = lower(i).map(|(t, closed)| atom(&t, if closed { Rel::Ge } else { Rel::Gt }));
-            let hi = upper(j).map(|(t, closed)| atom(&t, if closed { Rel::Le } else { Rel::Lt }));
-            parts.push(Formula::and(lo.into_iter().chain(hi).collect()));
-        }
-        Formula::or(parts)
-    }
-}
-
-/// The key and set of a normalised atom `q rel 0`: `N` the canonical associate of `q`'s
-/// non-constant part and the set of values of `N` where the atom holds.
-fn key_of(a: &Atom) -> Option<(MPoly, RSet)> {
-    let q = &a.poly;
-    let c = q.constant_term();
-    let raw = q - &MPoly::constant(c.clone());
-    if raw.is_zero() {
-        return None;
-    }
-    let n = raw.canonical_associate();
-    let (m, rc) = raw.terms().next()?;
-    let nc = n.terms().find(|(mm, _)| *mm == m).map(|(_, c)| c.clone())?;
-    let mu = &nc / rc; // n = mu * raw
-    let t = -(&c * &mu);
-    // q rel 0  <=>  raw + c rel 0  <=>  n/mu + c rel 0  <=>  n - t rel' 0 (rel' = rel when mu > 0)
-    let rel = if mu.is_negative() { a.rel.flip() } else { a.rel };
-    Some((n, RSet::from_rel(t, rel)))
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -543,8 +115,8 @@ impl Simp<'_> {
     fn simp(&mut self, f: &Formula, neg: bool, know: &Know) -> Result<Formula> {
         self.budget.spend(STAGE, 1)?;
         Ok(match f {
-            Formula::True => constant(!neg),
-            Formula::False => constant(neg),
+            Formula::True => Formula::constant(!neg),
+            Formula::False => Formula::constant(neg),
             Formula::Not(g) => self.simp(g, !neg, know)?,
             Formula::Atom(a) => {
                 let a = subst_known(if neg { a.negate() } else { a.clone() }, know);
@@ -638,7 +210,7 @@ impl Simp<'_> {
                 _ => flat.push((f, neg)),
             }
         }
-        let absorbing = constant(op == Op::Or);
+        let absorbing = Formula::constant(op == Op::Or);
         // Groups of atoms by key (BTreeMap on the printed key for a deterministic order).
         let mut groups: BTreeMap<String, (MPoly, RSet)> = BTreeMap::new();
         let mut others: Vec<Formula> = Vec::new();
@@ -763,7 +335,7 @@ impl Simp<'_> {
         loop {
             let mut change = None;
             'find: for (k, (n, s)) in &groups {
-                if s.pts.len() != 1 || !s.pts[0].is_zero() || n.total_degree() < 2 {
+                if s.breakpoints().len() != 1 || !s.breakpoints()[0].is_zero() || n.total_degree() < 2 {
                     continue;
                 }
                 for (m, sg) in &signs {
@@ -780,11 +352,9 @@ impl Simp<'_> {
             let Some((k, r, sg)) = change else { break };
             let (_, s) = groups.remove(&k).expect("the group just found");
             let rc = r.canonical_associate();
-            let mut ins = s.ins.clone();
-            if (sg < 0) != (lex_lc_sign(&r) != lex_lc_sign(&rc)) {
-                ins.reverse();
-            }
-            let g = set_formula(&rc, &RSet { pts: vec![Rat::zero()], ins }.normalized(), op == Op::And);
+            // `s` has the one breakpoint 0, so reflecting it keeps that breakpoint.
+            let s = if (sg < 0) != (r.lex_leading_sign() != rc.lex_leading_sign()) { s.reflected() } else { s };
+            let g = set_formula(&rc, &s, op == Op::And);
             let g = self.simp(&g, false, &Know::new())?;
             if decided(&mut groups, &mut others, g) {
                 return Ok(absorbing);
@@ -793,7 +363,7 @@ impl Simp<'_> {
         // Atom groups against the outer knowledge, then back to formulas.
         let mut members: Vec<Formula> = Vec::new();
         for (n, s) in groups.values() {
-            self.budget.spend(STAGE, s.pts.len() as u64 + 1)?;
+            self.budget.spend(STAGE, s.breakpoints().len() as u64 + 1)?;
             let s = match know.get(n) {
                 Some(k) => {
                     if op == Op::And {
@@ -983,18 +553,6 @@ mod tests {
     fn s(src: &str) -> String {
         let b = Budget::default();
         simplify(&parse_formula(src, &b).unwrap(), &b).unwrap().to_string()
-    }
-
-    #[test]
-    fn sets() {
-        let a = RSet::from_rel(Rat::from_i64(1), Rel::Gt);
-        let b = RSet::from_rel(Rat::from_i64(3), Rel::Lt);
-        let m = a.meet(&b);
-        assert_eq!(m.pts.len(), 2);
-        assert_eq!(m.ins, vec![false, false, true, false, false]);
-        assert!(a.join(&b).is_full());
-        assert!(a.meet(&a.complement()).is_empty());
-        assert!(RSet::from_rel(Rat::from_i64(3), Rel::Gt).subset_of(&a));
     }
 
     #[test]
