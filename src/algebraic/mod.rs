@@ -209,7 +209,7 @@ impl Real {
     /// ```
     pub fn roots_of(p: &UPoly, budget: &Budget) -> Result<Vec<(Real, u32)>, BudgetExceeded> {
         assert!(!p.is_zero(), "invariant: Real::roots_of needs a non-zero polynomial");
-        let (_, z) = p.to_primitive_z();
+        let (_, z) = p.to_primitive_z_budgeted("polynomial gcd", budget)?;
         let iso = isolate_z(&z, budget)?;
         let mut out = Vec::with_capacity(iso.roots.len());
         for r in iso.roots {
@@ -430,14 +430,8 @@ impl Real {
             return Ok(Real::from_rat(q + c));
         }
         let p = self.defining_poly().expect("invariant: irrational reals have a defining polynomial");
-        // n^2 / 2 rational products and sums (each normalised by a gcd) on coefficients that
-        // grow to b + n bits(c) bits.
-        let n = p.coeffs().len() as u64;
-        let grown = (p.max_bits() as u64).saturating_add(n.saturating_mul(c.bit_len() as u64 + 1));
-        budget.alloc(STAGE, 2 * u128::from(n) * u128::from(crate::budget::cost::limbs(grown)))?;
-        let per = crate::budget::cost::mul(grown, c.bit_len() as u64) + crate::budget::cost::mul(grown, grown);
-        budget.charge_words(STAGE, u128::from(n) * u128::from(n) / 2 * per)?;
-        let shifted = UPoly::from(p).shift(&-c.clone()).to_primitive_z().1;
+        // The rational Taylor shift and the content of the result, charged by bits first.
+        let shifted = UPoly::from(p).shift_budgeted(&-c.clone(), STAGE, budget)?.to_primitive_z_budgeted(STAGE, budget)?.1;
         let (lo, hi) = self.enclosure();
         let br = Bracket::new(&shifted, lo + c, hi + c, STAGE, budget)?;
         let root = Root { poly: shifted, exact: OnceCell::new(), bracket: RefCell::new(br) };

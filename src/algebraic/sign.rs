@@ -42,7 +42,7 @@ impl Real {
         if let Some(c) = p.as_constant() {
             return Ok(c.sign());
         }
-        let (c, pz) = p.to_primitive_z();
+        let (c, pz) = p.to_primitive_z_budgeted(STAGE, budget)?;
         let cs = c.sign();
         if let Some(r) = self.as_rat() {
             charge_eval(&pz, r, STAGE, budget)?;

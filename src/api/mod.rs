@@ -364,7 +364,10 @@ pub fn roots(req: &RootsRequest) -> Result<RootsReply, ApiError> {
     };
     let err = |e: crate::BudgetExceeded| ApiError::from_error(&Error::Budget(e), None);
     let isolated = roots::isolate(&u, &budget).map_err(err)?;
-    let sqfree = u.square_free_part().to_primitive_z().1;
+    let sqfree = u
+        .to_primitive_z_budgeted("polynomial gcd", &budget)
+        .and_then(|(_, z)| z.square_free_part_budgeted(&budget))
+        .map_err(err)?;
     let width = Rat::new(crate::arith::Int::one(), crate::arith::Int::from(10u32).pow(digits + 2));
     let mut out = Vec::with_capacity(isolated.len());
     for r in &isolated {

@@ -229,18 +229,20 @@ impl ZPoly {
     /// # Errors
     /// [`BudgetExceeded`] in stage `"polynomial gcd"`.
     pub fn gcd_budgeted(&self, o: &ZPoly, budget: &Budget) -> Result<ZPoly, BudgetExceeded> {
+        // Contents (a gcd and an exact division per coefficient, quadratic in limbs) are
+        // charged by bits before they are taken, as is every candidate's below.
         if self.is_zero() {
-            return Ok(o.primitive());
+            return o.primitive_budgeted(STAGE, budget);
         }
         if o.is_zero() {
-            return Ok(self.primitive());
+            return self.primitive_budgeted(STAGE, budget);
         }
         let one = ZPoly::from_i64s(&[1]);
         if self.degree() == Some(0) || o.degree() == Some(0) {
             return Ok(one);
         }
-        let a = self.primitive();
-        let b = o.primitive();
+        let a = self.primitive_budgeted(STAGE, budget)?;
+        let b = o.primitive_budgeted(STAGE, budget)?;
         if a == b {
             return Ok(a);
         }
@@ -295,7 +297,7 @@ impl ZPoly {
                 }
             }
             *m = &*m * &Int::from(p);
-            let cand = ZPoly::new(symmetric(hs, m)).primitive();
+            let cand = ZPoly::new(symmetric(hs, m)).primitive_budgeted(STAGE, budget)?;
             if previous.as_ref() == Some(&cand) {
                 // Two trial divisions: schoolbook, coefficient products of the operands' sizes.
                 let cb = cand.max_bits() as u64;
@@ -351,20 +353,30 @@ impl UPoly {
     /// `O(n^2)` rational operations (coefficients can grow; prefer [`UPoly::gcd`] when the
     /// cofactors are not needed).
     pub fn gcd_ext(&self, o: &UPoly) -> (UPoly, UPoly, UPoly) {
+        self.gcd_ext_budgeted(o, &Budget::unlimited()).expect("unlimited budget")
+    }
+    /// [`UPoly::gcd_ext`] under a budget: every division, product and difference of the
+    /// Euclidean steps is charged by degree and coefficient bits before it is computed (the
+    /// coefficients of the cofactors grow with each step, and so does the charge).
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in stage `"polynomial gcd"`.
+    pub fn gcd_ext_budgeted(&self, o: &UPoly, budget: &Budget) -> Result<(UPoly, UPoly, UPoly), BudgetExceeded> {
         if self.is_zero() && o.is_zero() {
-            return (UPoly::zero(), UPoly::zero(), UPoly::zero());
+            return Ok((UPoly::zero(), UPoly::zero(), UPoly::zero()));
         }
         let (mut r0, mut s0, mut t0) = (self.clone(), UPoly::one(), UPoly::zero());
         let (mut r1, mut s1, mut t1) = (o.clone(), UPoly::zero(), UPoly::one());
         while !r1.is_zero() {
-            let (q, r) = r0.div_rem(&r1);
-            let s = &s0 - &(&q * &s1);
-            let t = &t0 - &(&q * &t1);
+            let (q, r) = r0.div_rem_budgeted(&r1, STAGE, budget)?;
+            let s = s0.add_budgeted(&-q.mul_budgeted(&s1, STAGE, budget)?, STAGE, budget)?;
+            let t = t0.add_budgeted(&-q.mul_budgeted(&t1, STAGE, budget)?, STAGE, budget)?;
             (r0, s0, t0) = (r1, s1, t1);
             (r1, s1, t1) = (r, s, t);
         }
         let inv = r0.lc().recip().expect("non-zero remainder");
-        (r0.scale(&inv), s0.scale(&inv), t0.scale(&inv))
+        let one = UPoly::constant(inv);
+        Ok((r0.mul_budgeted(&one, STAGE, budget)?, s0.mul_budgeted(&one, STAGE, budget)?, t0.mul_budgeted(&one, STAGE, budget)?))
     }
 }
 

@@ -35,7 +35,7 @@ impl ZPoly {
     /// # Errors
     /// [`BudgetExceeded`] in stage `"polynomial gcd"`.
     pub fn square_free_decomposition_budgeted(&self, budget: &Budget) -> Result<Vec<(ZPoly, u32)>, BudgetExceeded> {
-        let f = self.primitive();
+        let f = self.primitive_budgeted("polynomial gcd", budget)?;
         if f.degree().unwrap_or(0) == 0 {
             return Ok(Vec::new());
         }
@@ -83,13 +83,13 @@ impl ZPoly {
         if self.is_zero() {
             return Ok(ZPoly::zero());
         }
-        let f = self.primitive();
+        let f = self.primitive_budgeted("polynomial gcd", budget)?;
         if f.degree() == Some(0) {
             return Ok(f);
         }
         let g = f.gcd_budgeted(&f.derivative(), budget)?;
         charge_div(&f, &g, budget)?;
-        Ok(f.div_exact(&g).expect("invariant: the gcd divides").primitive())
+        f.div_exact(&g).expect("invariant: the gcd divides").primitive_budgeted("polynomial gcd", budget)
     }
 }
 
@@ -132,7 +132,7 @@ impl UPoly {
     /// # Errors
     /// [`BudgetExceeded`] in stage `"polynomial gcd"`.
     pub fn square_free_decomposition_budgeted(&self, budget: &Budget) -> Result<Vec<(UPoly, u32)>, BudgetExceeded> {
-        let (_, z) = self.to_primitive_z();
+        let (_, z) = self.to_primitive_z_budgeted("polynomial gcd", budget)?;
         Ok(z
             .square_free_decomposition_budgeted(budget)?
             .into_iter()
@@ -142,8 +142,15 @@ impl UPoly {
     /// The monic square-free part `self / gcd(self, self')`; `1` for non-zero constants, `0` for
     /// zero.
     pub fn square_free_part(&self) -> UPoly {
-        let (_, z) = self.to_primitive_z();
-        UPoly::from(&z.square_free_part()).monic()
+        self.square_free_part_budgeted(&Budget::unlimited()).expect("unlimited budget")
+    }
+    /// [`UPoly::square_free_part`] under a budget.
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in stage `"polynomial gcd"`.
+    pub fn square_free_part_budgeted(&self, budget: &Budget) -> Result<UPoly, BudgetExceeded> {
+        let (_, z) = self.to_primitive_z_budgeted("polynomial gcd", budget)?;
+        Ok(UPoly::from(&z.square_free_part_budgeted(budget)?).monic())
     }
 }
 
@@ -171,7 +178,7 @@ pub fn square_free_basis(ps: &[UPoly]) -> Vec<UPoly> {
 pub fn square_free_basis_budgeted(ps: &[UPoly], budget: &Budget) -> Result<Vec<UPoly>, BudgetExceeded> {
     let mut basis: Vec<ZPoly> = Vec::new();
     for p in ps {
-        let (_, z) = p.to_primitive_z();
+        let (_, z) = p.to_primitive_z_budgeted("polynomial gcd", budget)?;
         if z.degree().unwrap_or(0) == 0 {
             continue;
         }
@@ -188,6 +195,8 @@ pub fn square_free_basis_budgeted(ps: &[UPoly], budget: &Budget) -> Result<Vec<U
                 next.push(b);
                 continue;
             }
+            charge_div(&b, &g, budget)?;
+            charge_div(&f, &g, budget)?;
             let rest = b.div_exact(&g).expect("invariant: the gcd divides");
             f = f.div_exact(&g).expect("invariant: the gcd divides");
             next.push(g);

@@ -5,6 +5,7 @@
 //! invariant and tests check it after operations.
 
 use crate::arith::{Int, Rat, Sign};
+use crate::budget::{cost, Budget, BudgetExceeded};
 use std::fmt;
 use std::ops::{Add, Mul, Neg, Sub};
 
@@ -223,6 +224,152 @@ impl UPoly {
         let z = ZPoly::new(ints);
         let (cont, prim) = z.content_primitive();
         (Rat::new(cont, den), prim)
+    }
+}
+
+/// Words of one stored rational of at most `bits` bits (numerator and denominator).
+fn rat_words(bits: u64) -> u128 {
+    4 + 2 * u128::from(cost::limbs(bits))
+}
+
+/// Word operations of one rational product or sum of numbers of `a` and `b` bits: the limb
+/// products of numerators and denominators and the gcd that normalises the result (quadratic
+/// in limbs), about four integer products.
+fn rat_op(a: u64, b: u64) -> u128 {
+    4 * cost::mul(a, b) + 2 * cost::mul(a.saturating_add(b), a.saturating_add(b)) / 2
+}
+
+/// Budgeted dense arithmetic over Q: each charges its estimated word operations (by degree and
+/// coefficient bit lengths, [`cost::mul`] with Karatsuba above 32 limbs, four-fold for the
+/// normalising gcds of rationals) and the result's memory ([`Budget::alloc`]) *before* it
+/// computes; degrees are checked against [`crate::budget::MAX_DEGREE`].
+impl UPoly {
+    /// Largest coefficient bit length ([`Rat::bit_len`]).
+    pub fn max_bits(&self) -> u64 {
+        self.c.iter().map(|a| a.bit_len() as u64).max().unwrap_or(0)
+    }
+    /// Word operations of `self * o`.
+    pub fn mul_words(&self, o: &UPoly) -> u128 {
+        let (na, nb) = (self.c.len() as u128, o.c.len() as u128);
+        na * nb * rat_op(self.max_bits(), o.max_bits())
+    }
+    /// `self * o`, charged first.
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in `stage` (also for a degree too large).
+    pub fn mul_budgeted(&self, o: &UPoly, stage: &'static str, budget: &Budget) -> Result<UPoly, BudgetExceeded> {
+        if self.is_zero() || o.is_zero() {
+            return Ok(UPoly::zero());
+        }
+        let n = budget.degree(stage, (self.c.len() + o.c.len() - 2) as u128)? as u64 + 1;
+        let bits = self.max_bits().saturating_add(o.max_bits()).saturating_add(64);
+        budget.alloc(stage, u128::from(n) * rat_words(bits))?;
+        budget.charge_words(stage, self.mul_words(o))?;
+        Ok(self * o)
+    }
+    /// `self + o`, charged first (a rational sum per coefficient).
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in `stage`.
+    pub fn add_budgeted(&self, o: &UPoly, stage: &'static str, budget: &Budget) -> Result<UPoly, BudgetExceeded> {
+        let n = self.c.len().max(o.c.len()) as u64;
+        let bits = self.max_bits().max(o.max_bits());
+        budget.alloc(stage, u128::from(n) * rat_words(bits.saturating_mul(2)))?;
+        budget.charge_words(stage, u128::from(n) * rat_op(bits, bits))?;
+        Ok(self + o)
+    }
+    /// `self^e` by repeated squaring, each product charged first ([`UPoly::mul_budgeted`]).
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in `stage` (also for a degree too large).
+    pub fn pow_budgeted(&self, e: u32, stage: &'static str, budget: &Budget) -> Result<UPoly, BudgetExceeded> {
+        if e == 0 {
+            return Ok(UPoly::one());
+        }
+        budget.degree(stage, self.degree().unwrap_or(0) as u128 * u128::from(e))?;
+        let mut result = UPoly::one();
+        let mut base = self.clone();
+        let mut e = e;
+        while e > 0 {
+            if e & 1 == 1 {
+                result = result.mul_budgeted(&base, stage, budget)?;
+            }
+            e >>= 1;
+            if e > 0 {
+                base = base.mul_budgeted(&base, stage, budget)?;
+            }
+        }
+        Ok(result)
+    }
+    /// `self(g(x))` by Horner in `g`, each product and sum charged first.
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in `stage` (also for a degree too large).
+    pub fn compose_budgeted(&self, g: &UPoly, stage: &'static str, budget: &Budget) -> Result<UPoly, BudgetExceeded> {
+        budget.degree(stage, self.degree().unwrap_or(0) as u128 * g.degree().unwrap_or(0) as u128)?;
+        let mut acc = UPoly::zero();
+        for a in self.c.iter().rev() {
+            acc = acc.mul_budgeted(g, stage, budget)?.add_budgeted(&UPoly::constant(a.clone()), stage, budget)?;
+        }
+        Ok(acc)
+    }
+    /// Word operations of the Taylor shift `self(x + a)`: `n^2 / 2` rational products by `a`
+    /// and sums, on coefficients that grow to `b + n bits(a)` bits.
+    pub fn shift_words(&self, a: &Rat) -> u128 {
+        let n = self.c.len() as u64;
+        let ab = a.bit_len() as u64 + 1;
+        let grown = self.max_bits().saturating_add(n.saturating_mul(ab));
+        u128::from(n) * u128::from(n) / 2 * (rat_op(grown, ab) + rat_op(grown, grown))
+    }
+    /// `self(x + a)`, charged first ([`UPoly::shift_words`]).
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in `stage`.
+    pub fn shift_budgeted(&self, a: &Rat, stage: &'static str, budget: &Budget) -> Result<UPoly, BudgetExceeded> {
+        let n = self.c.len() as u64;
+        let grown = self.max_bits().saturating_add(n.saturating_mul(a.bit_len() as u64 + 1));
+        budget.alloc(stage, u128::from(n) * rat_words(grown))?;
+        budget.charge_words(stage, self.shift_words(a))?;
+        Ok(self.shift(a))
+    }
+    /// [`UPoly::div_rem`], charged first: `(deg self - deg d + 1) (deg d + 1)` rational
+    /// products and sums on coefficients that grow by about `bits(d)` bits per quotient term.
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in `stage`.
+    ///
+    /// # Panics
+    /// If `d` is zero (a caller bug).
+    pub fn div_rem_budgeted(&self, d: &UPoly, stage: &'static str, budget: &Budget) -> Result<(UPoly, UPoly), BudgetExceeded> {
+        let dd = d.degree().expect("invariant: division by the zero polynomial") as u64;
+        let n = self.c.len() as u64;
+        if n <= dd {
+            return Ok((UPoly::zero(), self.clone()));
+        }
+        let m = n - dd;
+        let bd = d.max_bits().saturating_mul(2).saturating_add(1);
+        let grown = self.max_bits().saturating_add(m.saturating_mul(bd));
+        budget.alloc(stage, u128::from(n) * rat_words(grown))?;
+        budget.charge_words(stage, u128::from(m) * u128::from(dd + 1) * 2 * rat_op(grown, bd))?;
+        Ok(self.div_rem(d))
+    }
+    /// [`UPoly::to_primitive_z`], charged first: the lcm of the denominators (growing), a
+    /// product and exact division per coefficient, then the content of the integer polynomial.
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in `stage`.
+    pub fn to_primitive_z_budgeted(&self, stage: &'static str, budget: &Budget) -> Result<(Rat, ZPoly), BudgetExceeded> {
+        if self.is_zero() {
+            return Ok((Rat::zero(), ZPoly::zero()));
+        }
+        // The common denominator has at most the sum of the denominators' bits.
+        let den_bits: u64 = self.c.iter().map(|a| a.denom().bit_len() as u64).fold(0, u64::saturating_add);
+        let bits = self.max_bits();
+        let n = self.c.len() as u64;
+        let ib = bits.saturating_add(den_bits);
+        budget.alloc(stage, super::zpoly::int_vec_words(n, ib))?;
+        budget.charge_words(stage, u128::from(n) * (3 * cost::mul(den_bits, bits) + 2 * cost::mul(ib, ib)))?;
+        Ok(self.to_primitive_z())
     }
 }
 

@@ -4,6 +4,7 @@
 //! Canonical form: coefficients lowest degree first, no trailing zero.
 
 use crate::arith::{Int, Rat, Sign};
+use crate::budget::{cost, Budget, BudgetExceeded};
 use std::fmt;
 
 /// An integer polynomial `c[0] + c[1] x + ... + c[n] x^n`.
@@ -181,6 +182,71 @@ impl ZPoly {
     /// Largest coefficient bit length.
     pub fn max_bits(&self) -> usize {
         self.c.iter().map(|a| a.bit_len()).max().unwrap_or(0)
+    }
+}
+
+/// Words of `n` stored integers of at most `bits` bits (the vector and the limbs).
+pub(crate) fn int_vec_words(n: u64, bits: u64) -> u128 {
+    u128::from(n) * (2 + u128::from(cost::limbs(bits)))
+}
+
+/// Budgeted dense arithmetic: each charges its estimated word operations (by degree and
+/// coefficient limbs, [`cost::mul`]) and the result's memory ([`Budget::alloc`]) *before*
+/// computing it.
+impl ZPoly {
+    /// Word operations of the content of `self`: a gcd per coefficient (quadratic in limbs),
+    /// then an exact division per coefficient for the primitive part.
+    pub fn content_words(&self) -> u128 {
+        let bits = self.max_bits() as u64;
+        2 * u128::from(self.c.len() as u64) * cost::mul(bits, bits)
+    }
+    /// [`ZPoly::content_primitive`] charged first: a gcd and an exact division per coefficient.
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in `stage`.
+    pub fn content_primitive_budgeted(&self, stage: &'static str, budget: &Budget) -> Result<(Int, ZPoly), BudgetExceeded> {
+        budget.alloc(stage, int_vec_words(self.c.len() as u64, self.max_bits() as u64))?;
+        budget.charge_words(stage, self.content_words())?;
+        Ok(self.content_primitive())
+    }
+    /// [`ZPoly::primitive`] charged first (see [`ZPoly::content_primitive_budgeted`]).
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in `stage`.
+    pub fn primitive_budgeted(&self, stage: &'static str, budget: &Budget) -> Result<ZPoly, BudgetExceeded> {
+        Ok(self.content_primitive_budgeted(stage, budget)?.1)
+    }
+    /// Word operations of `self * o` (schoolbook, a coefficient product and sum per pair).
+    pub fn mul_words(&self, o: &ZPoly) -> u128 {
+        let (ba, bb) = (self.max_bits() as u64, o.max_bits() as u64);
+        let (na, nb) = (self.c.len() as u64, o.c.len() as u64);
+        cost::poly_mul(na, ba, nb, bb) + u128::from(na) * u128::from(nb) * u128::from(cost::limbs(ba + bb))
+    }
+    /// `self * o`, charged first.
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in `stage`.
+    pub fn mul_budgeted(&self, o: &ZPoly, stage: &'static str, budget: &Budget) -> Result<ZPoly, BudgetExceeded> {
+        if self.is_zero() || o.is_zero() {
+            return Ok(ZPoly::zero());
+        }
+        let n = (self.c.len() + o.c.len()) as u64;
+        let bits = (self.max_bits() + o.max_bits()) as u64 + 64;
+        budget.alloc(stage, int_vec_words(n, bits))?;
+        budget.charge_words(stage, self.mul_words(o))?;
+        Ok(self.mul(o))
+    }
+    /// `p(x + 1)`, charged first: `n^2 / 2` additions on coefficients that grow by up to `n`
+    /// bits.
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in `stage`.
+    pub fn shift_one_budgeted(&self, stage: &'static str, budget: &Budget) -> Result<ZPoly, BudgetExceeded> {
+        let n = self.c.len() as u64;
+        let grown = (self.max_bits() as u64).saturating_add(n);
+        budget.alloc(stage, int_vec_words(n, grown))?;
+        budget.charge_words(stage, u128::from(n) * u128::from(n) / 2 * u128::from(cost::limbs(grown)) + u128::from(n))?;
+        Ok(self.shift_one())
     }
 }
 

@@ -223,13 +223,7 @@ fn merge(mut roots: Vec<FoundRoot>, factors: &[(ZPoly, u32)], budget: &Budget) -
 /// Isolate all real roots of a non-zero integer polynomial (see the module header).
 pub(crate) fn isolate_z(p: &ZPoly, budget: &Budget) -> Result<Isolation, BudgetExceeded> {
     debug_assert!(!p.is_zero());
-    // The decomposition takes the contents of p and p' (a gcd per coefficient, quadratic in
-    // limbs when the coefficients share large factors, as those of a path scaled by 1/T with
-    // T = 10^5000 do); poly charges its modular gcd per prime and its divisions, not these
-    // contents, so they are charged here, by bits, before the call.
-    let n = p.coeffs().len() as u128;
-    let bits = p.max_bits() as u64;
-    budget.charge_words("polynomial gcd", 2 * n * crate::budget::cost::mul(bits, bits))?;
+    // The decomposition charges the contents of p and p' itself (poly, by bits).
     let factors = p.square_free_decomposition_budgeted(budget)?;
     let mut roots = Vec::new();
     for (i, (f, _)) in factors.iter().enumerate() {
@@ -282,7 +276,7 @@ fn to_interval(r: &FoundRoot, factors: &[(ZPoly, u32)]) -> RootInterval {
 /// case, each one or two Taylor shifts of `n^2 / 2` additions.
 pub fn isolate(p: &UPoly, budget: &Budget) -> Result<Vec<RootInterval>, BudgetExceeded> {
     assert!(!p.is_zero(), "invariant: isolate needs a non-zero polynomial");
-    let (_, z) = p.to_primitive_z();
+    let (_, z) = p.to_primitive_z_budgeted("polynomial gcd", budget)?;
     let iso = isolate_z(&z, budget)?;
     Ok(iso.roots.iter().map(|r| to_interval(r, &iso.factors)).collect())
 }
@@ -303,7 +297,7 @@ pub fn isolate_in(p: &UPoly, lo: &Rat, hi: &Rat, budget: &Budget) -> Result<Vec<
     if lo > hi {
         return Ok(Vec::new());
     }
-    let (_, z) = p.to_primitive_z();
+    let (_, z) = p.to_primitive_z_budgeted("polynomial gcd", budget)?;
     let iso = isolate_z(&z, budget)?;
     let mut out = Vec::new();
     for mut r in iso.roots {
