@@ -129,7 +129,7 @@ fn huge_durations_stop_within_the_budget() {
             let p = Problem::from_json(&scene_with_durations(exp), &b).expect("a valid problem");
             let e = qeplan::motion::plan::plan(&p, &b).expect_err("over budget");
             let stage = budget_stage(&e);
-            assert!(["planning", "root isolation", "algebraic number", "polynomial gcd", "sign evaluation"].contains(&stage), "stage {stage}");
+            assert!(["planning", "root isolation", "algebraic number", "polynomial gcd", "sign evaluation", "verification", "substitution"].contains(&stage), "stage {stage}");
             assert!(b.spent() <= limit, "10^{exp} at {limit}: spent {}", b.spent());
         }
     }

@@ -82,28 +82,28 @@ pub fn path_failure(p: &Problem, positions: &[UPoly], t_end: &Rat, budget: &Budg
         Ok::<(), crate::budget::BudgetExceeded>(())
     };
     if let Some(w) = &p.workspace {
-        let phi = along(&w.formula, &p.variables, positions, t);
+        let phi = along(&w.formula, &p.variables, positions, t, budget)?;
         let d = decide_interval(Quantifier::Forall, t, &phi, &iv, budget)?;
         if !d.holds {
             let first = d.cell.and_then(|c| c.infimum()).unwrap_or_else(|| Real::from_rat(Rat::zero()));
             consider(Failure {
                 constraint: "workspace".into(),
                 message: format!("leaves the workspace ({})", w.source),
-                position: Some(position_at(positions, &first)),
+                position: Some(position_at(positions, &first, budget)?),
                 time: Some(first),
             }, &mut best)?;
         }
     }
     for (i, ob) in p.obstacles.iter().enumerate() {
         budget.spend("obstacle check", 1)?;
-        let phi = Formula::Not(Box::new(along(&ob.formula, &p.variables, positions, t)));
+        let phi = Formula::Not(Box::new(along(&ob.formula, &p.variables, positions, t, budget)?));
         let d = decide_interval(Quantifier::Forall, t, &phi, &iv, budget)?;
         if !d.holds {
             let first = d.cell.and_then(|c| c.infimum()).unwrap_or_else(|| Real::from_rat(Rat::zero()));
             consider(Failure {
                 constraint: format!("obstacles[{i}] \"{}\"", ob.name),
                 message: format!("meets obstacle \"{}\" ({})", ob.name, ob.source),
-                position: Some(position_at(positions, &first)),
+                position: Some(position_at(positions, &first, budget)?),
                 time: Some(first),
             }, &mut best)?;
         }
@@ -383,7 +383,7 @@ fn scale_real(r: &Real, k: &Rat, budget: &Budget) -> Result<Real> {
     let p = r.defining_poly().expect("irrational");
     let inv = k.recip().expect("non-zero");
     sg::charge_scale(&UPoly::from(p), &inv, budget)?;
-    let q = UPoly::from(p).scale_var(&inv).to_primitive_z().1;
+    let q = UPoly::from(p).scale_var(&inv).to_primitive_z_budgeted("planning", budget)?.1;
     let (lo, hi) = r.enclosure();
     Ok(Real::from_root_budgeted(&q, lo * k.clone(), hi * k.clone(), budget)?)
 }

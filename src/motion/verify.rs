@@ -96,45 +96,69 @@ fn closed_0_t(t: &Rat) -> Interval<Real> {
 }
 
 /// The region's formula with the position variables replaced by the trajectory's polynomials
-/// in `t`.
-pub fn along(region: &Formula, vars: &[Var], position: &[UPoly], t: Var) -> Formula {
+/// in `t`, each substitution charged first ([`MPoly::subst_budgeted`], stage "substitution").
+///
+/// # Errors
+/// [`Error::Budget`].
+pub fn along(region: &Formula, vars: &[Var], position: &[UPoly], t: Var, budget: &Budget) -> Result<Formula> {
     let subs: Vec<MPoly> = position.iter().map(|p| MPoly::from_upoly(p, t)).collect();
-    region.map_atoms(&mut |a: &Atom| {
-        let mut p = a.poly.clone();
-        for (v, q) in vars.iter().zip(&subs) {
-            if p.contains_var(*v) {
-                p = p.subst(*v, q);
+    let mut failed = None;
+    let f = region.map_atoms(&mut |a: &Atom| {
+        if failed.is_some() {
+            return Formula::Atom(a.clone());
+        }
+        match a.poly.subst_all_budgeted(vars.iter().copied().zip(&subs), "substitution", budget) {
+            Ok(p) => Formula::Atom(Atom { poly: p, rel: a.rel }),
+            Err(e) => {
+                failed = Some(e);
+                Formula::Atom(a.clone())
             }
         }
-        Formula::Atom(Atom { poly: p, rel: a.rel })
-    })
+    });
+    match failed {
+        Some(e) => Err(e.into()),
+        None => Ok(f),
+    }
 }
 
 fn time_var() -> Var {
     Var::new("t")
 }
 
-/// `r + c` for a real `r` and a rational `c`.
-pub fn shift_real(r: &Real, c: &Rat) -> Real {
-    if let Some(q) = r.as_rat() {
-        return Real::from_rat(q + c);
-    }
-    let p = r.defining_poly().expect("invariant: irrational reals have a defining polynomial");
-    let shifted = UPoly::from(p).shift(&-c.clone()).to_primitive_z().1;
-    let (lo, hi) = r.enclosure();
-    Real::from_root(&shifted, lo + c, hi + c)
+/// `r + c` for a real `r` and a rational `c`, the shift and its root's bracket charged first
+/// ([`Real::add_rat_budgeted`]).
+///
+/// # Errors
+/// [`Error::Budget`].
+pub fn shift_real(r: &Real, c: &Rat, budget: &Budget) -> Result<Real> {
+    Ok(r.add_rat_budgeted(c, budget)?)
 }
 
 /// Position at a real time, as decimal strings (exact fractions when the time is rational; for
 /// an algebraic time `~` and the decimal of the exact value there).
-pub(crate) fn position_at(position: &[UPoly], time: &Real) -> Vec<String> {
-    match time.as_rat() {
-        Some(q) => position.iter().map(|p| p.eval(q).to_string()).collect(),
+pub(crate) fn position_at(position: &[UPoly], time: &Real, budget: &Budget) -> Result<Vec<String>> {
+    // Horner (or interval Horner) at a point of `b` bits: n rational products growing to
+    // bits(p) + n b bits, each normalised; charged before any of it.
+    let at_bits = |b: u64| -> u128 {
+        use crate::budget::cost;
+        position.iter().map(|p| {
+            let n = p.coeffs().len() as u64;
+            let grown = p.max_bits().saturating_add(n.saturating_mul(b + 1));
+            4 * u128::from(n) * (cost::mul(grown, b) + cost::mul(grown, grown))
+        }).sum()
+    };
+    Ok(match time.as_rat() {
+        Some(q) => {
+            budget.charge_words("verification", at_bits(q.bit_len() as u64))?;
+            position.iter().map(|p| p.eval(q).to_string()).collect()
+        }
         None => {
             // Display only: the time's isolating interval is refined far below the printed
-            // digits and each coordinate bounded over it (no decimal is parsed back).
-            time.refine_to(&Rat::new(crate::arith::Int::one(), crate::arith::Int::from(10u32).pow(DIGITS as u32 + 10)));
+            // digits (charged by bits) and each coordinate bounded over it (no decimal is
+            // parsed back).
+            time.refine_budgeted(&Rat::new(crate::arith::Int::one(), crate::arith::Int::from(10u32).pow(DIGITS as u32 + 10)), budget)?;
             let (lo, hi) = time.enclosure();
+            budget.charge_words("verification", 2 * at_bits(lo.bit_len().max(hi.bit_len()) as u64))?;
             position
                 .iter()
                 .map(|p| {
@@ -143,12 +167,19 @@ pub(crate) fn position_at(position: &[UPoly], time: &Real) -> Vec<String> {
                 })
                 .collect()
         }
-    }
+    })
 }
 
-/// `|r|`.
-fn abs_real(r: &Real) -> Real {
-    if r.sign() == crate::arith::Sign::Negative { r.neg() } else { r.clone() }
+/// `|r|`, the sign found by a budgeted comparison.
+fn abs_real(r: &Real, budget: &Budget) -> Result<Real> {
+    Ok(if r.cmp_rat_budgeted(&Rat::zero(), budget)?.is_lt() { r.neg() } else { r.clone() })
+}
+
+/// Refine `r` (charged by bits) far enough that its display to [`DIGITS`] digits, by the
+/// unbudgeted [`ExactValue::of`] and `to_decimal`, does no further work worth charging.
+fn prerefine(r: &Real, budget: &Budget) -> Result<()> {
+    r.to_decimal_budgeted(DIGITS, budget)?;
+    Ok(())
 }
 
 /// The extreme (max if `max`) of `p` on `[0, t]`: where it is reached and the value, both
@@ -209,14 +240,15 @@ impl Ctx<'_> {
         if !d.holds {
             let cell = d.cell.expect("a failed forall has a cell");
             let first = cell.infimum().unwrap_or_else(|| Real::from_rat(Rat::zero()));
+            prerefine(&first, self.budget)?;
             let message = what(&first);
             self.violations.push(Violation {
                 segment: seg_index,
                 constraint,
                 message,
                 time: Some(ExactValue::of(&first)),
-                global_time: Some(ExactValue::of(&shift_real(&first, start_time))),
-                position: Some(position_at(&seg.position, &first)),
+                global_time: Some(ExactValue::of(&shift_real(&first, start_time, self.budget)?)),
+                position: Some(position_at(&seg.position, &first, self.budget)?),
                 worst,
             });
         }
@@ -343,7 +375,9 @@ pub fn verify(problem: &Problem, traj: &Trajectory, budget: &Budget) -> Result<R
                 let (_, vmax) = extreme(p, &seg.duration, true, budget)?;
                 let (_, vmin) = extreme(p, &seg.duration, false, budget)?;
                 // The worst value: the largest |value| on the segment, compared exactly.
-                let (amax, amin) = (abs_real(&vmax), abs_real(&vmin));
+                prerefine(&vmax, budget)?;
+                prerefine(&vmin, budget)?;
+                let (amax, amin) = (abs_real(&vmax, budget)?, abs_real(&vmin, budget)?);
                 let larger = if amax.cmp_budgeted(&amin, budget)? == std::cmp::Ordering::Less { amin } else { amax };
                 let worst_abs = Some(ExactValue::of(&larger));
                 let var = problem.variables[axis];
@@ -361,14 +395,14 @@ pub fn verify(problem: &Problem, traj: &Trajectory, budget: &Budget) -> Result<R
         }
         // Step 4: the workspace and the obstacles, for every time.
         if let Some(w) = &problem.workspace {
-            let phi = along(&w.formula, &problem.variables, &seg.position, t);
+            let phi = along(&w.formula, &problem.variables, &seg.position, t, budget)?;
             let src = w.source.clone();
             cx.forall(i, seg, &start_time, &phi, "workspace".into(), &|first: &Real| {
                 format!("segment {i}: leaves the workspace ({src}) at t = {first} (~{})", first.to_decimal(6))
             }, None)?;
         }
         for (oi, ob) in problem.obstacles.iter().enumerate() {
-            let inside = along(&ob.formula, &problem.variables, &seg.position, t);
+            let inside = along(&ob.formula, &problem.variables, &seg.position, t, budget)?;
             let phi = Formula::Not(Box::new(inside));
             let (name, src) = (ob.name.clone(), ob.source.clone());
             cx.forall(i, seg, &start_time, &phi, format!("obstacles[{oi}] \"{}\"", ob.name), &|first: &Real| {
@@ -425,11 +459,13 @@ fn show(v: &Real) -> String {
 fn approach(ob: &Region, vars: &[Var], seg: &Segment, i: usize, budget: &Budget) -> Result<Option<(Approach, Real)>> {
     let Formula::Atom(a) = &ob.formula else { return Ok(None) };
     let t = time_var();
-    let Formula::Atom(along_atom) = along(&ob.formula, vars, &seg.position, t) else { return Ok(None) };
-    let Some(u) = along_atom.poly.to_upoly(t) else { return Ok(None) };
+    let Formula::Atom(along_atom) = along(&ob.formula, vars, &seg.position, t, budget)? else { return Ok(None) };
+    let Some(u) = along_atom.poly.to_upoly_budgeted(t, "verification", budget)? else { return Ok(None) };
     // For `p >= 0`-style regions the robot stays where p < 0: the interesting extreme is the max.
     let max = matches!(a.rel, Rel::Ge | Rel::Gt);
     let (time, value) = extreme(&u, &seg.duration, max, budget)?;
+    prerefine(&time, budget)?;
+    prerefine(&value, budget)?;
     let approach = Approach { obstacle: ob.name.clone(), polynomial: a.poly.to_string(), segment: i, time: ExactValue::of(&time), value: ExactValue::of(&value) };
     Ok(Some((approach, value)))
 }

@@ -360,6 +360,41 @@ impl MPoly {
         budget.charge_words(stage, words)?;
         Ok(self.subst_rat(v, r))
     }
+    /// [`MPoly::subst`] under a budget: the result's degree is checked first, and every Horner
+    /// step's product ([`MPoly::mul_budgeted_in`]) and sum is charged before it is computed.
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in `stage` (also for a degree too large).
+    pub fn subst_budgeted(&self, v: Var, q: &MPoly, stage: &'static str, budget: &Budget) -> Result<MPoly, BudgetExceeded> {
+        let d = self.degree_in(v);
+        if d == 0 {
+            return Ok(self.clone());
+        }
+        budget.degree(stage, u128::from(d) * u128::from(q.max_exponent()) + u128::from(self.max_exponent()))?;
+        let cs = self.coeffs_in_budgeted(v, stage, budget)?;
+        let mut acc = MPoly::zero();
+        for c in cs.iter().rev() {
+            acc = acc.mul_budgeted_in(q, stage, budget)?;
+            let (n, bits) = ((acc.len() + c.len()) as u128, acc.max_bits().max(c.max_bits()));
+            budget.alloc(stage, n * term_words(bits.saturating_add(1)))?;
+            budget.charge_words(stage, coefficient_factor(&acc, c) * n * u128::from(cost::limbs(bits)) + n * TERM_OP_WORDS)?;
+            acc = &acc + c;
+        }
+        Ok(acc)
+    }
+    /// [`MPoly::subst_budgeted`] for several variables in turn (those that occur).
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in `stage`.
+    pub fn subst_all_budgeted<'a>(&self, subs: impl IntoIterator<Item = (Var, &'a MPoly)>, stage: &'static str, budget: &Budget) -> Result<MPoly, BudgetExceeded> {
+        let mut p = self.clone();
+        for (v, q) in subs {
+            if p.contains_var(v) {
+                p = p.subst_budgeted(v, q, stage, budget)?;
+            }
+        }
+        Ok(p)
+    }
     /// Substitute the polynomial `q` for `v` (composition).
     pub fn subst(&self, v: Var, q: &MPoly) -> MPoly {
         let cs = self.coeffs_in(v);

@@ -271,7 +271,7 @@ fn closed_one_variable(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result
     let mut point = None;
     if let Some((v, q, r)) = dec.witness {
         if opts.answers && q == Quantifier::Exists {
-            if let Some(t) = real_term(&r) {
+            if let Some(t) = real_term(&r, budget)? {
                 answers.push(Answer { guard: Formula::True, values: vec![(v, TestValue::Term(t))] });
             }
         }
@@ -288,13 +288,13 @@ fn closed_one_variable(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result
 
 /// A rational, or a quadratic irrational `(-p1 +- sqrt(p1^2 - 4 p2 p0)) / (2 p2)`, as a root
 /// term; `None` for algebraic numbers of higher degree.
-fn real_term(r: &Real) -> Option<RootTerm> {
+fn real_term(r: &Real, budget: &Budget) -> Result<Option<RootTerm>> {
     if let Some(q) = r.as_rat() {
-        return Some(rational_term(q));
+        return Ok(Some(rational_term(q)));
     }
-    let p = r.defining_poly()?;
+    let Some(p) = r.defining_poly() else { return Ok(None) };
     if p.degree() != Some(2) {
-        return None;
+        return Ok(None);
     }
     let c: Vec<Rat> = p.coeffs().iter().map(|k| Rat::from_int(k.clone())).collect();
     let (p0, p1, p2) = (&c[0], &c[1], &c[2]);
@@ -302,14 +302,14 @@ fn real_term(r: &Real) -> Option<RootTerm> {
     // r = m + s*sqrt(disc)/(2 p2) with m = -p1/(2 p2): s = sign(r - m) * sign(p2).
     let two_p2 = Rat::from_i64(2) * p2;
     let m = -(p1.clone()) / two_p2.clone();
-    let above = r.cmp_rat(&m) == std::cmp::Ordering::Greater;
+    let above = r.cmp_rat_budgeted(&m, budget)? == std::cmp::Ordering::Greater;
     let s = if above == p2.is_positive() { Rat::one() } else { -Rat::one() };
-    Some(RootTerm {
+    Ok(Some(RootTerm {
         a: MPoly::constant(-(p1.clone())),
         b: MPoly::constant(s),
         c: MPoly::constant(disc),
         d: MPoly::constant(two_p2),
-    })
+    }))
 }
 
 fn rational_term(q: &Rat) -> RootTerm {
@@ -436,11 +436,11 @@ impl Driver<'_> {
                 self.count("one-variable decision", x);
                 if let Some(r) = pick_cell(x, &phi, budget)? {
                     if track {
-                        match real_term(&r) {
+                        match real_term(&r, budget)? {
                             Some(t) => vals.push((x, TestValue::Term(t))),
                             None => self.notes.push(format!(
                                 "the answer omits `{x}`: its value {} is algebraic of degree above 2",
-                                r.to_decimal(20)
+                                r.to_decimal_budgeted(20, budget)?
                             )),
                         }
                     }
@@ -727,7 +727,7 @@ impl Driver<'_> {
                     rats.insert(v, values[rest % values.len()].clone());
                     rest /= values.len();
                 }
-                let phi = subst_rats(m, &rats);
+                let phi = subst_rats(m, &rats, budget)?;
                 if !phi.all_vars().iter().all(|&v| v == y) {
                     continue;
                 }
@@ -763,7 +763,7 @@ impl Driver<'_> {
         // The sub-eliminations are not part of the reported method.
         let mut sub = Driver { opts: self.opts, params: Vec::new(), assumptions: Vec::new(), used: BTreeMap::new(), notes: Vec::new(), budget };
         for (i, &y) in vars.iter().enumerate() {
-            let phi = subst_rats(m, &rats);
+            let phi = subst_rats(m, &rats, budget)?;
             let inner = &vars[i + 1..];
             let psi = if inner.is_empty() {
                 phi
@@ -817,20 +817,24 @@ impl Driver<'_> {
                 }
                 _ => {}
             }
-            let in_last = last.as_ref().and_then(|(y, _)| {
+            let in_last = (|| -> Result<Option<UPoly>> {
+                let Some((y, _)) = last.as_ref() else { return Ok(None) };
                 if !t.b.is_zero() {
-                    return None;
+                    return Ok(None);
                 }
-                let d = subst_rats_poly(&t.d, &rats).as_constant().filter(|d| !d.is_zero())?;
-                let mut a = subst_rats_poly(&t.a, &rats);
+                let Some(d) = subst_rats_poly(&t.d, &rats, budget)?.as_constant().filter(|d| !d.is_zero()) else { return Ok(None) };
+                let mut a = subst_rats_poly(&t.a, &rats, budget)?;
                 for (v, e) in &exprs {
                     if a.contains_var(*v) {
-                        a = a.subst(*v, &MPoly::from_upoly(e, *y));
+                        a = a.subst_budgeted(*v, &MPoly::from_upoly(e, *y), "witness search", budget)?;
                     }
                 }
-                let u = if a.vars().iter().all(|v| v == y) { a.to_upoly(*y)? } else { return None };
-                Some(u.scale(&(Rat::one() / d)))
-            });
+                if !a.vars().iter().all(|v| v == y) {
+                    return Ok(None);
+                }
+                let Some(u) = a.to_upoly_budgeted(*y, "witness search", budget)? else { return Ok(None) };
+                Ok(Some(u.mul_budgeted(&UPoly::constant(Rat::one() / d), "witness search", budget)?))
+            })()?;
             match in_last {
                 Some(u) => exprs.push((*x, u)),
                 None => {
@@ -848,17 +852,25 @@ impl Driver<'_> {
         // depend on `y` replaced by their polynomials in `y`).
         let mut check = eqs.to_vec();
         check.push(m.clone());
-        let mut full = subst_rats(&Formula::and(check), &rats);
+        let mut full = subst_rats(&Formula::and(check), &rats, budget)?;
         if let Some((y, _)) = &last {
+            let subs: Vec<(Var, MPoly)> = exprs.iter().map(|(v, e)| (*v, MPoly::from_upoly(e, *y))).collect();
+            let mut failed = None;
             full = fold_constants(&full.map_atoms(&mut |a: &Atom| {
-                let mut p = a.poly.clone();
-                for (v, e) in &exprs {
-                    if p.contains_var(*v) {
-                        p = p.subst(*v, &MPoly::from_upoly(e, *y));
+                if failed.is_some() {
+                    return Formula::Atom(a.clone());
+                }
+                match a.poly.subst_all_budgeted(subs.iter().map(|(v, q)| (*v, q)), "witness search", budget) {
+                    Ok(p) => Formula::atom(p, a.rel),
+                    Err(e) => {
+                        failed = Some(e);
+                        Formula::Atom(a.clone())
                     }
                 }
-                Formula::atom(p, a.rel)
             }));
+            if let Some(e) = failed {
+                return Err(e.into());
+            }
         }
         let ok = match &last {
             None => full.eval(&|v| rats.get(&v).cloned()) == Some(true),
@@ -923,13 +935,17 @@ pub fn enclose(p: &UPoly, lo: &Rat, hi: &Rat) -> (Rat, Rat) {
 /// roots of the resultant near `p(c)` are told apart.
 pub fn value_at(p: &UPoly, c: &Real, budget: &Budget) -> Result<Real> {
     if let Some(q) = c.as_rat() {
+        // Horner at a rational: n products on values growing to bits(p) + n bits(q).
+        let (n, b) = (p.coeffs().len() as u64, q.bit_len() as u64 + 1);
+        let grown = p.max_bits().saturating_add(n.saturating_mul(b));
+        budget.charge_words("verification", 4 * u128::from(n) * (crate::budget::cost::mul(grown, b) + crate::budget::cost::mul(grown, grown)))?;
         return Ok(Real::from_rat(p.eval(q)));
     }
     let q = UPoly::from(c.defining_poly().expect("invariant: irrational reals have a defining polynomial"));
     let (t, y) = (Var::new("t_of_value"), Var::new("value_of_p"));
     let diff = &MPoly::var(y) - &MPoly::from_upoly(p, t);
     let res = MPoly::from_upoly(&q, t).resultant_budgeted(&diff, t, budget)?;
-    let ru = res.to_upoly(y).expect("invariant: the resultant is a polynomial in y alone");
+    let ru = res.to_upoly_budgeted(y, "verification", budget)?.expect("invariant: the resultant is a polynomial in y alone");
     let roots: Vec<Real> = Real::roots_of(&ru, budget)?.into_iter().map(|(r, _)| r).collect();
     if roots.len() == 1 {
         return Ok(roots[0].clone());
@@ -938,11 +954,15 @@ pub fn value_at(p: &UPoly, c: &Real, budget: &Budget) -> Result<Real> {
     loop {
         budget.spend("verification", 1)?;
         let (lo, hi) = c.enclosure();
+        // The interval Taylor shift in `enclose`, charged by bits (its centre has the ends' size).
+        budget.charge_words("verification", 2 * p.shift_words(if lo.bit_len() > hi.bit_len() { &lo } else { &hi }))?;
         let (a, b) = enclose(p, &lo, &hi);
-        let hits: Vec<&Real> = roots
-            .iter()
-            .filter(|r| r.cmp_rat(&a) != std::cmp::Ordering::Less && r.cmp_rat(&b) != std::cmp::Ordering::Greater)
-            .collect();
+        let mut hits: Vec<&Real> = Vec::new();
+        for r in &roots {
+            if r.cmp_rat_budgeted(&a, budget)? != std::cmp::Ordering::Less && r.cmp_rat_budgeted(&b, budget)? != std::cmp::Ordering::Greater {
+                hits.push(r);
+            }
+        }
         if let [one] = hits.as_slice() {
             return Ok((*one).clone());
         }
@@ -985,27 +1005,35 @@ fn needs_cad(phi: &Formula, present: &[Var]) -> Error {
 }
 
 /// `m` with the given rational values substituted (constant atoms folded).
-fn subst_rats(m: &Formula, rats: &BTreeMap<Var, Rat>) -> Formula {
-    fold_constants(&m.map_atoms(&mut |a: &Atom| {
-        let mut p = a.poly.clone();
-        for (v, q) in rats {
-            if p.contains_var(*v) {
-                p = p.subst_rat(*v, q);
+fn subst_rats(m: &Formula, rats: &BTreeMap<Var, Rat>, budget: &Budget) -> Result<Formula> {
+    let mut failed = None;
+    let f = fold_constants(&m.map_atoms(&mut |a: &Atom| {
+        if failed.is_some() {
+            return Formula::Atom(a.clone());
+        }
+        match subst_rats_poly(&a.poly, rats, budget) {
+            Ok(p) => Formula::atom(p, a.rel),
+            Err(e) => {
+                failed = Some(e);
+                Formula::Atom(a.clone())
             }
         }
-        Formula::atom(p, a.rel)
-    }))
+    }));
+    match failed {
+        Some(e) => Err(e),
+        None => Ok(f),
+    }
 }
 
-/// `p` with the given rational values substituted.
-fn subst_rats_poly(p: &MPoly, rats: &BTreeMap<Var, Rat>) -> MPoly {
+/// `p` with the given rational values substituted (charged by bits first).
+fn subst_rats_poly(p: &MPoly, rats: &BTreeMap<Var, Rat>, budget: &Budget) -> Result<MPoly> {
     let mut p = p.clone();
     for (v, q) in rats {
         if p.contains_var(*v) {
-            p = p.subst_rat(*v, q);
+            p = p.subst_rat_budgeted(*v, q, "witness search", budget)?;
         }
     }
-    p
+    Ok(p)
 }
 
 /// Whether the quantifier-free `phi` (no variable but `y`) holds at `y = r`, exactly.

@@ -547,7 +547,7 @@ impl Simp<'_> {
             Formula::False => constant(neg),
             Formula::Not(g) => self.simp(g, !neg, know)?,
             Formula::Atom(a) => {
-                let a = subst_known(if neg { a.negate() } else { a.clone() }, know);
+                let a = subst_known(if neg { a.negate() } else { a.clone() }, know, self.budget)?;
                 let g = self.atom(&a)?;
                 match g {
                     Formula::Atom(_) => self.junction(Op::And, vec![(&g, false)], know)?,
@@ -646,7 +646,7 @@ impl Simp<'_> {
         let mut pending: Vec<Formula> = Vec::new();
         for (f, neg) in flat {
             if let Formula::Atom(a) = f {
-                let a = subst_known(if neg { a.negate() } else { a.clone() }, know);
+                let a = subst_known(if neg { a.negate() } else { a.clone() }, know, self.budget)?;
                 pending.push(self.atom(&a)?);
             } else if matches!(f, Formula::True | Formula::False) {
                 pending.push(if neg { f.clone().not() } else { f.clone() });
@@ -945,15 +945,15 @@ fn factor_common(op: Op, members: &[Formula]) -> Option<Formula> {
 }
 
 /// The atom with the variables that the knowledge fixes to a value replaced by it.
-fn subst_known(mut a: Atom, know: &Know) -> Atom {
+fn subst_known(mut a: Atom, know: &Know, budget: &Budget) -> Result<Atom> {
     if !know.is_empty() {
         for v in a.poly.vars() {
             if let Some(t) = know.get(&MPoly::var(v)).and_then(RSet::single_point) {
-                a.poly = a.poly.subst_rat(v, &t);
+                a.poly = a.poly.subst_rat_budgeted(v, &t, STAGE, budget)?;
             }
         }
     }
-    a
+    Ok(a)
 }
 
 /// Whether `f` is quantifier-free with few atoms (so expanding an equivalence is cheap).
