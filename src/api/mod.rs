@@ -397,6 +397,7 @@ fn at_values(
     f: &crate::logic::Formula,
     src: &str,
     values: &std::collections::BTreeMap<String, String>,
+    budget: &crate::budget::Budget,
 ) -> Result<crate::logic::Formula, ApiError> {
     use crate::poly::Var;
     let free = f.free_vars();
@@ -429,7 +430,7 @@ fn at_values(
             None,
         ));
     }
-    Ok(f.subst_free(&map))
+    f.subst_free_budgeted(&map, budget).map_err(|e| ApiError::from_error(&Error::Budget(e), None))
 }
 
 /// Eliminate the quantifiers of a formula (decide it, if closed).
@@ -474,7 +475,7 @@ pub fn qe(req: &QeRequest) -> Result<QeReply, ApiError> {
     let instance = match &req.at {
         None => None,
         Some(values) => {
-            let closed = at_values(&f, src, values)?;
+            let closed = at_values(&f, src, values, &budget)?;
             let exact = QeOptions { method, answers: false, generic: false };
             Some((closed.clone(), eliminate(&closed, &exact, &budget)))
         }

@@ -242,35 +242,44 @@ impl Formula {
     /// (occurrences bound by a quantifier inside are left alone, so `x > 0 and ex x: x < 0`
     /// at `x = 1` is `1 > 0 and ex x: x < 0`).
     pub fn subst_free(&self, values: &std::collections::HashMap<Var, Rat>) -> Formula {
-        let b = |g: &Formula| Box::new(g.subst_free(values));
-        match self {
+        self.subst_free_budgeted(values, &crate::budget::Budget::unlimited()).expect("unlimited budget")
+    }
+
+    /// [`Formula::subst_free`] with each rational substitution charged by bits first
+    /// ([`MPoly::subst_rat_budgeted`], stage "substitution").
+    ///
+    /// # Errors
+    /// [`crate::budget::BudgetExceeded`] in stage "substitution".
+    pub fn subst_free_budgeted(&self, values: &std::collections::HashMap<Var, Rat>, budget: &crate::budget::Budget) -> Result<Formula, crate::budget::BudgetExceeded> {
+        let b = |g: &Formula| -> Result<Box<Formula>, crate::budget::BudgetExceeded> { Ok(Box::new(g.subst_free_budgeted(values, budget)?)) };
+        Ok(match self {
             Formula::True => Formula::True,
             Formula::False => Formula::False,
             Formula::Atom(a) => {
                 let mut p = a.poly.clone();
                 for v in a.poly.vars() {
                     if let Some(r) = values.get(&v) {
-                        p = p.subst_rat(v, r);
+                        p = p.subst_rat_budgeted(v, r, "substitution", budget)?;
                     }
                 }
                 Formula::Atom(Atom { poly: p, rel: a.rel })
             }
-            Formula::Not(a) => Formula::Not(b(a)),
-            Formula::And(v) => Formula::And(v.iter().map(|c| c.subst_free(values)).collect()),
-            Formula::Or(v) => Formula::Or(v.iter().map(|c| c.subst_free(values)).collect()),
-            Formula::Implies(x, y) => Formula::Implies(b(x), b(y)),
-            Formula::Equiv(x, y) => Formula::Equiv(b(x), b(y)),
+            Formula::Not(a) => Formula::Not(b(a)?),
+            Formula::And(v) => Formula::And(v.iter().map(|c| c.subst_free_budgeted(values, budget)).collect::<Result<_, _>>()?),
+            Formula::Or(v) => Formula::Or(v.iter().map(|c| c.subst_free_budgeted(values, budget)).collect::<Result<_, _>>()?),
+            Formula::Implies(x, y) => Formula::Implies(b(x)?, b(y)?),
+            Formula::Equiv(x, y) => Formula::Equiv(b(x)?, b(y)?),
             Formula::Exists(vs, x) | Formula::Forall(vs, x) => {
                 let inner: std::collections::HashMap<Var, Rat> =
                     values.iter().filter(|(v, _)| !vs.contains(v)).map(|(v, r)| (*v, r.clone())).collect();
-                let body = Box::new(x.subst_free(&inner));
+                let body = Box::new(x.subst_free_budgeted(&inner, budget)?);
                 if matches!(self, Formula::Exists(..)) {
                     Formula::Exists(vs.clone(), body)
                 } else {
                     Formula::Forall(vs.clone(), body)
                 }
             }
-        }
+        })
     }
 
     /// Negation, lightly simplified: `not true` is `false`, `not false` is `true` and
