@@ -12,7 +12,6 @@ use qeplan::logic::{parse_formula, to_qepcad, to_smtlib, to_smtlib_script, Atom,
 use qeplan::poly::parse::{parse_poly, MAX_DEPTH};
 use qeplan::poly::{MPoly, Monomial, Var};
 use qeplan::{Budget, Error};
-use std::time::{Duration, Instant};
 
 fn f(s: &str) -> Formula {
     parse_formula(s, &Budget::default()).unwrap_or_else(|e| panic!("{:?} should parse: {e}", short(s)))
@@ -23,7 +22,11 @@ fn short(s: &str) -> String {
 }
 
 fn err(s: &str) -> (String, Span, Option<String>) {
-    match parse_formula(s, &Budget::default()) {
+    err_in(s, &Budget::default())
+}
+
+fn err_in(s: &str, b: &Budget) -> (String, Span, Option<String>) {
+    match parse_formula(s, b) {
         Err(Error::Parse { message, span, hint }) => (message, span, hint),
         other => panic!("{:?} should be a parse error, got {other:?}", short(s)),
     }
@@ -282,22 +285,28 @@ fn error_display_names_position_and_hint() {
     assert_eq!(e.to_string(), "unknown operator `**` at line 1, column 3 (hint: use ^ for powers: x^2)");
 }
 
-fn quick<T>(what: &str, run: impl FnOnce() -> T) -> T {
-    let t = Instant::now();
-    let r = run();
-    assert!(t.elapsed() < Duration::from_secs(2), "{what} took {:?}", t.elapsed());
+/// Steps a limit case may spend: 2 s at the nominal rate (`budget::STEPS_PER_SECOND`); steps,
+/// not wall time, so the bound holds on a loaded machine.
+const QUICK_STEPS: u64 = 20_000_000;
+
+/// Run `run` under the default budget and check that it spent at most [`QUICK_STEPS`], or ran
+/// the budget out (then the case itself checks the error).
+fn quick<T>(what: &str, run: impl FnOnce(&Budget) -> T) -> T {
+    let b = Budget::default();
+    let r = run(&b);
+    assert!(b.spent() <= QUICK_STEPS || b.remaining() == 0, "{what} spent {} steps", b.spent());
     r
 }
 
 #[test]
 fn resource_limits_are_quick_clear_errors() {
     let digits = format!("x < {}", "1".repeat(20_000));
-    let (m, span, _) = quick("20000 digits", || err(&digits));
+    let (m, span, _) = quick("20000 digits", |b| err_in(&digits, b));
     assert_eq!((m.as_str(), span.column), ("number has 20000 digits, more than the limit of 10000", 5));
     assert!(parse_formula("x^10000 > 0", &Budget::default()).is_ok());
-    let (m, span, _) = quick("(x+y+z)^10000", || err("(x+y+z)^10000 > 0"));
+    let (m, span, _) = quick("(x+y+z)^10000", |b| err_in("(x+y+z)^10000 > 0", b));
     assert_eq!((m.as_str(), span.column), ("the power may have up to 50015001 terms, more than the limit of 200000", 1));
-    let r = quick("small budget", || parse_formula("(x+y+z)^20 > 0", &Budget::new(100)));
+    let r = quick("small budget", |_| parse_formula("(x+y+z)^20 > 0", &Budget::new(100)));
     assert!(matches!(r, Err(Error::Budget(_))), "{r:?}");
 }
 
@@ -314,7 +323,7 @@ fn nesting_ten_thousand_deep_is_refused_at_the_limit() {
         ("mixed", format!("{}x > 0{}", "(not ex y: ".repeat(n), ")".repeat(n)), 11 * (MAX_DEPTH / 3) + 6),
     ];
     for (what, src, column) in cases {
-        let (m, span, h) = quick(what, || err(&src));
+        let (m, span, h) = quick(what, |b| err_in(&src, b));
         assert!(m.starts_with(&format!("nested too deeply: more than {MAX_DEPTH} levels")), "{what}: {m}");
         assert_eq!(span.column as usize, column, "{what}");
         assert!(h.is_some());

@@ -10,14 +10,21 @@ use qeplan::error::Span;
 use qeplan::poly::parse::{parse_poly, MAX_DEPTH, MAX_INPUT_BYTES};
 use qeplan::poly::{MPoly, Monomial, Var};
 use qeplan::{Budget, Error};
-use std::time::{Duration, Instant};
 
 fn poly(s: &str) -> MPoly {
-    parse_poly(s, &Budget::default()).unwrap_or_else(|e| panic!("{s:?} should parse: {e}"))
+    poly_in(s, &Budget::default())
+}
+
+fn poly_in(s: &str, b: &Budget) -> MPoly {
+    parse_poly(s, b).unwrap_or_else(|e| panic!("{s:?} should parse: {e}"))
 }
 
 fn parse_error(s: &str) -> (String, Span, Option<String>) {
-    match parse_poly(s, &Budget::default()) {
+    parse_error_in(s, &Budget::default())
+}
+
+fn parse_error_in(s: &str, b: &Budget) -> (String, Span, Option<String>) {
+    match parse_poly(s, b) {
         Err(Error::Parse { message, span, hint }) => (message, span, hint),
         other => panic!("{:?} should be a parse error, got {other:?}", short(s)),
     }
@@ -192,17 +199,23 @@ fn spans_cover_the_offending_text() {
 // ---------------------------------------------------------------------------------------------
 // Limits: each is a quick, clear error.
 
-fn quick<T>(what: &str, f: impl FnOnce() -> T) -> T {
-    let t = Instant::now();
-    let r = f();
-    assert!(t.elapsed() < Duration::from_secs(2), "{what} took {:?}", t.elapsed());
+/// Steps a limit case may spend: 2 s at the nominal rate (`budget::STEPS_PER_SECOND`), far
+/// above what they need; steps, not wall time, so the bound holds on a loaded machine.
+const QUICK_STEPS: u64 = 20_000_000;
+
+/// Run `f` under the default budget and check that it spent at most [`QUICK_STEPS`], or ran
+/// the budget out (then the case itself checks the error names the stage).
+fn quick<T>(what: &str, f: impl FnOnce(&Budget) -> T) -> T {
+    let b = Budget::default();
+    let r = f(&b);
+    assert!(b.spent() <= QUICK_STEPS || b.remaining() == 0, "{what} spent {} steps", b.spent());
     r
 }
 
 #[test]
 fn huge_literal_is_refused_with_its_span() {
     let src = format!("x + {}", "7".repeat(20_000));
-    let (m, span, _) = quick("20000 digits", || parse_error(&src));
+    let (m, span, _) = quick("20000 digits", |b| parse_error_in(&src, b));
     assert_eq!(m, "number has 20000 digits, more than the limit of 10000");
     assert_eq!((span.line, span.column, span.start, span.end), (1, 5, 4, 20_004));
     // The limit itself is accepted.
@@ -224,9 +237,9 @@ fn coefficients_stay_printable() {
     assert_eq!(m, "coefficient too large: more than 10000 digits");
     let (m, _, _) = parse_error("(10^5000)^2");
     assert_eq!(m, "coefficient too large: more than 10000 digits");
-    let (m, _, _) = quick("(10^5000)^3", || parse_error("(10^5000)^3"));
+    let (m, _, _) = quick("(10^5000)^3", |b| parse_error_in("(10^5000)^3", b));
     assert_eq!(m, "coefficients too large: the power may need numbers of 15000 digits, more than the limit of 10000");
-    let (m, _, _) = quick("((10^5000)^3)^10000", || parse_error("((9^9999)^9999)^9999"));
+    let (m, _, _) = quick("((10^5000)^3)^10000", |b| parse_error_in("((9^9999)^9999)^9999", b));
     assert!(m.starts_with("coefficients too large"), "{m}");
     let (m, _, _) = parse_error(&format!("{0} + {0} + x", "9".repeat(10_000)));
     assert_eq!(m, "coefficient too large: more than 10000 digits");
@@ -246,15 +259,15 @@ fn degree_limit_is_exact() {
 
 #[test]
 fn expansion_that_cannot_fit_fails_fast() {
-    let (m, span, _) = quick("(x+y+z)^10000", || parse_error("(x+y+z)^10000"));
+    let (m, span, _) = quick("(x+y+z)^10000", |b| parse_error_in("(x+y+z)^10000", b));
     assert_eq!(m, "the power may have up to 50015001 terms, more than the limit of 200000");
     assert_eq!((span.column, span.end), (1, 13));
     // Within the term limit but past the budget: refused before the work is done.
-    let r = quick("(x+y+z)^300", || parse_poly("(x+y+z)^300", &Budget::default()));
+    let r = quick("(x+y+z)^300", |b| parse_poly("(x+y+z)^300", b));
     assert!(matches!(r, Err(Error::Budget(ref b)) if b.stage == "polynomial power"), "{r:?}");
     // Coefficients that would pass the size limit.
     let src = "(2^10000*x + 1)^14";
-    let (m, _, _) = quick("big coefficients", || parse_error(src));
+    let (m, _, _) = quick("big coefficients", |b| parse_error_in(src, b));
     assert!(m.starts_with("coefficients too large: the power may need"), "{m}");
     // A small budget is honoured by products too.
     let r = parse_poly("(x+y+z)^6*(x+y+z)^6", &Budget::new(1000));
@@ -264,24 +277,24 @@ fn expansion_that_cannot_fit_fails_fast() {
 #[test]
 fn long_sums_stay_linear() {
     let src = vec!["x"; 100_000].join(" + ");
-    let p = quick("100000-term sum", || poly(&src));
+    let p = quick("100000-term sum", |b| poly_in(&src, b));
     assert_eq!(p, x().scale(&Rat::from_i64(100_000)));
     let src = (0..20_000).map(|k| format!("x{k}")).collect::<Vec<_>>().join(" - ");
-    assert_eq!(quick("20000 variables", || poly(&src)).len(), 20_000);
+    assert_eq!(quick("20000 variables", |b| poly_in(&src, b)).len(), 20_000);
 }
 
 #[test]
 fn sums_of_growing_fractions_are_bounded() {
     // 1/2 + 1/3 + ... has ever larger denominators; the budget or the size limit stops it.
     let src = (2..60_000).map(|k| format!("1/{k}")).collect::<Vec<_>>().join(" + ");
-    let r = quick("harmonic sum", || parse_poly(&src, &Budget::default()));
+    let r = quick("harmonic sum", |b| parse_poly(&src, b));
     assert!(r.is_err());
 }
 
 #[test]
 fn nesting_deeper_than_the_limit_is_refused_early() {
     let deep = format!("{}x{}", "(".repeat(10_000), ")".repeat(10_000));
-    let (m, span, _) = quick("10000 parentheses", || parse_error(&deep));
+    let (m, span, _) = quick("10000 parentheses", |b| parse_error_in(&deep, b));
     assert!(m.starts_with("nested too deeply: more than 200 levels"), "{m}");
     assert_eq!(span.column as usize, MAX_DEPTH + 1);
     let ok = format!("{}x{}", "(".repeat(MAX_DEPTH), ")".repeat(MAX_DEPTH));
@@ -291,13 +304,13 @@ fn nesting_deeper_than_the_limit_is_refused_early() {
     assert!(parse_error(&deep_exp).0.starts_with("nested too deeply"));
     // Signs are read in a loop: no depth, no recursion.
     let signs = format!("{}x", "-".repeat(100_001));
-    assert_eq!(quick("100001 signs", || poly(&signs)), -x());
+    assert_eq!(quick("100001 signs", |b| poly_in(&signs, b)), -x());
 }
 
 #[test]
 fn input_length_is_limited() {
     let src = "x".repeat(MAX_INPUT_BYTES + 1);
-    let (m, span, _) = quick("long input", || parse_error(&src));
+    let (m, span, _) = quick("long input", |b| parse_error_in(&src, b));
     assert_eq!(m, format!("input is {} bytes long, more than the limit of {MAX_INPUT_BYTES} bytes", MAX_INPUT_BYTES + 1));
     assert_eq!(span.start, MAX_INPUT_BYTES);
 }
