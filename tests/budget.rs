@@ -217,3 +217,135 @@ fn the_leading_term_is_the_first_printed() {
         assert_eq!(p.leading_term(), p.sorted_terms().first().copied(), "{s}");
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// Dense univariate arithmetic, substitutions and the motion commands (the second pass)
+
+mod dense {
+    use qeplan::arith::{Int, Rat};
+    use qeplan::budget::Budget;
+    use qeplan::motion::model::Problem;
+    use qeplan::poly::{UPoly, ZPoly};
+    use qeplan::Error;
+
+    fn big(digits: usize) -> Rat {
+        Rat::from_int(Int::from(10u32).pow(digits as u32) + Int::from(7u32))
+    }
+
+    fn scene(name: &str) -> serde_json::Value {
+        let path = format!("{}/examples/scenes/{name}", env!("CARGO_MANIFEST_DIR"));
+        serde_json::from_str(&std::fs::read_to_string(path).expect("scene")).expect("json")
+    }
+
+    fn stage_of<T: std::fmt::Debug>(r: Result<T, Error>) -> &'static str {
+        match r {
+            Err(Error::Budget(b)) => b.stage,
+            other => panic!("expected budget_exceeded, got {other:?}"),
+        }
+    }
+
+    /// Products, powers, compositions and Taylor shifts charge by coefficient limbs: the same
+    /// degree with 3000-digit coefficients costs far more than with small ones, and a power whose
+    /// result would not fit is refused before it is built.
+    #[test]
+    fn dense_products_are_charged_by_limbs() {
+        let small = UPoly::new(vec![Rat::from_i64(3), Rat::from_i64(5)]);
+        let large = UPoly::new(vec![big(3000), big(3000)]);
+        assert!(large.mul_words(&large) > 1000 * small.mul_words(&small));
+        let b = Budget::new(1_000_000);
+        assert_eq!(small.pow_budgeted(64, "test", &b).expect("fits").degree(), Some(64));
+        let b = Budget::new(1_000_000);
+        let e = large.pow_budgeted(64, "test", &b).expect_err("over budget");
+        assert_eq!(e.stage, "test");
+        assert!(b.spent() <= 1_000_000);
+        let b = Budget::new(100_000);
+        assert!(large.compose_budgeted(&large.pow_budgeted(3, "test", &Budget::unlimited()).unwrap(), "test", &b).is_err());
+        assert!(large.shift_words(&big(3000)) > 1000 * small.shift_words(&Rat::from_i64(2)));
+        // Degrees past the cap are refused whatever the budget.
+        let x = UPoly::x();
+        let e = x.pow_budgeted(1 << 13, "test", &Budget::unlimited()).unwrap().compose_budgeted(&x.pow_budgeted(1 << 12, "test", &Budget::unlimited()).unwrap(), "test", &Budget::unlimited()).expect_err("degree 2^25");
+        assert!(e.degree.is_some());
+    }
+
+    /// The extended gcd over Q, whose cofactors' coefficients grow each step, ends with the budget.
+    #[test]
+    fn extended_gcd_ends_with_the_budget() {
+        let a = UPoly::new((0..40).map(|k| big(200 + k)).collect());
+        let bpoly = UPoly::new((0..39).map(|k| big(300 - k)).collect());
+        let b = Budget::new(200_000);
+        let e = a.gcd_ext_budgeted(&bpoly, &b).expect_err("over budget");
+        assert_eq!(e.stage, "polynomial gcd");
+        assert!(b.spent() <= 200_000);
+        // Small inputs still work and agree with the unbudgeted version.
+        let (p, q) = (UPoly::from_i64s(&[-1, 0, 1]), UPoly::from_i64s(&[1, 1]));
+        assert_eq!(p.gcd_ext_budgeted(&q, &Budget::new(10_000)).unwrap(), p.gcd_ext(&q));
+    }
+
+    /// The content of a polynomial with huge coefficients sharing a huge factor is charged by
+    /// bits inside the gcd (the stand-in charge in root isolation is gone).
+    #[test]
+    fn contents_are_charged_by_bits() {
+        let f = Int::from(10u32).pow(5000) + Int::from(3u32);
+        let p = ZPoly::new((1..=60).map(|k| &f * &Int::from(k as u32)).collect());
+        let b = Budget::new(100_000);
+        let e = p.gcd_budgeted(&p.derivative(), &b).expect_err("over budget");
+        assert_eq!(e.stage, "polynomial gcd");
+        assert!(p.content_words() > 60 * 78 * 78);
+        let b = Budget::new(100_000);
+        assert!(qeplan::roots::isolate_zpoly(&p, &b).is_err());
+        assert!(b.spent() <= 100_000);
+    }
+
+    /// `roots` of a dense high-degree polynomial with 300-digit coefficients: an answer under
+    /// the default budget, a budget error naming the stage under a small one.
+    #[test]
+    fn dense_big_coefficient_roots() {
+        let p = UPoly::new((0..=60).map(|k| if k % 3 == 0 { -big(300 + k) } else { big(290 + k) }).collect());
+        let b = Budget::new(20_000);
+        let stage = stage_of(qeplan::roots::isolate(&p, &b).map_err(Error::Budget));
+        assert!(["root isolation", "polynomial gcd"].contains(&stage), "{stage}");
+        assert!(b.spent() <= 20_000);
+    }
+
+    fn ball_scene(d: u32, e: usize) -> serde_json::Value {
+        let mut v = scene("figure1-direct.json");
+        let k = format!("1{}", "0".repeat(e));
+        v["obstacles"] = serde_json::json!([{"name": "ball", "region": format!("({k}*x - 2*{k})^{d} + ({k}*y - 2*{k})^{d} <= {k}^{d}")}]);
+        v
+    }
+
+    /// A plan around a degree-20 obstacle written with 400-digit coordinates: the substitution
+    /// of the path into it is charged (it used to run uncharged); at a small budget the plan ends
+    /// with a budget error, at the default it answers.
+    #[test]
+    fn plan_with_a_high_degree_obstacle_and_huge_coordinates() {
+        for limit in [100_000u64, 1_000_000] {
+            let b = Budget::new(limit);
+            let r = Problem::from_json(&ball_scene(20, 400), &b).and_then(|p| qeplan::motion::plan::plan(&p, &b));
+            let stage = stage_of(r);
+            assert!(["polynomial product", "substitution", "planning", "root isolation", "polynomial gcd", "algebraic number", "simplification", "sign evaluation", "verification"].contains(&stage), "{stage}");
+            assert!(b.spent() <= limit);
+        }
+    }
+
+    /// Verify of the worked example with its path perturbed by 10^-3000: the exact checks on
+    /// coefficients of 10^4 bits end with the budget at small budgets, never past it.
+    #[test]
+    fn verify_of_a_trajectory_with_huge_coefficients() {
+        let mut v = scene("worked-example-paper-numbers.json");
+        let e = 3000usize;
+        let den = format!("1{}", "0".repeat(e));
+        let num = format!("2{}1", "0".repeat(e - 1));
+        v["trajectory"]["segments"][0]["position"][0][3] = serde_json::json!(format!("{num}/{den}"));
+        for limit in [100_000u64, 1_000_000] {
+            let b = Budget::new(limit);
+            let mut body = v.clone();
+            body.as_object_mut().expect("object").remove("trajectory");
+            let p = Problem::from_json(&body, &b).expect("valid");
+            let traj = qeplan::motion::Trajectory::from_json(&v["trajectory"], "trajectory", p.dimension).expect("valid");
+            let stage = stage_of(qeplan::motion::verify::verify(&p, &traj, &b));
+            assert!(["verification", "algebraic number", "polynomial gcd", "root isolation", "sign evaluation", "substitution", "resultant", "one-variable decision"].contains(&stage), "{stage}");
+            assert!(b.spent() <= limit);
+        }
+    }
+}

@@ -63,9 +63,52 @@ OVERFLOW = {
 
 BUDGETS = [100_000, 1_000_000, 5_000_000, 50_000_000]
 
+SCENES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples", "scenes")
+
+
+def plan_obstacle(d, e):
+    # Figure 1 with its disk replaced by an L^d ball written with 10^e-sized coordinates: a
+    # high-degree obstacle with huge coefficients (the same region, so the verdict is known).
+    import json
+    with open(os.path.join(SCENES, "figure1-direct.json")) as f:
+        v = json.load(f)
+    k = "1" + "0" * e
+    v["obstacles"] = [{"name": "ball", "region": f"({k}*x - 2*{k})^{d} + ({k}*y - 2*{k})^{d} <= {k}^{d}"}]
+    return json.dumps(v)
+
+
+def roots_dense(d, digits):
+    # A dense polynomial of degree d with digits-digit coefficients (fixed seed).
+    import random
+    g = random.Random(d * 1000 + digits)
+    terms = []
+    for k in range(d, -1, -1):
+        c = g.randrange(10 ** (digits - 1), 10 ** digits) * g.choice([-1, 1])
+        terms.append(f"{c}*x^{k}" if k else str(c))
+    return " + ".join(terms).replace("+ -", "- ")
+
+
+def verify_huge(e):
+    # The paper's worked example with its trajectory perturbed by 10^-e: exact checks on
+    # coefficients of thousands of bits (the perturbed path violates the bounds or the goal).
+    import json
+    with open(os.path.join(SCENES, "worked-example-paper-numbers.json")) as f:
+        v = json.load(f)
+    den = "1" + "0" * e
+    seg = v["trajectory"]["segments"][0]
+    seg["position"][0][3] = f"{2 * 10 ** e + 1}/{den}"
+    seg["position"][1][4] = f"{3 * 10 ** e + 7}/{2 * 10 ** e}"
+    return json.dumps(v)
+
 
 def cases(quick):
     budgets = BUDGETS[:3] if quick else BUDGETS
+    for d, e in [(8, 100), (8, 1000), (20, 400)]:
+        yield "plan_obstacle", f"{d}/{e}", ("plan", plan_obstacle(d, e)), budgets
+    for d, digits in [(100, 300), (300, 1000)]:
+        yield "roots_dense", f"{d}/{digits}", ("roots", roots_dense(d, digits)), budgets
+    for e in [300, 3000]:
+        yield "verify_huge", e, ("verify", verify_huge(e)), budgets
     for n in [6, 8, 10, 24, 26, 28, 30]:
         yield "chain", n, chain(n), budgets
     for k in [30, 100, 300, 3000, 10000]:
@@ -93,6 +136,8 @@ TIME = "/usr/bin/time" if os.path.exists("/usr/bin/time") else None
 
 
 def run_measured(binary, formula, budget):
+    """`formula` is the text for `qe`, or a pair (command, standard input)."""
+    command, formula = formula if isinstance(formula, tuple) else ("qe", formula)
     """One run: (exit code, wall s, cpu s, peak RSS KiB, first stderr line).
 
     Peak memory is the binary's own: `/usr/bin/time -f %M` when present, else getrusage of a
@@ -105,7 +150,7 @@ def run_measured(binary, formula, budget):
         with tempfile.NamedTemporaryFile("r") as tf:
             t0 = time.perf_counter()
             p = subprocess.Popen(
-                [TIME, "-o", tf.name, "-f", "%U %S %M", binary, "qe", "--budget", str(budget), "-"],
+                [TIME, "-o", tf.name, "-f", "%U %S %M", binary, command, "--budget", str(budget), "-"],
                 stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, preexec_fn=limit_memory,
             )
             try:
@@ -132,7 +177,7 @@ def run_measured(binary, formula, budget):
             os.dup2(inp_r, 0)
             os.dup2(fd, 1)
             os.dup2(err_w, 2)
-            os.execv(binary, [binary, "qe", "--budget", str(budget), "-"])
+            os.execv(binary, [binary, command, "--budget", str(budget), "-"])
         os.close(inp_r)
         os.close(err_w)
         os.write(inp_w, formula.encode())

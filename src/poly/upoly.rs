@@ -362,8 +362,8 @@ impl UPoly {
         if self.is_zero() {
             return Ok((Rat::zero(), ZPoly::zero()));
         }
-        // The common denominator has at most the sum of the denominators' bits.
-        let den_bits: u64 = self.c.iter().map(|a| a.denom().bit_len() as u64).fold(0, u64::saturating_add);
+        // The common denominator has at most the sum of the bits of the denominators above 1.
+        let den_bits: u64 = self.c.iter().filter(|a| !a.is_integer()).map(|a| a.denom().bit_len() as u64).fold(0, u64::saturating_add);
         let bits = self.max_bits();
         let n = self.c.len() as u64;
         let ib = bits.saturating_add(den_bits);
