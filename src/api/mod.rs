@@ -377,7 +377,10 @@ pub fn roots(req: &RootsRequest) -> Result<RootsReply, ApiError> {
     };
     let err = |e: crate::BudgetExceeded| ApiError::from_error(&Error::Budget(e), None);
     let isolated = roots::isolate(&u, &budget).map_err(err)?;
-    let sqfree = u.square_free_part().to_primitive_z().1;
+    let sqfree = u
+        .to_primitive_z_budgeted("polynomial gcd", &budget)
+        .and_then(|(_, z)| z.square_free_part_budgeted(&budget))
+        .map_err(err)?;
     let width = Rat::new(crate::arith::Int::one(), crate::arith::Int::from(10u32).pow(digits + 2));
     let mut out = Vec::with_capacity(isolated.len());
     for r in &isolated {
@@ -407,6 +410,7 @@ fn at_values(
     f: &crate::logic::Formula,
     src: &str,
     values: &std::collections::BTreeMap<String, String>,
+    budget: &crate::budget::Budget,
 ) -> Result<crate::logic::Formula, ApiError> {
     use crate::poly::Var;
     let free = f.free_vars();
@@ -439,7 +443,7 @@ fn at_values(
             None,
         ));
     }
-    Ok(f.subst_free(&map))
+    f.subst_free_budgeted(&map, budget).map_err(|e| ApiError::from_error(&Error::Budget(e), None))
 }
 
 /// Eliminate the quantifiers of a formula (decide it, if closed).
@@ -483,7 +487,7 @@ pub fn qe(req: &QeRequest) -> Result<QeReply, ApiError> {
     let instance = match &req.at {
         None => None,
         Some(values) => {
-            let closed = at_values(&f, src, values)?;
+            let closed = at_values(&f, src, values, &budget)?;
             let exact = QeOptions { method, answers: false, generic: false };
             Some((closed.clone(), eliminate(&closed, &exact, &budget)))
         }

@@ -272,7 +272,7 @@ fn closed_one_variable(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result
     let mut point = None;
     if let Some((v, q, r)) = dec.witness {
         if opts.answers && q == Quantifier::Exists {
-            if let Some(t) = real_term(&r) {
+            if let Some(t) = real_term(&r, budget)? {
                 answers.push(Answer { guard: Formula::True, values: vec![(v, TestValue::Term(t))] });
             }
         }
@@ -290,13 +290,13 @@ fn closed_one_variable(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result
 
 /// A rational, or a quadratic irrational `(-p1 +- sqrt(p1^2 - 4 p2 p0)) / (2 p2)`, as a root
 /// term; `None` for algebraic numbers of higher degree.
-fn real_term(r: &Real) -> Option<RootTerm> {
+fn real_term(r: &Real, budget: &Budget) -> Result<Option<RootTerm>> {
     if let Some(q) = r.as_rat() {
-        return Some(rational_term(q));
+        return Ok(Some(rational_term(q)));
     }
-    let p = r.defining_poly()?;
+    let Some(p) = r.defining_poly() else { return Ok(None) };
     if p.degree() != Some(2) {
-        return None;
+        return Ok(None);
     }
     let c: Vec<Rat> = p.coeffs().iter().map(|k| Rat::from_int(k.clone())).collect();
     let (p0, p1, p2) = (&c[0], &c[1], &c[2]);
@@ -304,14 +304,14 @@ fn real_term(r: &Real) -> Option<RootTerm> {
     // r = m + s*sqrt(disc)/(2 p2) with m = -p1/(2 p2): s = sign(r - m) * sign(p2).
     let two_p2 = Rat::from_i64(2) * p2;
     let m = -(p1.clone()) / two_p2.clone();
-    let above = r.cmp_rat(&m) == std::cmp::Ordering::Greater;
+    let above = r.cmp_rat_budgeted(&m, budget)? == std::cmp::Ordering::Greater;
     let s = if above == p2.is_positive() { Rat::one() } else { -Rat::one() };
-    Some(RootTerm {
+    Ok(Some(RootTerm {
         a: MPoly::constant(-(p1.clone())),
         b: MPoly::constant(s),
         c: MPoly::constant(disc),
         d: MPoly::constant(two_p2),
-    })
+    }))
 }
 
 fn rational_term(q: &Rat) -> RootTerm {
@@ -420,11 +420,11 @@ impl Driver<'_> {
                 self.count("one-variable decision", x);
                 if let Some(r) = super::witness::pick_cell(x, &phi, budget)? {
                     if track {
-                        match real_term(&r) {
+                        match real_term(&r, budget)? {
                             Some(t) => vals.push((x, TestValue::Term(t))),
                             None => self.notes.push(format!(
                                 "the answer omits `{x}`: its value {} is algebraic of degree above 2",
-                                r.to_decimal(20)
+                                r.to_decimal_budgeted(20, budget)?
                             )),
                         }
                     }
