@@ -119,14 +119,17 @@ fn verify_reports_the_papers_own_numbers() {
 fn a_plan_with_a_huge_fixed_duration_verifies_when_fed_back() {
     let mut problem = scene("worked-example");
     problem["durations"] = json!([format!("1{}", "0".repeat(3200)), null, null]);
-    let out = api::plan(&PlanRequest { problem: problem.clone(), budget: Some(10_000_000) }).unwrap_or_else(|e| panic!("{e:?}"));
+    let out = api::plan(&PlanRequest { problem: problem.clone(), budget: Some(1_000_000_000) }).unwrap_or_else(|e| panic!("{e:?}"));
     let out = serde_json::to_value(out).unwrap();
     assert_eq!(out["feasible"], true, "{}", out["reason"]);
     let longest = out["segments"][0]["position"][0].as_array().unwrap().iter().map(|c| c.as_str().unwrap().len()).max().unwrap();
     assert!(longest > Rat::MAX_DIGITS && longest <= api::MAX_COEFFICIENT_DIGITS, "{longest} digits");
     problem["trajectory"] = out;
-    let report = api::verify(&VerifyRequest { problem, budget: None }).unwrap_or_else(|e| panic!("{e:?}"));
+    // Reading is the point here, not cost: certifying 3200-digit coefficients needs more than the
+    // default budget (every product is charged by its limbs), so give it room.
+    let report = api::verify(&VerifyRequest { problem, budget: Some(1_000_000_000) }).unwrap_or_else(|e| panic!("{e:?}"));
     assert!(report.report.ok, "{:?}", report.report.violations);
+    assert!(report.steps > 10_000_000, "{} steps", report.steps);
 }
 
 #[test]
