@@ -178,7 +178,7 @@ pub fn eliminate(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOut
                 Quantifier::Exists => (matrix.clone(), presolved_eqs.clone()),
                 Quantifier::Forall => (nnf(&matrix.clone().not()), Vec::new()),
             };
-            match d.point(&vars, &m, &presolved, &eqs, &outer_vars, &point_orders, 0) {
+            match d.point(&vars, super::witness::Block { m: &m, presolved: &presolved, eqs: &eqs, order: &outer_vars }, &point_orders, 0) {
                 Ok(Ok(pt)) => point = Some(pt),
                 Ok(Err(why)) => d.notes.push(format!("no witness point: {why}")),
                 // The result stands; only the point's sub-eliminations hit a limit.

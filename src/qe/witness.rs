@@ -18,6 +18,20 @@ use super::driver::{simplify, Driver};
 use super::onevar::decompose;
 use super::RootTerm;
 
+/// What a witness point is sought for: `ex vars: m` after the presolved variables were
+/// eliminated by their equations `eqs`, reported in the block's written `order`.
+#[derive(Clone, Copy)]
+pub(super) struct Block<'a> {
+    /// The matrix left after the linear equations.
+    pub m: &'a Formula,
+    /// Variables solved by linear equations, in the order they were solved, with their values.
+    pub presolved: &'a [(Var, RootTerm)],
+    /// Those equations, checked exactly with the point.
+    pub eqs: &'a [Formula],
+    /// The block's variables as written: the order of the returned point.
+    pub order: &'a [Var],
+}
+
 /// A witness point, or why none: the variable forced to an irrational value, if that is why.
 type PointTry = std::result::Result<Vec<(Var, Real)>, (Option<Var>, String)>;
 
@@ -34,13 +48,11 @@ impl Driver<'_> {
     pub(super) fn point(
         &mut self,
         vars: &[Var],
-        m: &Formula,
-        presolved: &[(Var, RootTerm)],
-        eqs: &[Formula],
-        order: &[Var],
+        b: Block<'_>,
         hints: &[Vec<Var>],
         depth: u8,
     ) -> Result<std::result::Result<Vec<(Var, Real)>, String>> {
+        let Block { m, presolved, order, .. } = b;
         let mut orders: Vec<Vec<Var>> = vec![vars.to_vec()];
         let reversed: Vec<Var> = vars.iter().rev().copied().collect();
         for h in hints.iter().chain(std::iter::once(&reversed)) {
@@ -56,7 +68,7 @@ impl Driver<'_> {
         let mut why: Option<String> = None;
         let mut why_cad: Option<String> = None;
         for o in &orders {
-            match self.point_moving_irrational(o, m, presolved, eqs, order) {
+            match self.point_moving_irrational(o, b) {
                 Ok(Ok(pt)) => return Ok(Ok(pt)),
                 Ok(Err(w)) => {
                     why.get_or_insert(w);
@@ -68,7 +80,7 @@ impl Driver<'_> {
             }
         }
         let why = why.or(why_cad);
-        if let Some(pt) = self.point_search(vars, m, presolved, eqs, order)? {
+        if let Some(pt) = self.point_search(vars, b)? {
             return Ok(Ok(pt));
         }
         if depth < 2 && presolved.is_empty() {
@@ -87,7 +99,7 @@ impl Driver<'_> {
         if let Formula::Or(ds) = m {
             for d in ds {
                 let sub: Vec<Var> = d.all_vars().into_iter().filter(|v| vars.contains(v)).collect();
-                if let Ok(pt) = self.point(&sub, d, &[], &[], &sub, &[], depth)? {
+                if let Ok(pt) = self.point(&sub, Block { m: d, presolved: &[], eqs: &[], order: &sub }, &[], depth)? {
                     return Ok(Some(assemble(order, &pt)));
                 }
             }
@@ -118,7 +130,7 @@ impl Driver<'_> {
         let mut pt: Vec<(Var, Real)> = Vec::new();
         for (gv, gf) in groups {
             let sub: Vec<Var> = gv.into_iter().filter(|v| vars.contains(v)).collect();
-            match self.point(&sub, &Formula::and(gf), &[], &[], &sub, &[], depth)? {
+            match self.point(&sub, Block { m: &Formula::and(gf), presolved: &[], eqs: &[], order: &sub }, &[], depth)? {
                 Ok(p) => pt.extend(p),
                 Err(_) => return Ok(None),
             }
@@ -132,15 +144,12 @@ impl Driver<'_> {
     fn point_moving_irrational(
         &mut self,
         vars: &[Var],
-        m: &Formula,
-        presolved: &[(Var, RootTerm)],
-        eqs: &[Formula],
-        order: &[Var],
+        b: Block<'_>,
     ) -> Result<std::result::Result<Vec<(Var, Real)>, String>> {
         let mut vs = vars.to_vec();
         let mut why = String::new();
         for _ in 0..vars.len().max(1) {
-            let tried = match self.point_in_order(&vs, m, presolved, eqs, order) {
+            let tried = match self.point_in_order(&vs, b) {
                 // After a move, a sub-elimination that needs CAD leaves the irrational value as
                 // the reason.
                 Err(Error::Unsupported { .. }) if !why.is_empty() => return Ok(Err(why)),
@@ -166,11 +175,9 @@ impl Driver<'_> {
     fn point_search(
         &mut self,
         vars: &[Var],
-        m: &Formula,
-        presolved: &[(Var, RootTerm)],
-        eqs: &[Formula],
-        order: &[Var],
+        b: Block<'_>,
     ) -> Result<Option<Vec<(Var, Real)>>> {
+        let Block { m, .. } = b;
         let budget = self.budget;
         let values: Vec<Rat> = SEARCH_VALUES.iter().map(|&(n, d)| Rat::frac(n, d)).collect();
         // Split the tries over the choices of the last variable, so many variables cost no more.
@@ -199,7 +206,7 @@ impl Driver<'_> {
                     }
                     None => Some((y, r)),
                 };
-                if let Ok(pt) = self.finish_point(rats, last, m, presolved, eqs, order)? {
+                if let Ok(pt) = self.finish_point(rats, last, b)? {
                     return Ok(Some(pt));
                 }
             }
@@ -212,11 +219,9 @@ impl Driver<'_> {
     fn point_in_order(
         &mut self,
         vars: &[Var],
-        m: &Formula,
-        presolved: &[(Var, RootTerm)],
-        eqs: &[Formula],
-        order: &[Var],
+        b: Block<'_>,
     ) -> Result<PointTry> {
+        let Block { m, .. } = b;
         let budget = self.budget;
         let mut rats: BTreeMap<Var, Rat> = BTreeMap::new();
         let mut last: Option<(Var, Real)> = None;
@@ -250,7 +255,7 @@ impl Driver<'_> {
                 }
             }
         }
-        self.finish_point(rats, last, m, presolved, eqs, order)
+        self.finish_point(rats, last, b)
     }
 
     /// The presolved variables from their equations, exact verification of the equations and
@@ -259,11 +264,9 @@ impl Driver<'_> {
         &mut self,
         mut rats: BTreeMap<Var, Rat>,
         last: Option<(Var, Real)>,
-        m: &Formula,
-        presolved: &[(Var, RootTerm)],
-        eqs: &[Formula],
-        order: &[Var],
+        b: Block<'_>,
     ) -> Result<PointTry> {
+        let Block { m, presolved, eqs, order } = b;
         let budget = self.budget;
         // Presolved variables whose value depends on the irrational last coordinate `y`: their
         // value as a polynomial in `y` (constant pivots give rational-coefficient polynomials).
