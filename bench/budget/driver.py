@@ -3,7 +3,7 @@
 error, the peak memory (getrusage of the child), and the ratio to the budget's nominal time
 (budget / STEPS_PER_SECOND). One run; see bench/README.md.
 
-Usage: driver.py QEPLAN_BINARY [--quick]
+Usage: driver.py QEPLAN_BINARY [--quick] [--only=FAMILY,...]
 """
 import os
 import re
@@ -101,8 +101,46 @@ def verify_huge(e):
     return json.dumps(v)
 
 
+def real_cmp(e):
+    # Two real algebraic numbers 10^-e apart (sqrt 2 and sqrt(2 + 10^-e)): comparing them
+    # refines to e digits (issue 9: 5.6 s while charging 1,734 steps before the comparisons were
+    # budgeted).
+    k = "1" + "0" * e
+    return f"ex x: x^2 - 2 > 0 and {k}*x^2 - (2*{k}+1) < 0 and x > 0"
+
+
+def primes(n):
+    out, k = [], 2
+    while len(out) < n:
+        if all(k % q for q in out if q * q <= k):
+            out.append(k)
+        k += 1
+    return out
+
+
+def roots_digits(n):
+    # The product of x^2 - p over the first n primes, refined to 1000 digits (issue 9: 74 s
+    # before the budget error when refinement charged per coefficient, not per bit).
+    return "*".join(f"(x^2 - {q})" for q in primes(n))
+
+
+def plan_duration(e):
+    # The worked example with a fixed first duration of 10^e (issue 9: 6.4 s at any budget for
+    # e = 3200, past 30 s for e = 5000).
+    import json
+    with open(os.path.join(SCENES, "worked-example.json")) as f:
+        v = json.load(f)
+    v["durations"] = ["1" + "0" * e, None, None]
+    return json.dumps(v)
+
+
 def cases(quick):
     budgets = BUDGETS[:3] if quick else BUDGETS
+    for e in [300, 3000]:
+        yield "real_cmp", e, real_cmp(e), budgets
+    yield "roots_digits", 60, (["roots", "--digits", "1000"], roots_digits(60)), budgets
+    for e in [3200, 5000]:
+        yield "plan_duration", e, ("plan", plan_duration(e)), budgets
     for d, e in [(8, 100), (8, 1000), (20, 400)]:
         yield "plan_obstacle", f"{d}/{e}", ("plan", plan_obstacle(d, e)), budgets
     for d, digits in [(100, 300), (300, 1000)]:
@@ -138,6 +176,7 @@ TIME = "/usr/bin/time" if os.path.exists("/usr/bin/time") else None
 def run_measured(binary, formula, budget):
     """`formula` is the text for `qe`, or a pair (command, standard input)."""
     command, formula = formula if isinstance(formula, tuple) else ("qe", formula)
+    command = command if isinstance(command, list) else [command]
     """One run: (exit code, wall s, cpu s, peak RSS KiB, first stderr line).
 
     Peak memory is the binary's own: `/usr/bin/time -f %M` when present, else getrusage of a
@@ -150,7 +189,7 @@ def run_measured(binary, formula, budget):
         with tempfile.NamedTemporaryFile("r") as tf:
             t0 = time.perf_counter()
             p = subprocess.Popen(
-                [TIME, "-o", tf.name, "-f", "%U %S %M", binary, command, "--budget", str(budget), "-"],
+                [TIME, "-o", tf.name, "-f", "%U %S %M", binary, *command, "--budget", str(budget), "-"],
                 stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, preexec_fn=limit_memory,
             )
             try:
@@ -177,7 +216,7 @@ def run_measured(binary, formula, budget):
             os.dup2(inp_r, 0)
             os.dup2(fd, 1)
             os.dup2(err_w, 2)
-            os.execv(binary, [binary, command, "--budget", str(budget), "-"])
+            os.execv(binary, [binary, *command, "--budget", str(budget), "-"])
         os.close(inp_r)
         os.close(err_w)
         os.write(inp_w, formula.encode())
@@ -243,12 +282,16 @@ def outcome(code, msg):
 def main():
     binary = sys.argv[1]
     quick = "--quick" in sys.argv
+    # --only fam1,fam2: just those families (e.g. `--only real_cmp,roots_digits`).
+    only = next((a.split("=", 1)[1].split(",") for a in sys.argv if a.startswith("--only=")), None)
     print(f"# qeplan budget benchmark: rate {RATE} steps/s, timeout {TIMEOUT} s, address space {MEM_LIMIT >> 30} GiB")
     print(f"# cpu = user + system seconds of the binary; x nominal = cpu / (budget / rate); peak = max RSS")
     print(f"{'family':<15} {'n':>6} {'budget':>10} {'nominal s':>9} {'wall s':>7} {'cpu s':>7} {'x nominal':>9} {'peak MB':>8}  outcome")
     worst = (0.0, "")
     rates = []
     for fam, n, formula, budgets in cases(quick):
+        if only and fam not in only:
+            continue
         for b in budgets:
             code, wall, cpu, rss, msg = run_measured(binary, formula, b)
             nominal = b / RATE
