@@ -57,6 +57,8 @@ pub struct SegmentPlan {
     pub failure: Option<Failure>,
     /// Whether no duration can fix a failure (the path does not depend on the duration).
     pub duration_independent: bool,
+    /// What the curved-family decision reached (when it ran), see [`super::curved`].
+    pub curved: Option<super::curved::CurvedReport>,
 }
 
 fn fmt_point(p: &[Rat]) -> String {
@@ -127,6 +129,7 @@ pub fn plan_segment(p: &Problem, index: usize, from: &State, to: &State, budget:
         parameter_set_exact: false,
         failure: None,
         duration_independent: false,
+        curved: None,
     };
     if sg::is_scalable(from, to) {
         return plan_scalable(p, from, to, fixed, boundary, out, budget);
@@ -178,10 +181,14 @@ pub fn plan_segment(p: &Problem, index: usize, from: &State, to: &State, budget:
     out.reason = format!(
         "unknown: the boundary velocities are not all zero, so the segment's shape depends on its duration; {tried} candidate (duration, coefficient) choices were certified exactly and none avoided every obstacle within the bounds; this is not a proof of infeasibility"
     );
+    // Curved families: numerical clearance proposes, the exact decision certifies.
+    let mode = match &fixed { Some(t) => super::curved::Mode::Fixed(t.clone()), None => super::curved::Mode::DurationSearch };
+    let outcome = super::curved::decide(p, from, to, mode, budget)?;
+    super::curved::apply(&mut out, outcome, tried, false);
     Ok(out)
 }
 
-fn bounds_hold_t(p: &Problem, seg: &Segment, budget: &Budget) -> Result<bool> {
+pub(crate) fn bounds_hold_t(p: &Problem, seg: &Segment, budget: &Budget) -> Result<bool> {
     use crate::arith::Rel;
     use crate::logic::Atom;
     use crate::poly::MPoly;
@@ -365,6 +372,10 @@ fn plan_scalable(
             f.message
         );
         out.failure = Some(f);
+        // Curved families: numerical clearance proposes, the exact decision certifies.
+        let mode = match &fixed { Some(t) => super::curved::Mode::Fixed(t.clone()), None => super::curved::Mode::Scaled };
+        let outcome = super::curved::decide(p, from, to, mode, budget)?;
+        super::curved::apply(&mut out, outcome, tried, true);
     }
     let _ = to;
     Ok(out)
@@ -505,6 +516,7 @@ pub fn report(p: &Problem, plans: &[SegmentPlan], certify: bool, budget: &Budget
                 "variables": "T is the segment's duration; a0, a1, ... (b..., c...) are the input coefficients of axis 0 (1, 2), lowest degree first"},
             "failure": failure,
             "duration_independent": s.duration_independent,
+            "curved": s.curved.as_ref().map(super::curved::report_json),
         }));
     }
     let infeasibility = infeasible.map(|s| json!({
