@@ -655,11 +655,11 @@ pub fn decide(p: &Problem, from: &State, to: &State, mode: Mode, budget: &Budget
         return Ok(Outcome::Unknown { reason, report });
     }
     let (fam, _) = &families[0];
-    refine(p, fam, &mode, report, budget)
+    refine(p, fam, &cl, &mode, report, budget)
 }
 
 /// The counterexample-guided refinement over a finite time set (module header, infeasible side).
-fn refine(p: &Problem, fam: &Family, mode: &Mode, mut report: CurvedReport, budget: &Budget) -> Result<Outcome> {
+fn refine(p: &Problem, fam: &Family, cl: &Clearance, mode: &Mode, mut report: CurvedReport, budget: &Budget) -> Result<Outcome> {
     let k = p.integrators;
     let n = fam.params();
     let zs: Vec<Var> = (0..n).map(|i| Var::new(&format!("c_{i}"))).collect();
@@ -720,7 +720,15 @@ fn refine(p: &Problem, fam: &Family, mode: &Mode, mut report: CurvedReport, budg
             let (duration, duration_choice, min_duration, position) = ok;
             return Ok(Outcome::Feasible { duration, duration_choice, min_duration, position, report });
         }
-        let Some(t) = first_violation(p, &fam.positions(k, &z), &fam.t_end, budget)? else { break };
+        let positions = fam.positions(k, &z);
+        let deepest = deepest_violation(p, cl, &positions, &fam.t_end, budget)?;
+        let t = match deepest {
+            Some(t) => t,
+            None => match first_violation(p, &positions, &fam.t_end, budget)? {
+                Some(t) => t,
+                None => break,
+            },
+        };
         if times.contains(&t) {
             break;
         }
@@ -748,6 +756,44 @@ fn simple_rational(r: &Real) -> Rat {
             Rat::simplest_between(&lo, &hi)
         }
     }
+}
+
+/// The time where the path is deepest inside an obstacle (or outside the workspace), found on
+/// a fine f64 grid, rounded to the simplest rational (increasing denominators) at which the
+/// violation holds exactly. Deep counterexamples make the refinement converge in few rounds
+/// (the first violating instant of a witness that grazes the last time set would only creep).
+fn deepest_violation(p: &Problem, cl: &Clearance, positions: &[UPoly], t_end: &Rat, budget: &Budget) -> Result<Option<Rat>> {
+    const FINE: usize = 512;
+    budget.spend("curved refinement", FINE as u64)?;
+    let pos: Vec<Vec<f64>> = positions.iter().map(to_f64s).collect();
+    let te = t_end.to_f64_approx();
+    let mut best: Option<(f64, f64)> = None;
+    let mut x = vec![0.0; pos.len()];
+    for j in 1..FINE {
+        let t = te * j as f64 / FINE as f64;
+        for (xi, c) in x.iter_mut().zip(&pos) {
+            *xi = eval_f(c, t);
+        }
+        let m = cl.free.iter().map(|f| f.margin(&x)).fold(f64::INFINITY, f64::min);
+        if m < 0.0 && best.is_none_or(|(bm, _)| m < bm) {
+            best = Some((m, t));
+        }
+    }
+    let Some((_, t)) = best else { return Ok(None) };
+    for &den in &DENOMINATORS {
+        let Some(q) = round_rational(t, den) else { return Ok(None) };
+        if !q.is_positive() || &q >= t_end {
+            continue;
+        }
+        let xs: Vec<Rat> = positions.iter().map(|c| c.eval(&q)).collect();
+        let value = |v: Var| p.variables.iter().position(|w| *w == v).map(|i| xs[i].clone());
+        let inside_obstacle = p.obstacles.iter().any(|o| o.formula.eval(&value) == Some(true));
+        let outside = p.workspace.as_ref().is_some_and(|w| w.formula.eval(&value) == Some(false));
+        if inside_obstacle || outside {
+            return Ok(Some(q));
+        }
+    }
+    Ok(None)
 }
 
 /// A rational time inside the first cell of `[0, T]` where the path is not free (inside an

@@ -1,0 +1,289 @@
+//! Curved families (issue 12, `src/motion/curved.rs`): Figure 1 with free coefficients, the
+//! corridor whose family is proved infeasible over a finite time set, tangency, a narrow passage
+//! between two disks, and a goal reachable only with a non-zero boundary velocity.
+//!
+//! Oracles independent of the planner's search: every feasible plan is fed back to `verify` (as
+//! a problem with a `"trajectory"`), its boundary conditions and input are checked by exact
+//! rational evaluation written here, and the obstacle is checked by z3 for every time
+//! (`exists t in [0, T]: inside` must be `unsat`). The infeasibility certificate (a time set S) is
+//! re-checked by z3 on its finite relaxation written independently of the planner's null-space
+//! parametrisation (all input coefficients with the boundary equations as constraints). z3 parts
+//! skip, loudly, only when it is not installed. Verdicts and exact certificates only; no timing.
+
+mod common;
+mod qe_common;
+
+use qe_common::{parse, z3_available, z3_check};
+use qeplan::api::{self, PlanRequest, VerifyRequest};
+use qeplan::arith::Rat;
+use serde_json::{json, Value};
+
+fn scene(name: &str) -> Value {
+    let path = format!("{}/examples/scenes/{name}.json", env!("CARGO_MANIFEST_DIR"));
+    serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap()
+}
+
+fn plan(v: Value) -> Value {
+    api::plan(&PlanRequest { problem: v, budget: None }).unwrap_or_else(|e| panic!("{e:?}"))
+}
+
+fn rat(v: &Value) -> Rat {
+    Rat::parse(v.as_str().expect("exact string")).expect("rational")
+}
+
+fn coeffs(v: &Value) -> Vec<Rat> {
+    v.as_array().expect("coefficients").iter().map(rat).collect()
+}
+
+fn eval(c: &[Rat], t: &Rat) -> Rat {
+    c.iter().rev().fold(Rat::zero(), |acc, x| &(&acc * t) + x)
+}
+
+fn deriv(c: &[Rat]) -> Vec<Rat> {
+    c.iter().enumerate().skip(1).map(|(i, x)| x * &Rat::from_i64(i as i64)).collect()
+}
+
+/// The polynomial with these coefficients in `t`, as formula text.
+fn poly_text(c: &[Rat]) -> String {
+    let parts: Vec<String> = c.iter().enumerate().map(|(i, x)| format!("({x})*t^{i}")).collect();
+    if parts.is_empty() { "0".into() } else { parts.join(" + ") }
+}
+
+/// Feed the plan's trajectory back to `verify` with the problem; its report.
+fn verify_back(problem: &Value, out: &Value) -> Value {
+    let segs: Vec<Value> = out["segments"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| json!({"duration": s["duration"], "position": s["position"], "input": s["input"]}))
+        .collect();
+    let mut p = problem.clone();
+    p["trajectory"] = json!({ "segments": segs });
+    let report = api::verify(&VerifyRequest { problem: p, budget: None }).unwrap_or_else(|e| panic!("{e:?}"));
+    serde_json::to_value(report).unwrap()
+}
+
+/// The checks every feasible single-segment curved plan must pass, independently of the planner.
+fn check_feasible(problem: &Value, out: &Value, disks: &[(&str, &str, &str)]) {
+    assert_eq!(out["feasible"], true, "{}", out["reason"]);
+    assert_eq!(out["certificate"]["ok"], true);
+    let seg = &out["segments"][0];
+    assert_eq!(seg["decision"], "feasible");
+    let t = rat(&seg["duration"]);
+    let pos: Vec<Vec<Rat>> = seg["position"].as_array().unwrap().iter().map(coeffs).collect();
+    let input: Vec<Vec<Rat>> = seg["input"].as_array().unwrap().iter().map(coeffs).collect();
+    let k = problem["integrators"].as_u64().unwrap_or(2) as usize;
+    let r = problem["input_degree"].as_u64().unwrap() as usize;
+    for axis in 0..pos.len() {
+        // Boundary conditions, exactly.
+        let start = coeffs(&problem["start"]["position"]);
+        let goal = coeffs(&problem["goal"]["position"]);
+        assert_eq!(eval(&pos[axis], &Rat::zero()), start[axis]);
+        assert_eq!(eval(&pos[axis], &t), goal[axis]);
+        let v = deriv(&pos[axis]);
+        let zero = Rat::zero();
+        let v0 = problem["start"].get("velocity").map(|x| rat(&x[axis])).unwrap_or(zero.clone());
+        let v1 = problem["goal"].get("velocity").map(|x| rat(&x[axis])).unwrap_or(zero.clone());
+        assert_eq!(eval(&v, &Rat::zero()), v0);
+        assert_eq!(eval(&v, &t), v1);
+        // The input is the k-th derivative, of degree at most r; a(0) = 0 where asked.
+        let mut d = pos[axis].clone();
+        for _ in 0..k {
+            d = deriv(&d);
+        }
+        while d.last().is_some_and(|x| x.is_zero()) {
+            d.pop();
+        }
+        let mut u = input[axis].clone();
+        while u.last().is_some_and(|x| x.is_zero()) {
+            u.pop();
+        }
+        assert_eq!(d, u, "axis {axis}: the input is the position's derivative {k}");
+        assert!(u.len() <= r + 1, "axis {axis}: input degree at most {r}");
+        if problem["initial_acceleration"] == "zero" && k == 2 {
+            assert!(u.first().is_none_or(|x| x.is_zero()), "a(0) = 0");
+        }
+    }
+    // The curved report carries the exact witness (when the curved search decided).
+    if !seg["curved"].is_null() {
+        assert!(seg["curved"]["candidates_tried"].as_u64().unwrap() >= 1);
+        let w = &seg["curved"]["witness_input"];
+        assert_eq!(w.as_array().unwrap().len(), pos.len());
+        for (axis, c) in w.as_array().unwrap().iter().enumerate() {
+            let mut a = coeffs(c);
+            while a.last().is_some_and(|x| x.is_zero()) {
+                a.pop();
+            }
+            let mut u = input[axis].clone();
+            while u.last().is_some_and(|x| x.is_zero()) {
+                u.pop();
+            }
+            if seg["duration"] == "1" || out["segments"][0]["min_duration"].is_null() {
+                assert_eq!(a, u, "the witness is the planned input (duration 1 or fixed)");
+            }
+        }
+    }
+    // Fed back to verify, the trajectory passes.
+    let report = verify_back(problem, out);
+    assert_eq!(report["ok"], true, "{report}");
+    // z3: no time in [0, T] is inside a disk.
+    if !z3_available() {
+        eprintln!("SKIP z3 part: z3 is not installed (scripts/setup.sh installs it)");
+        return;
+    }
+    for (cx, cy, rr) in disks {
+        let x = poly_text(&pos[0]);
+        let y = poly_text(&pos[1]);
+        let f = parse(&format!("ex t: 0 <= t and t <= {t} and (({x}) - ({cx}))^2 + (({y}) - ({cy}))^2 <= ({rr})^2"));
+        let qeplan::logic::Formula::Exists(_, body) = f else { panic!("ex") };
+        assert_eq!(z3_check(&body), "unsat", "disk at ({cx}, {cy}) met");
+    }
+}
+
+#[test]
+fn figure1_degree2_free_initial_acceleration_is_feasible_and_certified() {
+    let p = scene("curved-figure1-degree2-free");
+    let out = plan(p.clone());
+    check_feasible(&p, &out, &[("2", "2", "1")]);
+    let c = &out["segments"][0]["curved"];
+    assert!(c.is_object(), "decided by the curved search: {}", out["segments"][0]["reason"]);
+    assert!(out["segments"][0]["reason"].as_str().unwrap().contains("certified"));
+}
+
+#[test]
+fn figure1_degree3_and_4_zero_and_free_initial_acceleration_are_feasible() {
+    for name in ["curved-figure1-degree3-zero", "curved-figure1-degree3-free", "curved-figure1-degree4-zero", "curved-figure1-degree4-free"] {
+        let p = scene(name);
+        let out = plan(p.clone());
+        check_feasible(&p, &out, &[("2", "2", "1")]);
+    }
+}
+
+#[test]
+fn rest_to_rest_degree2_zero_initial_acceleration_collapses_to_the_line_and_stays_infeasible() {
+    let out = plan(scene("figure1-direct"));
+    assert_eq!(out["feasible"], false);
+    assert_eq!(out["segments"][0]["duration_independent"], true);
+    assert!(out["segments"][0]["curved"].is_null(), "a determined family needs no search");
+}
+
+/// The corridor's relaxation at the reported times, written independently: all six input
+/// coefficients, the boundary equations as constraints, the positions at each time.
+fn corridor_relaxation(times: &[Rat]) -> String {
+    // x(s) = 1 + a0 s^2/2 + a1 s^3/6 + a2 s^4/12 (start at rest, T = 1), same for y with b.
+    let mut parts = vec![
+        "1 + a0/2 + a1/6 + a2/12 = 4".to_string(),
+        "a0 + a1/2 + a2/3 = 0".to_string(),
+        "1 + b0/2 + b1/6 + b2/12 = 4".to_string(),
+        "b0 + b1/2 + b2/3 = 0".to_string(),
+    ];
+    for s in times {
+        let x = format!("(1 + a0*({s})^2/2 + a1*({s})^3/6 + a2*({s})^4/12)");
+        let y = format!("(1 + b0*({s})^2/2 + b1*({s})^3/6 + b2*({s})^4/12)");
+        parts.push(format!("({x} - 5/2)^2 + ({y} - 5/2)^2 > 1"));
+        parts.push(format!("{y} - {x} <= 1/2 and {x} - {y} <= 1/2 and {x} >= 0 and {y} >= 0 and {x} <= 5 and {y} <= 5"));
+    }
+    parts.join(" and ")
+}
+
+#[test]
+fn a_corridor_blocked_by_a_disk_is_infeasible_with_a_finite_time_set() {
+    let out = plan(scene("curved-corridor-infeasible"));
+    assert_eq!(out["feasible"], false, "{}", out["reason"]);
+    let seg = &out["segments"][0];
+    assert_eq!(seg["decision"], "infeasible");
+    let c = &seg["curved"];
+    let times: Vec<Rat> = c["times"].as_array().unwrap().iter().map(rat).collect();
+    assert!(!times.is_empty() && times.len() <= 8);
+    assert!(times.iter().all(|s| s.is_positive() && s < &Rat::one()));
+    assert_eq!(c["times_are"], "fractions s = t/T of the segment");
+    assert!(seg["reason"].as_str().unwrap().contains("at some time in {"), "{}", seg["reason"]);
+    assert_eq!(seg["parameter_set"]["formula"], "false");
+    // The relaxation is false: decided again by qeplan on the independent encoding ...
+    let text = corridor_relaxation(&times);
+    let sentence = format!("ex a0, a1, a2, b0, b1, b2: {text}");
+    let qe = api::qe(&api::QeRequest { formula: sentence.clone(), ..Default::default() });
+    match qe {
+        Ok(q) => assert_eq!(q.result, "false", "{sentence}"),
+        Err(e) => eprintln!("qeplan qe on the six-coefficient encoding: {} (z3 decides below)", e.message),
+    }
+    // ... and by z3.
+    if !z3_available() {
+        eprintln!("SKIP z3 part: z3 is not installed (scripts/setup.sh installs it)");
+        return;
+    }
+    assert_eq!(z3_check(&parse(&text)), "unsat", "{text}");
+    // A time set that is too small is not a certificate: at s = 1/2 alone the family is free.
+    assert_eq!(z3_check(&parse(&corridor_relaxation(&[Rat::frac(1, 2)]))), "sat");
+}
+
+/// The curved witness family member `x = 6 t^2 - 4 t^3`, `y = -16 (t^2 - 2 t^3 + t^4)` (degree-2
+/// input with free a(0), rest to rest from (0, 0) to (2, 0), T = 1) touches `y = -1` exactly at
+/// t = 1/2.
+fn touching(region: &str) -> Value {
+    json!({
+        "version": 1, "dimension": 2, "integrators": 2, "input_degree": 2,
+        "start": {"position": ["0", "0"]}, "goal": {"position": ["2", "0"]},
+        "initial_acceleration": "free",
+        "obstacles": [{"name": "half-plane", "region": region}],
+        "trajectory": {"segments": [{"duration": "1",
+            "position": [["0", "0", "6", "-4"], ["0", "0", "-16", "32", "-16"]]}]}
+    })
+}
+
+#[test]
+fn tangency_a_touched_closed_obstacle_is_a_collision_an_open_one_is_not() {
+    let closed = api::verify(&VerifyRequest { problem: touching("y <= -1"), budget: None }).unwrap();
+    let closed = serde_json::to_value(closed).unwrap();
+    assert_eq!(closed["ok"], false);
+    let v = &closed["violations"][0];
+    assert_eq!(v["time"]["exact"], "1/2", "{v}");
+    let open = api::verify(&VerifyRequest { problem: touching("y < -1"), budget: None }).unwrap();
+    assert_eq!(serde_json::to_value(open).unwrap()["ok"], true);
+    // The planner on the closed case: its witness does not touch (verify re-checks it).
+    let mut p = touching("y <= -1 and x >= 1/2 and x <= 3/2");
+    p.as_object_mut().unwrap().remove("trajectory");
+    p["workspace"] = json!("y >= -1");
+    let out = plan(p.clone());
+    check_feasible(&p, &out, &[]);
+}
+
+#[test]
+fn tangent_closed_scene_with_a_curved_family_goes_around() {
+    let p = scene("curved-tangent-closed-degree3");
+    let out = plan(p.clone());
+    check_feasible(&p, &out, &[("1", "1", "1")]);
+}
+
+#[test]
+fn a_narrow_passage_between_two_disks() {
+    let p = scene("curved-narrow-passage");
+    let out = plan(p.clone());
+    check_feasible(&p, &out, &[("2", "2", "1"), ("2", "-1/2", "1")]);
+}
+
+#[test]
+fn a_goal_reachable_only_with_a_non_zero_boundary_velocity() {
+    let p = scene("curved-goal-velocity");
+    let out = plan(p.clone());
+    check_feasible(&p, &out, &[("2", "2", "1")]);
+    // The same family at rest at the goal is the straight line through the disk.
+    let mut rest = p.clone();
+    rest["goal"]["velocity"] = json!(["0", "0"]);
+    assert_eq!(plan(rest)["feasible"], false);
+}
+
+#[test]
+fn a_small_budget_names_the_stage_it_ran_out_in() {
+    let p = scene("curved-figure1-degree4-free");
+    for steps in [50_000u64, 200_000, 1_000_000] {
+        match api::plan(&PlanRequest { problem: p.clone(), budget: Some(steps) }) {
+            Ok(out) => assert!(out["feasible"] == true || out["feasible"].is_null(), "{out}"),
+            Err(e) => {
+                assert_eq!(e.code, "budget_exceeded", "{e:?}");
+                assert!(!e.message.is_empty());
+                eprintln!("budget {steps}: {}", e.message);
+            }
+        }
+    }
+}
