@@ -53,7 +53,7 @@ const SAMPLES: usize = 48;
 /// Rounds of counterexample-guided refinement.
 const ROUNDS: usize = 8;
 /// Steps one QE call of the refinement may use (it is charged to the plan's budget afterwards).
-const QE_STEPS: u64 = 2_000_000;
+const QE_STEPS: u64 = 1_000_000;
 /// Denominator bounds tried when rounding an optimum, simplest first.
 const DENOMINATORS: [i64; 12] = [1, 2, 4, 8, 16, 32, 64, 128, 256, 1024, 4096, 65536];
 /// Durations tried when the family depends on the duration and none is fixed.
@@ -364,6 +364,15 @@ impl<'a> Clearance<'a> {
     }
 }
 
+/// The duration `2^u` as a rational with denominator at most 1024, for `u` in [-6, 6]: longer
+/// durations let fast excursions slip between the clearance's samples.
+fn duration_of(u: f64) -> Option<Rat> {
+    if !u.is_finite() || !(-6.0..=6.0).contains(&u) {
+        return None;
+    }
+    round_rational(2f64.powf(u), 1024).filter(|t| t.is_positive())
+}
+
 /// Nelder–Mead minimisation of `f` from `x0` with initial step `step`; charges the budget.
 fn nelder_mead(f: &mut dyn FnMut(&[f64]) -> Result<f64>, x0: &[f64], step: f64, iters: usize) -> Result<(Vec<f64>, f64)> {
     let n = x0.len();
@@ -643,6 +652,41 @@ pub fn decide(p: &Problem, from: &State, to: &State, mode: Mode, budget: &Budget
         let m = if mode == Mode::DurationSearch { Mode::DurationSearch } else { mode.clone() };
         if let Some((duration, duration_choice, min_duration, position)) = round_and_certify(p, fam, &cl, &m, optima, &mut report, budget)? {
             return Ok(Outcome::Feasible { duration, duration_choice, min_duration, position, report });
+        }
+    }
+    // Step 3b: a free duration the family depends on: optimise the duration with the
+    // parameters (log2 T and z together), from the best few listed durations.
+    if mode == Mode::DurationSearch {
+        let starts: Vec<(f64, Vec<f64>)> = families.iter().take(3).filter_map(|(f, o)| o.first().map(|(z, _)| (f.t_end.to_f64_approx().log2(), z.clone()))).collect();
+        for (u0, z0) in starts {
+            let mut x0 = vec![u0];
+            x0.extend(z0);
+            let mut objective = |x: &[f64]| -> Result<f64> {
+                budget.spend("curved search", SAMPLES as u64 + 1)?;
+                let Some(t) = duration_of(x[0]) else { return Ok(f64::INFINITY) };
+                Ok(match Family::new(p, from, to, &t) {
+                    Some(f) if f.params() == x.len() - 1 => -cl.value(&f, &x[1..]),
+                    _ => f64::INFINITY,
+                })
+            };
+            let step = x0[1..].iter().map(|v| v.abs()).fold(0.0, f64::max).max(1.0) / 4.0;
+            let (x, v) = nelder_mead(&mut objective, &x0, step.max(0.5), 120 * x0.len())?;
+            if -v <= 0.0 {
+                continue;
+            }
+            // Round the duration (simplest first), then the parameters of its family.
+            for &den in &DENOMINATORS[..8] {
+                let Some(t) = duration_of(x[0]).and_then(|t| round_rational(t.to_f64_approx(), den)).filter(|t| t.is_positive()) else { continue };
+                let Some(fam) = Family::new(p, from, to, &t) else { continue };
+                if fam.params() != x.len() - 1 {
+                    continue;
+                }
+                let optima = vec![(x[1..].to_vec(), cl.value(&fam, &x[1..]))];
+                if let Some((duration, duration_choice, min_duration, position)) = round_and_certify(p, &fam, &cl, &Mode::DurationSearch, &optima, &mut report, budget)? {
+                    let duration_choice = format!("{duration_choice}; the duration optimised with the coefficients and rounded");
+                    return Ok(Outcome::Feasible { duration, duration_choice, min_duration, position, report });
+                }
+            }
         }
     }
     // Step 4: the infeasible side, where the family does not depend on a free duration.

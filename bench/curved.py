@@ -1,0 +1,38 @@
+#!/usr/bin/env python3
+"""The curved-family benchmark (issue 12): per curved scene the verdict, the native time of
+`qeplan plan` (best of N runs, process start included), the candidates certified exactly by the
+curved search and the size of the refinement's time set S. Writes a Markdown table to stdout.
+
+    python3 bench/curved.py [path/to/qeplan] [runs]
+"""
+import glob, json, os, subprocess, sys, time
+
+root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+exe = sys.argv[1] if len(sys.argv) > 1 else os.path.join(root, "target", "release", "qeplan")
+runs = int(sys.argv[2]) if len(sys.argv) > 2 else 5
+scenes = sorted(glob.glob(os.path.join(root, "examples", "scenes", "curved-*.json")))
+scenes.append(os.path.join(root, "examples", "scenes", "figure1-direct.json"))
+
+def once(path):
+    t0 = time.perf_counter()
+    out = subprocess.run([exe, "plan", path], capture_output=True, text=True, check=True).stdout
+    return time.perf_counter() - t0, json.loads(out)
+
+# The cost of starting the process, to read the figures against.
+t0 = time.perf_counter()
+for _ in range(runs):
+    subprocess.run([exe, "--version"], capture_output=True)
+start_ms = (time.perf_counter() - t0) / runs * 1000
+
+print("| scene | verdict | certificate | native ms | candidates | \\|S\\| | decided by |")
+print("|---|---|---|---:|---:|---:|---|")
+for path in scenes:
+    best, out = min((once(path) for _ in range(runs)), key=lambda r: r[0])
+    seg = out["segments"][0]
+    c = seg.get("curved") or {}
+    verdict = {True: "feasible", False: "infeasible", None: "unknown"}[out["feasible"]]
+    cert = "ok" if (out.get("certificate") or {}).get("ok") else ("time set" if c.get("times") and out["feasible"] is False else "—")
+    by = "curved search" if c.get("witness_input") else ("curved refinement" if c and out["feasible"] is False else ("curved: unknown" if c else "existing path"))
+    print(f"| {os.path.basename(path)[:-5]} | {verdict} | {cert} | {best * 1000:.1f} | {c.get('candidates_tried', '—')} | "
+          f"{len(c.get('times', [])) if c else '—'} | {by} |")
+print(f"\nProcess start (`qeplan --version`): {start_ms:.1f} ms, included in every figure; best of {runs} runs.")
