@@ -525,20 +525,35 @@ fn starts(fam: &Family, from: &State, to: &State, scale: f64) -> Vec<(Vec<f64>, 
     out
 }
 
-/// The numerical search on one family: optima from each start, best first.
-fn optimise(fam: &Family, cl: &Clearance, from: &State, to: &State, budget: &Budget) -> Result<Vec<(Vec<f64>, f64)>> {
+/// The numerical search on one family: optima from each start, best first. `stop` sees each
+/// optimum as it is found (to round and certify it at once) and ends the search by returning
+/// true; the later starts then do not run.
+fn optimise(
+    fam: &Family,
+    cl: &Clearance,
+    from: &State,
+    to: &State,
+    budget: &Budget,
+    stop: &mut dyn FnMut(&[f64], f64) -> Result<bool>,
+) -> Result<Vec<(Vec<f64>, f64)>> {
     let n = fam.params();
     if n == 0 {
-        return Ok(vec![(vec![], cl.value(fam, &[]))]);
+        let v = cl.value(fam, &[]);
+        stop(&[], v)?;
+        return Ok(vec![(vec![], v)]);
     }
     let mut found = Vec::new();
-    let mut objective = |z: &[f64]| -> Result<f64> {
-        budget.spend("curved search", SAMPLES as u64 + 1)?;
-        Ok(-cl.value(fam, z))
-    };
     for (z0, step) in starts(fam, from, to, cl.scale) {
+        let mut objective = |z: &[f64]| -> Result<f64> {
+            budget.spend("curved search", SAMPLES as u64 + 1)?;
+            Ok(-cl.value(fam, z))
+        };
         let (z, v) = nelder_mead(&mut objective, &z0, step, 120 * n)?;
+        let done = stop(&z, -v)?;
         found.push((z, -v));
+        if done {
+            break;
+        }
     }
     found.sort_by(|a, b| b.1.partial_cmp(&a.1).unwrap_or(std::cmp::Ordering::Equal));
     Ok(found)
@@ -632,8 +647,22 @@ pub fn decide(p: &Problem, from: &State, to: &State, mode: Mode, budget: &Budget
     let mut families: Vec<(Family, Vec<(Vec<f64>, f64)>)> = Vec::new();
     for t in &durations {
         let Some(fam) = Family::new(p, from, to, t) else { continue };
-        // Step 2: numerical optimisation of the clearance.
-        let optima = optimise(&fam, &cl, from, to, budget)?;
+        // Step 2: numerical optimisation of the clearance; with one duration each optimum
+        // is rounded and certified as soon as it is found (Step 3 for that family).
+        let mut certified = None;
+        let optima = {
+            let mut stop = |z: &[f64], v: f64| -> Result<bool> {
+                if mode == Mode::DurationSearch || v <= 0.0 {
+                    return Ok(false);
+                }
+                certified = round_and_certify(p, &fam, &cl, &mode, &[(z.to_vec(), v)], &mut report, budget)?;
+                Ok(certified.is_some())
+            };
+            optimise(&fam, &cl, from, to, budget, &mut stop)?
+        };
+        if let Some((duration, duration_choice, min_duration, position)) = certified {
+            return Ok(Outcome::Feasible { duration, duration_choice, min_duration, position, report });
+        }
         families.push((fam, optima));
     }
     if families.is_empty() {
