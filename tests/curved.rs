@@ -160,6 +160,31 @@ fn figure1_degree3_and_4_zero_and_free_initial_acceleration_are_feasible() {
 }
 
 #[test]
+fn three_integrators_degree3_goes_around_the_disk() {
+    let p = scene("curved-figure1-three-integrators-degree3");
+    let out = plan(p.clone());
+    check_feasible(&p, &out, &[("2", "2", "1")]);
+}
+
+#[test]
+fn a_fixed_duration_with_acceleration_bounds_keeps_the_duration_and_the_bounds() {
+    let mut p = scene("curved-figure1-degree2-free");
+    p["durations"] = json!(["4"]);
+    p["acceleration_bounds"] = json!([["-4", "4"], ["-4", "4"]]);
+    let out = plan(p.clone());
+    check_feasible(&p, &out, &[("2", "2", "1")]);
+    assert_eq!(out["segments"][0]["duration"], "4");
+    // |x''| <= 4 exactly at the samples an independent reader would pick (verify checks all t).
+    for axis in 0..2 {
+        let a = deriv(&deriv(&coeffs(&out["segments"][0]["position"][axis])));
+        for j in 0..=16 {
+            let v = eval(&a, &Rat::frac(j, 4));
+            assert!(v.abs() <= Rat::from_i64(4), "axis {axis}, t = {j}/4: {v}");
+        }
+    }
+}
+
+#[test]
 fn rest_to_rest_degree2_zero_initial_acceleration_collapses_to_the_line_and_stays_infeasible() {
     let out = plan(scene("figure1-direct"));
     assert_eq!(out["feasible"], false);
@@ -169,13 +194,13 @@ fn rest_to_rest_degree2_zero_initial_acceleration_collapses_to_the_line_and_stay
 
 /// The corridor's relaxation at the reported times, written independently: all six input
 /// coefficients, the boundary equations as constraints, the positions at each time.
-fn corridor_relaxation(times: &[Rat]) -> String {
-    // x(s) = 1 + a0 s^2/2 + a1 s^3/6 + a2 s^4/12 (start at rest, T = 1), same for y with b.
+fn corridor_relaxation(times: &[Rat], t: &str) -> String {
+    // x(s) = 1 + a0 s^2/2 + a1 s^3/6 + a2 s^4/12 (start at rest, duration t), same for y with b.
     let mut parts = vec![
-        "1 + a0/2 + a1/6 + a2/12 = 4".to_string(),
-        "a0 + a1/2 + a2/3 = 0".to_string(),
-        "1 + b0/2 + b1/6 + b2/12 = 4".to_string(),
-        "b0 + b1/2 + b2/3 = 0".to_string(),
+        format!("1 + a0*({t})^2/2 + a1*({t})^3/6 + a2*({t})^4/12 = 4"),
+        format!("a0*({t}) + a1*({t})^2/2 + a2*({t})^3/3 = 0"),
+        format!("1 + b0*({t})^2/2 + b1*({t})^3/6 + b2*({t})^4/12 = 4"),
+        format!("b0*({t}) + b1*({t})^2/2 + b2*({t})^3/3 = 0"),
     ];
     for s in times {
         let x = format!("(1 + a0*({s})^2/2 + a1*({s})^3/6 + a2*({s})^4/12)");
@@ -188,19 +213,32 @@ fn corridor_relaxation(times: &[Rat]) -> String {
 
 #[test]
 fn a_corridor_blocked_by_a_disk_is_infeasible_with_a_finite_time_set() {
-    let out = plan(scene("curved-corridor-infeasible"));
+    check_corridor(scene("curved-corridor-infeasible"), "1", "fractions s = t/T of the segment");
+}
+
+#[test]
+fn the_corridor_with_a_fixed_duration_is_infeasible_at_local_times() {
+    let mut p = scene("curved-corridor-infeasible");
+    p["durations"] = json!(["4"]);
+    p["acceleration_bounds"] = json!([["-4", "4"], ["-4", "4"]]);
+    check_corridor(p, "4", "local time t in [0, T]");
+}
+
+fn check_corridor(p: Value, duration: &str, times_are: &str) {
+    let out = plan(p);
     assert_eq!(out["feasible"], false, "{}", out["reason"]);
     let seg = &out["segments"][0];
     assert_eq!(seg["decision"], "infeasible");
     let c = &seg["curved"];
     let times: Vec<Rat> = c["times"].as_array().unwrap().iter().map(rat).collect();
     assert!(!times.is_empty() && times.len() <= 8);
-    assert!(times.iter().all(|s| s.is_positive() && s < &Rat::one()));
-    assert_eq!(c["times_are"], "fractions s = t/T of the segment");
+    let t_end = Rat::parse(duration).unwrap();
+    assert!(times.iter().all(|s| s.is_positive() && s < &t_end));
+    assert_eq!(c["times_are"], times_are);
     assert!(seg["reason"].as_str().unwrap().contains("at some time in {"), "{}", seg["reason"]);
     assert_eq!(seg["parameter_set"]["formula"], "false");
     // The relaxation is false: decided again by qeplan on the independent encoding ...
-    let text = corridor_relaxation(&times);
+    let text = corridor_relaxation(&times, duration);
     let sentence = format!("ex a0, a1, a2, b0, b1, b2: {text}");
     let qe = api::qe(&api::QeRequest { formula: sentence.clone(), ..Default::default() });
     match qe {
@@ -213,8 +251,9 @@ fn a_corridor_blocked_by_a_disk_is_infeasible_with_a_finite_time_set() {
         return;
     }
     assert_eq!(z3_check(&parse(&text)), "unsat", "{text}");
-    // A time set that is too small is not a certificate: at s = 1/2 alone the family is free.
-    assert_eq!(z3_check(&parse(&corridor_relaxation(&[Rat::frac(1, 2)]))), "sat");
+    // A time set that is too small is not a certificate: at mid-time alone the family is free.
+    let mid = &t_end * &Rat::frac(1, 2);
+    assert_eq!(z3_check(&parse(&corridor_relaxation(&[mid], duration))), "sat");
 }
 
 /// The curved witness family member `x = 6 t^2 - 4 t^3`, `y = -16 (t^2 - 2 t^3 + t^4)` (degree-2
