@@ -326,3 +326,33 @@ fn a_small_budget_names_the_stage_it_ran_out_in() {
         }
     }
 }
+
+#[test]
+fn the_cli_verify_re_checks_a_curved_plan_written_by_the_cli_plan() {
+    let exe = env!("CARGO_BIN_EXE_qeplan");
+    let path = format!("{}/examples/scenes/curved-figure1-degree2-free.json", env!("CARGO_MANIFEST_DIR"));
+    let out = std::process::Command::new(exe).args(["plan", &path]).output().expect("qeplan runs");
+    assert!(out.status.success());
+    let planned: Value = serde_json::from_slice(&out.stdout).expect("json");
+    assert_eq!(planned["feasible"], true);
+    let mut problem = scene("curved-figure1-degree2-free");
+    problem["trajectory"] = json!({"segments": planned["segments"].as_array().unwrap().iter()
+        .map(|s| json!({"duration": s["duration"], "position": s["position"], "input": s["input"]})).collect::<Vec<_>>()});
+    let file = std::env::temp_dir().join(format!("qeplan-curved-verify-{}.json", std::process::id()));
+    std::fs::write(&file, problem.to_string()).unwrap();
+    let v = std::process::Command::new(exe).args(["verify", file.to_str().unwrap()]).output().expect("qeplan runs");
+    let _ = std::fs::remove_file(&file);
+    let report: Value = serde_json::from_slice(&v.stdout).expect("json");
+    assert_eq!(report["ok"], true, "{report}");
+    // A perturbed witness (the disk is met) is refused by the same command.
+    let mut bad = problem.clone();
+    bad["trajectory"]["segments"][0]["position"] = json!([["1", "0", "0", "12", "-9"], ["1", "0", "0", "12", "-9"]]);
+    bad["trajectory"]["segments"][0]["input"] = json!([["0", "72", "-108"], ["0", "72", "-108"]]);
+    let file = std::env::temp_dir().join(format!("qeplan-curved-verify-bad-{}.json", std::process::id()));
+    std::fs::write(&file, bad.to_string()).unwrap();
+    let v = std::process::Command::new(exe).args(["verify", file.to_str().unwrap()]).output().expect("qeplan runs");
+    let _ = std::fs::remove_file(&file);
+    let report: Value = serde_json::from_slice(&v.stdout).expect("json");
+    assert_eq!(report["ok"], false, "the straight line through the disk: {report}");
+    assert!(report["violations"].to_string().contains("disk"), "{report}");
+}

@@ -782,6 +782,11 @@ fn refine(p: &Problem, fam: &Family, cl: &Clearance, mode: &Mode, mut report: Cu
                 out.method,
                 report.candidates
             );
+            let reason = if report.times_are_fractions {
+                format!("{reason}; by the time change t = T s the family of every duration is this one, so no duration fixes it")
+            } else {
+                reason
+            };
             return Ok(Outcome::Infeasible { reason, report });
         }
         // Step 4b: a candidate satisfying S, and its earliest violating time (exact).
