@@ -5,7 +5,7 @@ curved search and the size of the refinement's time set S. Writes a Markdown tab
 
     python3 bench/curved.py [path/to/qeplan] [runs]
 """
-import glob, json, os, subprocess, sys, time
+import glob, json, os, resource, subprocess, sys, time
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 exe = sys.argv[1] if len(sys.argv) > 1 else os.path.join(root, "target", "release", "qeplan")
@@ -13,10 +13,14 @@ runs = int(sys.argv[2]) if len(sys.argv) > 2 else 5
 scenes = sorted(glob.glob(os.path.join(root, "examples", "scenes", "curved-*.json")))
 scenes.append(os.path.join(root, "examples", "scenes", "figure1-direct.json"))
 
+def cpu():
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
 def once(path):
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), cpu()
     out = subprocess.run([exe, "plan", path], capture_output=True, text=True, check=True).stdout
-    return time.perf_counter() - t0, json.loads(out)
+    return time.perf_counter() - t0, cpu() - c0, json.loads(out)
 
 # The cost of starting the process, to read the figures against.
 t0 = time.perf_counter()
@@ -24,15 +28,17 @@ for _ in range(runs):
     subprocess.run([exe, "--version"], capture_output=True)
 start_ms = (time.perf_counter() - t0) / runs * 1000
 
-print("| scene | verdict | certificate | native ms | candidates | \\|S\\| | decided by |")
-print("|---|---|---|---:|---:|---:|---|")
+print("| scene | verdict | certificate | native ms | CPU ms | candidates | \\|S\\| | decided by |")
+print("|---|---|---|---:|---:|---:|---:|---|")
 for path in scenes:
-    best, out = min((once(path) for _ in range(runs)), key=lambda r: r[0])
+    results = [once(path) for _ in range(runs)]
+    best, _, out = min(results, key=lambda r: r[0])
+    best_cpu = min(r[1] for r in results)
     seg = out["segments"][0]
     c = seg.get("curved") or {}
     verdict = {True: "feasible", False: "infeasible", None: "unknown"}[out["feasible"]]
     cert = "ok" if (out.get("certificate") or {}).get("ok") else ("time set" if c.get("times") and out["feasible"] is False else "—")
     by = "curved search" if c.get("witness_input") else ("curved refinement" if c and out["feasible"] is False else ("curved: unknown" if c else "existing path"))
-    print(f"| {os.path.basename(path)[:-5]} | {verdict} | {cert} | {best * 1000:.1f} | {c.get('candidates_tried', '—')} | "
+    print(f"| {os.path.basename(path)[:-5]} | {verdict} | {cert} | {best * 1000:.1f} | {best_cpu * 1000:.0f} | {c.get('candidates_tried', '—')} | "
           f"{len(c.get('times', [])) if c else '—'} | {by} |")
-print(f"\nProcess start (`qeplan --version`): {start_ms:.1f} ms, included in every figure; best of {runs} runs.")
+print(f"\nProcess start (`qeplan --version`): {start_ms:.1f} ms, included in every figure; best of {runs} runs (wall and CPU = user + system of the process, each the best; CPU is the steadier figure on a loaded machine, at 10 ms resolution).")
