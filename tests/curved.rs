@@ -55,8 +55,9 @@ fn verify_back(problem: &Value, out: &Value) -> Value {
         .as_array()
         .unwrap()
         .iter()
-        .map(|s| json!({"duration": s["duration"], "position": s["position"], "input": s["input"]}))
+        .cloned()
         .collect();
+    // Plan's segments verbatim (verify takes plan's output shape, `curved` report included).
     let mut p = problem.clone();
     p["trajectory"] = json!({ "segments": segs });
     let report = api::verify(&VerifyRequest { problem: p, budget: None }).unwrap_or_else(|e| panic!("{e:?}"));

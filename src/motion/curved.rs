@@ -666,9 +666,12 @@ pub fn decide(p: &Problem, from: &State, to: &State, mode: Mode, budget: &Budget
         families.push((fam, optima));
     }
     if families.is_empty() {
-        return Ok(Outcome::Infeasible {
-            reason: "the boundary equations have no solution for any duration tried".into(),
-            report,
+        // For one duration (or the scaled family, which stands for all) this is a proof; for a
+        // duration search it is only the durations tried.
+        return Ok(if mode == Mode::DurationSearch {
+            Outcome::Unknown { reason: "unknown: the boundary equations have no solution for any duration tried".into(), report }
+        } else {
+            Outcome::Infeasible { reason: "the boundary equations have no solution for this duration".into(), report }
         });
     }
     // Step 3: round and certify, families with the best clearance first.

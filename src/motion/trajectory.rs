@@ -108,8 +108,8 @@ impl Trajectory {
                 None => None,
                 Some(p) => Some(json::string(p, &so.field("pattern"))?.to_string()),
             };
-            // Fields of plan's output that verify recomputes itself.
-            for k in ["index", "from", "to", "decision", "reason", "method", "duration_approx", "duration_choice", "min_duration", "parameter_set", "failure", "duration_independent"] {
+            // Fields of plan's output that verify recomputes itself (`curved` is the search's report).
+            for k in ["index", "from", "to", "decision", "reason", "method", "duration_approx", "duration_choice", "min_duration", "parameter_set", "failure", "duration_independent", "curved"] {
                 so.get(k);
             }
             so.finish()?;
