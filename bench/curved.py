@@ -41,4 +41,4 @@ for path in scenes:
     by = "curved search" if c.get("witness_input") else ("curved refinement" if c and out["feasible"] is False else ("curved: unknown" if c else "existing path"))
     print(f"| {os.path.basename(path)[:-5]} | {verdict} | {cert} | {best * 1000:.1f} | {best_cpu * 1000:.0f} | {c.get('candidates_tried', '—')} | "
           f"{len(c.get('times', [])) if c else '—'} | {by} |")
-print(f"\nProcess start (`qeplan --version`): {start_ms:.1f} ms, included in every figure; best of {runs} runs (wall and CPU = user + system of the process, each the best; CPU is the steadier figure on a loaded machine, at 10 ms resolution).")
+print(f"\nProcess start (`qeplan --version`): {start_ms:.1f} ms, included in every figure; best of {runs} runs (wall and CPU = user + system of the process, each the best; CPU is the steadier figure on a loaded machine, at microsecond resolution from getrusage).")

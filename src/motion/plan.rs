@@ -14,6 +14,9 @@ use crate::poly::{UPoly, Var};
 use crate::qe::{decide_interval, Quantifier};
 use serde_json::{json, Value};
 
+/// Simple free-coefficient choices certified before the curved search ([`super::curved`]) runs.
+const GRID_BEFORE_CURVED: usize = 16;
+
 /// The verdict on one segment.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Verdict {
@@ -253,7 +256,10 @@ fn plan_scalable(
     };
     let mut first_failure: Option<(Failure, Option<MinDuration>, Vec<UPoly>)> = None;
     let mut tried = 0usize;
-    for combo in sg::combinations(&dims) {
+    // With free coefficients only the simplest grid choices come before the curved search:
+    // each costs a full exact certification, and 121-400 of them took ~90% of the plan's time.
+    let grid = if determined { usize::MAX } else { GRID_BEFORE_CURVED };
+    for combo in sg::combinations(&dims).into_iter().take(grid) {
         tried += 1;
         budget.spend("coefficient search", 1)?;
         // Profiles P (per axis) with x(t) = x0 + P(t/T).
