@@ -66,6 +66,34 @@ pub struct SegmentReply {
     pub parameter_set: ParameterSetReply,
     pub failure: Option<FailureReply>,
     pub duration_independent: bool,
+    /// What the curved-family decision reached, when it ran.
+    pub curved: Option<CurvedReply>,
+}
+
+/// The curved-family decision of a segment ([`crate::motion::curved`]): candidates certified,
+/// the exact witness input, and the time set `S` of the refinement.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct CurvedReply {
+    pub candidates_tried: usize,
+    /// Input coefficients per axis, lowest degree first.
+    pub witness_input: Option<Vec<Vec<String>>>,
+    pub times: Vec<String>,
+    pub times_are: &'static str,
+    pub refinement_rounds: usize,
+    pub refinement_method: Option<String>,
+}
+
+impl CurvedReply {
+    fn of(r: &crate::motion::curved::CurvedReport) -> CurvedReply {
+        CurvedReply {
+            candidates_tried: r.candidates,
+            witness_input: r.witness.as_ref().map(|w| w.iter().map(|c| c.iter().map(|x| x.to_string()).collect()).collect()),
+            times: r.times.iter().map(|t| t.to_string()).collect(),
+            times_are: if r.times_are_fractions { "fractions s = t/T of the segment" } else { "local time t in [0, T]" },
+            refinement_rounds: r.rounds,
+            refinement_method: r.refinement_method.clone(),
+        }
+    }
 }
 
 /// The parameter set of a segment: a formula in `T` and the input coefficients.
@@ -213,5 +241,6 @@ fn segment_reply(p: &Problem, s: &PlannedSegment) -> Result<SegmentReply> {
         parameter_set: ParameterSetReply { formula: plan.parameter_set.clone(), exact: plan.parameter_set_exact, variables: PARAMETER_VARIABLES },
         failure,
         duration_independent: plan.duration_independent,
+        curved: plan.curved.as_ref().map(CurvedReply::of),
     })
 }

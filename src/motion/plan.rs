@@ -19,6 +19,9 @@ use crate::logic::Formula;
 use crate::poly::{UPoly, Var};
 use crate::qe::{decide_interval, Quantifier};
 
+/// Simple free-coefficient choices certified before the curved search ([`super::curved`]) runs.
+const GRID_BEFORE_CURVED: usize = 16;
+
 /// The verdict on one segment.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Verdict {
@@ -63,6 +66,8 @@ pub struct SegmentPlan {
     pub failure: Option<Failure>,
     /// Whether no duration can fix a failure (the path does not depend on the duration).
     pub duration_independent: bool,
+    /// What the curved-family decision reached (when it ran), see [`super::curved`].
+    pub curved: Option<super::curved::CurvedReport>,
 }
 
 fn fmt_point(p: &[Rat]) -> String {
@@ -134,6 +139,7 @@ pub fn plan_segment(p: &Problem, index: usize, from: &State, to: &State, budget:
         parameter_set_exact: false,
         failure: None,
         duration_independent: false,
+        curved: None,
     };
     if sg::is_scalable(from, to) {
         return plan_scalable(p, from, to, fixed, boundary, out, budget);
@@ -185,10 +191,14 @@ pub fn plan_segment(p: &Problem, index: usize, from: &State, to: &State, budget:
     out.reason = format!(
         "unknown: the boundary velocities are not all zero, so the segment's shape depends on its duration; {tried} candidate (duration, coefficient) choices were certified exactly and none avoided every obstacle within the bounds; this is not a proof of infeasibility"
     );
+    // Curved families: numerical clearance proposes, the exact decision certifies.
+    let mode = match &fixed { Some(t) => super::curved::Mode::Fixed(t.clone()), None => super::curved::Mode::DurationSearch };
+    let outcome = super::curved::decide(p, from, to, mode, budget)?;
+    super::curved::apply(&mut out, outcome, tried, false);
     Ok(out)
 }
 
-fn bounds_hold_t(p: &Problem, seg: &Segment, budget: &Budget) -> Result<bool> {
+pub(crate) fn bounds_hold_t(p: &Problem, seg: &Segment, budget: &Budget) -> Result<bool> {
     use crate::arith::Rel;
     use crate::logic::Atom;
     use crate::poly::MPoly;
@@ -253,7 +263,10 @@ fn plan_scalable(
     };
     let mut first_failure: Option<(Failure, Option<MinDuration>, Vec<UPoly>)> = None;
     let mut tried = 0usize;
-    for combo in sg::combinations(&dims) {
+    // With free coefficients only the simplest grid choices come before the curved search:
+    // each costs a full exact certification, and 121-400 of them took ~90% of the plan's time.
+    let grid = if determined { usize::MAX } else { GRID_BEFORE_CURVED };
+    for combo in sg::combinations(&dims).into_iter().take(grid) {
         tried += 1;
         budget.spend("coefficient search", 1)?;
         // Profiles P (per axis) with x(t) = x0 + P(t/T).
@@ -376,6 +389,10 @@ fn plan_scalable(
             f.message
         );
         out.failure = Some(f);
+        // Curved families: numerical clearance proposes, the exact decision certifies.
+        let mode = match &fixed { Some(t) => super::curved::Mode::Fixed(t.clone()), None => super::curved::Mode::Scaled };
+        let outcome = super::curved::decide(p, from, to, mode, budget)?;
+        super::curved::apply(&mut out, outcome, tried, true);
     }
     let _ = to;
     Ok(out)

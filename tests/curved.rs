@@ -1,0 +1,362 @@
+//! Curved families (issue 12, `src/motion/curved.rs`): Figure 1 with free coefficients, the
+//! corridor whose family is proved infeasible over a finite time set, tangency, a narrow passage
+//! between two disks, and a goal reachable only with a non-zero boundary velocity.
+//!
+//! Oracles independent of the planner's search: every feasible plan is fed back to `verify` (as
+//! a problem with a `"trajectory"`), its boundary conditions and input are checked by exact
+//! rational evaluation written here, and the obstacle is checked by z3 for every time
+//! (`exists t in [0, T]: inside` must be `unsat`). The infeasibility certificate (a time set S) is
+//! re-checked by z3 on its finite relaxation written independently of the planner's null-space
+//! parametrisation (all input coefficients with the boundary equations as constraints). z3 parts
+//! skip, loudly, only when it is not installed. Verdicts and exact certificates only; no timing.
+
+mod common;
+mod qe_common;
+
+use qe_common::{parse, z3_available, z3_check};
+use qeplan::api::{self, PlanRequest, VerifyRequest};
+use qeplan::arith::Rat;
+use serde_json::{json, Value};
+
+fn scene(name: &str) -> Value {
+    let path = format!("{}/examples/scenes/{name}.json", env!("CARGO_MANIFEST_DIR"));
+    serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap()
+}
+
+fn plan(v: Value) -> Value {
+    serde_json::to_value(api::plan(&PlanRequest { problem: v, budget: None }).unwrap_or_else(|e| panic!("{e:?}"))).unwrap()
+}
+
+fn rat(v: &Value) -> Rat {
+    Rat::parse(v.as_str().expect("exact string")).expect("rational")
+}
+
+fn coeffs(v: &Value) -> Vec<Rat> {
+    v.as_array().expect("coefficients").iter().map(rat).collect()
+}
+
+fn eval(c: &[Rat], t: &Rat) -> Rat {
+    c.iter().rev().fold(Rat::zero(), |acc, x| &(&acc * t) + x)
+}
+
+fn deriv(c: &[Rat]) -> Vec<Rat> {
+    c.iter().enumerate().skip(1).map(|(i, x)| x * &Rat::from_i64(i as i64)).collect()
+}
+
+/// The polynomial with these coefficients in `t`, as formula text.
+fn poly_text(c: &[Rat]) -> String {
+    let parts: Vec<String> = c.iter().enumerate().map(|(i, x)| format!("({x})*t^{i}")).collect();
+    if parts.is_empty() { "0".into() } else { parts.join(" + ") }
+}
+
+/// Feed the plan's trajectory back to `verify` with the problem; its report.
+fn verify_back(problem: &Value, out: &Value) -> Value {
+    let segs: Vec<Value> = out["segments"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .cloned()
+        .collect();
+    // Plan's segments verbatim (verify takes plan's output shape, `curved` report included).
+    let mut p = problem.clone();
+    p["trajectory"] = json!({ "segments": segs });
+    let report = api::verify(&VerifyRequest { problem: p, budget: None }).unwrap_or_else(|e| panic!("{e:?}"));
+    serde_json::to_value(report).unwrap()
+}
+
+/// The checks every feasible single-segment curved plan must pass, independently of the planner.
+fn check_feasible(problem: &Value, out: &Value, disks: &[(&str, &str, &str)]) {
+    assert_eq!(out["feasible"], true, "{}", out["reason"]);
+    assert_eq!(out["certificate"]["ok"], true);
+    let seg = &out["segments"][0];
+    assert_eq!(seg["decision"], "feasible");
+    let t = rat(&seg["duration"]);
+    let pos: Vec<Vec<Rat>> = seg["position"].as_array().unwrap().iter().map(coeffs).collect();
+    let input: Vec<Vec<Rat>> = seg["input"].as_array().unwrap().iter().map(coeffs).collect();
+    let k = problem["integrators"].as_u64().unwrap_or(2) as usize;
+    let r = problem["input_degree"].as_u64().unwrap() as usize;
+    for axis in 0..pos.len() {
+        // Boundary conditions, exactly.
+        let start = coeffs(&problem["start"]["position"]);
+        let goal = coeffs(&problem["goal"]["position"]);
+        assert_eq!(eval(&pos[axis], &Rat::zero()), start[axis]);
+        assert_eq!(eval(&pos[axis], &t), goal[axis]);
+        let v = deriv(&pos[axis]);
+        let zero = Rat::zero();
+        let v0 = problem["start"].get("velocity").map(|x| rat(&x[axis])).unwrap_or(zero.clone());
+        let v1 = problem["goal"].get("velocity").map(|x| rat(&x[axis])).unwrap_or(zero.clone());
+        assert_eq!(eval(&v, &Rat::zero()), v0);
+        assert_eq!(eval(&v, &t), v1);
+        // The input is the k-th derivative, of degree at most r; a(0) = 0 where asked.
+        let mut d = pos[axis].clone();
+        for _ in 0..k {
+            d = deriv(&d);
+        }
+        while d.last().is_some_and(|x| x.is_zero()) {
+            d.pop();
+        }
+        let mut u = input[axis].clone();
+        while u.last().is_some_and(|x| x.is_zero()) {
+            u.pop();
+        }
+        assert_eq!(d, u, "axis {axis}: the input is the position's derivative {k}");
+        assert!(u.len() <= r + 1, "axis {axis}: input degree at most {r}");
+        if problem["initial_acceleration"] == "zero" && k == 2 {
+            assert!(u.first().is_none_or(|x| x.is_zero()), "a(0) = 0");
+        }
+    }
+    // The curved report carries the exact witness (when the curved search decided).
+    if !seg["curved"].is_null() {
+        assert!(seg["curved"]["candidates_tried"].as_u64().unwrap() >= 1);
+        let w = &seg["curved"]["witness_input"];
+        assert_eq!(w.as_array().unwrap().len(), pos.len());
+        for (axis, c) in w.as_array().unwrap().iter().enumerate() {
+            let mut a = coeffs(c);
+            while a.last().is_some_and(|x| x.is_zero()) {
+                a.pop();
+            }
+            let mut u = input[axis].clone();
+            while u.last().is_some_and(|x| x.is_zero()) {
+                u.pop();
+            }
+            if seg["duration"] == "1" || out["segments"][0]["min_duration"].is_null() {
+                assert_eq!(a, u, "the witness is the planned input (duration 1 or fixed)");
+            }
+        }
+    }
+    // Fed back to verify, the trajectory passes.
+    let report = verify_back(problem, out);
+    assert_eq!(report["ok"], true, "{report}");
+    // z3: no time in [0, T] is inside a disk.
+    if !z3_available() {
+        eprintln!("SKIP z3 part: z3 is not installed (scripts/setup.sh installs it)");
+        return;
+    }
+    for (cx, cy, rr) in disks {
+        let x = poly_text(&pos[0]);
+        let y = poly_text(&pos[1]);
+        let f = parse(&format!("ex t: 0 <= t and t <= {t} and (({x}) - ({cx}))^2 + (({y}) - ({cy}))^2 <= ({rr})^2"));
+        let qeplan::logic::Formula::Exists(_, body) = f else { panic!("ex") };
+        assert_eq!(z3_check(&body), "unsat", "disk at ({cx}, {cy}) met");
+    }
+}
+
+#[test]
+fn figure1_degree2_free_initial_acceleration_is_feasible_and_certified() {
+    let p = scene("curved-figure1-degree2-free");
+    let out = plan(p.clone());
+    check_feasible(&p, &out, &[("2", "2", "1")]);
+    let c = &out["segments"][0]["curved"];
+    assert!(c.is_object(), "decided by the curved search: {}", out["segments"][0]["reason"]);
+    assert!(out["segments"][0]["reason"].as_str().unwrap().contains("certified"));
+}
+
+#[test]
+fn figure1_degree3_and_4_zero_and_free_initial_acceleration_are_feasible() {
+    for name in ["curved-figure1-degree3-zero", "curved-figure1-degree3-free", "curved-figure1-degree4-zero", "curved-figure1-degree4-free"] {
+        let p = scene(name);
+        let out = plan(p.clone());
+        check_feasible(&p, &out, &[("2", "2", "1")]);
+    }
+}
+
+#[test]
+fn three_integrators_degree3_goes_around_the_disk() {
+    let p = scene("curved-figure1-three-integrators-degree3");
+    let out = plan(p.clone());
+    check_feasible(&p, &out, &[("2", "2", "1")]);
+}
+
+#[test]
+fn a_fixed_duration_with_acceleration_bounds_keeps_the_duration_and_the_bounds() {
+    let mut p = scene("curved-figure1-degree2-free");
+    p["durations"] = json!(["4"]);
+    p["acceleration_bounds"] = json!([["-4", "4"], ["-4", "4"]]);
+    let out = plan(p.clone());
+    check_feasible(&p, &out, &[("2", "2", "1")]);
+    assert_eq!(out["segments"][0]["duration"], "4");
+    // |x''| <= 4 exactly at the samples an independent reader would pick (verify checks all t).
+    for axis in 0..2 {
+        let a = deriv(&deriv(&coeffs(&out["segments"][0]["position"][axis])));
+        for j in 0..=16 {
+            let v = eval(&a, &Rat::frac(j, 4));
+            assert!(v.abs() <= Rat::from_i64(4), "axis {axis}, t = {j}/4: {v}");
+        }
+    }
+}
+
+#[test]
+fn rest_to_rest_degree2_zero_initial_acceleration_collapses_to_the_line_and_stays_infeasible() {
+    let out = plan(scene("figure1-direct"));
+    assert_eq!(out["feasible"], false);
+    assert_eq!(out["segments"][0]["duration_independent"], true);
+    assert!(out["segments"][0]["curved"].is_null(), "a determined family needs no search");
+}
+
+/// The corridor's relaxation at the reported times, written independently: all six input
+/// coefficients, the boundary equations as constraints, the positions at each time.
+fn corridor_relaxation(times: &[Rat], t: &str) -> String {
+    // x(s) = 1 + a0 s^2/2 + a1 s^3/6 + a2 s^4/12 (start at rest, duration t), same for y with b.
+    let mut parts = vec![
+        format!("1 + a0*({t})^2/2 + a1*({t})^3/6 + a2*({t})^4/12 = 4"),
+        format!("a0*({t}) + a1*({t})^2/2 + a2*({t})^3/3 = 0"),
+        format!("1 + b0*({t})^2/2 + b1*({t})^3/6 + b2*({t})^4/12 = 4"),
+        format!("b0*({t}) + b1*({t})^2/2 + b2*({t})^3/3 = 0"),
+    ];
+    for s in times {
+        let x = format!("(1 + a0*({s})^2/2 + a1*({s})^3/6 + a2*({s})^4/12)");
+        let y = format!("(1 + b0*({s})^2/2 + b1*({s})^3/6 + b2*({s})^4/12)");
+        parts.push(format!("({x} - 5/2)^2 + ({y} - 5/2)^2 > 1"));
+        parts.push(format!("{y} - {x} <= 1/2 and {x} - {y} <= 1/2 and {x} >= 0 and {y} >= 0 and {x} <= 5 and {y} <= 5"));
+    }
+    parts.join(" and ")
+}
+
+#[test]
+fn a_corridor_blocked_by_a_disk_is_infeasible_with_a_finite_time_set() {
+    check_corridor(scene("curved-corridor-infeasible"), "1", "fractions s = t/T of the segment");
+}
+
+#[test]
+fn the_corridor_with_a_fixed_duration_is_infeasible_at_local_times() {
+    let mut p = scene("curved-corridor-infeasible");
+    p["durations"] = json!(["4"]);
+    p["acceleration_bounds"] = json!([["-4", "4"], ["-4", "4"]]);
+    check_corridor(p, "4", "local time t in [0, T]");
+}
+
+fn check_corridor(p: Value, duration: &str, times_are: &str) {
+    let out = plan(p);
+    assert_eq!(out["feasible"], false, "{}", out["reason"]);
+    let seg = &out["segments"][0];
+    assert_eq!(seg["decision"], "infeasible");
+    let c = &seg["curved"];
+    let times: Vec<Rat> = c["times"].as_array().unwrap().iter().map(rat).collect();
+    assert!(!times.is_empty() && times.len() <= 8);
+    let t_end = Rat::parse(duration).unwrap();
+    assert!(times.iter().all(|s| s.is_positive() && s < &t_end));
+    assert_eq!(c["times_are"], times_are);
+    assert!(seg["reason"].as_str().unwrap().contains("at some time in {"), "{}", seg["reason"]);
+    assert_eq!(seg["parameter_set"]["formula"], "false");
+    // The relaxation is false: decided again by qeplan on the independent encoding ...
+    let text = corridor_relaxation(&times, duration);
+    let sentence = format!("ex a0, a1, a2, b0, b1, b2: {text}");
+    let qe = api::qe(&api::QeRequest { formula: sentence.clone(), ..Default::default() });
+    match qe {
+        Ok(q) => assert_eq!(q.result, "false", "{sentence}"),
+        Err(e) => eprintln!("qeplan qe on the six-coefficient encoding: {} (z3 decides below)", e.message),
+    }
+    // ... and by z3.
+    if !z3_available() {
+        eprintln!("SKIP z3 part: z3 is not installed (scripts/setup.sh installs it)");
+        return;
+    }
+    assert_eq!(z3_check(&parse(&text)), "unsat", "{text}");
+    // A time set that is too small is not a certificate: at mid-time alone the family is free.
+    let mid = &t_end * &Rat::frac(1, 2);
+    assert_eq!(z3_check(&parse(&corridor_relaxation(&[mid], duration))), "sat");
+}
+
+/// The curved witness family member `x = 6 t^2 - 4 t^3`, `y = -16 (t^2 - 2 t^3 + t^4)` (degree-2
+/// input with free a(0), rest to rest from (0, 0) to (2, 0), T = 1) touches `y = -1` exactly at
+/// t = 1/2.
+fn touching(region: &str) -> Value {
+    json!({
+        "version": 1, "dimension": 2, "integrators": 2, "input_degree": 2,
+        "start": {"position": ["0", "0"]}, "goal": {"position": ["2", "0"]},
+        "initial_acceleration": "free",
+        "obstacles": [{"name": "half-plane", "region": region}],
+        "trajectory": {"segments": [{"duration": "1",
+            "position": [["0", "0", "6", "-4"], ["0", "0", "-16", "32", "-16"]]}]}
+    })
+}
+
+#[test]
+fn tangency_a_touched_closed_obstacle_is_a_collision_an_open_one_is_not() {
+    let closed = api::verify(&VerifyRequest { problem: touching("y <= -1"), budget: None }).unwrap();
+    let closed = serde_json::to_value(closed).unwrap();
+    assert_eq!(closed["ok"], false);
+    let v = &closed["violations"][0];
+    assert_eq!(v["time"]["exact"], "1/2", "{v}");
+    let open = api::verify(&VerifyRequest { problem: touching("y < -1"), budget: None }).unwrap();
+    assert_eq!(serde_json::to_value(open).unwrap()["ok"], true);
+    // The planner on the closed case: its witness does not touch (verify re-checks it).
+    let mut p = touching("y <= -1 and x >= 1/2 and x <= 3/2");
+    p.as_object_mut().unwrap().remove("trajectory");
+    p["workspace"] = json!("y >= -1");
+    let out = plan(p.clone());
+    check_feasible(&p, &out, &[]);
+}
+
+#[test]
+fn tangent_closed_scene_with_a_curved_family_goes_around() {
+    let p = scene("curved-tangent-closed-degree3");
+    let out = plan(p.clone());
+    check_feasible(&p, &out, &[("1", "1", "1")]);
+}
+
+#[test]
+fn a_narrow_passage_between_two_disks() {
+    let p = scene("curved-narrow-passage");
+    let out = plan(p.clone());
+    check_feasible(&p, &out, &[("2", "2", "1"), ("2", "-1/2", "1")]);
+}
+
+#[test]
+fn a_goal_reachable_only_with_a_non_zero_boundary_velocity() {
+    let p = scene("curved-goal-velocity");
+    let out = plan(p.clone());
+    check_feasible(&p, &out, &[("2", "2", "1")]);
+    // The same family at rest at the goal is the straight line through the disk.
+    let mut rest = p.clone();
+    rest["goal"]["velocity"] = json!(["0", "0"]);
+    assert_eq!(plan(rest)["feasible"], false);
+}
+
+#[test]
+fn a_small_budget_names_the_stage_it_ran_out_in() {
+    let p = scene("curved-figure1-degree4-free");
+    for steps in [50_000u64, 200_000, 1_000_000] {
+        match api::plan(&PlanRequest { problem: p.clone(), budget: Some(steps) }) {
+            Ok(out) => {
+                let out = serde_json::to_value(out).unwrap();
+                assert!(out["feasible"] == true || out["feasible"].is_null(), "{out}")
+            }
+            Err(e) => {
+                assert_eq!(e.code, "budget_exceeded", "{e:?}");
+                assert!(!e.message.is_empty());
+                eprintln!("budget {steps}: {}", e.message);
+            }
+        }
+    }
+}
+
+#[test]
+fn the_cli_verify_re_checks_a_curved_plan_written_by_the_cli_plan() {
+    let exe = env!("CARGO_BIN_EXE_qeplan");
+    let path = format!("{}/examples/scenes/curved-figure1-degree2-free.json", env!("CARGO_MANIFEST_DIR"));
+    let out = std::process::Command::new(exe).args(["plan", &path]).output().expect("qeplan runs");
+    assert!(out.status.success());
+    let planned: Value = serde_json::from_slice(&out.stdout).expect("json");
+    assert_eq!(planned["feasible"], true);
+    let mut problem = scene("curved-figure1-degree2-free");
+    problem["trajectory"] = json!({"segments": planned["segments"].as_array().unwrap().iter()
+        .map(|s| json!({"duration": s["duration"], "position": s["position"], "input": s["input"]})).collect::<Vec<_>>()});
+    let file = std::env::temp_dir().join(format!("qeplan-curved-verify-{}.json", std::process::id()));
+    std::fs::write(&file, problem.to_string()).unwrap();
+    let v = std::process::Command::new(exe).args(["verify", file.to_str().unwrap()]).output().expect("qeplan runs");
+    let _ = std::fs::remove_file(&file);
+    let report: Value = serde_json::from_slice(&v.stdout).expect("json");
+    assert_eq!(report["ok"], true, "{report}");
+    // A perturbed witness (the disk is met) is refused by the same command.
+    let mut bad = problem.clone();
+    bad["trajectory"]["segments"][0]["position"] = json!([["1", "0", "0", "12", "-9"], ["1", "0", "0", "12", "-9"]]);
+    bad["trajectory"]["segments"][0]["input"] = json!([["0", "72", "-108"], ["0", "72", "-108"]]);
+    let file = std::env::temp_dir().join(format!("qeplan-curved-verify-bad-{}.json", std::process::id()));
+    std::fs::write(&file, bad.to_string()).unwrap();
+    let v = std::process::Command::new(exe).args(["verify", file.to_str().unwrap()]).output().expect("qeplan runs");
+    let _ = std::fs::remove_file(&file);
+    let report: Value = serde_json::from_slice(&v.stdout).expect("json");
+    assert_eq!(report["ok"], false, "the straight line through the disk: {report}");
+    assert!(report["violations"].to_string().contains("disk"), "{report}");
+}
