@@ -360,3 +360,19 @@ fn the_cli_verify_re_checks_a_curved_plan_written_by_the_cli_plan() {
     assert_eq!(report["ok"], false, "the straight line through the disk: {report}");
     assert!(report["violations"].to_string().contains("disk"), "{report}");
 }
+
+/// Regression (e2e): an `unknown` from the duration search said why, but not that it is no proof
+/// of infeasibility, as every other `unknown` does (the page relies on it).
+#[test]
+fn an_unknown_from_the_duration_search_says_it_is_not_a_proof() {
+    let scene = serde_json::json!({ "version": 1, "dimension": 2, "integrators": 2, "input_degree": 2,
+        "start": { "position": ["0", "0"], "velocity": ["1", "0"] }, "goal": { "position": ["2", "0"] },
+        "acceleration_bounds": [["-1/10", "1/10"], ["-1/10", "1/10"]],
+        "obstacles": [{ "name": "d", "region": "(x-1)^2+(y-1/2)^2<=1/4" }] });
+    let out = plan(scene);
+    if out["feasible"].is_null() {
+        let reason = out["reason"].as_str().unwrap();
+        assert!(reason.contains("not a proof of infeasibility"), "{reason}");
+    }
+    assert_ne!(out["feasible"], serde_json::json!(false), "{}", out["reason"]);
+}

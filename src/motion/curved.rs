@@ -724,7 +724,7 @@ pub fn decide(p: &Problem, from: &State, to: &State, mode: Mode, budget: &Budget
     // Step 4: the infeasible side, where the family does not depend on a free duration.
     if mode == Mode::DurationSearch {
         let reason = format!(
-            "unknown: the family's shape depends on its free duration; {} rounded candidate(s) over {} durations were certified exactly and none passed; the refinement over times needs a fixed duration or a scalable segment",
+            "unknown: the family's shape depends on its free duration; {} rounded candidate(s) over {} durations were certified exactly and none passed; the refinement over times needs a fixed duration or a scalable segment; this is not a proof of infeasibility",
             report.candidates,
             families.len()
         );
