@@ -165,6 +165,14 @@ def cases(quick):
         yield "quad_vs", m, quad_vs(m), budgets
 
 
+def read_all(fd):
+    """Everything readable from `fd` until end of file."""
+    out = b""
+    while chunk := os.read(fd, 65536):
+        out += chunk
+    return out
+
+
 def limit_memory():
     import resource
     resource.setrlimit(resource.RLIMIT_AS, (MEM_LIMIT, MEM_LIMIT))
@@ -225,12 +233,7 @@ def run_measured(binary, formula, budget):
         import signal
         signal.signal(signal.SIGALRM, lambda *_: os.kill(child, signal.SIGKILL))
         signal.alarm(TIMEOUT)
-        errtext = b""
-        while True:
-            chunk = os.read(err_r, 65536)
-            if not chunk:
-                break
-            errtext += chunk
+        errtext = read_all(err_r)
         _, status, ru = os.wait4(child, 0)
         dt = time.perf_counter() - t0
         code = os.waitstatus_to_exitcode(status)
@@ -239,12 +242,7 @@ def run_measured(binary, formula, budget):
         os.write(w, f"{code}\t{dt}\t{ru.ru_utime + ru.ru_stime}\t{ru.ru_maxrss}\t{msg}".encode())
         os._exit(0)
     os.close(w)
-    data = b""
-    while True:
-        chunk = os.read(r, 65536)
-        if not chunk:
-            break
-        data += chunk
+    data = read_all(r)
     os.waitpid(pid, 0)
     code, dt, cpu, rss, msg = data.decode().split("\t", 4)
     return int(code), float(dt), float(cpu), int(rss), msg

@@ -251,6 +251,16 @@ enum FFormula {
 }
 
 impl FFormula {
+    /// Terms evaluated per sample (the polynomial and its gradient at each atom).
+    fn terms(&self) -> u64 {
+        match self {
+            FFormula::Const(_) => 1,
+            FFormula::Atom { p, grad, .. } => (p.0.len() + grad.iter().map(|g| g.0.len()).sum::<usize>()) as u64 + 1,
+            FFormula::And(gs) | FFormula::Or(gs) => gs.iter().map(FFormula::terms).sum::<u64>() + 1,
+            FFormula::Not(g) => g.terms() + 1,
+        }
+    }
+
     fn of(f: &Formula, vars: &[Var]) -> Option<FFormula> {
         Some(match f {
             Formula::True => FFormula::Const(true),
@@ -321,6 +331,14 @@ impl<'a> Clearance<'a> {
         }
         let d: f64 = from.position().iter().zip(to.position()).map(|(a, b)| (b.to_f64_approx() - a.to_f64_approx()).powi(2)).sum::<f64>().sqrt();
         Some(Clearance { p, free, scale: d.max(1.0), with_bounds })
+    }
+
+    /// Steps one [`Self::value`] costs: every sample evaluates every region's terms and the
+    /// path's coordinates (charged before each evaluation).
+    fn cost(&self, fam: &Family) -> u64 {
+        let terms: u64 = self.free.iter().map(FFormula::terms).sum();
+        let path = fam.dir_f.iter().map(|d| d.len() as u64).sum::<u64>() + 1;
+        (SAMPLES as u64 + 1) * (terms + path)
     }
 
     /// The minimum normalised margin over the samples, capped at 1/4 (beyond that clearance is
@@ -545,7 +563,7 @@ fn optimise(
     let mut found = Vec::new();
     for (z0, step) in starts(fam, from, to, cl.scale) {
         let mut objective = |z: &[f64]| -> Result<f64> {
-            budget.spend("curved search", SAMPLES as u64 + 1)?;
+            budget.spend("curved search", cl.cost(fam))?;
             Ok(-cl.value(fam, z))
         };
         let (z, v) = nelder_mead(&mut objective, &z0, step, 120 * n)?;
@@ -610,7 +628,7 @@ fn round_and_certify(
             }
             seen.push(zr.clone());
             let zf: Vec<f64> = zr.iter().map(|q| q.to_f64_approx()).collect();
-            budget.spend("curved search", SAMPLES as u64 + 1)?;
+            budget.spend("curved search", cl.cost(fam))?;
             if cl.value(fam, &zf) <= 0.0 {
                 continue;
             }
@@ -690,11 +708,12 @@ pub fn decide(p: &Problem, from: &State, to: &State, mode: Mode, budget: &Budget
     // parameters (log2 T and z together), from the best few listed durations.
     if mode == Mode::DurationSearch {
         let starts: Vec<(f64, Vec<f64>)> = families.iter().take(3).filter_map(|(f, o)| o.first().map(|(z, _)| (f.t_end.to_f64_approx().log2(), z.clone()))).collect();
+        let step_cost = families.first().map_or(SAMPLES as u64 + 1, |(f, _)| cl.cost(f));
         for (u0, z0) in starts {
             let mut x0 = vec![u0];
             x0.extend(z0);
             let mut objective = |x: &[f64]| -> Result<f64> {
-                budget.spend("curved search", SAMPLES as u64 + 1)?;
+                budget.spend("curved search", step_cost)?;
                 let Some(t) = duration_of(x[0]) else { return Ok(f64::INFINITY) };
                 Ok(match Family::new(p, from, to, &t) {
                     Some(f) if f.params() == x.len() - 1 => -cl.value(&f, &x[1..]),
