@@ -124,7 +124,16 @@ struct Family {
 }
 
 impl Family {
-    fn new(p: &Problem, from: &State, to: &State, t_end: &Rat) -> Option<Family> {
+    fn new(p: &Problem, from: &State, to: &State, t_end: &Rat, budget: &Budget) -> Result<Option<Family>> {
+        // The boundary system per axis: about n^3 products of numbers of up to n bits(T) bits
+        // (powers of T up to n), charged before it is solved.
+        let n = (p.input_degree + 1 + p.integrators) as u64;
+        let b = n.saturating_mul(t_end.bit_len() as u64 + 1).saturating_add(64);
+        budget.charge_words("curved search", u128::from(p.dimension as u64) * u128::from(n.pow(3)) * crate::budget::cost::mul(b, b))?;
+        Ok(Self::solve(p, from, to, t_end))
+    }
+
+    fn solve(p: &Problem, from: &State, to: &State, t_end: &Rat) -> Option<Family> {
         let mut sets = Vec::with_capacity(p.dimension);
         let mut init = Vec::with_capacity(p.dimension);
         for axis in 0..p.dimension {
@@ -664,7 +673,7 @@ pub fn decide(p: &Problem, from: &State, to: &State, mode: Mode, budget: &Budget
     };
     let mut families: Vec<(Family, Vec<(Vec<f64>, f64)>)> = Vec::new();
     for t in &durations {
-        let Some(fam) = Family::new(p, from, to, t) else { continue };
+        let Some(fam) = Family::new(p, from, to, t, budget)? else { continue };
         // Step 2: numerical optimisation of the clearance; with one duration each optimum
         // is rounded and certified as soon as it is found (Step 3 for that family).
         let mut certified = None;
@@ -715,7 +724,7 @@ pub fn decide(p: &Problem, from: &State, to: &State, mode: Mode, budget: &Budget
             let mut objective = |x: &[f64]| -> Result<f64> {
                 budget.spend("curved search", step_cost)?;
                 let Some(t) = duration_of(x[0]) else { return Ok(f64::INFINITY) };
-                Ok(match Family::new(p, from, to, &t) {
+                Ok(match Family::new(p, from, to, &t, budget)? {
                     Some(f) if f.params() == x.len() - 1 => -cl.value(&f, &x[1..]),
                     _ => f64::INFINITY,
                 })
@@ -728,7 +737,7 @@ pub fn decide(p: &Problem, from: &State, to: &State, mode: Mode, budget: &Budget
             // Round the duration (simplest first), then the parameters of its family.
             for &den in &DENOMINATORS[..8] {
                 let Some(t) = duration_of(x[0]).and_then(|t| round_rational(t.to_f64_approx(), den)).filter(|t| t.is_positive()) else { continue };
-                let Some(fam) = Family::new(p, from, to, &t) else { continue };
+                let Some(fam) = Family::new(p, from, to, &t, budget)? else { continue };
                 if fam.params() != x.len() - 1 {
                     continue;
                 }
