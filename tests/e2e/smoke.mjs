@@ -9,6 +9,7 @@
 // Fails on any page error, failed request, HTTP error or console error. Writes screenshots to
 // tests/e2e/artifacts/ (git-ignored). Every wait is bounded.
 import { chromiumPath } from './browser.mjs';
+import { curvedChecks } from './curved.mjs';
 import { chromium } from 'playwright-core';
 import { spawn } from 'node:child_process';
 import { mkdirSync, readFileSync } from 'node:fs';
@@ -933,6 +934,9 @@ try {
     expect((await page.inputValue('#points > li:nth-child(2) input[data-axis="0"]')) === '51/16', 'undo after a slider');
     expect((await page.textContent('#sliders li:nth-child(2) output')) === '= 51/16 (3.1875)', 'the slider does not follow the undo');
   });
+
+  // Curved families (issue 12): tests/e2e/curved.mjs.
+  await curvedChecks({ page, root, check, expect, loadExample, seq, afterSolve, verdict, shot, log });
 
   await check('readable at 360 px: no horizontal scrolling', async () => {
     await page.setViewportSize({ width: 360, height: 780 });

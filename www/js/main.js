@@ -19,8 +19,12 @@ import { Editor } from './ui/editor.js';
 import { Files } from './ui/files.js';
 import { Results } from './ui/results.js';
 import { ParamsPanel } from './ui/params-panel.js';
+import { FamilyPanel } from './ui/family-panel.js';
 import { SettingsPanel } from './ui/settings-panel.js';
 import { $ } from './ui/dom.js';
+import { toPixel as familyPixel } from './family.js';
+import { parseRat, toText } from './rational.js';
+import { stateAt } from './format.js';
 
 const embed = decodeFragment(location.hash).embed;
 if (embed) document.body.dataset.embed = '1';
@@ -36,6 +40,8 @@ const page = {
    */
   edited(kind, delay, { scene = true, key = null } = {}) {
     if (scene) page.files.unnameExample();
+    // A member chosen in the parameter region belongs to the scene as it was.
+    if (scene) page.family?.forget();
     // One undo step per edit; a drag's live moves are one step, recorded when it ends.
     if (scene && kind !== 'live') page.record(key);
     // Sliders show their parameters' values after any other edit (a typed coordinate, a drag).
@@ -59,6 +65,7 @@ const page = {
   },
   /** The panels and the canvas show problem `p` (hiding obstacles `hide`). */
   show(p, hide) {
+    page.family?.forget();
     page.scene.load(p, { hide });
     page.ws.selected = -1;
     page.ws.selectedObstacle = -1;
@@ -135,7 +142,8 @@ page.client = new SolverClient({
 page.solver = new SolveQueue({
   client: page.client,
   build(kind) {
-    const request = { problem: structuredClone(page.scene.problem) };
+    // With the member chosen in the parameter region panel (family_parameters), if any.
+    const request = { problem: page.family.requestProblem(page.scene.problem) };
     const budget = page.settings.budget();
     if (budget) request.budget = budget;
     return { op: page.scene.solveOp(kind), request };
@@ -184,6 +192,7 @@ page.history = new History(page.snapshot());
 page.console = new QeConsole(page);
 page.cadView = new CadView(page);
 page.params = new ParamsPanel(page);
+page.family = new FamilyPanel(page);
 
 // ----- tabs, in-page links, buttons and keys -------------------------------------------------
 $('tab-scene').addEventListener('click', () => page.selectTab('scene'));
@@ -229,6 +238,17 @@ window.qeplanPage = Object.freeze({
   handles: () => (page.ws.selectedObstacle >= 0 ? page.ws.host.handles(page.ws.selectedObstacle).map((h) => ({ id: h.id, at: [...h.at] })) : []),
   selectedObstacle: () => page.ws.selectedObstacle,
   canvasDecisions: () => (page.ws.result ? [...page.ws.result.decisions] : null),
+  // The parameter region panel: the page pixel of parameter values (texts; null: the witness) and the member chosen.
+  familyPixel: (values = null) => {
+    const f = page.family, r = f.current?.region;
+    const at = values ? values.map((v) => parseRat(String(v))) : r?.witness;
+    if (!r || !at || at.some((v) => !v)) return null;
+    const box = $('family-canvas').getBoundingClientRect();
+    const [x, y] = familyPixel(f.box(), r, at);
+    return [box.left + x, box.top + y];
+  },
+  trajectoryAt: (t) => { const v = page.results.result?.view; const s = v ? stateAt(v, t) : null; return s ? { pos: s.pos, total: v.total } : null; },
+  familyChoice: () => (page.family.choice ? { segment: page.family.choice.segment, values: page.family.choice.values.map(toText) } : null),
   toScreen: (x, y) => { const r = $('workspace').getBoundingClientRect(); const v = page.ws.view; return [r.left + v.width / 2 + (x - v.cx) * v.scale, r.top + v.height / 2 - (y - v.cy) * v.scale]; },
 });
 

@@ -204,12 +204,23 @@ export function renameAxes(region, vars) {
  * What an error's field names, for marking the inputs that hold it: {kind: 'point', index,
  * axis?} (index into start, waypoints, goal of `pointCount` points), {kind: 'bounds', key,
  * axis?}, {kind: 'durations'}, {kind: 'budget'}, {kind: 'obstacleName', index}, {kind:
- * 'obstacleRegion', index}, {kind: 'workspace'}, or null.
+ * 'obstacleRegion', index}, {kind: 'workspace'}, {kind: 'pointDerivative', index, field:
+ * 'velocity' | 'higher' | 'higher k', axis?}, {kind: 'setting', key} (integrators, input_degree,
+ * initial_acceleration, continuity), {kind: 'family', index?} (family_parameters), or null.
  */
 export function fieldTarget(field, pointCount) {
   if (typeof field !== 'string') return null;
   let m = /^(start|goal|waypoints\[(\d+)\])\.position(?:\[(\d+)\])?/.exec(field);
   if (m) return { kind: 'point', index: m[1] === 'start' ? 0 : m[1] === 'goal' ? pointCount - 1 : Number(m[2]) + 1, axis: m[3] === undefined ? undefined : Number(m[3]) };
+  // A point's velocity (or a higher derivative: the list's `a`, `j` fields): 'velocity' or 'higher k'.
+  m = /^(start|goal|waypoints\[(\d+)\])\.(velocity|higher(?:\[(\d+)\])?)(?:\[(\d+)\])?/.exec(field);
+  if (m) {
+    const deriv = m[3] === 'velocity' ? 'velocity' : m[4] === undefined ? 'higher' : `higher ${m[4]}`;
+    return { kind: 'pointDerivative', index: m[1] === 'start' ? 0 : m[1] === 'goal' ? pointCount - 1 : Number(m[2]) + 1, field: deriv, axis: m[5] === undefined ? undefined : Number(m[5]) };
+  }
+  if (/^(integrators|input_degree|initial_acceleration|continuity)$/.test(field)) return { kind: 'setting', key: field };
+  m = /^family_parameters(?:\[(\d+)\])?/.exec(field);
+  if (m) return { kind: 'family', index: m[1] === undefined ? undefined : Number(m[1]) };
   m = /^(velocity_bounds|acceleration_bounds)(?:\[(\d+)\])?/.exec(field);
   if (m) return { kind: 'bounds', key: m[1], axis: m[2] === undefined ? undefined : Number(m[2]) };
   if (/^durations/.test(field)) return { kind: 'durations' };

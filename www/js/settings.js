@@ -66,3 +66,39 @@ export function durationsAfterEdit(durations, edit) {
 
 /** The durations field's text for a list: "3, , 5/2". */
 export const durationsText = (durations) => durations.map((x) => (x === null || x === undefined ? '' : String(x))).join(', ');
+
+const INPUT_NAMES = ['velocity', 'acceleration', 'jerk', 'snap'];
+
+/**
+ * The family settings in words for a student (the Settings panel shows them under the fields):
+ * what the input is, what the input degree and the initial acceleration mean, how many free
+ * coefficients a segment keeps after its boundary conditions (the solver's own count:
+ * motion::segment::unknown_mask and the end-state equations), and what `continuity` asks.
+ * Pure; the problem's defaults are the solver's (2 integrators, input degree 2, a(0) = 0).
+ */
+export function familyExplanation(problem) {
+  const p = problem ?? {};
+  const k = Number.isInteger(p.integrators) ? p.integrators : 2;
+  const d = Number.isInteger(p.input_degree) ? p.input_degree : 2;
+  const zero = (p.initial_acceleration ?? 'zero') === 'zero';
+  const dim = Number.isInteger(p.dimension) ? p.dimension : Array.isArray(p.start?.position) ? p.start.position.length : 2;
+  const input = INPUT_NAMES[k - 1] ?? `derivative ${k}`;
+  const terms = Array.from({ length: Math.min(d, 3) + 1 }, (_, j) => (j === 0 ? 'a0' : j === 1 ? 'a1 t' : `a${j} t^${j}`));
+  const poly = d === 0 ? 'u(t) = a0 (a constant)' : `u(t) = ${terms.join(' + ')}${d > 3 ? ` + … + a${d} t^${d}` : ''}`;
+  const out = [`The robot's input u is its ${input} (${k} integrator${k === 1 ? '' : 's'}). Input degree ${d}: on each segment and axis ${poly}, so a position coordinate is a polynomial of degree ${d + k} in time.`];
+  // Which coefficient a(0) = 0 fixes (as the solver's unknown_mask): u(0) for 2 integrators, u'(0) for 1.
+  const masked = zero && ((k === 2) || (k === 1 && d >= 1)) ? 1 : 0;
+  if (k === 2) out.push(zero ? 'Initial acceleration zero: every segment starts with u(0) = a0 = 0 (the paper\'s class).' : 'Initial acceleration free: a0 is an unknown too, so a segment may start with any acceleration.');
+  else if (k === 1) out.push(zero ? 'Initial acceleration zero: the velocity\'s slope at each segment\'s start is 0 (a1 = 0).' : 'Initial acceleration free: the velocity\'s slope at a segment\'s start is an unknown too.');
+  else out.push(`Initial acceleration: with ${k} integrators the acceleration at each point is a state, given in the points list (a); this setting changes nothing here.`);
+  const free = d + 1 - masked - k;
+  if (free < 0) out.push(`A segment has ${d + 1 - masked} unknown coefficient${d + 1 - masked === 1 ? '' : 's'} per axis but ${k} end condition${k === 1 ? '' : 's'} (position${k > 1 ? ', velocity' : ''}${k > 2 ? ', …' : ''}) to meet: usually none fits; raise the input degree.`);
+  else if (free === 0) out.push(`Per segment and axis the ${k} end condition${k === 1 ? '' : 's'} fix every coefficient: one path per duration (the straight line when the segment starts and ends at rest).`);
+  else out.push(`Per segment and axis ${free} coefficient${free === 1 ? ' is' : 's are'} left free after the ${k} end condition${k === 1 ? '' : 's'} (${free * dim} in all): a family of curved paths, searched by the planner; with at most two free parameters it can also report the exact feasible set, drawn in the "Parameter region" panel.`);
+  const c = p.continuity;
+  if (c === 'position') out.push('Continuity position: segments only have to meet at the waypoints; each is planned from the states given in the points list.');
+  else if (c === 'velocity') out.push('Continuity velocity: the velocity must also agree where two segments meet, which couples neighbouring segments.');
+  else if (c === 'acceleration') out.push('Continuity acceleration: the velocity and the acceleration must agree where two segments meet, which couples neighbouring segments.');
+  else out.push('Continuity (default): each segment is planned on its own, from the states the points list gives at its ends (a velocity left empty is 0, at rest).');
+  return out;
+}

@@ -47,7 +47,7 @@ export function boundLabels(bounds, texts, names) {
  * [...]} as floats, `boundTexts` the same as the problem's exact text (for the labels); `time`
  * the animation's time (a line and a dot on every curve), `hover` the hovered time (dotted).
  */
-export function drawPlots(canvas, view, { bounds = {}, boundTexts = {}, names = ['x', 'y', 'z'], time = null, hover = null } = {}) {
+export function drawPlots(canvas, view, { bounds = {}, boundTexts = {}, names = ['x', 'y', 'z'], time = null, hover = null, marks = [] } = {}) {
   const dpr = window.devicePixelRatio || 1;
   const r = canvas.getBoundingClientRect();
   const W = Math.max(100, Math.round(r.width)), H = Math.max(100, Math.round(r.height));
@@ -60,11 +60,16 @@ export function drawPlots(canvas, view, { bounds = {}, boundTexts = {}, names = 
   ctx.clearRect(0, 0, W, H);
   ctx.font = '11px system-ui, sans-serif';
   const live = (view?.segments ?? []).filter(Boolean);
+  const loose = (marks ?? []).filter((m) => m.t === null && m.fraction !== null);
+  canvas.dataset.marks = '0';
   if (live.length === 0) {
+    if (loose.length) { drawTimeSet(ctx, W, H, loose); return; }
     ctx.fillStyle = '#6b7280';
     ctx.fillText('solve a scene to plot its trajectory', 12, 20);
     return;
   }
+  const placed = (marks ?? []).filter((m) => m.t !== null);
+  canvas.dataset.marks = String(placed.length);
   const total = view.total;
   const panels = [['position', 'pos', null, null], ['velocity', 'vel', bounds.vel, boundTexts.vel], ['acceleration', 'acc', bounds.acc, boundTexts.acc]];
   const left = LEFT, right = RIGHT, gap = 18, top = 6;
@@ -130,6 +135,11 @@ export function drawPlots(canvas, view, { bounds = {}, boundTexts = {}, names = 
       ctx.fillStyle = AXIS_COLORS[a % 3];
       ctx.fillText(names[a] ?? `q${a}`, W - right - 12 * (dim - a), y0 + 12);
     });
+    // The certificate's times (a curved family ruled out at them), on every panel, labelled on the first.
+    ctx.strokeStyle = MARK_COLOR; ctx.setLineDash([3, 3]);
+    for (const m of placed) { ctx.beginPath(); ctx.moveTo(X(m.t), y0); ctx.lineTo(X(m.t), y0 + ph); ctx.stroke(); }
+    ctx.setLineDash([]);
+    if (p === 0) { ctx.fillStyle = MARK_COLOR; placed.forEach((m, k) => ctx.fillText(m.text, X(m.t) + 3, y0 + 24 + 11 * (k % 3))); }
     if (time !== null) {
       ctx.strokeStyle = '#111827';
       ctx.beginPath(); ctx.moveTo(X(time), y0); ctx.lineTo(X(time), y0 + ph); ctx.stroke();
@@ -151,6 +161,40 @@ export function drawPlots(canvas, view, { bounds = {}, boundTexts = {}, names = 
       for (const t of ticks) ctx.fillText(fmt(t), X(t) - (t === 0 ? 0 : 6), y0 + ph + 12);
       ctx.fillText(`t = ${fmt(total)}`, W - right - 60, y0 + ph + 12);
     }
+  });
+}
+
+const MARK_COLOR = '#a3291f';
+
+/**
+ * The time set of an infeasible curved family when no trajectory exists to plot: one time line
+ * per segment (fractions of it, 0 to 1) with the certificate's times marked and labelled exactly.
+ */
+function drawTimeSet(ctx, W, H, marks) {
+  const segs = [...new Set(marks.map((m) => m.segment))];
+  ctx.canvas.dataset.marks = String(marks.length);
+  const left = 24, right = 24;
+  ctx.fillStyle = '#374151';
+  ctx.fillText('No path of this family exists: no trajectory to plot.', 12, 18);
+  ctx.fillText('Certificate: every path fails at one of the marked times.', 12, 32);
+  segs.forEach((seg, k) => {
+    const y = 70 + k * 60;
+    if (y > H - 20) return;
+    const X = (u) => left + (W - left - right) * u;
+    ctx.strokeStyle = '#6b7280'; ctx.lineWidth = 1.5;
+    ctx.beginPath(); ctx.moveTo(X(0), y); ctx.lineTo(X(1), y); ctx.stroke();
+    ctx.fillStyle = '#6b7280';
+    const own = marks.filter((m) => m.segment === seg);
+    const local = own[0].text.startsWith('t');
+    ctx.fillText(`segment ${seg + 1}: ${local ? 'local time t, 0 to T' : 's = t/T, 0 to 1'}`, X(0), y - 10);
+    ctx.fillText(local ? 't = 0' : '0', X(0) - 4, y + 16);
+    ctx.fillText(local ? 'T' : '1', X(1) - 4, y + 16);
+    ctx.strokeStyle = MARK_COLOR; ctx.fillStyle = MARK_COLOR; ctx.lineWidth = 2;
+    own.forEach((m, i) => {
+      ctx.beginPath(); ctx.moveTo(X(m.fraction), y - 7); ctx.lineTo(X(m.fraction), y + 7); ctx.stroke();
+      ctx.fillText(m.text, X(m.fraction) - 12, y + 18 + 11 * (i % 2));
+    });
+    ctx.lineWidth = 1;
   });
 }
 

@@ -4,6 +4,7 @@
 import { CODES, caretLines, formatApiError } from '../protocol.js';
 import { approxNumber, decimalOf, exactAndDecimal, exactStateAt, fractionParts, hoverTime, shortAlgebraic, stateAt, tidyNumbers, trajectoryView, verdictWords } from '../format.js';
 import { parameterConditions, studentMessage, studentNumber, studentText } from '../explain.js';
+import { curvedCertificate, timeMarks } from '../family.js';
 import { fieldTarget } from '../scene.js';
 import { drawPlots, timeAtPixel } from './plot.js';
 import { $, copyButton, el, showCaret } from './dom.js';
@@ -92,6 +93,12 @@ export function issueLines(result) {
   });
   if (result.reply.why_no_duration_fixes_it) out.push(tidyNumbers(studentText(result.reply.why_no_duration_fixes_it)));
   return out;
+}
+
+/** The certificates of a plan's curved segments in words (family.js), one line each. */
+export function certificateLines(op, reply, names) {
+  if (op === 'verify' || !Array.isArray(reply?.segments)) return [];
+  return reply.segments.map((s, i) => curvedCertificate(s, i, names)).filter(Boolean).map((c) => ({ kind: c.kind, text: tidyNumbers(c.text) })); // numbered from 1 already
 }
 
 /** The animation's read-out: "t ≈ 1.50 · x ≈ 1.25, y ≈ 0.75". */
@@ -195,6 +202,15 @@ export class Results {
     this.setVerdict('none', 'not solved yet', '');
     this.setTiming('');
     this.setExports(false);
+    this.showCertificate([]);
+    this.page.family?.hide();
+  }
+
+  /** The certificate lines of the curved segments under the verdict (none: hidden). */
+  showCertificate(lines) {
+    const box = $('verdict-certificate');
+    box.replaceChildren(...lines.map((l) => el('li', { dataKind: l.kind, text: l.text })));
+    box.hidden = lines.length === 0;
   }
 
   /** Live re-solve off: the last verdict is of another scene (it used to stay up as if current). */
@@ -217,6 +233,8 @@ export class Results {
     $('play').disabled = $('time').disabled = true;
     const w = errorWords(e);
     this.setVerdict(w.kind, w.word, w.reason);
+    this.showCertificate([]);
+    this.page.family?.showError(e);
     this.resetTime();
     if (w.hint) { $('verdict-hint').textContent = `hint: ${w.hint}`; $('verdict-hint').hidden = false; }
     const source = this.page.scene.fieldText(e.field);
@@ -239,6 +257,13 @@ export class Results {
       case 'bounds': return [...$('bounds').querySelectorAll(`[data-key="${t.key}"]${axis(t.axis)}`)];
       case 'durations': return [$('durations')];
       case 'budget': return [$('budget')];
+      case 'pointDerivative': {
+        const row = $('points').children[t.index];
+        if (!row) return [];
+        const which = t.field === 'higher' ? '[data-deriv^="higher"]' : `[data-deriv="${t.field}"]`;
+        return [...row.querySelectorAll(`input${which}${t.axis === undefined ? '' : `[data-axis2="${t.axis}"]`}`)];
+      }
+      case 'setting': return [$({ integrators: 'integrators', input_degree: 'input-degree', initial_acceleration: 'initial-acceleration', continuity: 'continuity' }[t.key])];
       case 'obstacleName': return [...($('obstacles').children[t.index]?.querySelectorAll('.oname') ?? [])];
       case 'workspace': return [$('workspace-formula')];
       default: return [];
@@ -259,6 +284,7 @@ export class Results {
     const words = op === 'verify' ? verifyWords(reply) : (({ verdict, words: w }) => ({ kind: verdict, word: verdict, reason: w }))(verdictWords(reply));
     this.setVerdict(words.kind, words.word, words.reason);
     this.result = { op, reply, view: shown.view, problem: sentProblem };
+    this.showCertificate(certificateLines(op, reply, this.page.scene.variables()));
     // A live preview leaves the plots and the table of the last full solve: say so.
     this.setStale(Boolean(reply.live));
     ws.setResult({ segments: shown.view.segments, decisions: shown.decisions, contact: shown.contact, marks: shown.marks });
@@ -268,6 +294,7 @@ export class Results {
     if (!reply.live) {
       this.setupAnimation();
       this.renderTable();
+      if (op === 'plan') this.page.family?.show(reply); else this.page.family?.hide();
     }
     this.setExports(true);
     $('export-traj').disabled = $('export-csv').disabled = shown.view.segments.every((s) => !s);
@@ -315,6 +342,7 @@ export class Results {
       names: this.page.scene.variables(),
       time: this.result ? this.animTime : null,
       hover: this.result ? this.hoverT : null,
+      marks: this.result && this.result.op !== 'verify' ? timeMarks(this.result.reply, this.result.view, this.result.problem?.durations) : [],
     });
   }
   /** Shows the exact values at the float time t (rounded to an exact decimal), or hides them (null). */
@@ -341,7 +369,7 @@ export class Results {
     const { scene, ws } = this.page;
     this.page.updateSlice();
     const total = this.result?.view?.total ?? 0;
-    if (!(total > 0)) { ws.setRobot(null); this.resetTime(); return; }
+    if (!(total > 0)) { ws.setRobot(null); this.resetTime(); this.renderPlots(); return; }
     const s = stateAt(this.result.view, this.animTime);
     // At t = 0 the robot would hide the start marker: it appears once the animation runs or is scrubbed.
     ws.setRobot(this.animTime > 0 || this.playing ? s : null);

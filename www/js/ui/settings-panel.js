@@ -1,7 +1,7 @@
 // The Settings panel: integrators, input degree, initial acceleration, bounds per axis,
 // durations and the work budget, as the problem file's fields. What cannot be used is named in
 // words next to the fields (settings.js reads the text), never dropped silently.
-import { durationsText, parseBound, parseBudget, parseDurations } from '../settings.js';
+import { durationsText, familyExplanation, parseBound, parseBudget, parseDurations } from '../settings.js';
 import { $, el, showProblems } from './dom.js';
 
 const BOUND_KEYS = [['velocity_bounds', 'velocity'], ['acceleration_bounds', 'acceleration']];
@@ -32,15 +32,25 @@ export class SettingsPanel {
     this.problems = new Map(); // by field: what cannot be used, in words
     const problem = () => this.page.scene.problem;
     // The points list shows a velocity (and the higher derivatives) per point as the chain has them.
-    $('integrators').addEventListener('change', () => { problem().integrators = Number($('integrators').value); this.page.editor.renderPoints(); this.page.edited('full', 0); });
+    $('integrators').addEventListener('change', () => { problem().integrators = Number($('integrators').value); this.page.editor.renderPoints(); this.explain(); this.page.edited('full', 0); });
     $('input-degree').addEventListener('change', () => {
       const v = $('input-degree').value;
       if (v === '') delete problem().input_degree; else problem().input_degree = Number(v);
+      this.explain();
       this.page.edited('full', 0);
     });
     $('initial-acceleration').addEventListener('change', () => {
       const v = $('initial-acceleration').value;
       if (v) problem().initial_acceleration = v; else delete problem().initial_acceleration;
+      this.explain();
+      this.page.edited('full', 0);
+    });
+    // Sent only when set (a solver without continuity refuses the field, and says so).
+    $('continuity').addEventListener('change', () => {
+      const v = $('continuity').value;
+      if (v) problem().continuity = v; else delete problem().continuity;
+      $('continuity').removeAttribute('aria-invalid');
+      this.explain();
       this.page.edited('full', 0);
     });
     $('durations-mode').addEventListener('change', () => this.readDurations());
@@ -61,9 +71,11 @@ export class SettingsPanel {
     const p = this.page.scene.problem;
     $('integrators').value = String(p.integrators ?? 2);
     const deg = $('input-degree');
-    deg.replaceChildren(el('option', { value: '', text: '(default)' }), ...Array.from({ length: 9 }, (_, k) => el('option', { value: String(k), text: String(k) })));
+    deg.replaceChildren(el('option', { value: '', text: '(default: 2)' }), ...Array.from({ length: 9 }, (_, k) => el('option', { value: String(k), text: String(k) })));
     deg.value = p.input_degree === undefined ? '' : String(p.input_degree);
     $('initial-acceleration').value = p.initial_acceleration ?? '';
+    $('continuity').value = ['position', 'velocity', 'acceleration'].includes(p.continuity) ? p.continuity : '';
+    this.explain();
     const names = this.page.scene.variables();
     const rows = [];
     for (const [key, what] of BOUND_KEYS) {
@@ -84,6 +96,11 @@ export class SettingsPanel {
     $('durations').value = fixed ? durationsText(p.durations) : '';
     $('durations').removeAttribute('aria-invalid');
     for (const key of ['velocity_bounds', 'acceleration_bounds', 'durations']) this.problem(key, null);
+  }
+
+  /** The family settings in words under the fields (settings.js). */
+  explain() {
+    $('family-explain').replaceChildren(...familyExplanation(this.page.scene.problem).map((t) => el('li', { text: t })));
   }
 
   /** Fixed durations changed with the points (one entry per segment): the field shows them. */

@@ -1,0 +1,229 @@
+// End-to-end checks of the page's curved families (issue 12), run by smoke.mjs (which owns the
+// browser, the server and the bounded waits):
+// - curved examples draw as curves (degree 6 positions), with the certificate in words;
+// - an infeasible family's time set is in words and marked on the plots;
+// - the family settings explain themselves; `continuity` is sent only when set;
+// - the parameter region panel against the hand-built fixture (tests/js/fixtures/), served
+//   through a worker that adds it to the real solver's reply (the planner does not send it yet);
+// - the same panel with the real solver: Figure 1, input degree 2, free a(0). This one FAILS
+//   until the planner's `parameter_region` and `family_parameters` are merged.
+import { readFileSync } from 'node:fs';
+
+const fixture = (root, name) => JSON.parse(readFileSync(`${root}/tests/js/fixtures/${name}.json`, 'utf8'));
+
+/**
+ * The worker source with `plan` wrapped: a Figure 1 degree-2 request gets the fixture's
+ * parameter_region; a request with family_parameters is answered as the interface says (the
+ * real plan without the field, the chosen member as the witness when the fixture's formula
+ * holds there, else the fixture's "chosen member fails" reply with the chosen values).
+ */
+function fixtureWorker(root) {
+  const src = readFileSync(`${root}/www/js/worker.js`, 'utf8');
+  const region = fixture(root, 'figure1-parameter-region').reply.segments[0].parameter_region;
+  const fails = fixture(root, 'figure1-chosen-member-fails').reply;
+  const wrapped = src.replace('const handlers = { qe, roots, plan,', 'const handlers = { qe, roots, plan: fixturePlan,');
+  if (wrapped === src) throw new Error('worker.js changed: the fixture worker cannot wrap plan');
+  return `${wrapped}
+import { compileRegion } from './region.js';
+const REGION = ${JSON.stringify(region)};
+const FAILS = ${JSON.stringify(fails)};
+const figure1 = (p) => p && p.input_degree === 2 && p.initial_acceleration === 'free' && !p.waypoints && p.start?.position?.join() === '1,1' && p.goal?.position?.join() === '4,4';
+function fixturePlan(request) {
+  const { family_parameters: chosen, ...problem } = request.problem ?? {};
+  const reply = plan({ ...request, problem });
+  if (!figure1(problem)) return reply;
+  if (!chosen) { reply.segments[0].parameter_region = REGION; return reply; }
+  const values = chosen[0].values;
+  const num = (t) => { const [n, d] = String(t).split('/'); return Number(n) / Number(d ?? 1); };
+  const inside = compileRegion(REGION.formula, ['p', 'q']).test({ p: num(values[0]), q: num(values[1]) });
+  if (inside) { reply.segments[0].parameter_region = { ...REGION, witness: values }; return reply; }
+  const out = JSON.parse(JSON.stringify(FAILS).replaceAll('(p, q) = (0, 0)', '(p, q) = (' + values.join(', ') + ')'));
+  out.segments[0].parameter_region.witness = values;
+  return out;
+}
+`;
+}
+
+export async function curvedChecks({ page, root, check, expect, loadExample, seq, afterSolve, verdict, shot, log }) {
+  // Every solve asked for has finished (a second one may wait behind the first).
+  const settle = () => page.waitForFunction(() => document.getElementById('cancel').disabled && document.querySelector('#verdict-word').textContent !== 'solving…');
+
+  await check('curved: input degree 4 (a path of degree 6) is drawn as a curve and animated; the certificate says so in words', async () => {
+    const v = await loadExample('curved-figure1-degree4-free');
+    expect(v.word === 'feasible', `verdict ${v.word}`);
+    const cert = await page.textContent('#verdict-certificate');
+    expect(/Segment 1: a certified curved path was found \(\d+ candidates? of the numerical search certified exactly, then checked exactly for all times\)\. Witness input: u_x\(t\) = .* t\^4, u_y\(t\) = .* t\^4\./.test(cert), `certificate ${cert}`);
+    // Halfway along, the robot is far from the straight chord (which crosses the disk), and the canvas shows the path there.
+    const mid = await page.evaluate(() => { const a = window.qeplanPage.trajectoryAt(0); return window.qeplanPage.trajectoryAt(a.total / 2); });
+    const off = Math.abs(mid.pos[0] - mid.pos[1]) / Math.SQRT2; // distance from the chord y = x
+    expect(off > 0.9, `the midpoint ${mid.pos} is only ${off} from the chord`);
+    const green = await page.evaluate(([x, y]) => {
+      const c = document.getElementById('workspace'), r = c.getBoundingClientRect(), [sx, sy] = window.qeplanPage.toScreen(x, y);
+      const k = c.width / r.width, d = c.getContext('2d').getImageData(Math.round((sx - r.left) * k) - 3, Math.round((sy - r.top) * k) - 3, 7, 7).data;
+      let n = 0;
+      for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i] - 0x1f) < 40 && Math.abs(d[i + 1] - 0x7a) < 40 && Math.abs(d[i + 2] - 0x3a) < 40) n++;
+      return n;
+    }, mid.pos);
+    expect(green > 0, 'no path pixels at the trajectory\'s midpoint on the canvas');
+    await page.click('#play');
+    await page.waitForFunction(() => !/t = 0$/.test(document.querySelector('#time-out').textContent), null, { timeout: 5000 });
+    await page.click('#play');
+    await shot('curved-01-degree4');
+  });
+
+  await check('curved: an infeasible family gives its time set in words, marked on the plots', async () => {
+    const v = await loadExample('curved-corridor-infeasible');
+    expect(v.word === 'infeasible', `verdict ${v.word}`);
+    const cert = await page.textContent('#verdict-certificate');
+    expect(/no path of this family exists\. Certificate: the time set S = \{1\/4, 1\/3, 1\/2, 3\/4\} \(fractions s = t\/T of the segment, marked on the plots\): every path of the family meets obstacle "disk blocking the corridor" or leaves the workspace at some time in S/.test(cert), `certificate ${cert}`);
+    expect(await page.getAttribute('#plot', 'data-marks') === '4', `plot marks ${await page.getAttribute('#plot', 'data-marks')}`);
+    await shot('curved-02-corridor');
+  });
+
+  await check('curved settings: input degree 2, 3, 4 and a(0) zero / free are explained; continuity is sent only when set', async () => {
+    await loadExample('curved-figure1-degree2-free');
+    await page.evaluate(() => { for (const d of document.querySelectorAll('.panel details')) if (/Settings/.test(d.querySelector('summary').textContent)) d.open = true; });
+    const explain = () => page.textContent('#family-explain');
+    expect(/Input degree 2: on each segment and axis u\(t\) = a0 \+ a1 t \+ a2 t\^2, so a position coordinate is a polynomial of degree 4/.test(await explain()), await explain());
+    expect(/Initial acceleration free: a0 is an unknown too/.test(await explain()), await explain());
+    expect(/Per segment and axis 1 coefficient is left free .* \(2 in all\)/.test(await explain()), await explain());
+    for (const [deg, free] of [['3', '1'], ['4', '2']]) {
+      const n = await seq();
+      await page.selectOption('#initial-acceleration', 'zero');
+      await page.selectOption('#input-degree', deg);
+      await afterSolve(n);
+      await settle();
+      expect(new RegExp(`Input degree ${deg}: .* degree ${Number(deg) + 2} in time`).test(await explain()), await explain());
+      expect(new RegExp(`Per segment and axis ${free} coefficients? (is|are) left free`).test(await explain()), await explain());
+      const w = await verdict();
+      expect(w.word === 'feasible', `degree ${deg}, a(0) = 0: ${w.word} ${w.reason.slice(0, 200)}`);
+    }
+    await page.selectOption('#input-degree', '2');
+    await page.selectOption('#initial-acceleration', 'zero');
+    expect(/one path per duration \(the straight line when the segment starts and ends at rest\)/.test(await explain()), await explain());
+    // The exported problem has no continuity until it is set; then the solver gets it (and, before
+    // the planner's continuity is merged, refuses it naming the field, which the page marks).
+    const exported = async () => {
+      const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#export')]);
+      return JSON.parse(readFileSync(await dl.path(), 'utf8'));
+    };
+    expect(!('continuity' in await exported()), 'continuity sent before it was set');
+    const n = await seq();
+    await page.selectOption('#continuity', 'velocity');
+    await afterSolve(n);
+    await settle();
+    expect((await exported()).continuity === 'velocity', 'continuity not in the problem');
+    expect(/Continuity velocity: the velocity must also agree/.test(await explain()), await explain());
+    const w = await verdict();
+    log('continuity velocity:', w.word, '|', w.reason.slice(0, 160));
+    if (w.kind === 'error') {
+      expect(/continuity/.test(w.reason), `an error that does not name continuity: ${w.reason}`);
+      expect(await page.getAttribute('#continuity', 'aria-invalid') === 'true', 'the continuity field is not marked');
+    } else expect(['feasible', 'infeasible', 'unknown'].includes(w.word), w.word);
+    const m = await seq();
+    await page.selectOption('#continuity', '');
+    await afterSolve(m);
+    expect(!('continuity' in await exported()), 'continuity kept after the default was chosen again');
+  });
+
+  await check('curved: a boundary velocity that is not a number is named in words; the solver\'s velocity errors mark the field', async () => {
+    await loadExample('curved-goal-velocity');
+    const field = page.locator('#points li').last().locator('input[data-deriv="velocity"]').first();
+    await field.fill('fast');
+    const text = await page.textContent('#points-error');
+    expect(/goal velocity x: "fast" is not an exact number \(write 3, 0\.75 or 19\/12\); the last valid value .* is used/.test(text), text);
+    expect(await field.getAttribute('aria-invalid') === 'true', 'not marked');
+    const n = await seq();
+    await field.fill('0');
+    await afterSolve(n);
+    await settle();
+    expect(await page.isHidden('#points-error'), 'the message stays after a good value');
+  });
+
+  // The panel's checks, with the fixture worker (now) or the real solver (after the merge).
+  async function panelCheck(label) {
+    const v = await loadExample('curved-figure1-degree2-free');
+    expect(v.word === 'feasible', `verdict ${v.word}`);
+    await page.waitForSelector('#family-box:not([hidden])', { timeout: 5000 });
+    await page.evaluate(() => document.getElementById('family-box').scrollIntoView());
+    const shaded = Number(await page.getAttribute('#family-canvas', 'data-shaded'));
+    expect(shaded > 0, 'nothing shaded');
+    const axes = await page.textContent('#family-axes');
+    expect(/^p adds p·\(.*\) to the input of x/.test(axes) && /q adds q·\(.*\) to the input of y/.test(axes), `axes ${axes}`);
+    await shot(`curved-03-region-${label}`, page, false);
+    const at = await page.evaluate(() => window.qeplanPage.familyPixel());
+    expect(at, 'no witness mark');
+    // A click at the witness: the simplest rationals within that pixel, planned and certified.
+    let n = await seq();
+    await page.mouse.click(at[0], at[1]);
+    await afterSolve(n);
+    await settle();
+    const choice = await page.evaluate(() => window.qeplanPage.familyChoice());
+    expect(choice && choice.segment === 0 && choice.values.length === 2, `choice ${JSON.stringify(choice)}`);
+    let w = await verdict();
+    expect(w.word === 'feasible', `the member at the witness: ${w.word} ${w.reason.slice(0, 200)}`);
+    const status = await page.textContent('#family-status');
+    expect(new RegExp(`The chosen member \\(p, q\\) = \\(${choice.values.join(', ').replace(/[/]/g, '\\/')}\\) gives a certified path`).test(status), status);
+    expect(/a certified curved path was found/.test(await page.textContent('#verdict-certificate')), 'no certificate for the chosen member');
+    // Near (0, 0), the straight line through the disk: the member fails, the reason says why, and the family is not called infeasible.
+    const zero = await page.evaluate(() => window.qeplanPage.familyPixel(['0', '0']));
+    n = await seq();
+    await page.mouse.click(zero[0], zero[1]);
+    await afterSolve(n);
+    await settle();
+    w = await verdict();
+    expect(w.word === 'infeasible', `the member (0, 0): ${w.word}`);
+    // (The click lands on a whole pixel: the simplest rationals within it, next to (0, 0).)
+    const near = await page.evaluate(() => window.qeplanPage.familyChoice());
+    expect(near.values.every((v) => Math.abs(Number(v.split('/')[0]) / Number(v.split('/')[1] ?? 1)) < 1), `chosen ${near.values}`);
+    const why = await page.textContent('#family-status');
+    expect(why.startsWith(`The chosen member (p, q) = (${near.values.join(', ')}) fails: `) && /meets .*disk/.test(why), why);
+    expect(!/every path of this family/.test(w.reason), `the family called infeasible: ${w.reason}`);
+    await shot(`curved-04-member-fails-${label}`);
+    // The keyboard: arrows move the cursor, Enter plans with the member under it.
+    await page.focus('#family-canvas');
+    await page.keyboard.press('ArrowRight');
+    expect(/^\(p, q\) = \(/.test(await page.textContent('#family-readout')), 'no read-out at the keyboard cursor');
+    n = await seq();
+    await page.keyboard.press('Enter');
+    await afterSolve(n);
+    await settle();
+    // Back to the planner's own witness; then an edit of the scene forgets any chosen member.
+    n = await seq();
+    await page.click('#family-reset');
+    await afterSolve(n);
+    await settle();
+    expect(await page.evaluate(() => window.qeplanPage.familyChoice()) === null, 'the choice is kept after "back"');
+    expect((await verdict()).word === 'feasible', 'the planner\'s witness is not feasible again');
+    // At 360 px the panel fits the width (the page does not scroll sideways) and still draws the region.
+    await page.setViewportSize({ width: 360, height: 780 });
+    try {
+      await page.waitForTimeout(150);
+      const w = await page.evaluate(() => ({ page: document.documentElement.scrollWidth, canvas: document.getElementById('family-canvas').getBoundingClientRect().right }));
+      expect(w.page <= 362 && w.canvas <= 360, `at 360 px: ${JSON.stringify(w)}`);
+      await page.evaluate(() => document.getElementById('family-box').scrollIntoView());
+      await shot(`curved-05-region-360px-${label}`, page, false);
+    } finally {
+      await page.setViewportSize({ width: 1280, height: 900 });
+    }
+  }
+
+  await check('parameter region panel, against the hand-built fixture (a worker adds parameter_region to the real reply)', async () => {
+    const source = fixtureWorker(root);
+    await page.route('**/www/js/worker.js', (route) => route.fulfill({ status: 200, contentType: 'text/javascript', body: source }));
+    try {
+      // A fresh load, so the worker comes from the route.
+      await page.goto(`${page.url().split('#')[0]}`);
+      await page.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 20_000 });
+      await panelCheck('fixture');
+    } finally {
+      await page.unroute('**/www/js/worker.js');
+      await page.goto(`${page.url().split('#')[0]}`);
+      await page.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 20_000 });
+    }
+  });
+
+  await check('parameter region panel with the real solver: Figure 1, input degree 2, free a(0) (fails until the planner\'s parameter_region and family_parameters are merged)', async () => {
+    await panelCheck('solver');
+  });
+}

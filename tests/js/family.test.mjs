@@ -1,0 +1,178 @@
+// Curved families on the page (www/js/family.js): the parameter region of a plan reply read and
+// checked, the window mapping, a click turned into the simplest rationals within its pixel, the
+// re-plan request, and the certificate in words; against the hand-built fixtures (interface of
+// README "Planning") and a real reply of the corridor scene.
+import test from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import { choiceWords, curvedCertificate, familyRequest, familySegments, insideBox, memberInput, pixelValues, plotBox, polyText, readRegion, simplestBetween, timeMarks, toPixel, toValues, variableMeaning } from '../../www/js/family.js';
+import { compileRegion } from '../../www/js/region.js';
+import { cmp, parseRat, rat, toNumber, toText } from '../../www/js/rational.js';
+import { trajectoryView } from '../../www/js/format.js';
+
+const fixture = (name) => JSON.parse(readFileSync(new URL(`./fixtures/${name}.json`, import.meta.url), 'utf8'));
+const F1 = fixture('figure1-parameter-region');
+const FAILS = fixture('figure1-chosen-member-fails');
+const ONE_VAR = {
+  variables: ['p'], directions: 'input = particular + p*D1 per axis (coefficients lowest degree first)',
+  particular: [['0', '6', '-6']], direction_inputs: [[['1', '-6', '6']]], formula: 'p < -3/2 or p > 5/2', exact: true,
+  witness: ['4'], window: [['-10', '10']], times_are: 'local time t in [0, T]', method: 'vs', reason: 'fixed duration: with the bounds',
+};
+
+test('the fixture reply is read: two variables, exact window and witness, the directions', () => {
+  const fam = familySegments(F1.reply);
+  assert.equal(fam.length, 1);
+  const { segment, region, problem } = fam[0];
+  assert.equal(problem, undefined);
+  assert.equal(segment, 0);
+  assert.deepEqual(region.variables, ['p', 'q']);
+  assert.deepEqual(region.window.map((w) => w.map(toText)), [['-60', '60'], ['-60', '60']]);
+  assert.deepEqual(region.witness.map(toText), ['71/2', '-113/3']);
+  assert.equal(region.method, 'cad');
+  // The witness's input is particular + p D1 + q D2: the solver's witness input, exactly.
+  assert.deepEqual(memberInput(region, region.witness), F1.reply.segments[0].curved.witness_input);
+  // The fixture's formula holds at its witness (drawn by the page's evaluator, floats).
+  const c = compileRegion(region.formula, region.variables);
+  assert.equal(c.error, undefined);
+  assert.equal(c.test({ p: 35.5, q: -113 / 3 }), true);
+  assert.equal(c.test({ p: 0, q: 0 }), false); // the straight line meets the disk
+});
+
+test('a region the page cannot read is named by its field, never drawn half', () => {
+  const base = F1.reply.segments[0].parameter_region;
+  const cases = [
+    [{ ...base, variables: ['p', 'q', 'r'] }, /variables: 3 names; the page draws 1 or 2/],
+    [{ ...base, variables: ['p', 'p'] }, /appears twice/],
+    [{ ...base, variables: ['p', '2q'] }, /variables\[1\]: "2q" is not a variable name/],
+    [{ ...base, window: [['-1', '1']] }, /window: needs one \[low, high\] per variable \(2\)/],
+    [{ ...base, window: [['1', '1'], ['0', '1']] }, /window\[0\]: the low end 1 is not below the high end 1/],
+    [{ ...base, window: [['a', '1'], ['0', '1']] }, /window\[0\]: \["a","1"\] is not two exact numbers/],
+    [{ ...base, witness: ['1'] }, /witness: needs 2 value\(s\) or null/],
+    [{ ...base, witness: ['1', '0.5'] }, /witness\[1\]: "0.5" is not an exact rational/],
+    [{ ...base, formula: null }, /formula: missing for an exact set/],
+    [{ ...base, exact: 'yes' }, /exact: missing/],
+    [{ ...base, direction_inputs: [[['1']]] }, /direction_inputs: needs one input per variable/],
+  ];
+  for (const [pr, re] of cases) {
+    const r = readRegion(pr, 'segments[0].parameter_region');
+    assert.equal(r.region, undefined, String(re));
+    assert.match(r.problem, re);
+    assert.match(r.problem, /^segments\[0\]\.parameter_region/);
+  }
+  // Not exact: no formula to draw, but the reason and the window are kept.
+  const approx = readRegion({ ...base, exact: false, formula: null });
+  assert.equal(approx.region.exact, false);
+  assert.equal(approx.region.formula, null);
+  // null is "not computed": no entry at all.
+  assert.deepEqual(familySegments({ segments: [{ parameter_region: null }, {}] }), []);
+  assert.equal(familySegments({ segments: [{ parameter_region: { variables: [] } }] })[0].problem, 'segments[0].parameter_region.variables: 0 names; the page draws 1 or 2');
+});
+
+test('the simplest rational in an interval', () => {
+  const s = (a, b) => toText(simplestBetween(parseRat(a), parseRat(b)));
+  assert.equal(s('-1/3', '1/2'), '0');
+  assert.equal(s('3/10', '2/5'), '1/3');
+  assert.equal(s('2/5', '3/10'), '1/3'); // either order
+  assert.equal(s('-2/5', '-3/10'), '-1/3');
+  assert.equal(s('7/2', '7/2'), '7/2');
+  assert.equal(s('3', '17/5'), '3');
+  assert.equal(s('2.9', '3.1'), '3');
+  assert.equal(s('1.41', '1.42'), '17/12');
+  assert.equal(s('3.14159', '3.1416'), '355/113');
+  assert.equal(s('-100.5', '-99.6'), '-100');
+  // Brute force over small denominators: nothing simpler lies in the interval.
+  for (const [a, b] of [['13/97', '14/97'], ['-5/7', '-9/13'], ['22/7', '3.15'], ['1/1000', '1/999']]) {
+    const lo = parseRat(a), hi = parseRat(b), r = simplestBetween(lo, hi);
+    assert.ok(cmp(lo, r) <= 0 && cmp(r, hi) <= 0, `${a}..${b}: ${toText(r)} inside`);
+    for (let d = 1n; d < r.d; d++) for (let n = -2000n; n <= 2000n; n++) {
+      const q = rat(n, d);
+      assert.ok(!(cmp(lo, q) <= 0 && cmp(q, hi) <= 0), `${toText(q)} is simpler than ${toText(r)} in [${a}, ${b}]`);
+    }
+  }
+});
+
+test('the window maps to pixels and back; a click is the simplest rational within its pixel', () => {
+  const { region } = familySegments(F1.reply)[0];
+  const box = plotBox(400, 300, 2);
+  assert.deepEqual(box, { left: 52, top: 14, w: 334, h: 246 });
+  // Corners: the window's low ends at the bottom left, high ends at the top right.
+  assert.deepEqual(toPixel(box, region, [-60, -60]), [52, 260]);
+  assert.deepEqual(toPixel(box, region, [60, 60]), [386, 14]);
+  assert.deepEqual(toPixel(box, region, [0, 0]), [219, 137]);
+  assert.deepEqual(toValues(box, region, 219, 137), [0, 0]);
+  assert.equal(insideBox(box, 51, 100), false);
+  assert.equal(insideBox(box, 200, 100), true);
+  // The witness' pixel gives back simple rationals within half a pixel of it.
+  const [px, py] = toPixel(box, region, region.witness);
+  const v = pixelValues(box, region, px, py);
+  const halfX = 120 / 334 / 2, halfY = 120 / 246 / 2;
+  assert.ok(Math.abs(toNumber(v[0]) - 35.5) <= halfX + 1e-9, toText(v[0]));
+  assert.ok(Math.abs(toNumber(v[1]) + 113 / 3) <= halfY + 1e-9, toText(v[1]));
+  // A pixel is about 0.36 wide across p and 0.49 across q: no integer within it, halves are.
+  assert.equal(toText(v[0]), '71/2');
+  assert.equal(toText(v[1]), '-75/2');
+  // The centre pixel is 0 exactly; a zoomed-in window gives fractions.
+  assert.deepEqual(pixelValues(box, region, 219, 137).map(toText), ['0', '0']);
+  const fine = { ...region, window: [[rat(0), rat(1)], [rat(0), rat(1)]] };
+  assert.deepEqual(pixelValues(box, fine, 52 + 334 / 3, 14 + 246 / 2).map(toText), ['1/3', '1/2']);
+});
+
+test('one variable: a strip, the click gives one value', () => {
+  const { region } = readRegion(ONE_VAR);
+  const box = plotBox(400, 120, 1);
+  assert.equal(box.h, 28);
+  const [x, y] = toPixel(box, region, [rat(4)]);
+  assert.equal(y, box.top + 14);
+  assert.deepEqual(pixelValues(box, region, x, y).map(toText), ['4']);
+  assert.equal(choiceWords(region.variables, [rat(4)]), 'p = 4');
+  assert.deepEqual(memberInput(region, [rat(4)]), [['4', '-18', '18']]);
+  assert.equal(variableMeaning(region, 0, ['x']), 'p adds p·(1 - 6 t + 6 t^2) to the input of x');
+});
+
+test('the re-plan request carries family_parameters; the scene is untouched', () => {
+  const problem = F1.request.problem;
+  const req = familyRequest(problem, { segment: 0, values: [rat(3, 2), rat(-7)] });
+  assert.deepEqual(req.family_parameters, [{ segment: 0, values: ['3/2', '-7'] }]);
+  assert.equal(problem.family_parameters, undefined);
+  assert.deepEqual({ ...req, family_parameters: undefined }, { ...problem, family_parameters: undefined });
+  assert.equal(familyRequest(problem, null).family_parameters, undefined);
+  assert.equal(choiceWords(['p', 'q'], [rat(3, 2), rat(-7)]), '(p, q) = (3/2, -7)');
+  // The failing member's reply names the chosen values and keeps the region to choose again.
+  const fam = familySegments(FAILS.reply)[0];
+  assert.equal(fam.decision, 'infeasible');
+  assert.match(fam.reason, /the chosen parameters \(p, q\) = \(0, 0\)/);
+  assert.deepEqual(fam.region.witness.map(toText), ['0', '0']);
+});
+
+test('what each variable means, and polynomials as a student writes them', () => {
+  const { region } = familySegments(F1.reply)[0];
+  assert.equal(variableMeaning(region, 0), 'p adds p·(1 - 6 t + 6 t^2) to the input of x');
+  assert.equal(variableMeaning(region, 1), 'q adds q·(1 - 6 t + 6 t^2) to the input of y');
+  assert.equal(polyText(['71/2', '-141', '105']), '71/2 - 141 t + 105 t^2');
+  assert.equal(polyText(['0', '-1', '0', '1/2']), '-t + 1/2 t^3');
+  assert.equal(polyText(['0', '0']), '0');
+});
+
+test('the certificate in words: the witness of a feasible curved segment, the time set of an infeasible family', () => {
+  const w = curvedCertificate(F1.reply.segments[0], 0);
+  assert.equal(w.kind, 'witness');
+  assert.equal(w.text, 'Segment 1: a certified curved path was found (1 candidate of the numerical search certified exactly, then checked exactly for all times). Witness input: u_x(t) = 71/2 - 141 t + 105 t^2, u_y(t) = -113/3 + 298 t - 334 t^2.');
+  // The corridor scene's real reply (examples/scenes/curved-corridor-infeasible.json).
+  const corridor = {
+    decision: 'infeasible',
+    reason: 'every path of this family meets obstacle "disk blocking the corridor" or leaves the workspace at some time in {1/4, 1/3, 1/2, 3/4} (fractions s = t/T of the segment): the sentence ... is false',
+    curved: { candidates_tried: 3, witness_input: null, times: ['1/4', '1/3', '1/2', '3/4'], times_are: 'fractions s = t/T of the segment', refinement_rounds: 4, refinement_method: 'virtual substitution (1 variable), one-variable decision (1 variable)' },
+  };
+  const t = curvedCertificate(corridor, 0);
+  assert.equal(t.kind, 'times');
+  assert.equal(t.text, 'Segment 1: no path of this family exists. Certificate: the time set S = {1/4, 1/3, 1/2, 3/4} (fractions s = t/T of the segment, marked on the plots): every path of the family meets obstacle "disk blocking the corridor" or leaves the workspace at some time in S, decided exactly by virtual substitution (1 variable), one-variable decision (1 variable) after 4 refinement round(s); 3 candidates of the numerical search certified exactly before.');
+  assert.equal(curvedCertificate({ decision: 'feasible', curved: null }, 0), null);
+  // The times as plot marks: no trajectory, so fractions of the segment; with one, global times.
+  const marks = timeMarks({ segments: [corridor] }, trajectoryView([{}]));
+  assert.deepEqual(marks.map((m) => [m.t, m.fraction, m.text]), [[null, 0.25, 's = 1/4'], [null, 1 / 3, 's = 1/3'], [null, 0.5, 's = 1/2'], [null, 0.75, 's = 3/4']]);
+  const fixed = { ...corridor, curved: { ...corridor.curved, times: ['1', '2', '3'], times_are: 'local time t in [0, T]' } };
+  assert.deepEqual(timeMarks({ segments: [fixed] }, trajectoryView([{}]), ['4']).map((m) => [m.fraction, m.text]), [[0.25, 't = 1'], [0.5, 't = 2'], [0.75, 't = 3']]);
+  const placed = timeMarks({ segments: [{ duration: '1', position: [['0', '1']] }, { ...F1.reply.segments[0], curved: { ...corridor.curved } }] },
+    trajectoryView([{ duration: '1', position: [['0', '1']] }, { duration: '2', position: [['1', '1']] }]));
+  assert.deepEqual(placed.map((m) => m.t), [1.5, 1 + 2 / 3, 2, 2.5]);
+});

@@ -1,0 +1,279 @@
+// The parameter region panel (issue 12): when a plan reply's segment carries `parameter_region`
+// (the exact set of the family's feasible parameter values), its window of the parameter plane
+// (or line, for one variable) is drawn with the set shaded by the page's region evaluator (floats,
+// drawing only), the witness marked, the axes named with what each variable does. A click (or
+// Enter at the keyboard cursor) chooses the member at that pixel, as the simplest rationals
+// within it, and re-plans with `family_parameters`: the solver certifies that member exactly or
+// says why it fails. The pure parts are family.js's.
+import { choiceWords, familyRequest, familySegments, insideBox, pixelValues, plotBox, toPixel, toValues, variableMeaning } from '../family.js';
+import { compileRegion } from '../region.js';
+import { toText } from '../rational.js';
+import { studentText } from '../explain.js';
+import { formatApiError } from '../protocol.js';
+import { $, copyButton, el } from './dom.js';
+
+const COLORS = Object.freeze({ inside: '#bcd8c3', outside: '#f6eae9', frame: '#5a636d', witness: '#1f7a3a', chosen: '#2457a6', cursor: '#c2410c', bad: '#a3291f' });
+const CELL = 3; // CSS pixels per shaded sample
+
+export class FamilyPanel {
+  /** `page` gives scene, solver (request), and the scene's variables. */
+  constructor(page) {
+    this.page = page;
+    this.entries = []; // familySegments of the last plan reply
+    this.current = null; // the entry shown
+    this.compiled = null; // {test} | {error} of its formula
+    this.choice = null; // {segment, values: [Rat]} sent with the next solves, or null
+    this.cursor = null; // [px, py] the keyboard cursor (CSS pixels)
+    this.hoverAt = null;
+    this.lastReply = null;
+    const canvas = $('family-canvas');
+    canvas.addEventListener('pointermove', (e) => { const [x, y] = this.local(e); this.hover(x, y); });
+    canvas.addEventListener('pointerleave', () => { this.hoverAt = null; this.readout(null); this.draw(); });
+    canvas.addEventListener('click', (e) => { const [x, y] = this.local(e); this.pick(x, y); });
+    canvas.addEventListener('keydown', (e) => this.key(e));
+    canvas.addEventListener('focus', () => { if (!this.cursor) this.cursor = this.startCursor(); this.hover(...this.cursor); });
+    $('family-segment').addEventListener('change', () => { this.select(Number($('family-segment').value)); });
+    $('family-reset').addEventListener('click', () => { this.choice = null; this.page.solver.request('full'); });
+    window.addEventListener('resize', () => this.draw());
+  }
+
+  /** The problem to send: the scene's, with the chosen member (if any). */
+  requestProblem(problem) { return familyRequest(problem, this.choice); }
+
+  /** The scene changed: a chosen member belongs to the old scene. */
+  forget() { this.choice = null; }
+
+  /** A new plan reply (full, not live): the panel shows its parameter regions, or hides. */
+  show(reply) {
+    this.lastReply = reply;
+    let entries = familySegments(reply);
+    // A chosen member's reply should carry its segment's region again; if it does not, keep the last one to choose from.
+    if (this.choice && !entries.some((e) => e.segment === this.choice.segment)) {
+      const s = reply?.segments?.[this.choice.segment];
+      entries = this.entries.filter((e) => e.segment === this.choice.segment).map((e) => ({ ...e, decision: s?.decision ?? null, reason: typeof s?.reason === 'string' ? s.reason : '' }));
+    }
+    this.entries = entries;
+    $('family-box').hidden = entries.length === 0;
+    if (!entries.length) { this.current = null; return; }
+    const sel = $('family-segment');
+    sel.replaceChildren(...entries.map((e) => el('option', { value: String(e.segment), text: `segment ${e.segment + 1}` })));
+    $('family-pick').hidden = entries.length < 2;
+    const keep = this.choice?.segment ?? this.current?.segment;
+    this.select(entries.some((e) => e.segment === keep) ? keep : entries[0].segment);
+  }
+
+  /** No plan to show (a new scene, an error): the panel hides. */
+  hide() { this.entries = []; this.current = null; $('family-box').hidden = true; }
+
+  /** The solve with the chosen member failed as a whole (an error, say the solver refused the field). */
+  showError(e) {
+    if (!this.choice || $('family-box').hidden) return;
+    this.status(`The solver did not plan the chosen member ${choiceWords(this.current?.region?.variables ?? [], this.choice.values)}: ${formatApiError(e)}`, 'bad');
+  }
+
+  select(segment) {
+    const entry = this.entries.find((e) => e.segment === segment) ?? this.entries[0];
+    this.current = entry;
+    $('family-segment').value = String(entry.segment);
+    this.cursor = null;
+    const box = $('family-box');
+    if (entry.problem) {
+      this.compiled = null;
+      box.dataset.state = 'unreadable';
+      $('family-what').textContent = `Segment ${entry.segment + 1}: the solver sent a parameter region the page cannot read (${entry.problem}).`;
+      for (const id of ['family-axes', 'family-formula-copy']) $(id).replaceChildren();
+      $('family-formula').textContent = '';
+      $('family-reason').textContent = '';
+      this.status('', null);
+      this.draw();
+      return;
+    }
+    const r = entry.region;
+    const names = this.page.scene.variables();
+    this.compiled = r.formula === null ? null : compileRegion(r.formula, r.variables);
+    box.dataset.state = this.compiled && !this.compiled.error ? 'drawn' : 'text';
+    const what = r.variables.length === 2 ? `the plane of (${r.variables.join(', ')})` : `the line of ${r.variables[0]}`;
+    const params = r.variables.length === 2 ? `two free parameters, ${r.variables[0]} and ${r.variables[1]},` : `one free parameter, ${r.variables[0]},`;
+    $('family-what').textContent = `Segment ${entry.segment + 1} keeps ${params} after its boundary conditions: every point of ${what} is one path of the family. Green: the feasible members (${r.exact ? 'the exact set' : 'not exact'}${r.method ? `, computed by ${r.method.toUpperCase()}` : ''}; drawn with floats), pale red: members that fail. Click a point (or use the arrow keys and Enter) to plan with that member: the solver certifies it exactly or says why it fails.`;
+    $('family-reason').textContent = r.reason ? `The solver: ${studentText(r.reason)}.` : '';
+    $('family-axes').replaceChildren(...r.variables.map((_, i) => el('li', { text: variableMeaning(r, i, names) })),
+      r.directionsText ? el('li', { class: 'hint', text: r.directionsText }) : null);
+    $('family-formula').textContent = r.formula ?? '(not exact: no formula)';
+    $('family-formula-copy').replaceChildren(r.formula ? copyButton('copy', r.formula, `the parameter region of segment ${entry.segment + 1}`) : '');
+    $('family-canvas').setAttribute('aria-label', `${what} for segment ${entry.segment + 1}, window ${r.window.map((w, i) => `${r.variables[i]} from ${toText(w[0])} to ${toText(w[1])}`).join(', ')}; the feasible members are shaded. Arrow keys move a cursor, Enter plans with the member under it.`);
+    this.status(this.statusText(entry), entry.decision === 'feasible' ? 'ok' : entry.decision === 'infeasible' ? 'bad' : null);
+    this.draw();
+  }
+
+  /** What the panel says about the member in use: the planner's witness, or the chosen one and its verdict. */
+  statusText(entry) {
+    const r = entry.region;
+    if (this.compiled?.error) return `The set's formula cannot be shaded here (${this.compiled.error.message}); its text is below, and clicks still choose members.`;
+    if (!r.exact) return `No exact set: ${studentText(r.reason)}`;
+    const chosen = this.choice && this.choice.segment === entry.segment;
+    const who = chosen ? `The chosen member ${choiceWords(r.variables, this.choice.values)}` : r.witness ? `The planner's witness ${choiceWords(r.variables, r.witness)}` : 'No member';
+    if (entry.decision === 'feasible') return `${who} gives a certified path: feasible (checked exactly for all times).`;
+    if (entry.decision === 'infeasible') return `${who} fails: ${studentText(entry.reason)}`;
+    return `${who}: ${entry.decision ?? 'not decided'}. ${studentText(entry.reason)}`;
+  }
+
+  status(text, kind) {
+    const s = $('family-status');
+    s.textContent = text;
+    if (kind) s.dataset.kind = kind; else delete s.dataset.kind;
+  }
+
+  local(e) { const r = $('family-canvas').getBoundingClientRect(); return [e.clientX - r.left, e.clientY - r.top]; }
+  box() { const r = $('family-canvas').getBoundingClientRect(); return plotBox(r.width, r.height, this.current?.region?.variables.length ?? 2); }
+
+  /** Is the float point v inside the shaded set as drawn? null when it is not drawn. */
+  shaded(v) {
+    if (!this.compiled || this.compiled.error) return null;
+    const env = {};
+    this.current.region.variables.forEach((name, i) => { env[name] = v[i]; });
+    try { return Boolean(this.compiled.test(env)); } catch { return null; }
+  }
+
+  hover(px, py) {
+    const r = this.current?.region;
+    if (!r) return;
+    const box = this.box();
+    if (!insideBox(box, px, py)) { this.hoverAt = null; this.readout(null); this.draw(); return; }
+    this.hoverAt = [px, py];
+    this.readout(pixelValues(box, r, px, py), toValues(box, r, px, py));
+    this.draw();
+  }
+
+  readout(values, floats = null) {
+    const out = $('family-readout');
+    if (!values) { out.textContent = ''; return; }
+    const inside = this.shaded(floats);
+    out.textContent = `${choiceWords(this.current.region.variables, values)}${inside === null ? '' : inside ? ' · shaded: a feasible member as drawn' : ' · not shaded: this member fails as drawn'} · click or Enter plans with it (the solver decides exactly)`;
+  }
+
+  /** Chooses the member at the CSS pixel (px, py) and re-plans with it. */
+  pick(px, py) {
+    const r = this.current?.region;
+    if (!r) return;
+    const box = this.box();
+    if (!insideBox(box, px, py)) return;
+    const values = pixelValues(box, r, px, py);
+    this.choice = { segment: this.current.segment, values };
+    this.cursor = [px, py];
+    this.status(`Planning with ${choiceWords(r.variables, values)}…`, null);
+    this.draw();
+    this.page.solver.request('full');
+  }
+
+  startCursor() {
+    const r = this.current?.region;
+    if (!r) return [0, 0];
+    const box = this.box();
+    const at = this.choice?.segment === this.current.segment ? this.choice.values : r.witness;
+    return at ? toPixel(box, r, at) : [box.left + box.w / 2, box.top + box.h / 2];
+  }
+
+  key(e) {
+    if (!this.current?.region) return;
+    const box = this.box();
+    const step = e.shiftKey ? 1 : 8;
+    const d = { ArrowLeft: [-step, 0], ArrowRight: [step, 0], ArrowUp: [0, -step], ArrowDown: [0, step] }[e.key];
+    if (!this.cursor) this.cursor = this.startCursor();
+    if (d) {
+      e.preventDefault();
+      const one = this.current.region.variables.length === 1;
+      this.cursor = [Math.min(Math.max(this.cursor[0] + d[0], box.left), box.left + box.w), one ? box.top + box.h / 2 : Math.min(Math.max(this.cursor[1] + d[1], box.top), box.top + box.h)];
+      this.hover(...this.cursor);
+    } else if (e.key === 'Enter' || e.key === ' ') {
+      e.preventDefault();
+      this.pick(...this.cursor);
+    }
+  }
+
+  /** Draws the window, the shaded set, the witness and the chosen member (floats; nothing here decides). */
+  draw() {
+    const canvas = $('family-canvas');
+    const rect = canvas.getBoundingClientRect();
+    if (rect.width < 10 || rect.height < 10 || $('family-box').hidden) return;
+    const dpr = window.devicePixelRatio || 1;
+    const W = Math.round(rect.width), H = Math.round(rect.height);
+    if (canvas.width !== Math.round(W * dpr) || canvas.height !== Math.round(H * dpr)) { canvas.width = Math.round(W * dpr); canvas.height = Math.round(H * dpr); }
+    const ctx = canvas.getContext('2d');
+    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    ctx.clearRect(0, 0, W, H);
+    const r = this.current?.region;
+    canvas.dataset.shaded = '0';
+    if (!r) return;
+    const box = this.box();
+    const one = r.variables.length === 1;
+    let inside = 0;
+    if (this.compiled && !this.compiled.error) {
+      const env = {};
+      const rows = one ? 1 : Math.ceil(box.h / CELL), cols = Math.ceil(box.w / CELL);
+      for (let j = 0; j < rows; j++) {
+        const py = one ? box.top + box.h / 2 : box.top + (j + 0.5) * CELL;
+        for (let i = 0; i < cols; i++) {
+          const px = box.left + (i + 0.5) * CELL;
+          const v = toValues(box, r, px, py);
+          r.variables.forEach((name, k) => { env[name] = v[k]; });
+          let hit = false;
+          try { hit = Boolean(this.compiled.test(env)); } catch { hit = false; }
+          if (hit) inside++;
+          ctx.fillStyle = hit ? COLORS.inside : COLORS.outside;
+          ctx.fillRect(box.left + i * CELL, one ? box.top : box.top + j * CELL, Math.min(CELL, box.left + box.w - (box.left + i * CELL)), one ? box.h : Math.min(CELL, box.top + box.h - (box.top + j * CELL)));
+        }
+      }
+    } else {
+      ctx.fillStyle = '#f4f5f6';
+      ctx.fillRect(box.left, box.top, box.w, box.h);
+    }
+    canvas.dataset.shaded = String(inside);
+    ctx.strokeStyle = COLORS.frame;
+    ctx.lineWidth = 1;
+    ctx.strokeRect(box.left + 0.5, box.top + 0.5, box.w - 1, box.h - 1);
+    // The window's exact ends and the variables' names.
+    ctx.fillStyle = COLORS.frame;
+    ctx.font = '11px system-ui, sans-serif';
+    ctx.textBaseline = 'top';
+    ctx.textAlign = 'left';
+    ctx.fillText(toText(r.window[0][0]), box.left, box.top + box.h + 4);
+    ctx.textAlign = 'right';
+    ctx.fillText(toText(r.window[0][1]), box.left + box.w, box.top + box.h + 4);
+    ctx.textAlign = 'center';
+    ctx.font = 'bold 12px system-ui, sans-serif';
+    ctx.fillText(`${r.variables[0]} →`, box.left + box.w / 2, box.top + box.h + 18);
+    if (!one) {
+      ctx.font = '11px system-ui, sans-serif';
+      ctx.textAlign = 'right';
+      ctx.textBaseline = 'top';
+      ctx.fillText(toText(r.window[1][1]), box.left - 4, box.top);
+      ctx.textBaseline = 'bottom';
+      ctx.fillText(toText(r.window[1][0]), box.left - 4, box.top + box.h);
+      ctx.textBaseline = 'middle';
+      ctx.font = 'bold 12px system-ui, sans-serif';
+      ctx.fillText(`${r.variables[1]} ↑`, box.left - 6, box.top + box.h / 2);
+    }
+    // The witness (the planner's member, or the chosen one when the reply certified it) and the chosen member.
+    const mark = (values, color, label, cross) => {
+      const [x, y] = toPixel(box, r, values);
+      if (!insideBox(box, x, y)) return;
+      ctx.strokeStyle = color; ctx.fillStyle = color; ctx.lineWidth = 2;
+      ctx.beginPath();
+      if (cross) { ctx.moveTo(x - 5, y - 5); ctx.lineTo(x + 5, y + 5); ctx.moveTo(x + 5, y - 5); ctx.lineTo(x - 5, y + 5); } else ctx.arc(x, y, 5, 0, 2 * Math.PI);
+      ctx.stroke();
+      ctx.font = '11px system-ui, sans-serif';
+      ctx.textAlign = x > box.left + box.w - 70 ? 'right' : 'left';
+      ctx.textBaseline = 'bottom';
+      ctx.fillText(label, x + (ctx.textAlign === 'right' ? -8 : 8), y - 4);
+    };
+    const chosen = this.choice && this.choice.segment === this.current.segment ? this.choice.values : null;
+    const decided = this.current.decision;
+    if (r.witness && !(chosen && chosen.every((v, i) => toText(v) === toText(r.witness[i])))) mark(r.witness, COLORS.witness, 'witness', false);
+    if (chosen) mark(chosen, decided === 'feasible' ? COLORS.chosen : COLORS.bad, decided === 'feasible' ? 'chosen: certified' : decided === 'infeasible' ? 'chosen: fails' : 'chosen', decided === 'infeasible');
+    const c = this.hoverAt;
+    if (c) {
+      ctx.strokeStyle = COLORS.cursor; ctx.lineWidth = 1;
+      ctx.beginPath(); ctx.moveTo(c[0] - 8, c[1]); ctx.lineTo(c[0] + 8, c[1]); ctx.moveTo(c[0], c[1] - 8); ctx.lineTo(c[0], c[1] + 8); ctx.stroke();
+    }
+  }
+}
