@@ -145,7 +145,10 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     const v = await loadExample('curved-figure1-degree2-free');
     expect(v.word === 'feasible', `verdict ${v.word}`);
     await page.waitForSelector('#family-box:not([hidden])', { timeout: 5000 });
-    await page.evaluate(() => document.getElementById('family-box').scrollIntoView());
+    // The verdict says where the panel is (under the plots) and its button brings it into view, focused.
+    await page.click('#verdict-certificate .family-link button');
+    expect(await page.evaluate(() => document.activeElement?.id) === 'family-canvas', 'the panel\'s canvas is not focused');
+    expect(await page.isDisabled('#family-reset'), '"back to the planner\'s choice" is enabled with nothing chosen');
     const shaded = Number(await page.getAttribute('#family-canvas', 'data-shaded'));
     expect(shaded > 0, 'nothing shaded');
     const axes = await page.textContent('#family-axes');
@@ -194,6 +197,7 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     await afterSolve(n);
     await settle();
     expect(await page.evaluate(() => window.qeplanPage.familyChoice()) === null, 'the choice is kept after "back"');
+    expect(await page.isDisabled('#family-reset'), '"back" stays enabled');
     expect((await verdict()).word === 'feasible', 'the planner\'s witness is not feasible again');
     // At 360 px the panel fits the width (the page does not scroll sideways) and still draws the region.
     await page.setViewportSize({ width: 360, height: 780 });

@@ -227,7 +227,7 @@ export function curvedCertificate(s, index, axisNames = ['x', 'y', 'z']) {
     const what = /every path of this family (.*?) at some time in/.exec(String(s.reason ?? ''))?.[1] ?? 'meets an obstacle or leaves the workspace';
     return { kind: 'times', times, text: `${seg}: no path of this family exists. Certificate: the time set S = {${times.join(', ')}} (${scale}, marked on the plots): every path of the family ${what} at some time in S, decided exactly${c.refinement_method ? ` by ${c.refinement_method}` : ''} after ${c.refinement_rounds ?? 0} refinement round(s); ${tried} before.` };
   }
-  if (times.length || n) return { kind: 'open', times, text: `${seg}: ${tried}${times.length ? `; time set so far {${times.join(', ')}} (${scale})` : ''}.` };
+  if (s.decision === 'unknown' && (times.length || n)) return { kind: 'open', times, text: `${seg}: not decided: ${tried} and none passed${times.length ? `; the time set so far, {${times.join(', ')}} (${scale}), does not rule the family out` : ''}.` };
   return null;
 }
 

@@ -102,7 +102,17 @@ export class FamilyPanel {
     $('family-formula-copy').replaceChildren(r.formula ? copyButton('copy', r.formula, `the parameter region of segment ${entry.segment + 1}`) : '');
     $('family-canvas').setAttribute('aria-label', `${what} for segment ${entry.segment + 1}, window ${r.window.map((w, i) => `${r.variables[i]} from ${toText(w[0])} to ${toText(w[1])}`).join(', ')}; the feasible members are shaded. Arrow keys move a cursor, Enter plans with the member under it.`);
     this.status(this.statusText(entry), entry.decision === 'feasible' ? 'ok' : entry.decision === 'infeasible' ? 'bad' : null);
+    $('family-reset').disabled = !(this.choice && this.choice.segment === entry.segment);
     this.draw();
+  }
+
+  /** Scrolls the panel into view and focuses its canvas (the verdict's link to it). */
+  reveal() {
+    const box = $('family-box');
+    if (box.hidden) return;
+    box.open = true;
+    box.scrollIntoView({ block: 'start' });
+    $('family-canvas').focus({ preventScroll: true });
   }
 
   /** What the panel says about the member in use: the planner's witness, or the chosen one and its verdict. */
@@ -123,7 +133,8 @@ export class FamilyPanel {
     if (kind) s.dataset.kind = kind; else delete s.dataset.kind;
   }
 
-  local(e) { const r = $('family-canvas').getBoundingClientRect(); return [e.clientX - r.left, e.clientY - r.top]; }
+  /** The pointer's CSS pixel, as its centre (a click and the read-out before it name the same pixel). */
+  local(e) { const r = $('family-canvas').getBoundingClientRect(); return [Math.floor(e.clientX - r.left) + 0.5, Math.floor(e.clientY - r.top) + 0.5]; }
   box() { const r = $('family-canvas').getBoundingClientRect(); return plotBox(r.width, r.height, this.current?.region?.variables.length ?? 2); }
 
   /** Is the float point v inside the shaded set as drawn? null when it is not drawn. */

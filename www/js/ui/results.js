@@ -207,10 +207,13 @@ export class Results {
   }
 
   /** The certificate lines of the curved segments under the verdict (none: hidden). */
-  showCertificate(lines) {
+  showCertificate(lines, regions = 0) {
     const box = $('verdict-certificate');
     box.replaceChildren(...lines.map((l) => el('li', { dataKind: l.kind, text: l.text })));
-    box.hidden = lines.length === 0;
+    // The parameter region panel is under the plots, off the first screen: say it is there.
+    if (regions) box.append(el('li', { class: 'family-link' }, `${regions === 1 ? 'This family\'s' : 'These families\''} feasible parameters are drawn under the plots: `,
+      el('button', { type: 'button', text: 'show the parameter region', onclick: () => this.page.family?.reveal() })));
+    box.hidden = box.children.length === 0;
   }
 
   /** Live re-solve off: the last verdict is of another scene (it used to stay up as if current). */
@@ -284,7 +287,7 @@ export class Results {
     const words = op === 'verify' ? verifyWords(reply) : (({ verdict, words: w }) => ({ kind: verdict, word: verdict, reason: w }))(verdictWords(reply));
     this.setVerdict(words.kind, words.word, words.reason);
     this.result = { op, reply, view: shown.view, problem: sentProblem };
-    this.showCertificate(certificateLines(op, reply, this.page.scene.variables()));
+    this.showCertificate(certificateLines(op, reply, this.page.scene.variables()), op === 'verify' || reply.live ? 0 : (reply.segments ?? []).filter((x) => x?.parameter_region).length);
     // A live preview leaves the plots and the table of the last full solve: say so.
     this.setStale(Boolean(reply.live));
     ws.setResult({ segments: shown.view.segments, decisions: shown.decisions, contact: shown.contact, marks: shown.marks });
