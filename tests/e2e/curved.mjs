@@ -21,16 +21,20 @@ function fixtureWorker(root) {
   const src = readFileSync(`${root}/www/js/worker.js`, 'utf8');
   const region = fixture(root, 'figure1-parameter-region').reply.segments[0].parameter_region;
   const fails = fixture(root, 'figure1-chosen-member-fails').reply;
+  const line = fixture(root, 'one-variable-region').parameter_region;
   const wrapped = src.replace('const handlers = { qe, roots, plan,', 'const handlers = { qe, roots, plan: fixturePlan,');
   if (wrapped === src) throw new Error('worker.js changed: the fixture worker cannot wrap plan');
   return `${wrapped}
 import { compileRegion } from './region.js';
 const REGION = ${JSON.stringify(region)};
 const FAILS = ${JSON.stringify(fails)};
+const LINE = ${JSON.stringify(line)};
 const figure1 = (p) => p && p.input_degree === 2 && p.initial_acceleration === 'free' && !p.waypoints && p.start?.position?.join() === '1,1' && p.goal?.position?.join() === '4,4';
 function fixturePlan(request) {
   const { family_parameters: chosen, ...problem } = request.problem ?? {};
   const reply = plan({ ...request, problem });
+  // The narrow passage gets the one-variable fixture (the panel's line view).
+  if (/upper disk/.test(JSON.stringify(problem.obstacles ?? ''))) { reply.segments[0].parameter_region = chosen ? { ...LINE, witness: chosen[0].values } : LINE; return reply; }
   if (!figure1(problem)) return reply;
   if (!chosen) { reply.segments[0].parameter_region = REGION; return reply; }
   const values = chosen[0].values;
@@ -126,7 +130,7 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     expect(!('continuity' in await exported()), 'continuity kept after the default was chosen again');
   });
 
-  await check('curved: a boundary velocity that is not a number is named in words; the solver\'s velocity errors mark the field', async () => {
+  await check('curved: a boundary velocity that is not a number is named in words and marked; a good one clears it', async () => {
     await loadExample('curved-goal-velocity');
     const field = page.locator('#points li').last().locator('input[data-deriv="velocity"]').first();
     await field.fill('fast');
@@ -220,6 +224,19 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
       await page.goto(`${page.url().split('#')[0]}`);
       await page.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 20_000 });
       await panelCheck('fixture');
+      // One variable: an interval on a line; a click chooses one value.
+      await loadExample('curved-narrow-passage');
+      await page.waitForSelector('#family-box:not([hidden])', { timeout: 5000 });
+      await page.click('#verdict-certificate .family-link button');
+      expect(Number(await page.getAttribute('#family-canvas', 'data-shaded')) > 0, 'nothing shaded on the line');
+      const at = await page.evaluate(() => window.qeplanPage.familyPixel());
+      await shot('curved-06-line-fixture', page, false);
+      const n = await seq();
+      await page.mouse.click(at[0], at[1]);
+      await afterSolve(n);
+      await settle();
+      const c = await page.evaluate(() => window.qeplanPage.familyChoice());
+      expect(c && c.values.length === 1 && c.values[0] === '4', `choice ${JSON.stringify(c)}`);
     } finally {
       await page.unroute('**/www/js/worker.js');
       await page.goto(`${page.url().split('#')[0]}`);

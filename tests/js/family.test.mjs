@@ -13,11 +13,7 @@ import { trajectoryView } from '../../www/js/format.js';
 const fixture = (name) => JSON.parse(readFileSync(new URL(`./fixtures/${name}.json`, import.meta.url), 'utf8'));
 const F1 = fixture('figure1-parameter-region');
 const FAILS = fixture('figure1-chosen-member-fails');
-const ONE_VAR = {
-  variables: ['p'], directions: 'input = particular + p*D1 per axis (coefficients lowest degree first)',
-  particular: [['0', '6', '-6']], direction_inputs: [[['1', '-6', '6']]], formula: 'p < -3/2 or p > 5/2', exact: true,
-  witness: ['4'], window: [['-10', '10']], times_are: 'local time t in [0, T]', method: 'vs', reason: 'fixed duration: with the bounds',
-};
+const ONE_VAR = fixture('one-variable-region').parameter_region;
 
 test('the fixture reply is read: two variables, exact window and witness, the directions', () => {
   const fam = familySegments(F1.reply);
@@ -125,7 +121,7 @@ test('one variable: a strip, the click gives one value', () => {
   assert.equal(y, box.top + 14);
   assert.deepEqual(pixelValues(box, region, x, y).map(toText), ['4']);
   assert.equal(choiceWords(region.variables, [rat(4)]), 'p = 4');
-  assert.deepEqual(memberInput(region, [rat(4)]), [['4', '-18', '18']]);
+  assert.deepEqual(memberInput(region, [rat(4)]), [['4', '-18', '18'], ['0', '0', '0']]);
   assert.equal(variableMeaning(region, 0, ['x']), 'p adds p·(1 - 6 t + 6 t^2) to the input of x');
 });
 
@@ -175,4 +171,24 @@ test('the certificate in words: the witness of a feasible curved segment, the ti
   const placed = timeMarks({ segments: [{ duration: '1', position: [['0', '1']] }, { ...F1.reply.segments[0], curved: { ...corridor.curved } }] },
     trajectoryView([{ duration: '1', position: [['0', '1']] }, { duration: '2', position: [['1', '1']] }]));
   assert.deepEqual(placed.map((m) => m.t), [1.5, 1 + 2 / 3, 2, 2.5]);
+});
+
+test('the family settings in words: input, degree, a(0), the free coefficients left, continuity', async () => {
+  const { familyExplanation } = await import('../../www/js/settings.js');
+  const words = (p) => familyExplanation({ start: { position: ['0', '0'] }, ...p }).join(' ');
+  // The solver's defaults: 2 integrators, degree 2, a(0) = 0: the straight line at rest.
+  assert.match(words({}), /input u is its acceleration \(2 integrators\)\. Input degree 2: on each segment and axis u\(t\) = a0 \+ a1 t \+ a2 t\^2, so a position coordinate is a polynomial of degree 4 in time\./);
+  assert.match(words({}), /Initial acceleration zero: every segment starts with u\(0\) = a0 = 0/);
+  assert.match(words({}), /fix every coefficient: one path per duration \(the straight line when the segment starts and ends at rest\)/);
+  assert.match(words({}), /Continuity \(default\): each segment is planned on its own/);
+  // Free a(0): Figure 1's family of formula (10), one free coefficient per axis, two in the plane.
+  assert.match(words({ initial_acceleration: 'free' }), /Per segment and axis 1 coefficient is left free after the 2 end conditions \(2 in all\): a family of curved paths/);
+  assert.match(words({ input_degree: 3 }), /1 coefficient is left free/);
+  assert.match(words({ input_degree: 4 }), /2 coefficients are left free .*\(4 in all\)/);
+  assert.match(words({ input_degree: 4 }), /u\(t\) = a0 \+ a1 t \+ a2 t\^2 \+ a3 t\^3 \+ … \+ a4 t\^4, so a position coordinate is a polynomial of degree 6/);
+  assert.match(words({ input_degree: 0, initial_acceleration: 'zero' }), /u\(t\) = a0 \(a constant\).*0 unknown coefficients per axis but 2 end conditions .* usually none fits; raise the input degree/);
+  assert.match(words({ integrators: 3, input_degree: 3 }), /input u is its jerk .*this setting changes nothing here.*1 coefficient is left free after the 3 end conditions/);
+  assert.match(words({ integrators: 1, input_degree: 2 }), /input u is its velocity .*a1 = 0.*1 coefficient is left free after the 1 end condition /);
+  assert.match(words({ continuity: 'velocity' }), /Continuity velocity: the velocity must also agree where two segments meet/);
+  assert.match(words({ continuity: 'acceleration', dimension: 3 }), /the velocity and the acceleration must agree/);
 });

@@ -8,7 +8,7 @@ import { compileRegion } from '../../www/js/region.js';
 import { decodeFragment } from '../../www/js/state.js';
 import { SCENES } from '../../www/js/scenes.js';
 import { TOOLS, shapeRegion, toolAfter, toolHint } from '../../www/js/ui/canvas.js';
-import { MAX_ROWS, coordinateProblem, regionKind } from '../../www/js/ui/editor.js';
+import { MAX_ROWS, coordinateProblem, pointsHint, regionKind } from '../../www/js/ui/editor.js';
 import { readBoundFields } from '../../www/js/ui/settings-panel.js';
 import { canvasOf, errorWords, issueLines, parsePos, resultSegments, segmentRows, timeLabel, verifyWords } from '../../www/js/ui/results.js';
 import { badLinkReason, problemFileText, shareUrl } from '../../www/js/ui/files.js';
@@ -158,4 +158,11 @@ test('DOM helpers: attribute names and the marked part of a source line', () => 
   // Columns count code points; a column past the end marks a space.
   assert.deepEqual(sourceErrorParts('é < ', { code: 'parse_error', message: 'm', column: 5 }).mark, { before: 'é < ', marked: ' ', after: '' });
   assert.equal(sourceErrorParts('x', { code: 'invalid_input', message: 'no column' }).mark, null);
+});
+
+test('the points list says what its derivative fields mean (boundary velocities)', () => {
+  assert.equal(pointsHint([]), '');
+  assert.match(pointsHint(['v']), /^Under each point: v the velocity the robot has there, per axis \(exact numbers; empty is 0, so a point left empty is passed at rest\)\. A non-zero velocity/);
+  assert.match(pointsHint(['v', 'a', 'j']), /v the velocity, a the acceleration, j the jerk the robot has there/);
+  assert.equal(coordinateProblem('goal velocity x', 'fast', '3'), 'goal velocity x: "fast" is not an exact number (write 3, 0.75 or 19/12); the last valid value 3 is used');
 });

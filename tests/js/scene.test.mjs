@@ -89,6 +89,13 @@ test('the text of the field an error names, and what the field is', () => {
   assert.deepEqual(fieldTarget('obstacles[2].name', 4), { kind: 'obstacleName', index: 2 });
   assert.deepEqual(fieldTarget('obstacles[2].region', 4), { kind: 'obstacleRegion', index: 2 });
   assert.deepEqual(fieldTarget('workspace', 4), { kind: 'workspace' });
+  // Curved families: a point's velocity and higher derivatives, the family settings, the chosen member.
+  assert.deepEqual(fieldTarget('goal.velocity[1]', 4), { kind: 'pointDerivative', index: 3, field: 'velocity', axis: 1 });
+  assert.deepEqual(fieldTarget('waypoints[0].velocity', 4), { kind: 'pointDerivative', index: 1, field: 'velocity', axis: undefined });
+  assert.deepEqual(fieldTarget('start.higher[0][1]', 4), { kind: 'pointDerivative', index: 0, field: 'higher 0', axis: 1 });
+  assert.deepEqual(fieldTarget('start.higher', 4), { kind: 'pointDerivative', index: 0, field: 'higher', axis: undefined });
+  for (const k of ['integrators', 'input_degree', 'initial_acceleration', 'continuity']) assert.deepEqual(fieldTarget(k, 4), { kind: 'setting', key: k });
+  assert.deepEqual(fieldTarget('family_parameters[0].values[1]', 4), { kind: 'family', index: 0 });
   assert.equal(fieldTarget('version', 4), null);
   assert.equal(fieldTarget(undefined, 4), null);
 });

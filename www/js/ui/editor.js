@@ -14,6 +14,14 @@ export const MAX_ROWS = 150;
 /** A coordinate the page cannot read, in words (the last good value stays in use). */
 export const coordinateProblem = (name, text, last) => `${name}: "${String(text).trim()}" is not an exact number (write 3, 0.75 or 19/12); the last valid value ${last} is used`;
 
+/** What the derivative fields under each point mean ('v', 'a', 'j'), in words; '' for a chain of one. */
+export function pointsHint(shorts) {
+  if (!shorts.length) return '';
+  const words = { v: 'v the velocity', a: 'a the acceleration', j: 'j the jerk' };
+  const list = shorts.map((s) => words[s]).join(', ');
+  return `Under each point: ${list} the robot has there, per axis (exact numbers; empty is 0, so a point left empty is passed at rest). A non-zero velocity (drawn as an arrow on the canvas) bends the paths of the segments next to that point: they no longer start or end at rest.`;
+}
+
 /** How a region formula reads: 'error', 'closed (solid)', 'open (dashed)' or 'mixed'. */
 export function regionKind(compiled) {
   if (compiled.error) return 'error';
@@ -112,6 +120,7 @@ export class Editor {
         el('button', { type: 'button', class: 'icon', text: '◎', ariaLabel: `select ${name} on the canvas`, onclick: () => { this.page.ws.select(i); $('workspace').focus(); } }),
         derivs.length ? el('div', { class: 'derivs' }, ...derivs) : null);
     }));
+    $('points-hint').textContent = pointsHint(scene.derivativeFields().map(([, short]) => short));
     if (n > MAX_ROWS) $('points').append(el('li', { class: 'hint', text: `… and ${n - MAX_ROWS} more points up to the goal, not listed (select them on the canvas with N and P, or edit the file)` }));
   }
   pointProblem(key, text) {

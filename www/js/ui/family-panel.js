@@ -92,6 +92,7 @@ export class FamilyPanel {
     const names = this.page.scene.variables();
     this.compiled = r.formula === null ? null : compileRegion(r.formula, r.variables);
     box.dataset.state = this.compiled && !this.compiled.error ? 'drawn' : 'text';
+    box.dataset.dims = String(r.variables.length);
     const what = r.variables.length === 2 ? `the plane of (${r.variables.join(', ')})` : `the line of ${r.variables[0]}`;
     const params = r.variables.length === 2 ? `two free parameters, ${r.variables[0]} and ${r.variables[1]},` : `one free parameter, ${r.variables[0]},`;
     $('family-what').textContent = `Segment ${entry.segment + 1} keeps ${params} after its boundary conditions: every point of ${what} is one path of the family. Green: the feasible members (${r.exact ? 'the exact set' : 'not exact'}${r.method ? `, computed by ${r.method.toUpperCase()}` : ''}; drawn with floats), pale red: members that fail. Click a point (or use the arrow keys and Enter) to plan with that member: the solver certifies it exactly or says why it fails.`;

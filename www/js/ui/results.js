@@ -214,6 +214,8 @@ export class Results {
     if (regions) box.append(el('li', { class: 'family-link' }, `${regions === 1 ? 'This family\'s' : 'These families\''} feasible parameters are drawn under the plots: `,
       el('button', { type: 'button', text: 'show the parameter region', onclick: () => this.page.family?.reveal() })));
     box.hidden = box.children.length === 0;
+    // A long certificate scrolls inside its box: then the keyboard can reach it to scroll it.
+    if (box.scrollHeight > box.clientHeight + 1) { box.tabIndex = 0; box.setAttribute('role', 'region'); } else { box.removeAttribute('tabindex'); box.removeAttribute('role'); }
   }
 
   /** Live re-solve off: the last verdict is of another scene (it used to stay up as if current). */
