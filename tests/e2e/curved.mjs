@@ -146,7 +146,9 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
 
   // The panel's checks, with the fixture worker (now) or the real solver (after the merge).
   async function panelCheck(label) {
-    const v = await loadExample('curved-figure1-degree2-free');
+    await loadExample('curved-figure1-degree2-free');
+    await settle();
+    const v = await verdict();
     expect(v.word === 'feasible', `verdict ${v.word}`);
     await page.waitForSelector('#family-box:not([hidden])', { timeout: 5000 });
     // The verdict says where the panel is (under the plots) and its button brings it into view, focused.
@@ -160,6 +162,11 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     await shot(`curved-03-region-${label}`, page, false);
     const at = await page.evaluate(() => window.qeplanPage.familyPixel());
     expect(at, 'no witness mark');
+    // Pointing at the region previews that member's path on the scene's canvas (dashed, floats), from the start.
+    await page.mouse.move(at[0], at[1]);
+    const pre = await page.evaluate(() => window.qeplanPage.familyPreview());
+    await shot(`curved-03b-preview-${label}`, page, false);
+    expect(pre && pre.T === 1 && pre.start[0] === 1 && pre.start[1] === 1 && pre.ok === true, `preview ${JSON.stringify(pre)}`);
     // A click at the witness: the simplest rationals within that pixel, planned and certified.
     let n = await seq();
     await page.mouse.click(at[0], at[1]);
@@ -222,7 +229,8 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     try {
       // A fresh load, so the worker comes from the route.
       await page.goto(`${page.url().split('#')[0]}`);
-      await page.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 20_000 });
+      // Ready, and the worked example it opens with solved (else that solve would pass for the example's).
+      await page.waitForFunction(() => document.body.dataset.ready === '1' && Number(document.body.dataset.solveSeq ?? 0) >= 1, null, { timeout: 20_000 });
       await panelCheck('fixture');
       // One variable: an interval on a line; a click chooses one value.
       await loadExample('curved-narrow-passage');

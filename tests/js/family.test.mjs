@@ -192,3 +192,14 @@ test('the family settings in words: input, degree, a(0), the free coefficients l
   assert.match(words({ continuity: 'velocity' }), /Continuity velocity: the velocity must also agree where two segments meet/);
   assert.match(words({ continuity: 'acceleration', dimension: 3 }), /the velocity and the acceleration must agree/);
 });
+
+test('a member\'s path from its input and the start state: the witness gives the planner\'s own position, exactly', async () => {
+  const { memberPosition } = await import('../../www/js/family.js');
+  const seg = F1.reply.segments[0];
+  const { region } = familySegments(F1.reply)[0];
+  const pos = memberPosition(memberInput(region, region.witness), F1.request.problem.start, 2);
+  assert.deepEqual(pos.map((axis) => axis.map(toText)), seg.position);
+  // Three integrators, a start with a velocity and an acceleration: x = 1 + 2 t + 3/2 t^2 + (6 t^0 input) t^3.
+  assert.deepEqual(memberPosition([['6']], { position: ['1'], velocity: ['2'], higher: [['3']] }, 3)[0].map(toText), ['1', '2', '3/2', '1']);
+  assert.equal(memberPosition([['x']], { position: ['0'] }, 2), null);
+});

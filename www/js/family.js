@@ -256,3 +256,33 @@ export function timeMarks(reply, view, durations = null) {
   });
   return out;
 }
+
+/**
+ * The position polynomials (per axis, exact Rats, lowest degree first) of a family member from
+ * its input `input` (per axis, texts or Rats) and the segment's start state `start` ({position,
+ * velocity?, higher?}: exact texts) for a chain of `integrators`: x(t) = sum_{j<k} x^(j)(0)
+ * t^j/j! + sum_i a_i i!/(i+k)! t^(i+k). In the family's own time (s = t/T for a scaled one).
+ * Null when a number is not exact. The page draws it as a preview while pointing at the region.
+ */
+export function memberPosition(input, start, integrators = 2) {
+  const k = integrators;
+  const state = [start?.position, start?.velocity, ...(Array.isArray(start?.higher) ? start.higher : [])];
+  const fact = (n) => { let r = 1n; for (let i = 2n; i <= BigInt(n); i++) r *= i; return r; };
+  const out = [];
+  for (const [a, axis] of (input ?? []).entries()) {
+    const cs = Array.from({ length: axis.length + k }, () => ZERO);
+    for (let j = 0; j < k; j++) {
+      const v = state[j]?.[a];
+      const r = v === undefined || v === null ? ZERO : ratOf(String(v)) ?? parseRat(String(v));
+      if (!r) return null;
+      cs[j] = div(r, rat(fact(j)));
+    }
+    for (const [i, c] of axis.entries()) {
+      const r = typeof c === 'string' ? ratOf(c) : c;
+      if (!r) return null;
+      cs[i + k] = add(cs[i + k], mul(r, rat(fact(i), fact(i + k))));
+    }
+    out.push(cs);
+  }
+  return out;
+}

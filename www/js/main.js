@@ -247,6 +247,7 @@ window.qeplanPage = Object.freeze({
     const [x, y] = familyPixel(f.box(), r, at);
     return [box.left + x, box.top + y];
   },
+  familyPreview: () => (page.ws.preview ? { T: page.ws.preview.T, ok: page.ws.preview.ok, start: [page.ws.preview.pos[0][0], page.ws.preview.pos[1]?.[0] ?? 0] } : null),
   trajectoryAt: (t) => { const v = page.results.result?.view; const s = v ? stateAt(v, t) : null; return s ? { pos: s.pos, total: v.total } : null; },
   familyChoice: () => (page.family.choice ? { segment: page.family.choice.segment, values: page.family.choice.values.map(toText) } : null),
   toScreen: (x, y) => { const r = $('workspace').getBoundingClientRect(); const v = page.ws.view; return [r.left + v.width / 2 + (x - v.cx) * v.scale, r.top + v.height / 2 - (y - v.cy) * v.scale]; },

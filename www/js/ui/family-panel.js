@@ -5,9 +5,9 @@
 // Enter at the keyboard cursor) chooses the member at that pixel, as the simplest rationals
 // within it, and re-plans with `family_parameters`: the solver certifies that member exactly or
 // says why it fails. The pure parts are family.js's.
-import { choiceWords, familyRequest, familySegments, insideBox, pixelValues, plotBox, toPixel, toValues, variableMeaning } from '../family.js';
+import { choiceWords, familyRequest, familySegments, insideBox, memberInput, memberPosition, pixelValues, plotBox, toPixel, toValues, variableMeaning } from '../family.js';
 import { compileRegion } from '../region.js';
-import { toText } from '../rational.js';
+import { parseRat, toNumber, toText } from '../rational.js';
 import { studentText } from '../explain.js';
 import { formatApiError } from '../protocol.js';
 import { $, copyButton, el } from './dom.js';
@@ -28,7 +28,8 @@ export class FamilyPanel {
     this.lastReply = null;
     const canvas = $('family-canvas');
     canvas.addEventListener('pointermove', (e) => { const [x, y] = this.local(e); this.hover(x, y); });
-    canvas.addEventListener('pointerleave', () => { this.hoverAt = null; this.readout(null); this.draw(); });
+    canvas.addEventListener('pointerleave', () => { this.hoverAt = null; this.readout(null); this.preview(null); this.draw(); });
+    canvas.addEventListener('blur', () => this.preview(null));
     canvas.addEventListener('click', (e) => { const [x, y] = this.local(e); this.pick(x, y); });
     canvas.addEventListener('keydown', (e) => this.key(e));
     canvas.addEventListener('focus', () => { if (!this.cursor) this.cursor = this.startCursor(); this.hover(...this.cursor); });
@@ -41,7 +42,7 @@ export class FamilyPanel {
   requestProblem(problem) { return familyRequest(problem, this.choice); }
 
   /** The scene changed: a chosen member belongs to the old scene. */
-  forget() { this.choice = null; }
+  forget() { this.choice = null; this.preview(null); }
 
   /** A new plan reply (full, not live): the panel shows its parameter regions, or hides. */
   show(reply) {
@@ -63,7 +64,7 @@ export class FamilyPanel {
   }
 
   /** No plan to show (a new scene, an error): the panel hides. */
-  hide() { this.entries = []; this.current = null; $('family-box').hidden = true; }
+  hide() { this.entries = []; this.current = null; $('family-box').hidden = true; this.preview(null); }
 
   /** The solve with the chosen member failed as a whole (an error, say the solver refused the field). */
   showError(e) {
@@ -150,10 +151,32 @@ export class FamilyPanel {
     const r = this.current?.region;
     if (!r) return;
     const box = this.box();
-    if (!insideBox(box, px, py)) { this.hoverAt = null; this.readout(null); this.draw(); return; }
+    if (!insideBox(box, px, py)) { this.hoverAt = null; this.readout(null); this.preview(null); this.draw(); return; }
     this.hoverAt = [px, py];
-    this.readout(pixelValues(box, r, px, py), toValues(box, r, px, py));
+    const values = pixelValues(box, r, px, py);
+    this.readout(values, toValues(box, r, px, py));
+    this.preview(values, this.shaded(toValues(box, r, px, py)));
     this.draw();
+  }
+
+  /**
+   * The member `values` previewed on the scene's canvas (dashed; red where it is not shaded): its
+   * input from the region's directions, integrated from the segment's start state, drawn over
+   * the family's own time (s in [0, 1] for a scaled family, else t in [0, T] of the reply).
+   * Floats for drawing only; nothing without the directions.
+   */
+  preview(values, ok = null) {
+    const ws = this.page.ws;
+    const r = this.current?.region;
+    if (!values || !r) { if (ws.preview) ws.setPreview(null); return; }
+    const input = memberInput(r, values);
+    const seg = this.lastReply?.segments?.[this.current.segment];
+    const start = this.page.scene.points()[this.current.segment];
+    const pos = input && start ? memberPosition(input, start, this.page.scene.integrators()) : null;
+    const scaled = r.timesAre.startsWith('fractions');
+    const T = scaled ? 1 : toNumber(parseRat(String(seg?.duration ?? '')) ?? parseRat('0'));
+    if (!pos || !(T > 0)) { ws.setPreview(null); return; }
+    ws.setPreview({ pos: pos.map((axis) => axis.map(toNumber)), T, ok });
   }
 
   readout(values, floats = null) {

@@ -86,6 +86,8 @@ export class Workspace {
   invalidateRegions() { this.regionCache = null; this.render(); }
   setResult(result) { this.result = result; this.render(); }
   setRobot(state) { this.robot = state; this.render(); }
+  /** A family member's path while pointing at the parameter region: {pos: float coefficients per axis, T, ok: shaded?} or null. */
+  setPreview(preview) { this.preview = preview; this.render(); }
 
   render() {
     if (this.frame) return;
@@ -327,6 +329,22 @@ export class Workspace {
         }
         ctx.stroke();
       });
+    }
+    // The parameter region's member under the pointer (floats, drawing only: the solver decides on a click).
+    const pre = this.preview;
+    if (pre) {
+      ctx.save();
+      ctx.setLineDash([6, 4]);
+      ctx.lineWidth = 2;
+      ctx.strokeStyle = pre.ok === false ? '#a3291f' : '#2457a6';
+      ctx.beginPath();
+      for (let k = 0; k <= 100; k++) {
+        const [x, y] = this.sample(pre, (pre.T * k) / 100);
+        const [sx, sy] = toScreen(v, x, y);
+        if (k) ctx.lineTo(sx, sy); else ctx.moveTo(sx, sy);
+      }
+      ctx.stroke();
+      ctx.restore();
     }
     for (const m of res?.marks ?? []) this.cross(m, '#a3291f', 6);
     if (res?.contact) {
