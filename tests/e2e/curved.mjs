@@ -17,7 +17,7 @@ const fixture = (root, name) => JSON.parse(readFileSync(`${root}/tests/js/fixtur
  * real plan without the field, the chosen member as the witness when the fixture's formula
  * holds there, else the fixture's "chosen member fails" reply with the chosen values).
  */
-function fixtureWorker(root) {
+export function fixtureWorker(root) {
   const src = readFileSync(`${root}/www/js/worker.js`, 'utf8');
   const region = fixture(root, 'figure1-parameter-region').reply.segments[0].parameter_region;
   const fails = fixture(root, 'figure1-chosen-member-fails').reply;

@@ -233,6 +233,7 @@ export class FamilyPanel {
     const dpr = window.devicePixelRatio || 1;
     const W = Math.round(rect.width), H = Math.round(rect.height);
     if (canvas.width !== Math.round(W * dpr) || canvas.height !== Math.round(H * dpr)) { canvas.width = Math.round(W * dpr); canvas.height = Math.round(H * dpr); }
+    const t0 = performance.now();
     const ctx = canvas.getContext('2d');
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     ctx.clearRect(0, 0, W, H);
@@ -310,5 +311,6 @@ export class FamilyPanel {
       ctx.strokeStyle = COLORS.cursor; ctx.lineWidth = 1;
       ctx.beginPath(); ctx.moveTo(c[0] - 8, c[1]); ctx.lineTo(c[0] + 8, c[1]); ctx.moveTo(c[0], c[1] - 8); ctx.lineTo(c[0], c[1] + 8); ctx.stroke();
     }
+    canvas.dataset.drawMs = (performance.now() - t0).toFixed(1); // the benchmark reads it
   }
 }
