@@ -13,7 +13,8 @@ import { formatApiError } from '../protocol.js';
 import { $, copyButton, el } from './dom.js';
 
 const COLORS = Object.freeze({ inside: '#bcd8c3', outside: '#f6eae9', frame: '#5a636d', witness: '#1f7a3a', chosen: '#2457a6', cursor: '#c2410c', bad: '#a3291f' });
-const CELL = 3; // CSS pixels per shaded sample
+// CSS pixels per shaded sample: 3, or 6 for a formula longer than LONG_FORMULA characters (so shading stays quick).
+const LONG_FORMULA = 4000;
 
 export class FamilyPanel {
   /** `page` gives scene, solver (request), and the scene's variables. */
@@ -36,6 +37,7 @@ export class FamilyPanel {
     $('family-segment').addEventListener('change', () => { this.select(Number($('family-segment').value)); });
     $('family-reset').addEventListener('click', () => { this.choice = null; this.page.solver.request('full'); });
     window.addEventListener('resize', () => this.draw());
+    $('family-box').addEventListener('toggle', () => this.draw()); // folded, it had no size to draw in
   }
 
   /** The problem to send: the scene's, with the chosen member (if any). */
@@ -53,9 +55,9 @@ export class FamilyPanel {
       const s = reply?.segments?.[this.choice.segment];
       entries = this.entries.filter((e) => e.segment === this.choice.segment).map((e) => ({ ...e, decision: s?.decision ?? null, reason: typeof s?.reason === 'string' ? s.reason : '' }));
     }
+    if (!entries.length) { this.hide(); return; }
     this.entries = entries;
-    $('family-box').hidden = entries.length === 0;
-    if (!entries.length) { this.current = null; return; }
+    $('family-box').hidden = false;
     const sel = $('family-segment');
     sel.replaceChildren(...entries.map((e) => el('option', { value: String(e.segment), text: `segment ${e.segment + 1}` })));
     $('family-pick').hidden = entries.length < 2;
@@ -196,6 +198,7 @@ export class FamilyPanel {
     this.choice = { segment: this.current.segment, values };
     this.cursor = [px, py];
     this.status(`Planning with ${choiceWords(r.variables, values)}…`, null);
+    $('family-reset').disabled = false;
     this.draw();
     this.page.solver.request('full');
   }
@@ -245,6 +248,7 @@ export class FamilyPanel {
     let inside = 0;
     if (this.compiled && !this.compiled.error) {
       const env = {};
+      const CELL = r.formula.length > LONG_FORMULA ? 6 : 3;
       const rows = one ? 1 : Math.ceil(box.h / CELL), cols = Math.ceil(box.w / CELL);
       for (let j = 0; j < rows; j++) {
         const py = one ? box.top + box.h / 2 : box.top + (j + 0.5) * CELL;
