@@ -114,4 +114,20 @@ test('New scene keeps the settings, start and goal only; derivatives are edited 
   s.setDerivative(1, 'higher 0', 1, '0');
   assert.equal('velocity' in s.problem.waypoints[0] || 'higher' in s.problem.waypoints[0], false); // all zero: left out again
   assert.equal(new Scene({ integrators: 1, start: { position: ['0'] }, goal: { position: ['1'] } }).derivativeFields().length, 0);
+  // Under continuity a waypoint's velocity left out is free (the solver's Problem::shares): a typed 0 stays in the file.
+  const c = new Scene({ integrators: 2, continuity: 'velocity', start: { position: ['0', '0'] }, waypoints: [{ position: ['1', '1'] }], goal: { position: ['2', '0'] } });
+  assert.equal(c.sharedWhenEmpty(1, 'velocity'), true);
+  assert.equal(c.sharedWhenEmpty(0, 'velocity'), false); // the start, the goal: never
+  assert.equal(c.sharedWhenEmpty(2, 'velocity'), false);
+  assert.equal(c.sharedWhenEmpty(1, 'higher 0'), false); // acceleration only under "acceleration", with 3+ integrators
+  c.setDerivative(1, 'velocity', 0, '0');
+  assert.deepEqual(c.problem.waypoints[0].velocity, ['0', '0']);
+  c.clearDerivative(1, 'velocity');
+  assert.equal('velocity' in c.problem.waypoints[0], false);
+  const a3 = new Scene({ integrators: 3, continuity: 'acceleration', start: { position: ['0'] }, waypoints: [{ position: ['1'] }], goal: { position: ['2'] } });
+  assert.equal(a3.sharedWhenEmpty(1, 'higher 0'), true);
+  a3.setDerivative(1, 'higher 0', 0, '0');
+  assert.deepEqual(a3.problem.waypoints[0].higher, [['0']]);
+  a3.clearDerivative(1, 'higher 0');
+  assert.equal('higher' in a3.problem.waypoints[0], false);
 });

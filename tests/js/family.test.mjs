@@ -45,7 +45,7 @@ test('a region the page cannot read is named by its field, never drawn half', ()
     [{ ...base, window: [['a', '1'], ['0', '1']] }, /window\[0\]: \["a","1"\] is not two exact numbers/],
     [{ ...base, witness: ['1'] }, /witness: needs 2 value\(s\) or null/],
     [{ ...base, witness: ['1', '0.5'] }, /witness\[1\]: "0.5" is not an exact rational/],
-    [{ ...base, formula: null }, /formula: missing for an exact set/],
+    [{ ...base, formula: 7 }, /formula: is neither a formula nor null/],
     [{ ...base, exact: 'yes' }, /exact: missing/],
     [{ ...base, direction_inputs: [[['1']]] }, /direction_inputs: needs one input per variable/],
   ];
@@ -59,6 +59,8 @@ test('a region the page cannot read is named by its field, never drawn half', ()
   const approx = readRegion({ ...base, exact: false, formula: null });
   assert.equal(approx.region.exact, false);
   assert.equal(approx.region.formula, null);
+  // A formula not computed (null) keeps the rest: the panel says the reason, clicks still choose.
+  assert.equal(readRegion({ ...base, formula: null }).region.formula, null);
   // null is "not computed": no entry at all.
   assert.deepEqual(familySegments({ segments: [{ parameter_region: null }, {}] }), []);
   assert.equal(familySegments({ segments: [{ parameter_region: { variables: [] } }] })[0].problem, 'segments[0].parameter_region.variables: 0 names; the page draws 1 or 2');
@@ -180,7 +182,7 @@ test('the family settings in words: input, degree, a(0), the free coefficients l
   assert.match(words({}), /input u is its acceleration \(2 integrators\)\. Input degree 2: on each segment and axis u\(t\) = a0 \+ a1 t \+ a2 t\^2, so a position coordinate is a polynomial of degree 4 in time\./);
   assert.match(words({}), /Initial acceleration zero: every segment starts with u\(0\) = a0 = 0/);
   assert.match(words({}), /fix every coefficient: one path per duration \(the straight line when the segment starts and ends at rest\)/);
-  assert.match(words({}), /Continuity \(default\): each segment is planned on its own/);
+  assert.match(words({}), /Continuity \(default: position\): every waypoint's state is the one the points list gives \(a velocity left empty is 0, at rest\), so each segment is planned on its own/);
   // Free a(0): Figure 1's family of formula (10), one free coefficient per axis, two in the plane.
   assert.match(words({ initial_acceleration: 'free' }), /Per segment and axis 1 coefficient is left free after the 2 end conditions \(2 in all\): a family of curved paths/);
   assert.match(words({ input_degree: 3 }), /1 coefficient is left free/);
@@ -189,8 +191,11 @@ test('the family settings in words: input, degree, a(0), the free coefficients l
   assert.match(words({ input_degree: 0, initial_acceleration: 'zero' }), /u\(t\) = a0 \(a constant\).*0 unknown coefficients per axis but 2 end conditions .* usually none fits; raise the input degree/);
   assert.match(words({ integrators: 3, input_degree: 3 }), /input u is its jerk .*this setting changes nothing here.*1 coefficient is left free after the 3 end conditions/);
   assert.match(words({ integrators: 1, input_degree: 2 }), /input u is its velocity .*a1 = 0.*1 coefficient is left free after the 1 end condition /);
-  assert.match(words({ continuity: 'velocity' }), /Continuity velocity: the velocity must also agree where two segments meet/);
-  assert.match(words({ continuity: 'acceleration', dimension: 3 }), /the velocity and the acceleration must agree/);
+  assert.match(words({ continuity: 'velocity' }), /Continuity velocity: a waypoint's velocity left empty \("free" in the points list\) is an unknown shared by the two segments meeting there/);
+  assert.match(words({ continuity: 'velocity', integrators: 1 }), /Continuity velocity needs a velocity state: use 2 or more integrators/);
+  assert.match(words({ continuity: 'acceleration' }), /Continuity acceleration needs the acceleration as a state: use 3 or more integrators \(with 2 the acceleration is the input\)/);
+  assert.match(words({ continuity: 'acceleration', integrators: 3, dimension: 3 }), /velocity or acceleration left empty \("free"\) is an unknown shared/);
+  assert.match(words({ continuity: 'position' }), /^.*Continuity position: every waypoint's state/);
 });
 
 test('a member\'s path from its input and the start state: the witness gives the planner\'s own position, exactly', async () => {

@@ -24,7 +24,8 @@ export function readRegion(pr, where = 'parameter_region') {
   if (new Set(vars).size !== vars.length) return bad('variables', 'a name appears twice');
   const exact = pr.exact === true;
   if (pr.exact !== true && pr.exact !== false) return bad('exact', 'missing (true or false)');
-  if (exact && typeof pr.formula !== 'string') return bad('formula', 'missing for an exact set');
+  // null: not computed (the reason says why); the window, witness and directions still stand.
+  if (pr.formula !== null && pr.formula !== undefined && typeof pr.formula !== 'string') return bad('formula', 'is neither a formula nor null');
   const window = [];
   if (!Array.isArray(pr.window) || pr.window.length !== vars.length) return bad('window', `needs one [low, high] per variable (${vars.length})`);
   for (const [i, w] of pr.window.entries()) {
@@ -59,7 +60,7 @@ export function readRegion(pr, where = 'parameter_region') {
   const text = (v) => (typeof v === 'string' ? v : '');
   return {
     region: {
-      variables: [...vars], formula: exact ? pr.formula : null, exact, witness, window, particular, directions,
+      variables: [...vars], formula: exact && typeof pr.formula === 'string' ? pr.formula : null, exact, witness, window, particular, directions,
       directionsText: text(pr.directions), timesAre: text(pr.times_are), method: text(pr.method), reason: text(pr.reason),
     },
   };

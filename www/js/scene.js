@@ -68,19 +68,40 @@ export class Scene {
    */
   setDerivative(i, field, a, text) {
     const p = this.points()[i];
+    // Under `continuity` a waypoint field left out is free (shared by its two segments), so a
+    // typed 0 must stay in the file: only clearDerivative leaves it out then.
+    const keep = this.sharedWhenEmpty(i, field);
     const n = this.dimension();
     const zero = (x) => x === undefined || x === null || /^\s*[+-]?0*(\.0*)?\s*$/.test(String(x)) || String(x).trim() === '';
     const fill = (v) => Array.from({ length: n }, (_, k) => (Array.isArray(v) && v[k] !== undefined ? String(v[k]) : '0'));
     if (field === 'velocity') {
       const v = fill(p.velocity);
       v[a] = String(text).trim() || '0';
-      if (v.every(zero)) delete p.velocity; else p.velocity = v;
+      if (v.every(zero) && !keep) delete p.velocity; else p.velocity = v;
       return;
     }
     const k = Number(field.split(' ')[1]);
     const h = Array.from({ length: this.integrators() - 2 }, (_, j) => fill(p.higher?.[j]));
     h[k][a] = String(text).trim() || '0';
-    if (h.every((v) => v.every(zero))) delete p.higher; else p.higher = h;
+    if (h.every((v) => v.every(zero)) && !keep) delete p.higher; else p.higher = h;
+  }
+  /**
+   * Whether derivative field `field` ('velocity', 'higher k') of point `i` left out of the file
+   * is a free unknown shared by the waypoint's two segments: under "continuity" velocity (the
+   * velocity) or acceleration (the velocity and, for 3+ integrators, the acceleration: the
+   * solver's Problem::shares). Start and goal never.
+   */
+  sharedWhenEmpty(i, field) {
+    const n = this.points().length;
+    if (i <= 0 || i >= n - 1) return false;
+    const order = { velocity: 1, acceleration: 2 }[this.problem.continuity] ?? 0;
+    const j = field === 'velocity' ? 1 : 2 + Number(String(field).split(' ')[1] ?? 0);
+    return j <= order && j < this.integrators();
+  }
+  /** Leaves derivative field `field` of point `i` out of the file (under continuity: free). */
+  clearDerivative(i, field) {
+    const p = this.points()[i];
+    if (field === 'velocity') delete p.velocity; else delete p.higher;
   }
   /** Moves point `i` to `q` ([Rat, Rat]) in the drawing plane; other axes keep their values. */
   movePoint(i, q) {

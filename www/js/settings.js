@@ -95,10 +95,10 @@ export function familyExplanation(problem) {
   if (free < 0) out.push(`A segment has ${d + 1 - masked} unknown coefficient${d + 1 - masked === 1 ? '' : 's'} per axis but ${k} end condition${k === 1 ? '' : 's'} (position${k > 1 ? ', velocity' : ''}${k > 2 ? ', …' : ''}) to meet: usually none fits; raise the input degree.`);
   else if (free === 0) out.push(`Per segment and axis the ${k} end condition${k === 1 ? '' : 's'} fix every coefficient: one path per duration (the straight line when the segment starts and ends at rest).`);
   else out.push(`Per segment and axis ${free} coefficient${free === 1 ? ' is' : 's are'} left free after the ${k} end condition${k === 1 ? '' : 's'} (${free * dim} in all): a family of curved paths, searched by the planner; with at most two free parameters it can also report the exact feasible set, drawn in the "Parameter region" panel.`);
+  // The solver's continuity (motion::model::Continuity): a waypoint derivative left out is 0, or a shared unknown.
   const c = p.continuity;
-  if (c === 'position') out.push('Continuity position: segments only have to meet at the waypoints; each is planned from the states given in the points list.');
-  else if (c === 'velocity') out.push('Continuity velocity: the velocity must also agree where two segments meet, which couples neighbouring segments.');
-  else if (c === 'acceleration') out.push('Continuity acceleration: the velocity and the acceleration must agree where two segments meet, which couples neighbouring segments.');
-  else out.push('Continuity (default): each segment is planned on its own, from the states the points list gives at its ends (a velocity left empty is 0, at rest).');
+  if (c === 'velocity') out.push(k < 2 ? 'Continuity velocity needs a velocity state: use 2 or more integrators.' : 'Continuity velocity: a waypoint\'s velocity left empty ("free" in the points list) is an unknown shared by the two segments meeting there: the planner chooses it, the same on both sides, so the velocity is continuous; a velocity you type is kept.');
+  else if (c === 'acceleration') out.push(k < 3 ? `Continuity acceleration needs the acceleration as a state: use 3 or more integrators (with ${k} the acceleration is ${k === 2 ? 'the input' : 'not a state'}).` : 'Continuity acceleration: a waypoint\'s velocity or acceleration left empty ("free") is an unknown shared by the two segments meeting there (the planner chooses it), so both are continuous; values you type are kept.');
+  else out.push(`Continuity ${c === 'position' ? 'position' : '(default: position)'}: every waypoint's state is the one the points list gives (a velocity left empty is 0, at rest), so each segment is planned on its own.`);
   return out;
 }

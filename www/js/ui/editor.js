@@ -15,11 +15,11 @@ export const MAX_ROWS = 150;
 export const coordinateProblem = (name, text, last) => `${name}: "${String(text).trim()}" is not an exact number (write 3, 0.75 or 19/12); the last valid value ${last} is used`;
 
 /** What the derivative fields under each point mean ('v', 'a', 'j'), in words; '' for a chain of one. */
-export function pointsHint(shorts) {
+export function pointsHint(shorts, shared = null) {
   if (!shorts.length) return '';
   const words = { v: 'v the velocity', a: 'a the acceleration', j: 'j the jerk' };
   const list = shorts.map((s) => words[s]).join(', ');
-  return `Under each point: ${list} the robot has there, per axis (exact numbers; empty is 0, so a point left empty is passed at rest). A non-zero velocity (drawn as an arrow on the canvas) bends the paths of the segments next to that point: they no longer start or end at rest.`;
+  return `Under each point: ${list} the robot has there, per axis (exact numbers; empty is 0, so a point left empty is passed at rest). A non-zero velocity (drawn as an arrow on the canvas) bends the paths of the segments next to that point: they no longer start or end at rest.${shared ? ` With continuity ${shared}, a waypoint's ${shared === 'velocity' ? 'velocity' : 'velocity or acceleration'} left empty on every axis ("free") is chosen by the planner, the same for both segments meeting there; a value you type (0 too) is kept.` : ''}`;
 }
 
 /** How a region formula reads: 'error', 'closed (solid)', 'open (dashed)' or 'mixed'. */
@@ -91,13 +91,17 @@ export class Editor {
       const derivs = scene.derivativeFields().map(([field, short]) => el('span', { class: 'deriv' }, el('span', { text: short, ariaHidden: 'true', title: field === 'velocity' ? 'velocity' : short === 'a' ? 'acceleration' : 'jerk' }),
         ...names.map((v, a) => {
           const what = `${name} ${field === 'velocity' ? 'velocity' : short === 'a' ? 'acceleration' : 'jerk'} ${v}`;
-          const input = el('input', { type: 'text', value: scene.derivative(i, field, a), placeholder: '0', ariaLabel: what, spellcheck: false, dataDeriv: field, dataAxis2: String(a) });
+          // Under continuity a waypoint's velocity (acceleration) left empty on every axis is free: the planner chooses it.
+          const shared = scene.sharedWhenEmpty(i, field);
+          const input = el('input', { type: 'text', value: scene.derivative(i, field, a), placeholder: shared ? 'free' : '0', ariaLabel: `${what}${shared ? ' (empty on every axis: free, chosen by the planner)' : ''}`, spellcheck: false, dataDeriv: field, dataAxis2: String(a) });
           input.addEventListener('input', () => {
             const r = input.value.trim() === '' ? rat(0) : parseRat(input.value);
             input.setAttribute('aria-invalid', String(!r));
-            this.pointProblem(what, r ? null : coordinateProblem(what, input.value, scene.derivative(i, field, a) || '0'));
+            this.pointProblem(what, r ? null : coordinateProblem(what, input.value, scene.derivative(i, field, a) || (shared ? 'free' : '0')));
             if (!r) return;
-            scene.setDerivative(i, field, a, toText(r));
+            const siblings = [...(input.closest('.deriv')?.querySelectorAll('input') ?? [])];
+            if (shared && siblings.every((x) => x.value.trim() === '')) scene.clearDerivative(i, field);
+            else scene.setDerivative(i, field, a, input.value.trim() === '' ? '0' : toText(r));
             this.page.edited('full', 250, { key: `${field} ${i} ${a}` });
           });
           return input;
@@ -120,7 +124,8 @@ export class Editor {
         el('button', { type: 'button', class: 'icon', text: '◎', ariaLabel: `select ${name} on the canvas`, onclick: () => { this.page.ws.select(i); $('workspace').focus(); } }),
         derivs.length ? el('div', { class: 'derivs' }, ...derivs) : null);
     }));
-    $('points-hint').textContent = pointsHint(scene.derivativeFields().map(([, short]) => short));
+    const cont = ['velocity', 'acceleration'].includes(scene.problem.continuity) && all.length > 2 ? scene.problem.continuity : null;
+    $('points-hint').textContent = pointsHint(scene.derivativeFields().map(([, short]) => short), cont);
     if (n > MAX_ROWS) $('points').append(el('li', { class: 'hint', text: `… and ${n - MAX_ROWS} more points up to the goal, not listed (select them on the canvas with N and P, or edit the file)` }));
   }
   pointProblem(key, text) {

@@ -102,7 +102,7 @@ export class FamilyPanel {
     $('family-reason').textContent = r.reason ? `The solver: ${studentText(r.reason)}.` : '';
     $('family-axes').replaceChildren(...r.variables.map((_, i) => el('li', { text: variableMeaning(r, i, names) })),
       r.directionsText ? el('li', { class: 'hint', text: r.directionsText }) : null);
-    $('family-formula').textContent = r.formula ?? '(not exact: no formula)';
+    $('family-formula').textContent = r.formula ?? (r.exact ? '(not computed)' : '(not exact: no formula)');
     $('family-formula-copy').replaceChildren(r.formula ? copyButton('copy', r.formula, `the parameter region of segment ${entry.segment + 1}`) : '');
     $('family-canvas').setAttribute('aria-label', `${what} for segment ${entry.segment + 1}, window ${r.window.map((w, i) => `${r.variables[i]} from ${toText(w[0])} to ${toText(w[1])}`).join(', ')}; the feasible members are shaded. Arrow keys move a cursor, Enter plans with the member under it.`);
     this.status(this.statusText(entry), entry.decision === 'feasible' ? 'ok' : entry.decision === 'infeasible' ? 'bad' : null);
@@ -123,7 +123,7 @@ export class FamilyPanel {
   statusText(entry) {
     const r = entry.region;
     if (this.compiled?.error) return `The set's formula cannot be shaded here (${this.compiled.error.message}); its text is below, and clicks still choose members.`;
-    if (!r.exact) return `No exact set: ${studentText(r.reason)}`;
+    if (!r.exact || r.formula === null) return `${r.exact ? 'The set was not computed' : 'No exact set'}: ${studentText(r.reason)}. Clicks still choose members, which the solver decides.`;
     const chosen = this.choice && this.choice.segment === entry.segment;
     const who = chosen ? `The chosen member ${choiceWords(r.variables, this.choice.values)}` : r.witness ? `The planner's witness ${choiceWords(r.variables, r.witness)}` : 'No member';
     if (entry.decision === 'feasible') return `${who} gives a certified path: feasible (checked exactly for all times).`;

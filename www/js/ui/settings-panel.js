@@ -51,6 +51,7 @@ export class SettingsPanel {
       if (v) problem().continuity = v; else delete problem().continuity;
       $('continuity').removeAttribute('aria-invalid');
       this.explain();
+      this.page.editor.renderPoints(); // waypoint fields left empty are free under continuity
       this.page.edited('full', 0);
     });
     $('durations-mode').addEventListener('change', () => this.readDurations());
@@ -101,6 +102,13 @@ export class SettingsPanel {
   /** The family settings in words under the fields (settings.js). */
   explain() {
     $('family-explain').replaceChildren(...familyExplanation(this.page.scene.problem).map((t) => el('li', { text: t })));
+    // What the solver would refuse for this chain (the explanation says why): velocity needs 2 integrators, acceleration 3.
+    const k = this.page.scene.integrators();
+    for (const o of $('continuity').options) {
+      const need = { velocity: 2, acceleration: 3 }[o.value] ?? 0;
+      o.disabled = k < need && $('continuity').value !== o.value;
+      o.title = k < need ? `needs ${need} or more integrators` : '';
+    }
   }
 
   /** Fixed durations changed with the points (one entry per segment): the field shows them. */
