@@ -117,13 +117,31 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     await afterSolve(n);
     await settle();
     expect((await exported()).continuity === 'velocity', 'continuity not in the problem');
-    expect(/Continuity velocity: the velocity must also agree/.test(await explain()), await explain());
+    expect(/Continuity velocity: a waypoint.s velocity left empty \("free" in the points list\) is an unknown shared/.test(await explain()), await explain());
     const w = await verdict();
     log('continuity velocity:', w.word, '|', w.reason.slice(0, 160));
     if (w.kind === 'error') {
       expect(/continuity/.test(w.reason), `an error that does not name continuity: ${w.reason}`);
       expect(await page.getAttribute('#continuity', 'aria-invalid') === 'true', 'the continuity field is not marked');
     } else expect(['feasible', 'infeasible', 'unknown'].includes(w.word), w.word);
+    // A waypoint's velocity left empty is free under continuity velocity: shown so, left out of the file.
+    let k = await seq();
+    await page.click('#add-point');
+    await afterSolve(k);
+    await settle();
+    const free = await page.getAttribute('#points > li:nth-child(2) input[data-deriv="velocity"]', 'placeholder');
+    expect(free === 'free', `the waypoint's velocity placeholder is ${free}`);
+    expect(!('velocity' in (await exported()).waypoints[0]), 'a free waypoint velocity was written to the file');
+    expect(/left empty on every axis \("free"\) is chosen by the planner/.test(await page.textContent('#points-hint')), 'the points list does not say what free means');
+    k = await seq();
+    await page.fill('#points > li:nth-child(2) input[data-deriv="velocity"][data-axis2="0"]', '0');
+    await afterSolve(k);
+    await settle();
+    expect(JSON.stringify((await exported()).waypoints[0].velocity) === '["0","0"]', 'a typed 0 was dropped (it would become free)');
+    k = await seq();
+    await page.click('#points > li:nth-child(2) button[aria-label="delete waypoint 1"]');
+    await afterSolve(k);
+    await settle();
     const m = await seq();
     await page.selectOption('#continuity', '');
     await afterSolve(m);
