@@ -196,7 +196,8 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     expect(w.word === 'feasible', `the member at the witness: ${w.word} ${w.reason.slice(0, 200)}`);
     const status = await page.textContent('#family-status');
     expect(new RegExp(`The chosen member \\(p, q\\) = \\(${choice.values.join(', ').replace(/[/]/g, '\\/')}\\) gives a certified path`).test(status), status);
-    expect(/a certified curved path was found/.test(await page.textContent('#verdict-certificate')), 'no certificate for the chosen member');
+    const cert = await page.textContent('#verdict-certificate');
+    expect(new RegExp(`Segment 1: the chosen member \\(p, q\\) = \\(${choice.values.join(', ').replace(/[/]/g, '\\/')}\\) of the family gives a certified path \\(checked exactly for all times\\)\\. Its input: u_x\\(t\\) = `).test(cert), `certificate of the chosen member: ${cert}`);
     // Near (0, 0), the straight line through the disk: the member fails, the reason says why, and the family is not called infeasible.
     const zero = await page.evaluate(() => window.qeplanPage.familyPixel(['0', '0']));
     n = await seq();
@@ -207,7 +208,8 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     expect(w.word === 'infeasible', `the member (0, 0): ${w.word}`);
     // (The click lands on a whole pixel: the simplest rationals within it, next to (0, 0).)
     const near = await page.evaluate(() => window.qeplanPage.familyChoice());
-    expect(near.values.every((v) => Math.abs(Number(v.split('/')[0]) / Number(v.split('/')[1] ?? 1)) < 1), `chosen ${near.values}`);
+    const nearAt = await page.evaluate((v) => window.qeplanPage.familyPixel(v), near.values);
+    expect(Math.hypot(nearAt[0] - zero[0], nearAt[1] - zero[1]) <= 2, `chosen ${near.values} at ${nearAt}, not within 2 px of (0, 0) at ${zero}`);
     const why = await page.textContent('#family-status');
     expect(why.startsWith(`The chosen member (p, q) = (${near.values.join(', ')}) fails: `) && /meets .*disk/.test(why), why);
     expect(!/every path of this family/.test(w.reason), `the family called infeasible: ${w.reason}`);

@@ -58,3 +58,7 @@ test('issue lines keep one time base: no whole-motion time beside a message that
     { constraint: 'pattern', segment: 0, message: 'wrong label', global_time: { approx: '1.25' } }] };
   assert.deepEqual(issueLines({ op: 'verify', reply }), ['velocity_bounds[0]: segment 2: velocity on axis x leaves [-1, 1] from t = 1/2 (≈ 0.5)', 'pattern: wrong label — at t ≈ 1.25']);
 });
+
+test('the chosen member\'s failure points at the panel, not at the reply\'s field', () => {
+  assert.equal(studentText('other members of the family may be feasible: see parameter_region'), 'other members of the family may be feasible: see the parameter region panel');
+});

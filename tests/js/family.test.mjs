@@ -208,3 +208,10 @@ test('a member\'s path from its input and the start state: the witness gives the
   assert.deepEqual(memberPosition([['6']], { position: ['1'], velocity: ['2'], higher: [['3']] }, 3)[0].map(toText), ['1', '2', '3/2', '1']);
   assert.equal(memberPosition([['x']], { position: ['0'] }, 2), null);
 });
+
+test('the certificate of a chosen member: certified like any witness, named with its values', () => {
+  const seg = { decision: 'feasible', curved: null, input: [['71/2', '-141', '105'], ['-113/3', '298', '-334']], parameter_region: { variables: ['p', 'q'] } };
+  assert.equal(curvedCertificate(seg, 0, ['x', 'y'], ['105', '-334']).text, 'Segment 1: the chosen member (p, q) = (105, -334) of the family gives a certified path (checked exactly for all times). Its input: u_x(t) = 71/2 - 141 t + 105 t^2, u_y(t) = -113/3 + 298 t - 334 t^2.');
+  assert.equal(curvedCertificate(seg, 0, ['x', 'y'], null), null); // no curved decision, nothing chosen
+  assert.equal(curvedCertificate({ ...seg, decision: 'infeasible' }, 0, ['x', 'y'], ['0', '0']), null); // the verdict and the panel say why it fails
+});

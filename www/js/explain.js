@@ -154,6 +154,8 @@ export function studentMessage(text, { fold = 48 } = {}) {
     const xs = inner.split(', ').map((x) => String(Number(Number(x.slice(1)).toPrecision(5))));
     return xs.length === 1 ? `(≈ ${xs[0]})` : `≈ (${xs.join(', ')})`;
   });
+  // The solver points at its reply's field; the page shows it as a panel.
+  s = s.replace(/\bsee parameter_region\b/g, 'see the parameter region panel');
   // Long formulas after an obstacle's name: their own part.
   const parts = [];
   const re = /("[^"]*") \(/g;

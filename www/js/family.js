@@ -208,11 +208,18 @@ export function variableMeaning(region, i, axisNames = ['x', 'y', 'z']) {
 
 /**
  * The certificate of segment `s` (a plan reply's segment) in words, or null when no curved
- * decision ran: {kind: 'witness' | 'times' | 'open', text, times: [text]} (segment numbered
- * from 1 as the editor numbers it; `axisNames` per axis).
+ * decision ran: {kind: 'witness' | 'times' | 'open' | 'member', text, times: [text]} (segment
+ * numbered from 1 as the editor numbers it; `axisNames` per axis; `chosen` the values the
+ * request's family_parameters gave this segment, if any).
  */
-export function curvedCertificate(s, index, axisNames = ['x', 'y', 'z']) {
+export function curvedCertificate(s, index, axisNames = ['x', 'y', 'z'], chosen = null) {
   const c = s?.curved;
+  const inputsOf = (input) => input.map((axis, a) => `u_${axisNames[a] ?? a}(t) = ${polyText(axis)}`).join(', ');
+  // A member chosen in the parameter region (family_parameters): certified like any witness, no search ran.
+  if (chosen && s?.decision === 'feasible' && Array.isArray(s.input)) {
+    const vars = Array.isArray(s.parameter_region?.variables) ? s.parameter_region.variables : null;
+    return { kind: 'member', times: [], text: `Segment ${index + 1}: the chosen member${vars && vars.length === chosen.length ? ` ${choiceWords(vars, chosen)}` : ''} of the family gives a certified path (checked exactly for all times). Its input: ${inputsOf(s.input)}.` };
+  }
   if (!c || typeof c !== 'object') return null;
   const n = Number(c.candidates_tried ?? 0);
   const tried = `${n} candidate${n === 1 ? '' : 's'} of the numerical search certified exactly`;
@@ -220,8 +227,7 @@ export function curvedCertificate(s, index, axisNames = ['x', 'y', 'z']) {
   const scale = String(c.times_are ?? '').startsWith('fractions') ? 'fractions s = t/T of the segment' : 'local times t of the segment';
   const seg = `Segment ${index + 1}`;
   if (s.decision === 'feasible' && Array.isArray(c.witness_input)) {
-    const inputs = c.witness_input.map((axis, a) => `u_${axisNames[a] ?? a}(t) = ${polyText(axis)}`).join(', ');
-    return { kind: 'witness', times, text: `${seg}: a certified curved path was found (${tried}, then checked exactly for all times). Witness input: ${inputs}.` };
+    return { kind: 'witness', times, text: `${seg}: a certified curved path was found (${tried}, then checked exactly for all times). Witness input: ${inputsOf(c.witness_input)}.` };
   }
   if (s.decision === 'infeasible' && times.length) {
     // The solver's own words for what the times rule out ("meets obstacle \"disk\" or leaves the workspace").

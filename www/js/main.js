@@ -241,7 +241,7 @@ window.qeplanPage = Object.freeze({
   // The parameter region panel: the page pixel of parameter values (texts; null: the witness) and the member chosen.
   familyPixel: (values = null) => {
     const f = page.family, r = f.current?.region;
-    const at = values ? values.map((v) => parseRat(String(v))) : r?.witness;
+    const at = values ? values.map((v) => parseRat(String(v))) : f.witnessOf(f.current);
     if (!r || !at || at.some((v) => !v)) return null;
     const box = $('family-canvas').getBoundingClientRect();
     const [x, y] = familyPixel(f.box(), r, at);

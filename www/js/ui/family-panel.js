@@ -27,6 +27,9 @@ export class FamilyPanel {
     this.cursor = null; // [px, py] the keyboard cursor (CSS pixels)
     this.hoverAt = null;
     this.lastReply = null;
+    // The planner's own witness per segment (from a reply without a chosen member): a chosen
+    // member's reply names the chosen values as its witness, and the planner's stays marked.
+    this.plannerWitness = new Map();
     const canvas = $('family-canvas');
     canvas.addEventListener('pointermove', (e) => { const [x, y] = this.local(e); this.hover(x, y); });
     canvas.addEventListener('pointerleave', () => { this.hoverAt = null; this.readout(null); this.preview(null); this.draw(); });
@@ -44,7 +47,7 @@ export class FamilyPanel {
   requestProblem(problem) { return familyRequest(problem, this.choice); }
 
   /** The scene changed: a chosen member belongs to the old scene. */
-  forget() { this.choice = null; this.preview(null); }
+  forget() { this.choice = null; this.plannerWitness.clear(); this.preview(null); }
 
   /** A new plan reply (full, not live): the panel shows its parameter regions, or hides. */
   show(reply) {
@@ -56,6 +59,15 @@ export class FamilyPanel {
       entries = this.entries.filter((e) => e.segment === this.choice.segment).map((e) => ({ ...e, decision: s?.decision ?? null, reason: typeof s?.reason === 'string' ? s.reason : '' }));
     }
     if (!entries.length) { this.hide(); return; }
+    // The solver frames its window around the witness, which is the chosen member after a click:
+    // keep the window the student clicked in, so the plane does not jump under the pointer.
+    if (this.choice) {
+      entries = entries.map((e) => {
+        const prev = this.entries.find((p) => p.segment === e.segment && p.region && e.region && p.region.variables.join() === e.region.variables.join());
+        return prev ? { ...e, region: { ...e.region, window: prev.region.window } } : e;
+      });
+    }
+    if (!this.choice) { this.plannerWitness.clear(); for (const e of entries) if (e.region?.witness) this.plannerWitness.set(e.segment, e.region.witness); }
     this.entries = entries;
     $('family-box').hidden = false;
     const sel = $('family-segment');
@@ -98,7 +110,11 @@ export class FamilyPanel {
     box.dataset.dims = String(r.variables.length);
     const what = r.variables.length === 2 ? `the plane of (${r.variables.join(', ')})` : `the line of ${r.variables[0]}`;
     const params = r.variables.length === 2 ? `two free parameters, ${r.variables[0]} and ${r.variables[1]},` : `one free parameter, ${r.variables[0]},`;
-    $('family-what').textContent = `Segment ${entry.segment + 1} keeps ${params} after its boundary conditions: every point of ${what} is one path of the family. Green: the feasible members (${r.exact ? 'the exact set' : 'not exact'}${r.method ? `, computed by ${r.method.toUpperCase()}` : ''}; drawn with floats), pale red: members that fail. Click a point (or use the arrow keys and Enter) to plan with that member: the solver certifies it exactly or says why it fails.`;
+    const shading = this.compiled && !this.compiled.error
+      ? `Green: the feasible members (the exact set${r.method ? `, computed by ${r.method.toUpperCase()}` : ''}; drawn with floats), pale red: members that fail.`
+      : this.compiled?.error ? `The set's formula cannot be shaded here (${this.compiled.error.message}); its text is below.`
+        : `The feasible set was ${r.exact ? 'not computed this time' : 'not computed exactly'} (the solver's reason is below), so nothing is shaded.`;
+    $('family-what').textContent = `Segment ${entry.segment + 1} keeps ${params} after its boundary conditions: every point of ${what} is one path of the family. ${shading} Point at a member to preview its path on the scene; click it (or use the arrow keys and Enter) to plan with it: the solver certifies it exactly or says why it fails.`;
     $('family-reason').textContent = r.reason ? `The solver: ${studentText(r.reason)}.` : '';
     $('family-axes').replaceChildren(...r.variables.map((_, i) => el('li', { text: variableMeaning(r, i, names) })),
       r.directionsText ? el('li', { class: 'hint', text: r.directionsText }) : null);
@@ -109,6 +125,9 @@ export class FamilyPanel {
     $('family-reset').disabled = !(this.choice && this.choice.segment === entry.segment);
     this.draw();
   }
+
+  /** The planner's witness of an entry (kept from before a member was chosen), or the reply's. */
+  witnessOf(entry) { return this.plannerWitness.get(entry?.segment) ?? entry?.region?.witness ?? null; }
 
   /** Scrolls the panel into view and focuses its canvas (the verdict's link to it). */
   reveal() {
@@ -122,10 +141,9 @@ export class FamilyPanel {
   /** What the panel says about the member in use: the planner's witness, or the chosen one and its verdict. */
   statusText(entry) {
     const r = entry.region;
-    if (this.compiled?.error) return `The set's formula cannot be shaded here (${this.compiled.error.message}); its text is below, and clicks still choose members.`;
-    if (!r.exact || r.formula === null) return `${r.exact ? 'The set was not computed' : 'No exact set'}: ${studentText(r.reason)}. Clicks still choose members, which the solver decides.`;
     const chosen = this.choice && this.choice.segment === entry.segment;
-    const who = chosen ? `The chosen member ${choiceWords(r.variables, this.choice.values)}` : r.witness ? `The planner's witness ${choiceWords(r.variables, r.witness)}` : 'No member';
+    if (!chosen && !this.witnessOf(entry)) return entry.decision === 'feasible' ? 'A certified path was found.' : `${entry.decision ?? 'not decided'}: ${studentText(entry.reason)}`;
+    const who = chosen ? `The chosen member ${choiceWords(r.variables, this.choice.values)}` : `The planner's witness ${choiceWords(r.variables, this.witnessOf(entry))}`;
     if (entry.decision === 'feasible') return `${who} gives a certified path: feasible (checked exactly for all times).`;
     if (entry.decision === 'infeasible') return `${who} fails: ${studentText(entry.reason)}`;
     return `${who}: ${entry.decision ?? 'not decided'}. ${studentText(entry.reason)}`;
@@ -207,7 +225,7 @@ export class FamilyPanel {
     const r = this.current?.region;
     if (!r) return [0, 0];
     const box = this.box();
-    const at = this.choice?.segment === this.current.segment ? this.choice.values : r.witness;
+    const at = this.choice?.segment === this.current.segment ? this.choice.values : this.witnessOf(this.current);
     return at ? toPixel(box, r, at) : [box.left + box.w / 2, box.top + box.h / 2];
   }
 
@@ -266,6 +284,11 @@ export class FamilyPanel {
     } else {
       ctx.fillStyle = '#f4f5f6';
       ctx.fillRect(box.left, box.top, box.w, box.h);
+      ctx.fillStyle = COLORS.frame;
+      ctx.font = '12px system-ui, sans-serif';
+      ctx.textAlign = 'center';
+      ctx.textBaseline = 'middle';
+      ctx.fillText('not shaded: the set was not computed', box.left + box.w / 2, box.top + Math.min(box.h / 2, 16));
     }
     canvas.dataset.shaded = String(inside);
     ctx.strokeStyle = COLORS.frame;
@@ -308,7 +331,8 @@ export class FamilyPanel {
     };
     const chosen = this.choice && this.choice.segment === this.current.segment ? this.choice.values : null;
     const decided = this.current.decision;
-    if (r.witness && !(chosen && chosen.every((v, i) => toText(v) === toText(r.witness[i])))) mark(r.witness, COLORS.witness, 'witness', false);
+    const w = this.witnessOf(this.current);
+    if (w && !(chosen && chosen.every((v, i) => toText(v) === toText(w[i])))) mark(w, COLORS.witness, 'witness', false);
     if (chosen) mark(chosen, decided === 'feasible' ? COLORS.chosen : COLORS.bad, decided === 'feasible' ? 'chosen: certified' : decided === 'infeasible' ? 'chosen: fails' : 'chosen', decided === 'infeasible');
     const c = this.hoverAt;
     if (c) {

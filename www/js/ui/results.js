@@ -96,9 +96,10 @@ export function issueLines(result) {
 }
 
 /** The certificates of a plan's curved segments in words (family.js), one line each. */
-export function certificateLines(op, reply, names) {
+export function certificateLines(op, reply, names, sent = null) {
   if (op === 'verify' || !Array.isArray(reply?.segments)) return [];
-  return reply.segments.map((s, i) => curvedCertificate(s, i, names)).filter(Boolean).map((c) => ({ kind: c.kind, text: tidyNumbers(c.text) })); // numbered from 1 already
+  const chosen = (i) => (Array.isArray(sent?.family_parameters) ? sent.family_parameters.find((f) => f?.segment === i)?.values ?? null : null);
+  return reply.segments.map((s, i) => curvedCertificate(s, i, names, chosen(i))).filter(Boolean).map((c) => ({ kind: c.kind, text: tidyNumbers(c.text) })); // numbered from 1 already
 }
 
 /** The animation's read-out: "t ≈ 1.50 · x ≈ 1.25, y ≈ 0.75". */
@@ -289,7 +290,7 @@ export class Results {
     const words = op === 'verify' ? verifyWords(reply) : (({ verdict, words: w }) => ({ kind: verdict, word: verdict, reason: w }))(verdictWords(reply));
     this.setVerdict(words.kind, words.word, words.reason);
     this.result = { op, reply, view: shown.view, problem: sentProblem };
-    this.showCertificate(certificateLines(op, reply, this.page.scene.variables()), op === 'verify' || reply.live ? 0 : (reply.segments ?? []).filter((x) => x?.parameter_region).length);
+    this.showCertificate(certificateLines(op, reply, this.page.scene.variables(), sentProblem), op === 'verify' || reply.live ? 0 : (reply.segments ?? []).filter((x) => x?.parameter_region).length);
     // A live preview leaves the plots and the table of the last full solve: say so.
     this.setStale(Boolean(reply.live));
     ws.setResult({ segments: shown.view.segments, decisions: shown.decisions, contact: shown.contact, marks: shown.marks });
