@@ -8,6 +8,7 @@
 // - the same panel with the real solver: Figure 1, input degree 2, free a(0). This one FAILS
 //   until the planner's `parameter_region` and `family_parameters` are merged.
 import { readFileSync } from 'node:fs';
+import { encodeFragment } from '../../www/js/state.js';
 
 const fixture = (root, name) => JSON.parse(readFileSync(`${root}/tests/js/fixtures/${name}.json`, 'utf8'));
 
@@ -82,6 +83,27 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     expect(/no path of this family exists\. Certificate: the time set S = \{1\/4, 1\/3, 1\/2, 3\/4\} \(fractions s = t\/T of the segment, marked on the plots\): every path of the family meets obstacle "disk blocking the corridor" or leaves the workspace at some time in S/.test(cert), `certificate ${cert}`);
     expect(await page.getAttribute('#plot', 'data-marks') === '4', `plot marks ${await page.getAttribute('#plot', 'data-marks')}`);
     await shot('curved-02-corridor');
+  });
+
+  await check('curved: a family ruled out beside a planned segment: its time set on a line under the plots', async () => {
+    const problem = JSON.parse(readFileSync(`${root}/examples/scenes/curved-corridor-infeasible.json`, 'utf8'));
+    problem.waypoints = [{ position: ['5/4', '5/4'] }];
+    const base = page.url().split('#')[0];
+    await page.goto(`${base}${encodeFragment(problem)}`);
+    try {
+      await page.waitForFunction(() => document.body.dataset.ready === '1' && Number(document.body.dataset.solveSeq ?? 0) >= 1, null, { timeout: 20_000 });
+      await settle();
+      const v = await verdict();
+      expect(v.word === 'infeasible', `verdict ${v.word}`);
+      const cert = await page.textContent('#verdict-certificate');
+      expect(/^Segment 2: no path of this family exists\. Certificate: the time set S = \{1\/4, 1\/3, 1\/2, 3\/4\}/.test(cert), `certificate ${cert}`);
+      expect(await page.getAttribute('#plot', 'data-marks') === '4', 'the time set is not under the plots');
+      await page.evaluate(() => document.getElementById('plots-box').scrollIntoView());
+      await shot('curved-07-time-set-beside-a-segment', page, false);
+    } finally {
+      await page.goto(base);
+      await page.waitForFunction(() => document.body.dataset.ready === '1' && Number(document.body.dataset.solveSeq ?? 0) >= 1, null, { timeout: 20_000 });
+    }
   });
 
   await check('curved settings: input degree 2, 3, 4 and a(0) zero / free are explained; continuity is sent only when set', async () => {

@@ -170,7 +170,9 @@ test('the certificate in words: the witness of a feasible curved segment, the ti
   assert.deepEqual(marks.map((m) => [m.t, m.fraction, m.text]), [[null, 0.25, 's = 1/4'], [null, 1 / 3, 's = 1/3'], [null, 0.5, 's = 1/2'], [null, 0.75, 's = 3/4']]);
   const fixed = { ...corridor, curved: { ...corridor.curved, times: ['1', '2', '3'], times_are: 'local time t in [0, T]' } };
   assert.deepEqual(timeMarks({ segments: [fixed] }, trajectoryView([{}]), ['4']).map((m) => [m.fraction, m.text]), [[0.25, 't = 1'], [0.5, 't = 2'], [0.75, 't = 3']]);
-  const placed = timeMarks({ segments: [{ duration: '1', position: [['0', '1']] }, { ...F1.reply.segments[0], curved: { ...corridor.curved } }] },
+  // A feasible segment's refinement times certify nothing: not marked.
+  assert.deepEqual(timeMarks({ segments: [{ ...corridor, decision: 'feasible' }] }, trajectoryView([{}])), []);
+  const placed = timeMarks({ segments: [{ duration: '1', position: [['0', '1']] }, { ...F1.reply.segments[0], decision: 'infeasible', curved: { ...corridor.curved } }] },
     trajectoryView([{ duration: '1', position: [['0', '1']] }, { duration: '2', position: [['1', '1']] }]));
   assert.deepEqual(placed.map((m) => m.t), [1.5, 1 + 2 / 3, 2, 2.5]);
 });

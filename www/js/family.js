@@ -239,7 +239,7 @@ export function curvedCertificate(s, index, axisNames = ['x', 'y', 'z'], chosen 
 }
 
 /**
- * The certificate's times as marks for the plots: [{segment, t: float global time | null,
+ * The certificate's times (of segments decided infeasible) as marks for the plots: [{segment, t: float global time | null,
  * fraction: float | null, text}] — a time is placed on the trajectory's time axis when its
  * segment has one (`view` from format.trajectoryView), else kept as a fraction of the segment
  * (or a local time with the fixed duration `durations[i]` of the sent problem).
@@ -248,7 +248,8 @@ export function timeMarks(reply, view, durations = null) {
   const out = [];
   (Array.isArray(reply?.segments) ? reply.segments : []).forEach((s, i) => {
     const c = s?.curved;
-    if (!c || !Array.isArray(c.times) || !c.times.length) return;
+    // Only a ruled-out family's times are a certificate (a feasible or undecided segment's are not).
+    if (s?.decision !== 'infeasible' || !c || !Array.isArray(c.times) || !c.times.length) return;
     const fraction = String(c.times_are ?? '').startsWith('fractions');
     const seg = view?.segments?.[i] ?? null;
     const fixed = Array.isArray(durations) ? parseRat(String(durations[i] ?? '')) : null;

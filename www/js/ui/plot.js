@@ -63,17 +63,20 @@ export function drawPlots(canvas, view, { bounds = {}, boundTexts = {}, names = 
   const loose = (marks ?? []).filter((m) => m.t === null && m.fraction !== null);
   canvas.dataset.marks = '0';
   if (live.length === 0) {
-    if (loose.length) { drawTimeSet(ctx, W, H, loose); return; }
+    if (loose.length) { canvas.dataset.marks = String(loose.length); drawTimeSet(ctx, W, H, loose, 0); return; }
     ctx.fillStyle = '#6b7280';
     ctx.fillText('solve a scene to plot its trajectory', 12, 20);
     return;
   }
   const placed = (marks ?? []).filter((m) => m.t !== null);
-  canvas.dataset.marks = String(placed.length);
+  canvas.dataset.marks = String(placed.length + loose.length); // the certificate's times drawn (the tests read it)
   const total = view.total;
   const panels = [['position', 'pos', null, null], ['velocity', 'vel', bounds.vel, boundTexts.vel], ['acceleration', 'acc', bounds.acc, boundTexts.acc]];
   const left = LEFT, right = RIGHT, gap = 18, top = 6;
-  const ph = (H - top - gap * panels.length) / panels.length;
+  // A family ruled out beside planned segments: its time set on a line under the plots.
+  const stripH = loose.length ? 34 + 44 * new Set(loose.map((m) => m.segment)).size : 0;
+  const ph = (H - stripH - top - gap * panels.length) / panels.length;
+  if (stripH) drawTimeSet(ctx, W, H, loose, H - stripH);
   const dim = live[0].pos.length;
   panels.forEach(([title, key, bnd, bndTexts], p) => {
     const y0 = top + p * (ph + gap);
@@ -170,15 +173,15 @@ const MARK_COLOR = '#a3291f';
  * The time set of an infeasible curved family when no trajectory exists to plot: one time line
  * per segment (fractions of it, 0 to 1) with the certificate's times marked and labelled exactly.
  */
-function drawTimeSet(ctx, W, H, marks) {
+function drawTimeSet(ctx, W, H, marks, top) {
   const segs = [...new Set(marks.map((m) => m.segment))];
-  ctx.canvas.dataset.marks = String(marks.length);
   const left = 24, right = 24;
   ctx.fillStyle = '#374151';
-  ctx.fillText('No path of this family exists: no trajectory to plot.', 12, 18);
-  ctx.fillText('Certificate: every path fails at one of the marked times.', 12, 32);
+  ctx.fillStyle = '#374151';
+  if (top === 0) ctx.fillText('No path of this family exists: no trajectory to plot.', 12, 18);
+  ctx.fillText('Certificate: every path of the family fails at one of the marked times.', 12, top + (top === 0 ? 32 : 14));
   segs.forEach((seg, k) => {
-    const y = 70 + k * 60;
+    const y = top + (top === 0 ? 70 : 44) + k * (top === 0 ? 60 : 44);
     if (y > H - 20) return;
     const X = (u) => left + (W - left - right) * u;
     ctx.strokeStyle = '#6b7280'; ctx.lineWidth = 1.5;
