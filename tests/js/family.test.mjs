@@ -217,3 +217,13 @@ test('the certificate of a chosen member: certified like any witness, named with
   assert.equal(curvedCertificate(seg, 0, ['x', 'y'], null), null); // no curved decision, nothing chosen
   assert.equal(curvedCertificate({ ...seg, decision: 'infeasible' }, 0, ['x', 'y'], ['0', '0']), null); // the verdict and the panel say why it fails
 });
+
+test('the verdict\'s certificate lines: numbered from 1 once (not renumbered by the explanations), a chosen member from the sent problem', async () => {
+  const { certificateLines } = await import('../../www/js/ui/results.js');
+  const lines = certificateLines('plan', F1.reply, ['x', 'y'], F1.request.problem);
+  assert.equal(lines.length, 1);
+  assert.match(lines[0].text, /^Segment 1: a certified curved path was found/); // it read "Segment 2" once
+  const chosen = certificateLines('plan', F1.reply, ['x', 'y'], { ...F1.request.problem, family_parameters: [{ segment: 0, values: ['71/2', '-113/3'] }] });
+  assert.match(chosen[0].text, /^Segment 1: the chosen member \(p, q\) = \(71\/2, -113\/3\) of the family gives a certified path/);
+  assert.deepEqual(certificateLines('verify', F1.reply, ['x', 'y']), []);
+});
