@@ -197,6 +197,7 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     expect(await page.isDisabled('#family-reset'), '"back to the planner\'s choice" is enabled with nothing chosen');
     const shaded = Number(await page.getAttribute('#family-canvas', 'data-shaded'));
     expect(shaded > 0, 'nothing shaded');
+    expect(await page.getAttribute('#family-canvas', 'data-approx') === '0', 'only the approximation is shaded: the exact set was not computed');
     const axes = await page.textContent('#family-axes');
     expect(/^p adds p·\(.*\) to the input of x/.test(axes) && /q adds q·\(.*\) to the input of y/.test(axes), `axes ${axes}`);
     await shot(`curved-03-region-${label}`, page, false);

@@ -227,3 +227,19 @@ test('the verdict\'s certificate lines: numbered from 1 once (not renumbered by 
   assert.match(chosen[0].text, /^Segment 1: the chosen member \(p, q\) = \(71\/2, -113\/3\) of the family gives a certified path/);
   assert.deepEqual(certificateLines('verify', F1.reply, ['x', 'y']), []);
 });
+
+test('an approximate picture when the exact set was not computed: the witness passes, the straight line fails', async () => {
+  const { approximateTest } = await import('../../www/js/family.js');
+  const { region } = familySegments(F1.reply)[0];
+  const p = F1.request.problem;
+  const test = approximateTest(region, { start: p.start, integrators: 2, variables: ['x', 'y'], obstacles: p.obstacles.map((o) => o.region), workspace: p.workspace, T: 1 });
+  assert.equal(test([35.5, -113 / 3]), true);
+  assert.equal(test([0, 0]), false); // the straight line through the disk
+  assert.equal(test([-200, -200]), false); // a big swing leaves the workspace x >= 0, y >= 0
+  // It agrees with the solver's own trajectory: the witness's path is the one the planner certified.
+  assert.equal(approximateTest({ ...region, directions: null }, {}), null);
+  assert.equal(approximateTest(region, { start: p.start, variables: ['x', 'y'], obstacles: ['x +* y'] }), null);
+  // Fixed durations: the bounds count too (|a| <= 1 fails this member).
+  const bounded = approximateTest(region, { start: p.start, integrators: 2, variables: ['x', 'y'], obstacles: [], T: 1, bounds: { acc: [[-1, 1], [-1, 1]] } }, { fixed: true });
+  assert.equal(bounded([35.5, -113 / 3]), false);
+});

@@ -6,6 +6,7 @@
 // Floats only map pixels; every value sent is an exact rational and every verdict the solver's.
 // No DOM: node --test tests/js/ covers all of it (against tests/js/fixtures/).
 import { ONE, ZERO, add, cmp, div, isZero, mul, neg, parseRat, rat, sub, toNumber, toText } from './rational.js';
+import { compileRegion } from './region.js';
 
 const NAME = /^[A-Za-z_][A-Za-z0-9_]*$/;
 const RATIONAL = /^[+-]?\d+(?:\/\d+)?$/;
@@ -293,4 +294,52 @@ export function memberPosition(input, start, integrators = 2) {
     out.push(cs);
   }
   return out;
+}
+
+/**
+ * An APPROXIMATE membership test for a family whose exact set was not computed: a float
+ * function of the parameter values (floats) that checks the member's path at `samples` times
+ * against the obstacles and the workspace (with the page's region evaluator) and, for a fixed
+ * duration, the velocity and acceleration bounds. For orientation only (the panel labels it so):
+ * sampled times miss short contacts and floats miss tangencies; the solver decides every click
+ * exactly. `scene`: {start, integrators, variables, obstacles: [region text], workspace: text |
+ * null, T: the segment's duration (1 for a scaled family), bounds: {vel, acc} per axis [lo, hi]
+ * floats or null (only used when `fixed`)}. Null when the region has no directions or a region
+ * text cannot be read.
+ */
+export function approximateTest(region, scene, { samples = 48, fixed = false } = {}) {
+  if (!region.particular || !region.directions) return null;
+  const k = scene.integrators ?? 2;
+  const base = memberPosition(region.particular, scene.start, k);
+  const zero = { position: scene.start?.position?.map(() => '0') ?? [] };
+  const dirs = region.directions.map((d) => memberPosition(d, zero, k));
+  if (!base || dirs.some((d) => !d)) return null;
+  const fl = (axes) => axes.map((axis) => axis.map(toNumber));
+  const P = fl(base), Q = dirs.map(fl);
+  const vars = scene.variables ?? ['x', 'y', 'z'];
+  const tests = [];
+  for (const text of scene.obstacles ?? []) {
+    const c = compileRegion(String(text), vars);
+    if (c.error) return null;
+    tests.push(c.test);
+  }
+  const ws = scene.workspace && String(scene.workspace).trim() ? compileRegion(String(scene.workspace), vars) : null;
+  if (ws?.error) return null;
+  const T = scene.T > 0 ? scene.T : 1;
+  const env = {};
+  const at = (cs, t, d) => { let v = 0; for (let i = cs.length - 1; i >= d; i--) { let f = 1; for (let j = 0; j < d; j++) f *= i - j; v = v * t + cs[i] * f; } return v; };
+  return (values) => {
+    const cs = P.map((axis, a) => axis.map((c, i) => Q.reduce((acc, q, j) => acc + values[j] * (q[a]?.[i] ?? 0), c)));
+    for (let n = 0; n <= samples; n++) {
+      const t = (T * n) / samples;
+      cs.forEach((axis, a) => { env[vars[a]] = at(axis, t, 0); });
+      if (tests.some((test) => test(env))) return false;
+      if (ws && !ws.test(env)) return false;
+      if (fixed) for (const [key, d] of [['vel', 1], ['acc', 2]]) {
+        const b = scene.bounds?.[key];
+        if (b) for (let a = 0; a < cs.length; a++) if (b[a]) { const v = at(cs[a], t, d); if (v < b[a][0] || v > b[a][1]) return false; }
+      }
+    }
+    return true;
+  };
 }

@@ -5,14 +5,14 @@
 // Enter at the keyboard cursor) chooses the member at that pixel, as the simplest rationals
 // within it, and re-plans with `family_parameters`: the solver certifies that member exactly or
 // says why it fails. The pure parts are family.js's.
-import { choiceWords, familyRequest, familySegments, insideBox, memberInput, memberPosition, pixelValues, plotBox, toPixel, toValues, variableMeaning } from '../family.js';
+import { approximateTest, choiceWords, familyRequest, familySegments, insideBox, memberInput, memberPosition, pixelValues, plotBox, toPixel, toValues, variableMeaning } from '../family.js';
 import { compileRegion } from '../region.js';
 import { parseRat, toNumber, toText } from '../rational.js';
 import { studentText } from '../explain.js';
 import { formatApiError } from '../protocol.js';
 import { $, copyButton, el } from './dom.js';
 
-const COLORS = Object.freeze({ inside: '#bcd8c3', outside: '#f6eae9', frame: '#5a636d', witness: '#1f7a3a', chosen: '#2457a6', cursor: '#c2410c', bad: '#a3291f' });
+const COLORS = Object.freeze({ inside: '#bcd8c3', outside: '#f6eae9', approxInside: '#dcebdf', approxOutside: '#faf3f2', frame: '#5a636d', witness: '#1f7a3a', chosen: '#2457a6', cursor: '#c2410c', bad: '#a3291f' });
 // CSS pixels per shaded sample: 3, or 6 for a formula longer than LONG_FORMULA characters (so shading stays quick).
 const LONG_FORMULA = 4000;
 
@@ -106,6 +106,8 @@ export class FamilyPanel {
     const r = entry.region;
     const names = this.page.scene.variables();
     this.compiled = r.formula === null ? null : compileRegion(r.formula, r.variables);
+    // No exact set to shade: an approximate picture (floats, sampled times), labelled as such.
+    this.approx = this.compiled && !this.compiled.error ? null : this.approximation(entry);
     box.dataset.state = this.compiled && !this.compiled.error ? 'drawn' : 'text';
     box.dataset.dims = String(r.variables.length);
     const what = r.variables.length === 2 ? `the plane of (${r.variables.join(', ')})` : `the line of ${r.variables[0]}`;
@@ -113,8 +115,9 @@ export class FamilyPanel {
     const shading = this.compiled && !this.compiled.error
       ? `Green: the feasible members (the exact set${r.method ? `, computed by ${r.method.toUpperCase()}` : ''}; drawn with floats), pale red: members that fail.`
       : this.compiled?.error ? `The set's formula cannot be shaded here (${this.compiled.error.message}); its text is below.`
-        : `The feasible set was ${r.exact ? 'not computed this time' : 'not computed exactly'} (the solver's reason is below), so nothing is shaded.`;
-    $('family-what').textContent = `Segment ${entry.segment + 1} keeps ${params} after its boundary conditions: every point of ${what} is one path of the family. ${shading} Point at a member to preview its path on the scene; click it (or use the arrow keys and Enter) to plan with it: the solver certifies it exactly or says why it fails.`;
+        : `The feasible set was ${r.exact ? 'not computed this time' : 'not computed exactly'} (the solver's reason is below), so nothing exact is shaded.`;
+    const approx = this.approx ? ' Shaded instead, lighter: an APPROXIMATION, for orientation only: each member\'s path checked by floats at 48 sampled times (it can miss a short contact or a tangency). It is not the set; the solver decides every click exactly.' : '';
+    $('family-what').textContent = `Segment ${entry.segment + 1} keeps ${params} after its boundary conditions: every point of ${what} is one path of the family. ${shading}${approx} Point at a member to preview its path on the scene; click it (or use the arrow keys and Enter) to plan with it: the solver certifies it exactly or says why it fails.`;
     $('family-reason').textContent = r.reason ? `The solver: ${studentText(r.reason)}.` : '';
     $('family-axes').replaceChildren(...r.variables.map((_, i) => el('li', { text: variableMeaning(r, i, names) })),
       r.directionsText ? el('li', { class: 'hint', text: r.directionsText }) : null);
@@ -159,12 +162,36 @@ export class FamilyPanel {
   local(e) { const r = $('family-canvas').getBoundingClientRect(); return [Math.floor(e.clientX - r.left) + 0.5, Math.floor(e.clientY - r.top) + 0.5]; }
   box() { const r = $('family-canvas').getBoundingClientRect(); return plotBox(r.width, r.height, this.current?.region?.variables.length ?? 2); }
 
-  /** Is the float point v inside the shaded set as drawn? null when it is not drawn. */
+  /** The approximate test of an entry without an exact set (family.js approximateTest), or null. */
+  approximation(entry) {
+    const r = entry.region, p = this.page.scene.problem;
+    const scaled = r.timesAre.startsWith('fractions');
+    const seg = this.lastReply?.segments?.[entry.segment];
+    const T = scaled ? 1 : toNumber(parseRat(String(seg?.duration ?? p.durations?.[entry.segment] ?? '')) ?? parseRat('0'));
+    if (!(T > 0)) return null;
+    const floats = (b) => (Array.isArray(b) ? b.map((ax) => (Array.isArray(ax) ? ax.map((v) => toNumber(parseRat(String(v)) ?? parseRat('0'))) : null)) : null);
+    return approximateTest(r, {
+      start: this.page.scene.points()[entry.segment], integrators: this.page.scene.integrators(), variables: this.page.scene.variables(),
+      obstacles: (p.obstacles ?? []).map((o) => o?.region ?? ''), workspace: p.workspace ?? null, T,
+      bounds: { vel: floats(p.velocity_bounds), acc: floats(p.acceleration_bounds) },
+    }, { fixed: !scaled });
+  }
+
+  /** The membership test the drawing uses: the exact set's formula by floats, else the approximation; null: none. */
+  tester() {
+    if (this.compiled && !this.compiled.error) {
+      const names = this.current.region.variables;
+      const env = {};
+      return (v) => { names.forEach((n, i) => { env[n] = v[i]; }); return Boolean(this.compiled.test(env)); };
+    }
+    return this.approx ?? null;
+  }
+
+  /** Is the float point v inside the shaded set as drawn? null when nothing is drawn. */
   shaded(v) {
-    if (!this.compiled || this.compiled.error) return null;
-    const env = {};
-    this.current.region.variables.forEach((name, i) => { env[name] = v[i]; });
-    try { return Boolean(this.compiled.test(env)); } catch { return null; }
+    const test = this.tester();
+    if (!test) return null;
+    try { return test(v); } catch { return null; }
   }
 
   hover(px, py) {
@@ -203,7 +230,8 @@ export class FamilyPanel {
     const out = $('family-readout');
     if (!values) { out.textContent = ''; return; }
     const inside = this.shaded(floats);
-    out.textContent = `${choiceWords(this.current.region.variables, values)}${inside === null ? '' : inside ? ' · shaded: a feasible member as drawn' : ' · not shaded: this member fails as drawn'} · click or Enter plans with it (the solver decides exactly)`;
+    const how = this.approx ? 'by the approximation' : 'as drawn';
+    out.textContent = `${choiceWords(this.current.region.variables, values)}${inside === null ? '' : inside ? ` · shaded: feasible ${how}` : ` · not shaded: fails ${how}`} · click or Enter plans with it (the solver decides exactly)`;
   }
 
   /** Chooses the member at the CSS pixel (px, py) and re-plans with it. */
@@ -264,20 +292,20 @@ export class FamilyPanel {
     const box = this.box();
     const one = r.variables.length === 1;
     let inside = 0;
-    if (this.compiled && !this.compiled.error) {
-      const env = {};
-      const CELL = r.formula.length > LONG_FORMULA ? 6 : 3;
+    const test = this.tester();
+    if (test) {
+      const exact = Boolean(this.compiled && !this.compiled.error);
+      const CELL = !exact ? 6 : r.formula.length > LONG_FORMULA ? 6 : 3;
       const rows = one ? 1 : Math.ceil(box.h / CELL), cols = Math.ceil(box.w / CELL);
       for (let j = 0; j < rows; j++) {
         const py = one ? box.top + box.h / 2 : box.top + (j + 0.5) * CELL;
         for (let i = 0; i < cols; i++) {
           const px = box.left + (i + 0.5) * CELL;
           const v = toValues(box, r, px, py);
-          r.variables.forEach((name, k) => { env[name] = v[k]; });
           let hit = false;
-          try { hit = Boolean(this.compiled.test(env)); } catch { hit = false; }
+          try { hit = Boolean(test(v)); } catch { hit = false; }
           if (hit) inside++;
-          ctx.fillStyle = hit ? COLORS.inside : COLORS.outside;
+          ctx.fillStyle = hit ? (exact ? COLORS.inside : COLORS.approxInside) : (exact ? COLORS.outside : COLORS.approxOutside);
           ctx.fillRect(box.left + i * CELL, one ? box.top : box.top + j * CELL, Math.min(CELL, box.left + box.w - (box.left + i * CELL)), one ? box.h : Math.min(CELL, box.top + box.h - (box.top + j * CELL)));
         }
       }
@@ -291,6 +319,15 @@ export class FamilyPanel {
       ctx.fillText('not shaded: the set was not computed', box.left + box.w / 2, box.top + Math.min(box.h / 2, 16));
     }
     canvas.dataset.shaded = String(inside);
+    // Whether the shading is the approximation (the tests tell it from the exact set by this).
+    canvas.dataset.approx = test && !(this.compiled && !this.compiled.error) ? '1' : '0';
+    if (canvas.dataset.approx === '1') {
+      ctx.fillStyle = COLORS.frame;
+      ctx.font = 'bold 11px system-ui, sans-serif';
+      ctx.textAlign = 'left';
+      ctx.textBaseline = 'top';
+      ctx.fillText(box.w > 300 ? 'APPROXIMATE: floats at sampled times, not the exact set' : 'APPROXIMATE', box.left + 4, box.top + 3);
+    }
     ctx.strokeStyle = COLORS.frame;
     ctx.lineWidth = 1;
     ctx.strokeRect(box.left + 0.5, box.top + 0.5, box.w - 1, box.h - 1);
