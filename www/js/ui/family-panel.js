@@ -230,8 +230,9 @@ export class FamilyPanel {
     const out = $('family-readout');
     if (!values) { out.textContent = ''; return; }
     const inside = this.shaded(floats);
-    const how = this.approx ? 'by the approximation' : 'as drawn';
-    out.textContent = `${choiceWords(this.current.region.variables, values)}${inside === null ? '' : inside ? ` · shaded: feasible ${how}` : ` · not shaded: fails ${how}`} · click or Enter plans with it (the solver decides exactly)`;
+    const where = inside === null ? '' : this.approx ? (inside ? ' · inside the approximate shading (not a verdict)' : ' · outside the approximate shading (not a verdict)')
+      : inside ? ' · shaded: a feasible member as drawn' : ' · not shaded: this member fails as drawn';
+    out.textContent = `${choiceWords(this.current.region.variables, values)}${where} · click or Enter plans with it (the solver decides exactly)`;
   }
 
   /** Chooses the member at the CSS pixel (px, py) and re-plans with it. */
