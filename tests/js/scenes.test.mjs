@@ -27,3 +27,9 @@ test('describeVerify lists violations with their worst values', () => {
   assert.equal(d.headline, '1 violation(s)');
   assert.equal(d.details[0], 'acceleration_bounds[1]: m (worst 24)');
 });
+
+test('the examples menu has every scene of examples/scenes (the README says so)', async () => {
+  const { readdirSync } = await import('node:fs');
+  const files = readdirSync(new URL('../../examples/scenes/', import.meta.url)).filter((f) => f.endsWith('.json')).map((f) => f.slice(0, -5)).sort();
+  assert.deepEqual(SCENES.map((s) => s.name).sort(), files);
+});
