@@ -227,6 +227,8 @@ export class Results {
     this.setStale(Boolean(this.result));
     this.clearCanvas();
     this.setExports(false);
+    // The parameter region is of the scene before the edit: a click there would choose a member of another family.
+    this.page.family?.hide();
   }
 
   showError(error) {
