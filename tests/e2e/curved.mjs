@@ -37,6 +37,8 @@ function fixturePlan(request) {
   // The narrow passage gets the one-variable fixture (the panel's line view).
   if (/upper disk/.test(JSON.stringify(problem.obstacles ?? ''))) { reply.segments[0].parameter_region = chosen ? { ...LINE, witness: chosen[0].values } : LINE; return reply; }
   if (!figure1(problem)) return reply;
+  // An obstacle named "... (no exact set)": the region as a planner sends it when its QE ran out (formula null).
+  if (!chosen && /no exact set/.test(problem.obstacles?.[0]?.name ?? '')) { reply.segments[0].parameter_region = { ...REGION, formula: null, method: null, reason: 'not computed: the fixture leaves it out' }; return reply; }
   if (!chosen) { reply.segments[0].parameter_region = REGION; return reply; }
   const values = chosen[0].values;
   const num = (t) => { const [n, d] = String(t).split('/'); return Number(n) / Number(d ?? 1); };
@@ -288,6 +290,22 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
       await settle();
       const c = await page.evaluate(() => window.qeplanPage.familyChoice());
       expect(c && c.values.length === 1 && c.values[0] === '4', `choice ${JSON.stringify(c)}`);
+      // A region without its formula (not computed): a labelled float approximation is shaded, never called the set.
+      const problem = JSON.parse(readFileSync(`${root}/examples/scenes/curved-figure1-degree2-free.json`, 'utf8'));
+      problem.obstacles[0].name = 'disk (no exact set)';
+      await page.goto(`${page.url().split('#')[0]}${encodeFragment(problem)}`);
+      await page.waitForFunction(() => document.body.dataset.ready === '1' && Number(document.body.dataset.solveSeq ?? 0) >= 1, null, { timeout: 20_000 });
+      await settle();
+      await page.waitForSelector('#family-box:not([hidden])', { timeout: 5000 });
+      await page.click('#verdict-certificate .family-link button');
+      expect(await page.getAttribute('#family-canvas', 'data-approx') === '1', 'not marked as the approximation');
+      expect(Number(await page.getAttribute('#family-canvas', 'data-shaded')) > 0, 'the approximation shades nothing');
+      const what = await page.textContent('#family-what');
+      expect(/not computed this time .* Shaded instead, lighter: an APPROXIMATION, for orientation only/.test(what), what);
+      const w = await page.evaluate(() => window.qeplanPage.familyPixel());
+      await page.mouse.move(w[0], w[1]);
+      expect(/inside the approximate shading \(not a verdict\)/.test(await page.textContent('#family-readout')), await page.textContent('#family-readout'));
+      await shot('curved-08-approximation-fixture', page, false);
     } finally {
       await page.unroute('**/www/js/worker.js');
       await page.goto(`${page.url().split('#')[0]}`);

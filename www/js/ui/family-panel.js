@@ -327,7 +327,8 @@ export class FamilyPanel {
       ctx.font = 'bold 11px system-ui, sans-serif';
       ctx.textAlign = 'left';
       ctx.textBaseline = 'top';
-      ctx.fillText(box.w > 300 ? 'APPROXIMATE: floats at sampled times, not the exact set' : 'APPROXIMATE', box.left + 4, box.top + 3);
+      const long = 'APPROXIMATE: floats at sampled times, not the exact set';
+      ctx.fillText(ctx.measureText(long).width <= box.w - 8 ? long : 'APPROXIMATE (not the exact set)', box.left + 4, box.top + 3);
     }
     ctx.strokeStyle = COLORS.frame;
     ctx.lineWidth = 1;
