@@ -198,3 +198,45 @@ fn nullified_constraints_and_hong_reducta() {
         }
     }
 }
+
+/// The innermost block decided on sectors only (an `ex` over an open matrix, an `all` over a
+/// closed one): tangencies, where only a section would be special, and answers with free
+/// variables, against the instances; and the blocks the rule must not touch (an `ex` over a
+/// closed matrix, whose only witness is a tangency point).
+#[test]
+fn sectors_only_blocks_keep_tangencies_right() {
+    // Open, ex: two open disks touching at (1, 0) do not meet; closed ones do (not the rule).
+    assert_eq!(cad("ex x, y: x^2 + y^2 < 1 and (x - 2)^2 + y^2 < 1").result, Formula::False);
+    assert_eq!(cad("ex x, y: x^2 + y^2 <= 1 and (x - 2)^2 + y^2 <= 1").result, Formula::True);
+    assert_eq!(cad("ex x, y: x^2 + y^2 < 1 and (x - 1)^2 + y^2 < 1").result, Formula::True);
+    // Closed, all: a double root is still >= 0; a single point below 0 is found on a sector.
+    assert_eq!(cad("all x: x^2 - 2*x + 1 >= 0").result, Formula::True);
+    assert_eq!(cad("all x, y: (x - y)^2 >= 0").result, Formula::True);
+    assert_eq!(cad("all x: x^3 - x >= 0 or x^2 - 1 = 0 or x <= 0").result, Formula::False);
+    // Open, all (not the rule): the double root makes it false.
+    assert_eq!(cad("all x: x^2 - 2*x + 1 > 0").result, Formula::False);
+    // With free variables, against the instances.
+    check_at_random_points("ex x: x^2 < a and x > b", &["a", "b"], 80, 11);
+    check_at_random_points("all x: x^2 + a*x + b >= 0", &["a", "b"], 80, 12);
+    check_at_random_points("ex x, y: x^2 + y^2 < a and (x - b)^2 + y^2 < 1", &["a", "b"], 60, 13);
+}
+
+/// Projection factors that are not square-free (a discriminant of a discriminant) and ones the
+/// image test proves square-free give the same basis as the gcd would: the factor set of a
+/// product with a repeated factor has the factor once.
+#[test]
+fn repeated_factors_are_split_off_and_square_free_ones_kept() {
+    let b = Budget::unlimited();
+    let q = p("x^2 + y*x - z");
+    let sq = &(&q * &q) * &p("x - y + 1");
+    let v = Var::new("x");
+    let got = sq.square_free_part_of_primitive_budgeted(v, &b).unwrap();
+    assert_eq!(got, (&q * &p("x - y + 1")).canonical_associate());
+    // Square-free already (the image decides): unchanged up to the canonical associate.
+    let r = p("x^3 - y*x + z^2 - 7");
+    assert_eq!(r.square_free_part_of_primitive_budgeted(v, &b).unwrap(), r.canonical_associate());
+    // An image that loses the degree (the leading coefficient y - 3 vanishes at y = 3) is
+    // skipped, never trusted.
+    let t = &p("(y - 3)*x^2 + x + z") * &p("(y - 3)*x^2 + x + z");
+    assert_eq!(t.square_free_part_of_primitive_budgeted(v, &b).unwrap(), p("(y - 3)*x^2 + x + z").canonical_associate());
+}

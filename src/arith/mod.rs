@@ -8,12 +8,14 @@
 mod int;
 mod rat;
 mod dyadic;
+mod fiv;
 mod interval;
 mod rset;
 #[cfg(feature = "num")]
 mod num_conv;
 
 pub use dyadic::Dyadic;
+pub use fiv::{rat_down, rat_up, FIv};
 pub use int::Int;
 pub use interval::{Bound, Interval};
 pub use rat::{Rat, RatParseError};

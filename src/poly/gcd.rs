@@ -544,10 +544,11 @@ impl MPoly {
 /// The gcd of the coefficients in `v`, up to a rational factor.
 fn content_raw(p: &MPoly, v: Var, budget: &Budget) -> Result<MPoly, BudgetExceeded> {
     let mut g = MPoly::zero();
-    for c in p.coeffs_in(v) {
-        if c.is_zero() {
-            continue;
-        }
+    // Smallest coefficients first: a constant among them ends it at once, and small gcds
+    // keep the later ones cheap.
+    let mut cs: Vec<MPoly> = p.coeffs_in(v).into_iter().filter(|c| !c.is_zero()).collect();
+    cs.sort_by_key(|c| (c.total_degree(), c.len()));
+    for c in cs {
         g = mgcd(&g, &c, budget)?;
         if g.as_constant().is_some() {
             return Ok(MPoly::one());

@@ -365,13 +365,19 @@ impl MPoly {
     }
     /// Substitute the rational `r` for `v`.
     pub fn subst_rat(&self, v: Var, r: &Rat) -> MPoly {
+        // The powers of r, each computed once (terms share them).
+        let mut pows: Vec<Rat> = vec![Rat::one()];
         let mut p = MPoly::zero();
         for (m, c) in &self.terms {
-            let e = m.degree_in(v);
+            let e = m.degree_in(v) as usize;
             if e == 0 {
                 p.add_term(c.clone(), m.clone());
             } else {
-                p.add_term(c * &r.pow_u(e), m.without(v));
+                while pows.len() <= e {
+                    let next = &pows[pows.len() - 1] * r;
+                    pows.push(next);
+                }
+                p.add_term(c * &pows[e], m.without(v));
             }
         }
         p

@@ -11,7 +11,7 @@
 
 use crate::budget::{Budget, BudgetExceeded};
 
-use super::{MPoly, UPoly, ZPoly};
+use super::{MPoly, UPoly, Var, ZPoly};
 
 impl ZPoly {
     /// Yun's square-free decomposition over Z.
@@ -212,6 +212,39 @@ pub fn square_free_basis_budgeted(ps: &[UPoly], budget: &Budget) -> Result<Vec<U
     Ok(basis.iter().map(|z| UPoly::from(z).monic()).collect())
 }
 
+const STAGE: &str = "polynomial gcd";
+
+/// Whether `prim`, primitive in `v`, is square-free, certified by an image: the other
+/// variables set to integers where the degree in `v` is kept. If `prim = q^2 r` with `q` of
+/// positive degree in `v` (a repeated factor free of `v` would divide the content, which is 1),
+/// every image keeping the degree is `q(a)^2 r(a)` with `q(a)` still of positive degree, so an
+/// image without a repeated root proves `prim` square-free. `false` means "not shown" (the
+/// caller computes the gcd), never "not square-free".
+fn square_free_by_image(prim: &MPoly, v: Var, budget: &Budget) -> Result<bool, BudgetExceeded> {
+    let d = prim.degree_in(v);
+    if d <= 1 {
+        // Primitive of degree 1: its only factor of positive degree is itself, once.
+        return Ok(true);
+    }
+    let others: Vec<Var> = prim.vars().into_iter().filter(|&w| w != v).collect();
+    for attempt in 0..2i64 {
+        let mut q = prim.clone();
+        for (i, &w) in others.iter().enumerate() {
+            let a = crate::arith::Rat::from_i64(3 + 7 * i as i64 + 13 * attempt);
+            q = q.subst_rat_budgeted(w, &a, STAGE, budget)?;
+        }
+        let Some(u) = q.to_upoly_budgeted(v, STAGE, budget)? else { continue };
+        if u.degree() != Some(d as usize) {
+            continue;
+        }
+        let g = u.gcd_budgeted(&u.derivative(), budget)?;
+        if g.degree() == Some(0) {
+            return Ok(true);
+        }
+    }
+    Ok(false)
+}
+
 impl MPoly {
     /// The square-free part `p / gcd(p, dp/dx_1, ..., dp/dx_k)` over all variables, in canonical
     /// associate form: the product of the distinct irreducible factors. `1` for non-zero
@@ -247,9 +280,24 @@ impl MPoly {
             .expect("a non-constant polynomial has a variable");
         let content = self.content_in_budgeted(v, budget)?;
         let prim = self.exact_div(&content).expect("invariant: the content divides");
-        let g = prim.gcd_budgeted(&prim.derivative(v), budget)?;
-        let sq_prim = prim.exact_div(&g).expect("invariant: the gcd divides");
+        let sq_prim = prim.square_free_part_of_primitive_budgeted(v, budget)?;
         let sq_content = content.square_free_part_budgeted(budget)?;
         Ok(sq_content.mul_budgeted(&sq_prim, budget)?.canonical_associate())
+    }
+    /// The square-free part of a polynomial primitive in `v` (its content in `v` is a
+    /// constant; not checked): `p / gcd(p, dp/dv)`, in canonical associate form, with the gcd
+    /// skipped when an image proves `p` square-free already.
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in stage `"polynomial gcd"`.
+    pub fn square_free_part_of_primitive_budgeted(&self, v: Var, budget: &Budget) -> Result<MPoly, BudgetExceeded> {
+        if self.as_constant().is_some() {
+            return Ok(if self.is_zero() { MPoly::zero() } else { MPoly::one() });
+        }
+        if square_free_by_image(self, v, budget)? {
+            return Ok(self.canonical_associate());
+        }
+        let g = self.gcd_budgeted(&self.derivative(v), budget)?;
+        Ok(self.exact_div(&g).expect("invariant: the gcd divides").canonical_associate())
     }
 }

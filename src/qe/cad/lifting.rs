@@ -174,6 +174,37 @@ pub struct Lifter<'a> {
     /// Set when a factor vanished identically over a cell of positive dimension (McCallum's
     /// projection does not apply; the caller switches to Hong's).
     pub not_well_oriented: bool,
+    /// Levels from this one (0-based) up are decided on sectors only ([`sectors_suffice`]):
+    /// `n` when every cell is needed.
+    pub sectors_from: usize,
+}
+
+/// Whether the innermost block's levels may be decided on their full-dimensional cells only
+/// (sectors at every one of its levels), as QEPCAD B's full-dimensional option does, but only
+/// where it is exact: for `ex` with an open matrix (every atom strict: `<`, `>`, `<>`), the set
+/// of the block's variables where the matrix holds (the other variables fixed at any point)
+/// is open, and a nonempty open set meets a cell of full dimension of every decomposition
+/// (the others have empty interior), on which the matrix is then true throughout; for `all`
+/// with a closed matrix (every atom `<=`, `>=`, `=`), the same holds for its negation. Lower
+/// levels are untouched, so solution formulas and outer blocks see every cell.
+pub fn sectors_suffice(matrix: &Formula, q: Quantifier) -> bool {
+    match q {
+        Quantifier::Exists => is_open(matrix, true),
+        Quantifier::Forall => is_open(matrix, false),
+    }
+}
+
+/// `open = true`: whether the formula defines an open set by the form of its atoms (strict
+/// ones open); `open = false`: a closed set (non-strict ones closed). Constants are both.
+fn is_open(f: &Formula, open: bool) -> bool {
+    match f {
+        Formula::True | Formula::False => true,
+        Formula::Atom(a) => matches!(a.rel, Rel::Lt | Rel::Gt | Rel::Ne) == open,
+        Formula::Not(g) => is_open(g, !open),
+        Formula::And(v) | Formula::Or(v) => v.iter().all(|g| is_open(g, open)),
+        Formula::Implies(a, b) => is_open(a, !open) && is_open(b, open),
+        Formula::Equiv(..) | Formula::Exists(..) | Formula::Forall(..) => false,
+    }
 }
 
 impl Lifter<'_> {
@@ -428,6 +459,9 @@ impl Lifter<'_> {
         }
         let q = self.quants[k - self.free];
         let mut children = self.stack(cell)?;
+        if k >= self.sectors_from {
+            children.retain(|c| !c.section[k]);
+        }
         // Sectors (rational samples) first.
         children.sort_by_key(|c| c.section[k]);
         let want = q == Quantifier::Exists;

@@ -121,6 +121,14 @@ pub(super) fn matrix_polys(m: &Formula) -> Vec<MPoly> {
     out
 }
 
+/// The first level decided on sectors only ([`lifting::sectors_suffice`]), `n` for none.
+fn sectors_from(prep: &Prepared, n: usize) -> usize {
+    match prep.blocks.last() {
+        Some((q, vs)) if lifting::sectors_suffice(&prep.matrix, *q) => n - vs.len(),
+        _ => n,
+    }
+}
+
 /// A CAD run's result at the root: the formula, the point, the stats.
 pub struct Run {
     pub result: Formula,
@@ -130,6 +138,12 @@ pub struct Run {
 
 /// Run the CAD on a prepared problem with a given order.
 pub fn run(prep: &Prepared, order: &[Var], budget: &Budget) -> Result<Run> {
+    run_with(prep, order, budget, &projection::Memo::default())
+}
+
+/// [`run`], finding the projection's polynomial operations in `memo` when the order choice
+/// already did them.
+pub fn run_with(prep: &Prepared, order: &[Var], budget: &Budget, memo: &projection::Memo) -> Result<Run> {
     let n = order.len();
     let free = prep.free.len();
     let quants: Vec<Quantifier> = prep.blocks.iter().flat_map(|(q, vs)| vs.iter().map(move |_| *q)).collect();
@@ -138,12 +152,12 @@ pub fn run(prep: &Prepared, order: &[Var], budget: &Budget) -> Result<Run> {
     let mut hong = false;
     let mut round = 0;
     loop {
-        let proj = if hong { projection::project_hong(&polys, order, budget) } else { projection::project(&polys, order, eq.as_ref(), budget) };
+        let proj = if hong { projection::project_hong(&polys, order, budget) } else { projection::project_with(&polys, order, eq.as_ref(), 1, budget, memo) };
         let proj = proj.map_err(|e| reached(e, format!("CAD projection in the order {}", names(order))))?;
         let projection_name = operator_name(&proj);
         let mut atoms = Vec::new();
         let matrix = Matrix::build(&prep.matrix, &proj, &mut atoms, budget)?;
-        let mut lifter = Lifter { proj: &proj, free, quants: quants.clone(), matrix, atoms, cells: vec![0; n], budget, not_well_oriented: false };
+        let mut lifter = Lifter { proj: &proj, free, quants: quants.clone(), matrix, atoms, cells: vec![0; n], budget, not_well_oriented: false, sectors_from: sectors_from(prep, n) };
         let root = Cell::root();
         let stats = |l: &Lifter<'_>| CadStats {
             order: order.to_vec(),
@@ -226,7 +240,7 @@ pub fn run_cells(prep: &Prepared, order: &[Var], budget: &Budget) -> Result<(Vec
         let proj = if hong { projection::project_hong(&polys, order, budget)? } else { projection::project(&polys, order, eq.as_ref(), budget)? };
         let mut atoms = Vec::new();
         let matrix = Matrix::build(&prep.matrix, &proj, &mut atoms, budget)?;
-        let mut lifter = Lifter { proj: &proj, free, quants: quants.clone(), matrix, atoms, cells: vec![0; n], budget, not_well_oriented: false };
+        let mut lifter = Lifter { proj: &proj, free, quants: quants.clone(), matrix, atoms, cells: vec![0; n], budget, not_well_oriented: false, sectors_from: sectors_from(prep, n) };
         let mut cells = Vec::new();
         match lifter.free_cells(&Cell::root(), &mut cells) {
             Err(_) if lifter.not_well_oriented && !hong => {
@@ -347,11 +361,12 @@ pub fn eliminate(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOut
             cad: None,
         });
     }
+    let memo = projection::Memo::default();
     let order = match &opts.order {
         Some(o) => order::check(&prep, o)?,
-        None => order::choose(&prep, budget)?,
+        None => order::choose_with(&prep, budget, &memo)?,
     };
-    let mut run = run(&prep, &order, budget)?;
+    let mut run = run_with(&prep, &order, budget, &memo)?;
     let names: Vec<&str> = run.stats.order.iter().map(|v| v.name()).collect();
     let cells: u64 = run.stats.cells.iter().sum();
     let mut method = format!(

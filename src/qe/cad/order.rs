@@ -1,10 +1,10 @@
 //! The variable order. Levels are the free variables, then each quantifier block, outermost
 //! first; within a group any order is sound. The choice matters enormously (QEPCAD B takes
 //! 0.06 s on the paper's formula (9) in one order and more than 300 s in another), so the
-//! cheap candidates are tried: every combination of orders within the groups (at most
-//! [`MAX_CANDIDATES`], else a degree-sorted few), each projected under a share of the budget,
-//! and the one whose projection has the smallest sum of total degrees ("sotd", Dolzmann,
-//! Seidl and Sturm 2004) wins, ties broken by the number of factors.
+//! candidates are projected and the one with the smallest sum of total degrees ("sotd",
+//! Dolzmann, Seidl and Sturm 2004) wins, ties broken by the number of factors: every
+//! combination of orders within the groups when there are at most [`MAX_CANDIDATES`], else a
+//! greedy choice place by place from the top ([`choose_with`]).
 
 use crate::budget::Budget;
 use crate::error::{Error, Result};
@@ -16,8 +16,8 @@ use crate::qe::Quantifier;
 use super::projection;
 use super::Prepared;
 
-/// The most candidate orders projected.
-pub const MAX_CANDIDATES: usize = 24;
+/// The most candidate orders projected whole; beyond, the greedy choice.
+pub const MAX_CANDIDATES: usize = 6;
 
 /// The groups of variables whose order is free: free variables, then each block.
 fn groups(prep: &Prepared) -> Vec<Vec<Var>> {
@@ -83,44 +83,19 @@ fn permutations(v: &[Var]) -> Vec<Vec<Var>> {
     out
 }
 
-/// Candidate orders, capped.
+/// Every order the groups allow (called for at most [`MAX_CANDIDATES`] of them).
 fn candidates(prep: &Prepared) -> Vec<Vec<Var>> {
-    let gs = groups(prep);
-    let count: usize = gs.iter().map(|g| (1..=g.len()).fold(1usize, |a, b| a.saturating_mul(b))).fold(1usize, |a, b| a.saturating_mul(b));
-    if count <= MAX_CANDIDATES {
-        let mut out: Vec<Vec<Var>> = vec![Vec::new()];
-        for g in &gs {
-            let mut next = Vec::new();
-            for prefix in &out {
-                for p in permutations(g) {
-                    let mut o = prefix.clone();
-                    o.extend(p);
-                    next.push(o);
-                }
+    let mut out: Vec<Vec<Var>> = vec![Vec::new()];
+    for g in &groups(prep) {
+        let mut next = Vec::new();
+        for prefix in &out {
+            for p in permutations(g) {
+                let mut o = prefix.clone();
+                o.extend(p);
+                next.push(o);
             }
-            out = next;
         }
-        return out;
-    }
-    // Too many: the written order, its reverse within groups, and degrees ascending /
-    // descending within groups (low degree projected last: Brown's heuristic).
-    let deg = |v: &Var| prep.matrix.atoms().iter().map(|a| a.poly.degree_in(*v)).max().unwrap_or(0);
-    let mut out = Vec::new();
-    for mode in 0..4 {
-        let mut o = Vec::new();
-        for g in &gs {
-            let mut g = g.clone();
-            match mode {
-                1 => g.reverse(),
-                2 => g.sort_by_key(|v| std::cmp::Reverse(deg(v))),
-                3 => g.sort_by_key(deg),
-                _ => {}
-            }
-            o.extend(g);
-        }
-        if !out.contains(&o) {
-            out.push(o);
-        }
+        out = next;
     }
     out
 }
@@ -150,41 +125,99 @@ pub fn equational_constraint(m: &Formula, top: Var, q: Quantifier) -> Option<MPo
 /// # Errors
 /// [`Error::Budget`] when not even one candidate's projection fits the budget.
 pub fn choose(prep: &Prepared, budget: &Budget) -> Result<Vec<Var>> {
-    let cands = candidates(prep);
-    if cands.len() == 1 {
-        return Ok(cands.into_iter().next().expect("one"));
+    choose_with(prep, budget, &projection::Memo::default())
+}
+
+/// [`choose`], keeping the projections' shared results in `memo` (the run's projection in
+/// the chosen order then finds most of them there).
+///
+/// Small problems (at most [`MAX_CANDIDATES`] orders) score every order by its whole
+/// projection. Larger ones are chosen greedily, top level first (Dolzmann, Seidl and Sturm's
+/// greedy sotd): within each group, from its last place down, the variable whose projection
+/// onto the levels below has the smallest sotd takes the place; `n` variables cost
+/// `n (n + 1) / 2` partial projections instead of `n!` whole ones, and the memo shares what
+/// the partial projections have in common.
+///
+/// # Errors
+/// As [`choose`].
+pub fn choose_with(prep: &Prepared, budget: &Budget, memo: &projection::Memo) -> Result<Vec<Var>> {
+    let gs = groups(prep);
+    let written: Vec<Var> = gs.iter().flatten().copied().collect();
+    if gs.iter().all(|g| g.len() <= 1) {
+        return Ok(written);
     }
     let quants: Vec<Quantifier> = prep.blocks.iter().flat_map(|(q, vs)| vs.iter().map(move |_| *q)).collect();
     let polys = super::matrix_polys(&prep.matrix);
     let free = prep.free.len();
-    let first = cands[0].clone();
-    let mut best: Option<((u64, usize), Vec<Var>)> = None;
+    let count: usize = gs.iter().map(|g| (1..=g.len()).fold(1usize, |a, b| a.saturating_mul(b))).fold(1usize, |a, b| a.saturating_mul(b));
+    let evaluations: usize = if count <= MAX_CANDIDATES { count } else { gs.iter().map(|g| g.len() * (g.len() + 1) / 2).sum() };
+    // Each projection may use a share of what is left, so a hopeless order cannot eat it all.
+    let share = (budget.remaining() / (evaluations as u64 + 2)).max(1);
     let mut last_err = None;
-    // Each candidate may use a share of what is left, so a hopeless order cannot eat it all.
-    let share = (budget.remaining() / (cands.len() as u64 + 2)).max(1);
-    for o in cands {
+    // Score `o` by its projection from the top down to level `down_to`.
+    let mut score = |o: &[Var], down_to: usize| -> Result<Option<(u64, usize)>> {
         let n = o.len();
         let eq = if n > free { equational_constraint(&prep.matrix, o[n - 1], quants[quants.len() - 1]) } else { None };
-        let cap = best.as_ref().map_or(share, |_| share.min(budget.remaining()));
-        let child = Budget::new(cap.min(budget.remaining()));
-        let r = projection::project(&polys, &o, eq.as_ref(), &child);
+        let child = Budget::new(share.min(budget.remaining()));
+        let r = projection::project_with(&polys, o, eq.as_ref(), down_to, &child, memo);
         budget.spend("CAD variable order", child.spent().max(1))?;
         match r {
-            Ok(p) => {
-                // A reduced top projection is worth a lot more than its degrees show.
-                let score = (p.sotd(), p.levels.iter().map(Vec::len).sum::<usize>());
-                if best.as_ref().is_none_or(|(s, _)| score < *s) {
-                    best = Some((score, o));
+            Ok(p) => Ok(Some((p.sotd(), p.levels.iter().map(Vec::len).sum::<usize>()))),
+            Err(e) => {
+                last_err = Some(e);
+                Ok(None)
+            }
+        }
+    };
+    let chosen = if count <= MAX_CANDIDATES {
+        let mut best: Option<((u64, usize), Vec<Var>)> = None;
+        for o in candidates(prep) {
+            if let Some(sc) = score(&o, 1)? {
+                if best.as_ref().is_none_or(|(s, _)| sc < *s) {
+                    best = Some((sc, o));
                 }
             }
-            Err(e) => last_err = Some(e),
         }
-    }
-    match (best, last_err) {
-        (Some((_, o)), _) => Ok(o),
+        best.map(|b| b.1)
+    } else {
+        // Greedy: fix places from the top; the places below keep the written order.
+        let mut fixed: Vec<Var> = Vec::new(); // the top places chosen so far, top last
+        let mut ok = true;
+        for gi in (0..gs.len()).rev() {
+            let mut left = gs[gi].clone();
+            while left.len() > 1 {
+                let mut best: Option<((u64, usize), Var)> = None;
+                for &v in &left {
+                    let mut o: Vec<Var> = gs[..gi].iter().flatten().copied().collect();
+                    o.extend(left.iter().copied().filter(|&u| u != v));
+                    let place = o.len();
+                    o.push(v);
+                    o.extend(fixed.iter().rev().copied());
+                    if let Some(sc) = score(&o, place.max(1))? {
+                        if best.as_ref().is_none_or(|(s, _)| sc < *s) {
+                            best = Some((sc, v));
+                        }
+                    }
+                }
+                let Some((_, v)) = best else {
+                    ok = false;
+                    break;
+                };
+                left.retain(|&u| u != v);
+                fixed.push(v);
+            }
+            if !ok {
+                break;
+            }
+            fixed.extend(left);
+        }
+        ok.then(|| fixed.into_iter().rev().collect())
+    };
+    match (chosen, last_err) {
+        (Some(o), _) => Ok(o),
         (None, Some(e)) if !matches!(e, Error::Budget(_)) => Err(e),
-        // No projection fitted its share: go on with the first order and the whole budget
+        // No projection fitted its share: go on with the written order and the whole budget
         // (the run then reports the stage that ran out).
-        (None, _) => Ok(first),
+        (None, _) => Ok(written),
     }
 }

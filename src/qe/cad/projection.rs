@@ -22,12 +22,86 @@
 //! `E` with the other top factors only (what QEPCAD's `prop-eqn-const` does). Lifting then
 //! builds the top stacks from `E`'s roots only.
 
+use std::cell::RefCell;
+use std::collections::HashMap;
+
 use crate::arith::Rat;
 use crate::budget::Budget;
 use crate::error::{Error, Result};
 use crate::poly::{MPoly, Var};
 
 const STAGE: &str = "CAD projection";
+
+/// Results of the projection's polynomial operations, shared between the projections of one
+/// problem in different variable orders ([`super::order::choose`] projects several; they share
+/// the discriminants, resultants, gcds and square-free parts of the levels they have in
+/// common). A result is computed, and charged to the budget, once.
+#[derive(Default)]
+pub struct Memo {
+    sqfree: RefCell<HashMap<MPoly, MPoly>>,
+    content: RefCell<HashMap<(MPoly, Var), MPoly>>,
+    gcd: RefCell<HashMap<(MPoly, MPoly), MPoly>>,
+    disc: RefCell<HashMap<(MPoly, Var), MPoly>>,
+    res: RefCell<HashMap<(MPoly, MPoly, Var), MPoly>>,
+}
+
+impl Memo {
+    /// The square-free part of `p`, primitive in `v`.
+    fn sqfree(&self, p: &MPoly, v: Var, budget: &Budget) -> Result<MPoly> {
+        if let Some(r) = self.sqfree.borrow().get(p) {
+            return Ok(r.clone());
+        }
+        let r = p.square_free_part_of_primitive_budgeted(v, budget)?;
+        self.sqfree.borrow_mut().insert(p.clone(), r.clone());
+        Ok(r)
+    }
+    fn content(&self, p: &MPoly, v: Var, budget: &Budget) -> Result<MPoly> {
+        let key = (p.clone(), v);
+        if let Some(r) = self.content.borrow().get(&key) {
+            return Ok(r.clone());
+        }
+        let r = p.content_in_budgeted(v, budget)?;
+        self.content.borrow_mut().insert(key, r.clone());
+        Ok(r)
+    }
+    fn gcd(&self, p: &MPoly, q: &MPoly, budget: &Budget) -> Result<MPoly> {
+        // The gcd is symmetric up to a unit: either order of the pair finds it.
+        let key = (p.clone(), q.clone());
+        let flip = (q.clone(), p.clone());
+        {
+            let m = self.gcd.borrow();
+            if let Some(r) = m.get(&key).or_else(|| m.get(&flip)) {
+                return Ok(r.clone());
+            }
+        }
+        let r = p.gcd_budgeted(q, budget)?;
+        self.gcd.borrow_mut().insert(key, r.clone());
+        Ok(r)
+    }
+    fn discriminant(&self, f: &MPoly, v: Var, budget: &Budget) -> Result<MPoly> {
+        let key = (f.clone(), v);
+        if let Some(r) = self.disc.borrow().get(&key) {
+            return Ok(r.clone());
+        }
+        let r = f.discriminant_budgeted(v, budget)?;
+        self.disc.borrow_mut().insert(key, r.clone());
+        Ok(r)
+    }
+    fn resultant(&self, f: &MPoly, g: &MPoly, v: Var, budget: &Budget) -> Result<MPoly> {
+        // Up to sign the resultant is symmetric (the factor set keeps only its factors).
+        let key = (f.clone(), g.clone(), v);
+        let flip = (g.clone(), f.clone(), v);
+        {
+            let m = self.res.borrow();
+            if let Some(r) = m.get(&key).or_else(|| m.get(&flip)) {
+                return Ok(r.clone());
+            }
+        }
+        let r = f.resultant_budgeted(g, v, budget)?;
+        self.res.borrow_mut().insert(key, r.clone());
+        Ok(r)
+    }
+}
 
 /// The projection factor set.
 #[derive(Clone, Debug)]
@@ -113,6 +187,7 @@ struct Builder<'a> {
     order: &'a [Var],
     levels: Vec<Vec<MPoly>>,
     budget: &'a Budget,
+    memo: &'a Memo,
 }
 
 impl Builder<'_> {
@@ -121,13 +196,15 @@ impl Builder<'_> {
         self.budget.spend(STAGE, 1)?;
         let Some(l) = level_of(self.order, p)? else { return Ok(()) };
         let v = self.order[l];
-        let content = p.content_in_budgeted(v, self.budget)?;
-        if content.as_constant().is_none() {
+        let content = self.memo.content(p, v, self.budget)?;
+        let prim = if content.as_constant().is_none() {
             self.add(&content)?;
-        }
-        self.budget.charge_words(STAGE, p.mul_cost_words(&content))?;
-        let prim = p.exact_div(&content).ok_or_else(|| Error::invalid("cad", "internal: content does not divide"))?;
-        let sq = prim.square_free_part_budgeted(self.budget)?.canonical_associate();
+            self.budget.charge_words(STAGE, p.mul_cost_words(&content))?;
+            p.exact_div(&content).ok_or_else(|| Error::invalid("cad", "internal: content does not divide"))?
+        } else {
+            p.clone()
+        };
+        let sq = self.memo.sqfree(&prim, v, self.budget)?;
         self.insert(l, sq)
     }
 
@@ -148,7 +225,7 @@ impl Builder<'_> {
                     fresh = false;
                     break;
                 }
-                let g = q.gcd_budgeted(s, self.budget)?;
+                let g = self.memo.gcd(&q, s, self.budget)?;
                 if g.as_constant().is_some() {
                     i += 1;
                     continue;
@@ -186,12 +263,22 @@ impl Builder<'_> {
 /// # Errors
 /// [`Error::Budget`] in stage `"CAD projection"` (or a polynomial operation's stage).
 pub fn project(polys: &[MPoly], order: &[Var], eq_poly: Option<&MPoly>, budget: &Budget) -> Result<Projection> {
+    project_with(polys, order, eq_poly, 1, budget, &Memo::default())
+}
+
+/// [`project`] with shared results, projecting the levels from the top down to `down_to`
+/// (0-based; 1 is the whole projection): the levels below hold the polynomials projected onto
+/// them, not projected further (what the order heuristic scores a partial order by).
+///
+/// # Errors
+/// As [`project`].
+pub fn project_with(polys: &[MPoly], order: &[Var], eq_poly: Option<&MPoly>, down_to: usize, budget: &Budget, memo: &Memo) -> Result<Projection> {
     let n = order.len();
-    let mut b = Builder { order, levels: vec![Vec::new(); n], budget };
+    let mut b = Builder { order, levels: vec![Vec::new(); n], budget, memo };
     for p in polys {
         b.add(p)?;
     }
-    project_built(b, order, eq_poly, budget)
+    project_built(b, order, eq_poly, down_to.max(1), budget)
 }
 
 /// Hong's projection (1990), complete without any well-orientedness condition: for every
@@ -204,7 +291,8 @@ pub fn project(polys: &[MPoly], order: &[Var], eq_poly: Option<&MPoly>, budget: 
 /// [`Error::Budget`] in stage `"CAD projection"` (or a polynomial operation's stage).
 pub fn project_hong(polys: &[MPoly], order: &[Var], budget: &Budget) -> Result<Projection> {
     let n = order.len();
-    let mut b = Builder { order, levels: vec![Vec::new(); n], budget };
+    let memo = Memo::default();
+    let mut b = Builder { order, levels: vec![Vec::new(); n], budget, memo: &memo };
     for p in polys {
         b.add(p)?;
     }
@@ -266,7 +354,7 @@ pub fn project_hong(polys: &[MPoly], order: &[Var], budget: &Budget) -> Result<P
     Ok(Projection { order: order.to_vec(), levels: b.levels, eq: None, hong: true })
 }
 
-fn project_built(mut b: Builder<'_>, order: &[Var], eq_poly: Option<&MPoly>, budget: &Budget) -> Result<Projection> {
+fn project_built(mut b: Builder<'_>, order: &[Var], eq_poly: Option<&MPoly>, down_to: usize, budget: &Budget) -> Result<Projection> {
     let n = order.len();
     // The equational constraint's factors, if all are top-level.
     let mut eq: Option<Vec<usize>> = None;
@@ -286,7 +374,7 @@ fn project_built(mut b: Builder<'_>, order: &[Var], eq_poly: Option<&MPoly>, bud
             }
         }
     }
-    for k in (1..n).rev() {
+    for k in (down_to..n).rev() {
         let v = order[k];
         let fs = b.levels[k].clone();
         if std::env::var_os("QEPLAN_CAD_DEBUG").is_some() {
@@ -312,7 +400,7 @@ fn project_built(mut b: Builder<'_>, order: &[Var], eq_poly: Option<&MPoly>, bud
                 b.add(c)?;
             }
             if f.degree_in(v) >= 2 {
-                let d = f.discriminant_budgeted(v, budget)?;
+                let d = b.memo.discriminant(f, v, budget)?;
                 b.add(&d)?;
             }
         }
@@ -321,7 +409,7 @@ fn project_built(mut b: Builder<'_>, order: &[Var], eq_poly: Option<&MPoly>, bud
                 if reduced && !in_e(i) && !in_e(j) {
                     continue;
                 }
-                let r = fs[i].resultant_budgeted(&fs[j], v, budget)?;
+                let r = b.memo.resultant(&fs[i], &fs[j], v, budget)?;
                 b.add(&r)?;
             }
         }

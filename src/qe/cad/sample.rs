@@ -20,7 +20,7 @@
 use std::cmp::Ordering;
 
 use crate::algebraic::Real;
-use crate::arith::{Int, Rat, Sign};
+use crate::arith::{FIv, Int, Rat, Sign};
 use crate::budget::{cost, Budget};
 use crate::error::{Error, Result};
 use crate::poly::{MPoly, UPoly, Var};
@@ -150,6 +150,42 @@ fn eval_box(p: &MPoly, alg: &[(Var, &Real)], budget: &Budget) -> Result<Iv> {
     Ok(acc)
 }
 
+/// [`eval_box`] in outward-rounded `f64` intervals: an enclosure of the same value, much
+/// cheaper, used first; `None` when a number is out of `f64`'s range. Only a sign it
+/// certifies (an interval excluding 0) is used. Also returns the sum of the terms'
+/// magnitudes, which bounds what rounding can have added to the width.
+fn eval_box_f64_mag(p: &MPoly, alg: &[(Var, &Real)], budget: &Budget) -> Result<Option<(FIv, f64)>> {
+    let mut boxes: Vec<(Var, FIv)> = Vec::with_capacity(alg.len());
+    for (v, r) in alg {
+        let (lo, hi) = r.enclosure();
+        let Some(b) = FIv::of(&lo, &hi) else { return Ok(None) };
+        boxes.push((*v, b));
+    }
+    let terms = p.len() as u128;
+    let deg = u128::from(p.total_degree()) + 1;
+    let bits: u128 = p.terms().map(|(_, c)| rat_bits(c) as u128).sum();
+    // A few float operations per variable power, and the exact checks of the coefficients'
+    // conversions (linear in their size).
+    budget.charge_words(STAGE, terms * deg * 4 + bits / 16 + 1)?;
+    let mut acc = FIv::exact(0.0);
+    let mut mag = 0.0f64;
+    for (m, c) in p.terms() {
+        let Some(mut t) = FIv::of_rat(c) else { return Ok(None) };
+        for &(v, e) in m.pairs() {
+            let b = boxes.iter().find(|(u, _)| *u == v).expect("every variable has a box").1;
+            t = t * b.pow(e);
+        }
+        mag += t.lo.abs().max(t.hi.abs());
+        acc = acc + t;
+    }
+    Ok(Some((acc, mag)))
+}
+
+/// [`eval_box_f64_mag`]'s interval alone.
+fn eval_box_f64(p: &MPoly, alg: &[(Var, &Real)], budget: &Budget) -> Result<Option<FIv>> {
+    Ok(eval_box_f64_mag(p, alg, budget)?.map(|(f, _)| f))
+}
+
 /// Shrink every algebraic coordinate's enclosure to at most `factor` times its width.
 fn refine_all(alg: &[(Var, &Real)], factor: &Rat, budget: &Budget) -> Result<()> {
     for (_, r) in alg {
@@ -191,6 +227,19 @@ fn sign_impl(p: &MPoly, pt: Point<'_>, nonzero: bool, budget: &Budget) -> Result
     let quarter = Rat::frac(1, 4);
     let rounds = if nonzero { u32::MAX } else { INTERVAL_ROUNDS };
     for _ in 0..rounds {
+        // Floats first: a certified sign ends it; an enclosure still wide compared with its
+        // rounding means exact rationals over the same boxes would not decide either.
+        if let Some((f, mag)) = eval_box_f64_mag(&q, &alg, budget)? {
+            if let Some(s) = f.sign() {
+                return Ok(s);
+            }
+            // Wide because of the boxes, not of rounding (which adds at most a few ulps of
+            // `mag` per term): exact rationals would not decide either; refine.
+            if f.is_wide_against(mag) {
+                refine_all(&alg, &quarter, budget)?;
+                continue;
+            }
+        }
         let iv = eval_box(&q, &alg, budget)?;
         if let Some(s) = iv.sign() {
             if s != Sign::Zero || !nonzero {
@@ -208,6 +257,9 @@ fn sign_impl(p: &MPoly, pt: Point<'_>, nonzero: bool, budget: &Budget) -> Result
         return Ok(Sign::Zero);
     }
     loop {
+        if let Some(s) = eval_box_f64(&q, &alg, budget)?.and_then(FIv::sign) {
+            return Ok(s);
+        }
         let iv = eval_box(&q, &alg, budget)?;
         if let Some(s) = iv.sign() {
             if s != Sign::Zero {
@@ -385,8 +437,11 @@ pub fn roots_over(p: &MPoly, y: Var, pt: Point<'_>, budget: &Budget) -> Result<R
         for c in candidates {
             let mut ab: Vec<(Var, &Real)> = alg.clone();
             ab.push((y, &c));
-            let iv = eval_box(&q, &ab, budget)?;
-            let excluded = matches!(iv.sign(), Some(Sign::Positive | Sign::Negative));
+            // Floats first (a sign they certify excludes the candidate), then rationals.
+            let excluded = match eval_box_f64(&q, &ab, budget)? {
+                Some(f) if f.sign().is_some() => true,
+                _ => matches!(eval_box(&q, &ab, budget)?.sign(), Some(Sign::Positive | Sign::Negative)),
+            };
             if !excluded {
                 let w = c.width();
                 if w.is_positive() {

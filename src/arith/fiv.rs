@@ -1,0 +1,186 @@
+//! Outward-rounded intervals of `f64`: a fast filter in front of exact interval arithmetic.
+//!
+//! Every operation rounds to nearest and then steps one unit in the last place outward
+//! (`next_down` of a rounded-to-nearest result is at most the exact value, `next_up` at
+//! least), so the interval always contains the exact result of the same operations on the
+//! exact operands. Rationals enter rounded outward and checked exactly (the `f64` is turned
+//! back into a dyadic rational and compared), so no conversion error is assumed away. An
+//! overflow or a NaN makes the interval unusable ([`FIv::sign`] then says nothing); callers
+//! fall back to exact arithmetic. Only a sign the interval certifies (it excludes 0) is ever
+//! used, which is the house rule: floats may skip exact work when a sign is certain.
+
+use super::{Int, Rat, Sign};
+
+/// The next `f64` above `x` (for finite `x`; infinities and NaN are returned unchanged).
+fn next_up(x: f64) -> f64 {
+    if x.is_nan() || x == f64::INFINITY {
+        return x;
+    }
+    if x == 0.0 {
+        return f64::from_bits(1);
+    }
+    let b = x.to_bits();
+    f64::from_bits(if x > 0.0 { b + 1 } else { b - 1 })
+}
+
+fn next_down(x: f64) -> f64 {
+    -next_up(-x)
+}
+
+/// The exact rational value of a finite `f64`.
+fn rat_of(x: f64) -> Rat {
+    let bits = x.to_bits();
+    let neg = bits >> 63 == 1;
+    let exp = ((bits >> 52) & 0x7ff) as i64;
+    let frac = bits & ((1u64 << 52) - 1);
+    let (m, e) = if exp == 0 { (frac, -1074) } else { (frac | (1u64 << 52), exp - 1075) };
+    let r = Rat::from_int(Int::from(m)).mul_pow2(e);
+    if neg {
+        -r
+    } else {
+        r
+    }
+}
+
+/// The largest `f64` found at most `x` (within a few units of it), or `None` when `x` is out
+/// of `f64`'s range.
+pub fn rat_down(x: &Rat) -> Option<f64> {
+    let mut f = x.to_f64_approx();
+    for _ in 0..4 {
+        if !f.is_finite() {
+            return None;
+        }
+        if rat_of(f) <= *x {
+            return Some(f);
+        }
+        f = next_down(f);
+    }
+    None
+}
+
+/// The smallest `f64` found at least `x`, or `None` out of range.
+pub fn rat_up(x: &Rat) -> Option<f64> {
+    rat_down(&-x).map(|f| -f)
+}
+
+/// A closed interval `[lo, hi]` of `f64`, outward rounded.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FIv {
+    pub lo: f64,
+    pub hi: f64,
+}
+
+impl FIv {
+    /// The point interval `[x, x]` of an exact `f64`.
+    pub fn exact(x: f64) -> FIv {
+        FIv { lo: x, hi: x }
+    }
+    /// An enclosure of the rational `[lo, hi]`; `None` out of range.
+    pub fn of(lo: &Rat, hi: &Rat) -> Option<FIv> {
+        Some(FIv { lo: rat_down(lo)?, hi: rat_up(hi)? })
+    }
+    /// An enclosure of the rational `x`.
+    pub fn of_rat(x: &Rat) -> Option<FIv> {
+        FIv::of(x, x)
+    }
+}
+
+impl std::ops::Add for FIv {
+    type Output = FIv;
+    fn add(self, o: FIv) -> FIv {
+        FIv { lo: next_down(self.lo + o.lo), hi: next_up(self.hi + o.hi) }
+    }
+}
+
+impl std::ops::Mul for FIv {
+    type Output = FIv;
+    fn mul(self, o: FIv) -> FIv {
+        let c = [self.lo * o.lo, self.lo * o.hi, self.hi * o.lo, self.hi * o.hi];
+        if c.iter().any(|x| x.is_nan()) {
+            return FIv { lo: f64::NAN, hi: f64::NAN };
+        }
+        let lo = c.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = c.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        // Always widened, zeros too: a product that underflowed to 0 may be a tiny nonzero.
+        FIv { lo: next_down(lo), hi: next_up(hi) }
+    }
+}
+
+impl FIv {
+    /// `self^e` by repeated multiplication (an even power of an interval around 0 starts at 0).
+    pub fn pow(self, e: u32) -> FIv {
+        let mut acc = FIv::exact(1.0);
+        for _ in 0..e {
+            acc = acc * self;
+        }
+        if e % 2 == 0 && acc.lo < 0.0 {
+            acc.lo = 0.0;
+        }
+        acc
+    }
+    /// The sign of every point of the interval, when it has one and is not 0 (`None` for an
+    /// interval containing 0, or one spoiled by an overflow).
+    pub fn sign(self) -> Option<Sign> {
+        if !(self.lo.is_finite() && self.hi.is_finite()) {
+            return None;
+        }
+        if self.lo > 0.0 {
+            Some(Sign::Positive)
+        } else if self.hi < 0.0 {
+            Some(Sign::Negative)
+        } else {
+            None
+        }
+    }
+    /// Whether the interval is wide compared with what rounding can have added to it, for a
+    /// sum of terms of magnitudes summing to `mag` (so an exact rational evaluation over the
+    /// same enclosures would not be much narrower). A speed heuristic only.
+    pub fn is_wide_against(self, mag: f64) -> bool {
+        self.lo.is_finite() && self.hi.is_finite() && mag.is_finite() && (self.hi - self.lo) > 1e-9 * mag
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn conversions_are_outward_and_exact_checked() {
+        for (n, d) in [(1, 3), (-1, 3), (2, 7), (-5, 11), (1, 1 << 40), (123456789, 1000), (0, 1), (7, 1)] {
+            let x = Rat::frac(n, d);
+            let lo = rat_down(&x).expect("in range");
+            let hi = rat_up(&x).expect("in range");
+            assert!(rat_of(lo) <= x && x <= rat_of(hi), "{x}: [{lo}, {hi}]");
+            assert!(hi - lo <= 4.0 * f64::EPSILON * x.to_f64_approx().abs().max(f64::MIN_POSITIVE));
+        }
+        // Out of range: none.
+        let huge = Rat::from_int(Int::from(2u32).pow(2000));
+        assert!(rat_down(&huge).is_none());
+        // Tiny: 0 below, the smallest subnormal above.
+        let tiny = Rat::from_int(Int::one()).mul_pow2(-2000);
+        assert_eq!(rat_down(&tiny), Some(0.0));
+        assert_eq!(rat_up(&tiny), Some(f64::from_bits(1)));
+    }
+
+    #[test]
+    fn operations_enclose_the_exact_results() {
+        // (1/3 + 1/7) * (2/3)^3 against the exact value.
+        let a = FIv::of_rat(&Rat::frac(1, 3)).unwrap();
+        let b = FIv::of_rat(&Rat::frac(1, 7)).unwrap();
+        let c = FIv::of_rat(&Rat::frac(2, 3)).unwrap();
+        let v = (a + b) * c.pow(3);
+        let exact = (Rat::frac(1, 3) + Rat::frac(1, 7)) * Rat::frac(8, 27);
+        assert!(rat_of(v.lo) <= exact && exact <= rat_of(v.hi));
+        assert_eq!(v.sign(), Some(Sign::Positive));
+        // Around 0: no sign.
+        let z = FIv::of(&Rat::frac(-1, 1000), &Rat::frac(1, 1000)).unwrap();
+        assert_eq!(z.sign(), None);
+        assert!(z.pow(2).lo == 0.0);
+        // An underflow to 0 is not an exact 0.
+        let t = FIv::exact(1e-200) * FIv::exact(1e-200);
+        assert!(t.lo < 0.0 && t.hi > 0.0 && t.sign().is_none());
+        // An overflow spoils the interval.
+        let big = FIv::exact(1e300);
+        assert_eq!((big * big).sign(), None);
+    }
+}
