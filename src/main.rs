@@ -3,7 +3,7 @@
 //!
 //! ```text
 //! qeplan roots   [--json] [--digits N] [--budget STEPS] POLY|-
-//! qeplan qe      [--method auto|vs|cad] [--order x,y,z] [--answer] [--generic] [--at a=1,b=-2/3] [--json] [--budget STEPS] [FORMULA|-]
+//! qeplan qe      [--method auto|vs|cad|ef] [--order x,y,z] [--answer] [--generic] [--at a=1,b=-2/3] [--json] [--budget STEPS] [FORMULA|-]
 //! qeplan cad-view [--x NAME] [--y NAME] [--window X0,X1,Y0,Y1] [--samples N] [--json] [--budget STEPS] [FORMULA|-]
 //! qeplan plan    [--budget STEPS] [FILE|-]
 //! qeplan verify  [--budget STEPS] [FILE|-]
@@ -26,7 +26,7 @@ qeplan — exact motion-planning feasibility checker built on real quantifier el
 usage:
   qeplan roots [--json] [--digits N] [--budget STEPS] POLY|-
       all real roots of a univariate polynomial, exactly isolated
-  qeplan qe [--method auto|vs|cad] [--order x,y,z] [--answer] [--generic] [--at a=1,b=-2/3] [--json] [--budget STEPS] [FORMULA|-]
+  qeplan qe [--method auto|vs|cad|ef] [--order x,y,z] [--answer] [--generic] [--at a=1,b=-2/3] [--json] [--budget STEPS] [FORMULA|-]
       eliminate quantifiers (decide a closed formula); --answer adds witness terms and an exact
       witness point, --generic assumes non-degeneracy conditions (printed) instead of case splits,
       --order forces CAD's variable order (lowest level first); read from standard input when - or absent
@@ -327,6 +327,9 @@ fn cmd_qe(args: &[String]) -> ExitCode {
             if let Some(c) = &r.cad {
                 println!("{}", cad_line(c));
             }
+            if let Some(ef) = &r.exists_forall {
+                println!("{}", ef_line(ef));
+            }
             if let (Some(at), Some(vals)) = (&r.at, &o.at) {
                 let given: Vec<String> = vals.iter().map(|(k, v)| format!("{k} = {v}")).collect();
                 println!("at {}: {}", given.join(", "), at.truth);
@@ -341,6 +344,23 @@ fn cmd_qe(args: &[String]) -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => fail(&e),
+    }
+}
+
+/// The exists-forall certificate in one line: "exists-forall: witness a = 1, b = -2 (certified
+/// exactly for all t)" or "exists-forall: false at the time set {t = 1/2*T} (relaxation decided by
+/// ...)".
+fn ef_line(ef: &api::ExistsForallReply) -> String {
+    if ef.kind == "witness" {
+        let vals: Vec<String> = ef.witness.iter().map(|v| format!("{} = {}", v.variable, v.value)).collect();
+        format!("exists-forall: witness {} (certified exactly for all {}, re-checked)", vals.join(", "), ef.variable)
+    } else {
+        let times: Vec<String> = ef.times.iter().map(|i| format!("{} = {}", ef.variable, i.time)).collect();
+        format!(
+            "exists-forall: false already at the time set {{{}}} (the relaxation decided by {})",
+            times.join(", "),
+            ef.relaxation_method.as_deref().unwrap_or("quantifier elimination")
+        )
     }
 }
 

@@ -222,8 +222,64 @@ pub struct QeReply {
     /// When CAD ran: its order, projection factors and cells per level, and the projection
     /// operator; `null` otherwise.
     pub cad: Option<CadReply>,
+    /// When the exists-forall decision decided (issue 12): its certificate; `null` otherwise.
+    pub exists_forall: Option<ExistsForallReply>,
     /// Budget steps spent.
     pub steps: u64,
+}
+
+/// The certificate of an exists-forall decision (`ex c: all t: lo <= t <= hi ==> phi`).
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct ExistsForallReply {
+    /// `"witness"` (the sentence is true) or `"time set"` (false).
+    pub kind: String,
+    /// The universally quantified variable.
+    pub variable: String,
+    /// True: exact rational values of the existential variables (outermost first) for which
+    /// the `all` part was decided true exactly and re-checked on the sentence as written.
+    pub witness: Vec<AnswerValue>,
+    /// False: the finite set of instances of the universal variable (each a term in the
+    /// existential variables, `lo + fraction*(hi - lo)` of a guarded conjunct) at which no
+    /// values of the existential variables satisfy the matrix.
+    pub times: Vec<TimeInstanceReply>,
+    /// False: that finite relaxation as a sentence (re-checkable by any QE tool or SMT solver).
+    pub relaxation: Option<String>,
+    /// False: how the relaxation was decided.
+    pub relaxation_method: Option<String>,
+    /// Rounded candidates certified exactly (each one exact one-variable decision).
+    pub candidates: usize,
+    /// Refinement rounds run.
+    pub rounds: usize,
+}
+
+/// One instance of the universal variable in a false exists-forall certificate.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct TimeInstanceReply {
+    /// Which guarded conjunct of the matrix (1-based, in the prenex matrix's order).
+    pub conjunct: usize,
+    /// The fraction of the conjunct's guard range, exact (`"1/2"`).
+    pub fraction: String,
+    /// The instance as a term in the existential variables (`"1/2*t"`).
+    pub time: String,
+}
+
+impl From<&crate::qe::ef::EfReport> for ExistsForallReply {
+    fn from(r: &crate::qe::ef::EfReport) -> ExistsForallReply {
+        ExistsForallReply {
+            kind: if r.relaxation.is_some() { "time set" } else { "witness" }.to_string(),
+            variable: r.var.name().to_string(),
+            witness: r.witness.iter().map(|(v, q)| AnswerValue { variable: v.name().to_string(), value: q.to_string() }).collect(),
+            times: r
+                .times
+                .iter()
+                .map(|i| TimeInstanceReply { conjunct: i.conjunct + 1, fraction: i.fraction.to_string(), time: i.time.to_string() })
+                .collect(),
+            relaxation: r.relaxation.as_ref().map(|f| f.to_string()),
+            relaxation_method: r.relaxation_method.clone(),
+            candidates: r.candidates,
+            rounds: r.rounds,
+        }
+    }
 }
 
 /// The formula decided at given values of its free variables.
@@ -475,10 +531,11 @@ pub fn qe(req: &QeRequest) -> Result<QeReply, ApiError> {
         None | Some("auto") => Method::Auto,
         Some("vs") => Method::Vs,
         Some("cad") => Method::Cad,
+        Some("ef") | Some("exists-forall") => Method::ExistsForall,
         Some(other) => {
             return Err(ApiError::from_error(
                 &Error::invalid("method", format!("\"{other}\" is not a quantifier-elimination method"))
-                    .with_hint("use auto, vs or cad"),
+                    .with_hint("use auto, vs, cad or ef (exists-forall)"),
                 None,
             ))
         }
@@ -550,6 +607,7 @@ pub fn qe(req: &QeRequest) -> Result<QeReply, ApiError> {
                 at,
                 parametric_error: Some(pe),
                 cad: None,
+                exists_forall: None,
                 steps: budget.spent(),
             });
         }
@@ -615,6 +673,7 @@ pub fn qe(req: &QeRequest) -> Result<QeReply, ApiError> {
         at,
         parametric_error: None,
         cad: out.cad.as_ref().map(CadReply::from),
+        exists_forall: out.exists_forall.as_ref().map(ExistsForallReply::from),
         steps: budget.spent(),
     })
 }

@@ -87,6 +87,7 @@ pub fn eliminate(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOut
             method: "simplification (the formula has no quantifiers)".to_string(),
             decided_by: DecidedBy::Simplification,
             cad: None,
+            exists_forall: None,
         });
     }
     if opts.method == Method::Auto && f.is_closed() && f.all_vars().len() <= 1 {
@@ -95,7 +96,55 @@ pub fn eliminate(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOut
     if opts.method == Method::Cad {
         return super::cad::eliminate(f, opts, budget);
     }
+    if opts.method == Method::ExistsForall {
+        let mut notes = Vec::new();
+        return match super::ef::decide(f, budget, &mut notes)? {
+            Some(out) => Ok(out),
+            None if notes.is_empty() => Err(Error::unsupported(
+                "the exists-forall decision needs a closed sentence `ex c1, ..., cn: all t: lo <= t <= hi ==> phi` (one universal variable; every conjunct with t guarded by bounds on t)",
+                Some("use method auto, which decides every formula (CAD is its complete fallback)".to_string()),
+            )),
+            None => Err(Error::unsupported(notes.join("; "), Some("use method auto: CAD is the complete fallback".to_string()))),
+        };
+    }
+    if opts.method == Method::Auto && f.is_closed() {
+        // Exists-forall sentences first, in half the budget (issue 12); without a verdict the
+        // dispatch below runs unchanged with what is left, and says what was tried.
+        let half = Budget::new(budget.remaining() / 2);
+        let mut notes = Vec::new();
+        let tried = super::ef::decide(f, &half, &mut notes);
+        budget.spend("exists-forall refinement", half.spent().max(1))?;
+        match tried {
+            Ok(Some(out)) => return Ok(out),
+            Ok(None) => {}
+            Err(Error::Budget(b)) => notes.push(format!("the exists-forall decision ran out of its half of the budget: {b}")),
+            Err(e) => return Err(e),
+        }
+        if !notes.is_empty() {
+            return match auto(f, opts, budget) {
+                Ok(mut out) => {
+                    out.method.push_str(&format!("; before: {}", notes.join("; ")));
+                    Ok(out)
+                }
+                Err(Error::Budget(mut b)) => {
+                    let r = b.reached.take().map(|r| format!("{r}; ")).unwrap_or_default();
+                    b.reached = Some(format!("{r}before: {}", notes.join("; ")));
+                    Err(Error::Budget(b))
+                }
+                Err(e) => Err(e),
+            };
+        }
+    }
     if opts.method == Method::Auto {
+        return auto(f, opts, budget);
+    }
+    pipeline(f, opts, budget)
+}
+
+/// Method `auto` after the one-variable and exists-forall decisions: the pipeline in half the
+/// budget, then CAD.
+fn auto(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOutput> {
+    {
         // CAD for what the pipeline cannot do (degree above 2 everywhere), and for what it
         // cannot do in half the budget (virtual substitution's case splits explode where CAD's
         // cells stay few).
@@ -114,7 +163,6 @@ pub fn eliminate(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOut
             other => other,
         };
     }
-    pipeline(f, opts, budget)
 }
 
 /// Marks a budget error from CAD on a disjunct that virtual substitution left.
@@ -239,7 +287,7 @@ fn pipeline(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOutput> 
         }
         (result, kept)
     };
-    Ok(QeOutput { result, answers, assumptions, point, method, decided_by: DecidedBy::Elimination, cad: None })
+    Ok(QeOutput { result, answers, assumptions, point, method, decided_by: DecidedBy::Elimination, cad: None, exists_forall: None })
 }
 
 /// `f` with every atom decided by the (normalised, `p <> 0`) assumptions replaced by its truth
@@ -319,6 +367,7 @@ fn closed_one_variable(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result
         method: "one-variable decision (exact real root isolation and sign evaluation)".to_string(),
         decided_by: DecidedBy::OneVariableDecision,
         cad: None,
+        exists_forall: None,
     })
 }
 

@@ -16,8 +16,10 @@
 pub mod atom;
 pub mod cad;
 pub mod driver;
+pub mod ef;
 pub mod lineq;
 pub mod normal;
+pub mod numeric;
 pub mod onevar;
 pub mod simplify;
 pub mod vs;
@@ -41,6 +43,9 @@ pub enum Method {
     Vs,
     /// Cylindrical algebraic decomposition on the whole formula ([`cad`]).
     Cad,
+    /// The exists-forall decision only ([`ef`]): sentences `ex c: all t: ...` with one
+    /// universal variable and guarded conjuncts; anything else, or no verdict, is an error.
+    ExistsForall,
 }
 
 /// Options for [`eliminate`].
@@ -112,6 +117,9 @@ pub struct QeOutput {
     pub decided_by: DecidedBy,
     /// When CAD decided: its order, projection and cell counts.
     pub cad: Option<cad::CadStats>,
+    /// When the exists-forall decision decided: its certificate (the exact witness values for
+    /// true, the finite time set of the relaxation shown false for false).
+    pub exists_forall: Option<ef::EfReport>,
 }
 
 /// Which procedure of [`eliminate`] produced a [`QeOutput`].
@@ -123,6 +131,8 @@ pub enum DecidedBy {
     OneVariableDecision,
     /// The elimination pipeline (linear equations, virtual substitution, ...).
     Elimination,
+    /// The exists-forall decision ([`ef`]): [`QeOutput::exists_forall`] holds the certificate.
+    ExistsForall,
 }
 
 impl QeOutput {

@@ -345,6 +345,7 @@ pub fn eliminate(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOut
             method: "simplification (no quantified variable occurs after simplification)".to_string(),
             decided_by: DecidedBy::Elimination,
             cad: None,
+            exists_forall: None,
         });
     }
     let order = match &opts.order {
@@ -374,5 +375,6 @@ pub fn eliminate(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOut
         method,
         decided_by: DecidedBy::Elimination,
         cad: Some(run.stats),
+        exists_forall: None,
     })
 }

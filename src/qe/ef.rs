@@ -1,0 +1,733 @@
+//! Exists-forall sentences (issue 12): `ex c1..cn: all t: M(c, t)` with one universal variable,
+//! decided by "numerics propose, exact arithmetic decides".
+//!
+//! # Shape
+//! After [`super::normal::prenex`] the sentence must be closed with exactly two blocks, `ex C`
+//! then `all t` (one variable). The matrix's top-level conjuncts without `t` form `A(c)`; every
+//! conjunct with `t` must be a disjunction containing *guard atoms* `k*t + r(c) rel 0` (`k` a
+//! non-zero rational, `rel` an inequality): the negation normal form of `lo(c) <= t <= hi(c)
+//! ==> phi(c, t)` is `t < lo or t > hi or phi`. Each such conjunct needs at least one lower and
+//! one upper bound. Anything else is not recognised and the caller's dispatch runs unchanged.
+//! The recognition only steers the numerics and the choice of instance times: soundness never
+//! depends on it (see below).
+//!
+//! Equations among `A`'s conjuncts are solved, not searched: a set `D` of existential variables
+//! (one per equation) in which every equation is affine, with a non-singular coefficient matrix
+//! at a generic point, becomes dependent; the other variables `F` are searched, and for every
+//! proposal the square linear system gives `D` (in f64 to search, over Q to certify).
+//!
+//! # Feasible side
+//! Nelder–Mead maximises the clearance: the minimum of the margins of `A`'s inequalities and of
+//! every timed conjunct's body sampled on its guard range `[max lo, min hi]` (margins are values
+//! over gradient lengths, [`super::numeric::FFormula::margin`]). Each optimum is rounded to simple
+//! rationals (continued fractions with growing denominator bounds), `D` is solved exactly, and the
+//! candidate is certified: the matrix with the rationals substituted is a formula in `t` alone,
+//! and `all t: M(c*, t)` is decided exactly by [`super::decide_interval`] over the whole line (the
+//! guard is part of the formula). A certified witness is then re-checked independently on the
+//! sentence as written (its body with the values substituted, decided by
+//! [`super::decide_closed`]) before it is reported. Floats never decide.
+//!
+//! # Infeasible side
+//! Counterexample-guided refinement over a finite set `S` of instances. `all t: M(c, t)` implies
+//! `M(c, tau(c))` for *every* term `tau` in the existential variables (universal instantiation),
+//! and `all t: (C1 and C2)` is `(all t: C1) and (all t: C2)`, so each timed conjunct `j` may be
+//! instantiated with its own terms. We use `tau = lo_j + sigma*(hi_j - lo_j)` for rationals
+//! `sigma` in `[0, 1]`: whenever the guard range is non-empty these times lie inside it, so the
+//! instances constrain `c` instead of being vacuous (fixed times would fall outside `[0, T]` for a
+//! free `T`); but whatever `sigma` is, the relaxation `ex c: A(c) and and_{(j, sigma) in S}
+//! C_j(c, tau_j(c))` is implied by the sentence, so when the QE engine ([`super::eliminate`]:
+//! linear equations, virtual substitution, CAD) decides it false, the sentence is false and `S`
+//! is the certificate. When it is true, its witness point is a candidate: certified as above it
+//! ends the search; otherwise its earliest violating time (exact, the first failing cell of the
+//! one-variable decision, when rational) gives a new `sigma` per failing conjunct, and the round
+//! repeats. No new instance, or [`ROUNDS`] rounds, end the attempt without a verdict: the caller
+//! then runs CAD on the whole formula (the complete fallback).
+//!
+//! Budget stages: "exists-forall search" (the f64 evaluations, charged by their term counts
+//! before each), "exists-forall certification" (exact solving and substitution; the one-variable
+//! decision charges its own stages), "exists-forall refinement" (the QE calls). A budget error
+//! keeps its stage and says in `reached` what the exists-forall decision had reached.
+
+use std::collections::HashMap;
+
+use crate::algebraic::Real;
+use crate::arith::{Interval, Rat, Rel};
+use crate::budget::{Budget, BudgetExceeded};
+use crate::error::{Error, Result};
+use crate::logic::{Atom, Formula};
+use crate::poly::{MPoly, Var};
+
+use super::normal::prenex;
+use super::numeric::{nelder_mead, round_rational, solve_f64, FFormula, FPoly, BIG};
+use super::{decide_closed, decide_interval, DecidedBy, QeOptions, QeOutput, Quantifier};
+
+/// Samples of each guard range in the numerical clearance.
+const SAMPLES: usize = 32;
+/// Nelder–Mead iterations per start.
+const ITERS: usize = 250;
+/// Rounds of counterexample-guided refinement.
+pub const ROUNDS: usize = 12;
+/// Denominator bounds tried when rounding an optimum, simplest first.
+const DENOMINATORS: [i64; 10] = [1, 2, 3, 4, 8, 16, 64, 256, 1024, 65536];
+/// The most existential variables the dependent-variable search tries subsets of.
+const MAX_VARS: usize = 16;
+
+/// One instance of the finite time set `S`: timed conjunct `conjunct` at `t = time`, with
+/// `time = lo + fraction*(hi - lo)` in the existential variables.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimeInstance {
+    pub conjunct: usize,
+    pub fraction: Rat,
+    pub time: MPoly,
+}
+
+/// What an exists-forall decision found: the certificate either way.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EfReport {
+    /// The universally quantified variable.
+    pub var: Var,
+    /// True: exact rational values of the existential variables (outermost first), re-checked.
+    pub witness: Vec<(Var, Rat)>,
+    /// False: the instances of the finite relaxation shown false (empty when true).
+    pub times: Vec<TimeInstance>,
+    /// False: the relaxation sentence the QE engine decided false, and its method.
+    pub relaxation: Option<Formula>,
+    pub relaxation_method: Option<String>,
+    /// Rounded candidates certified exactly (each a full one-variable decision).
+    pub candidates: usize,
+    /// Refinement rounds run.
+    pub rounds: usize,
+}
+
+/// A timed conjunct: the whole disjunction, its body without the guard atoms, its bounds.
+#[derive(Debug, Clone)]
+struct Timed {
+    formula: Formula,
+    body: Formula,
+    lo: Vec<MPoly>,
+    hi: Vec<MPoly>,
+}
+
+/// A recognised sentence.
+#[derive(Debug, Clone)]
+struct Shape {
+    outer: Vec<Var>,
+    t: Var,
+    matrix: Formula,
+    plain: Vec<Formula>,
+    timed: Vec<Timed>,
+}
+
+/// The equations solved for dependent variables: `eq_k = sum_j lin[k][j] * outer[dep[j]] + rhs[k]`.
+#[derive(Debug, Clone, Default)]
+struct Param {
+    free: Vec<usize>,
+    dep: Vec<usize>,
+    lin: Vec<Vec<MPoly>>,
+    rhs: Vec<MPoly>,
+    /// Indices into `Shape::plain` of the equations solved.
+    solved: Vec<usize>,
+}
+
+/// Decide `f` if it has the exists-forall shape.
+///
+/// Returns `Ok(None)` when the shape is not recognised or the attempt ended without a verdict
+/// (then `notes` says how far it got); `Ok(Some(out))` with [`DecidedBy::ExistsForall`] and
+/// [`QeOutput::exists_forall`] set otherwise.
+///
+/// # Errors
+/// [`Error::Budget`] naming the stage (with what was reached).
+pub fn decide(f: &Formula, budget: &Budget, notes: &mut Vec<String>) -> Result<Option<QeOutput>> {
+    let Some(shape) = recognise(f) else { return Ok(None) };
+    let param = parametrise(&shape, budget)?;
+    let mut report = EfReport { var: shape.t, witness: Vec::new(), times: Vec::new(), relaxation: None, relaxation_method: None, candidates: 0, rounds: 0 };
+    let reached = |r: &EfReport, what: &str| format!("exists-forall decision: {what}; {} candidate(s) certified, {} refinement round(s)", r.candidates, r.rounds);
+    // Feasible side, in half of the budget: when it runs out the refinement still runs.
+    let search_budget = Budget::new(budget.remaining() / 2);
+    let found = search(&shape, &param, &mut report, &search_budget);
+    budget.spend("exists-forall search", search_budget.spent().max(1)).map_err(|b| Error::Budget(b.with_reached(reached(&report, "search"))))?;
+    let found = match found {
+        Ok(w) => w,
+        Err(Error::Budget(_)) => {
+            notes.push(format!("exists-forall search ran out of its half of the budget after {} candidate(s)", report.candidates));
+            None
+        }
+        Err(e) => return Err(e),
+    };
+    let witness = match found {
+        Some(w) => Some(w),
+        None => match refine(&shape, &param, &mut report, budget) {
+            Ok(Refined::False) => return Ok(Some(output(&shape, report, false))),
+            Ok(Refined::True(w)) => Some(w),
+            Ok(Refined::Undecided(why)) => {
+                notes.push(format!("exists-forall decision undecided: {why} ({} candidate(s), {} round(s))", report.candidates, report.rounds));
+                None
+            }
+            Err(Error::Budget(b)) => return Err(Error::Budget(b.with_reached(reached(&report, "refinement")))),
+            Err(e) => return Err(e),
+        },
+    };
+    let Some(w) = witness else { return Ok(None) };
+    // The witness is re-checked on the sentence as written before it is reported.
+    if !recheck(f, &shape, &w, budget)? {
+        // Never expected (both checks are exact); if it happens, no verdict is claimed.
+        notes.push(format!("exists-forall: the certified witness {} failed the independent re-check", fmt_values(&shape.outer, &w)));
+        return Ok(None);
+    }
+    report.witness = shape.outer.iter().copied().zip(w).collect();
+    Ok(Some(output(&shape, report, true)))
+}
+
+fn output(shape: &Shape, report: EfReport, truth: bool) -> QeOutput {
+    let method = if truth {
+        format!(
+            "exists-forall: a witness proposed by Nelder-Mead on the clearance (or by the refinement), rounded to rationals and certified by the one-variable decision on all {} ({} candidate(s) certified), re-checked on the sentence",
+            shape.t, report.candidates
+        )
+    } else {
+        format!(
+            "exists-forall: the finite relaxation over {} instance(s) of {} ({}) is false (decided exactly by {}); {} candidate(s) certified before, {} refinement round(s)",
+            report.times.len(),
+            shape.t,
+            fmt_times(shape.t, &report.times),
+            report.relaxation_method.as_deref().unwrap_or("quantifier elimination"),
+            report.candidates,
+            report.rounds
+        )
+    };
+    let point = truth.then(|| report.witness.iter().map(|(v, r)| (*v, Real::from_rat(r.clone()))).collect());
+    QeOutput {
+        result: Formula::constant(truth),
+        answers: Vec::new(),
+        assumptions: Vec::new(),
+        point,
+        method,
+        decided_by: DecidedBy::ExistsForall,
+        cad: None,
+        exists_forall: Some(report),
+    }
+}
+
+/// `t = 1/2*T` style list of the instances.
+pub fn fmt_times(t: Var, times: &[TimeInstance]) -> String {
+    let parts: Vec<String> = times.iter().map(|i| format!("{t} = {} (conjunct {}, fraction {})", i.time, i.conjunct + 1, i.fraction)).collect();
+    parts.join("; ")
+}
+
+fn fmt_values(vars: &[Var], vals: &[Rat]) -> String {
+    let parts: Vec<String> = vars.iter().zip(vals).map(|(v, r)| format!("{v} = {r}")).collect();
+    parts.join(", ")
+}
+
+// ---------------------------------------------------------------------------------------------
+// Recognition.
+
+fn recognise(f: &Formula) -> Option<Shape> {
+    if !f.is_closed() {
+        return None;
+    }
+    let p = prenex(f);
+    let [(Quantifier::Exists, outer), (Quantifier::Forall, inner)] = p.blocks.as_slice() else { return None };
+    let [t] = inner.as_slice() else { return None };
+    let t = *t;
+    if outer.is_empty() || outer.len() > MAX_VARS {
+        return None;
+    }
+    let conjuncts = match &p.matrix {
+        Formula::And(cs) => cs.clone(),
+        m => vec![m.clone()],
+    };
+    let mut plain = Vec::new();
+    let mut timed = Vec::new();
+    for c in conjuncts {
+        if c.all_vars().contains(&t) {
+            timed.push(guarded(&c, t)?);
+        } else {
+            plain.push(c);
+        }
+    }
+    if timed.is_empty() {
+        return None;
+    }
+    Some(Shape { outer: outer.clone(), t, matrix: p.matrix.clone(), plain, timed })
+}
+
+/// A timed conjunct `t < lo or t > hi or body...` (guard atoms anywhere in the disjunction).
+fn guarded(c: &Formula, t: Var) -> Option<Timed> {
+    let Formula::Or(ds) = c else { return None };
+    let (mut lo, mut hi, mut rest) = (Vec::new(), Vec::new(), Vec::new());
+    for d in ds {
+        if let Formula::Atom(a) = d {
+            match bound(a, t) {
+                Some((true, b)) => {
+                    lo.push(b);
+                    continue;
+                }
+                Some((false, b)) => {
+                    hi.push(b);
+                    continue;
+                }
+                None => {}
+            }
+        }
+        rest.push(d.clone());
+    }
+    if lo.is_empty() || hi.is_empty() {
+        return None;
+    }
+    Some(Timed { formula: c.clone(), body: Formula::Or(rest), lo, hi })
+}
+
+/// For a disjunct `k*t + r rel 0` of a guarded implication: `(true, b)` when it says `t < b`
+/// (so the guard's lower bound is `b`), `(false, b)` when it says `t > b` (an upper bound).
+fn bound(a: &Atom, t: Var) -> Option<(bool, MPoly)> {
+    if a.poly.degree_in(t) != 1 || matches!(a.rel, Rel::Eq | Rel::Ne) {
+        return None;
+    }
+    let cs = a.poly.coeffs_in(t);
+    let k = cs.get(1)?.as_constant()?;
+    if k.is_zero() {
+        return None;
+    }
+    let b = cs[0].scale(&(-(k.recip()?)));
+    let below = matches!(a.rel, Rel::Lt | Rel::Le) == k.is_positive();
+    Some((below, b))
+}
+
+// ---------------------------------------------------------------------------------------------
+// Equations: dependent variables.
+
+fn parametrise(shape: &Shape, budget: &Budget) -> Result<Param> {
+    let n = shape.outer.len();
+    let eqs: Vec<(usize, MPoly)> = shape
+        .plain
+        .iter()
+        .enumerate()
+        .filter_map(|(i, c)| match c {
+            Formula::Atom(a) if a.rel == Rel::Eq => Some((i, a.poly.clone())),
+            _ => None,
+        })
+        .collect();
+    let m = eqs.len();
+    let none = Param { free: (0..n).collect(), ..Param::default() };
+    if m == 0 || m > n {
+        return Ok(none);
+    }
+    // Subsets of size m in lexicographic order; the first affine, generically non-singular one.
+    let mut idx: Vec<usize> = (0..m).collect();
+    loop {
+        budget.spend("exists-forall certification", 1 + (m * m) as u64)?;
+        if let Some(p) = try_dependents(shape, &eqs, &idx, budget)? {
+            return Ok(p);
+        }
+        // Next combination.
+        let mut i = m;
+        loop {
+            if i == 0 {
+                return Ok(none);
+            }
+            i -= 1;
+            if idx[i] < n - m + i {
+                idx[i] += 1;
+                for j in i + 1..m {
+                    idx[j] = idx[j - 1] + 1;
+                }
+                break;
+            }
+        }
+    }
+}
+
+fn try_dependents(shape: &Shape, eqs: &[(usize, MPoly)], dep: &[usize], budget: &Budget) -> Result<Option<Param>> {
+    let dvars: Vec<Var> = dep.iter().map(|&i| shape.outer[i]).collect();
+    let mut lin = Vec::with_capacity(eqs.len());
+    let mut rhs = Vec::with_capacity(eqs.len());
+    for (_, e) in eqs {
+        let mut row = vec![MPoly::zero(); dep.len()];
+        let mut r = MPoly::zero();
+        for (mono, c) in e.terms() {
+            let degs: Vec<u32> = dvars.iter().map(|&v| mono.degree_in(v)).collect();
+            let total: u32 = degs.iter().sum();
+            let term = MPoly::term(c.clone(), mono.clone());
+            match total {
+                0 => r = &r + &term,
+                1 => {
+                    let j = degs.iter().position(|&d| d == 1).unwrap_or(0);
+                    row[j] = &row[j] + &MPoly::term(c.clone(), mono.without(dvars[j]));
+                }
+                _ => return Ok(None),
+            }
+        }
+        lin.push(row);
+        rhs.push(r);
+    }
+    let free: Vec<usize> = (0..shape.outer.len()).filter(|i| !dep.contains(i)).collect();
+    let p = Param { free, dep: dep.to_vec(), lin, rhs, solved: eqs.iter().map(|(i, _)| *i).collect() };
+    // Generically non-singular: the system solves at one of two fixed points of the free
+    // variables (a singular matrix there is either singular everywhere or unlucky).
+    for shift in [0i64, 5] {
+        let vals: Vec<Rat> = (0..p.free.len()).map(|i| Rat::frac(2 * (i as i64) + 3 + shift, 2 * (i as i64) + 5)).collect();
+        if solve_exact(shape, &p, &vals, budget)?.is_some() {
+            return Ok(Some(p));
+        }
+    }
+    Ok(None)
+}
+
+/// The full point (all existential variables) for exact values of the free ones, `None` when the
+/// system is singular there.
+fn solve_exact(shape: &Shape, p: &Param, free_vals: &[Rat], budget: &Budget) -> Result<Option<Vec<Rat>>> {
+    let n = shape.outer.len();
+    let mut full = vec![Rat::zero(); n];
+    for (i, v) in p.free.iter().zip(free_vals) {
+        full[*i] = v.clone();
+    }
+    if p.dep.is_empty() {
+        return Ok(Some(full));
+    }
+    let map: HashMap<Var, Rat> = p.free.iter().map(|&i| (shape.outer[i], full[i].clone())).collect();
+    let bits: u64 = free_vals.iter().map(|r| r.bit_len() as u64).sum::<u64>() + 64;
+    let m = p.dep.len() as u128;
+    let terms: u128 = p.lin.iter().flatten().chain(&p.rhs).map(|q| q.len() as u128 * u128::from(q.max_exponent() + 1)).sum();
+    budget.charge_words("exists-forall certification", (terms + m * m * m) * crate::budget::cost::mul(bits * 8, bits * 8))?;
+    let val = |q: &MPoly| q.eval(&|v| map.get(&v).cloned()).unwrap_or_else(Rat::zero);
+    let a: Vec<Vec<Rat>> = p.lin.iter().map(|row| row.iter().map(val).collect()).collect();
+    let b: Vec<Rat> = p.rhs.iter().map(|r| -val(r)).collect();
+    let Some(x) = solve_rat(a, b) else { return Ok(None) };
+    for (j, &i) in p.dep.iter().enumerate() {
+        full[i] = x[j].clone();
+    }
+    Ok(Some(full))
+}
+
+/// Gaussian elimination over Q; `None` when singular.
+fn solve_rat(mut a: Vec<Vec<Rat>>, mut b: Vec<Rat>) -> Option<Vec<Rat>> {
+    let n = b.len();
+    for col in 0..n {
+        let piv = (col..n).find(|&r| !a[r][col].is_zero())?;
+        a.swap(col, piv);
+        b.swap(col, piv);
+        for r in col + 1..n {
+            if a[r][col].is_zero() {
+                continue;
+            }
+            let k = a[r][col].clone() / a[col][col].clone();
+            for c in col..n {
+                let d = k.clone() * a[col][c].clone();
+                a[r][c] = a[r][c].clone() - d;
+            }
+            let d = k * b[col].clone();
+            b[r] = b[r].clone() - d;
+        }
+    }
+    let mut x = vec![Rat::zero(); n];
+    for r in (0..n).rev() {
+        let mut s = b[r].clone();
+        for c in r + 1..n {
+            s = s - a[r][c].clone() * x[c].clone();
+        }
+        x[r] = s / a[r][r].clone();
+    }
+    Some(x)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Certification.
+
+/// Whether `all t: M(c*, t)` holds, decided exactly.
+fn certify(shape: &Shape, full: &[Rat], budget: &Budget) -> Result<bool> {
+    let map: HashMap<Var, Rat> = shape.outer.iter().copied().zip(full.iter().cloned()).collect();
+    let inst = shape.matrix.subst_free_budgeted(&map, budget)?.fold_constants();
+    match inst {
+        Formula::True => Ok(true),
+        Formula::False => Ok(false),
+        g => Ok(decide_interval(Quantifier::Forall, shape.t, &g, &Interval::whole(), budget)?.holds),
+    }
+}
+
+/// The independent re-check on the sentence as written: peel its leading `ex` blocks down to
+/// the existential variables, substitute the witness, decide the closed rest. When the written
+/// sentence does not start with exactly those blocks, the prenex matrix is checked again.
+fn recheck(f: &Formula, shape: &Shape, full: &[Rat], budget: &Budget) -> Result<bool> {
+    let mut g = f;
+    let mut seen: Vec<Var> = Vec::new();
+    while let Formula::Exists(vs, body) = g {
+        seen.extend(vs.iter().copied());
+        g = body;
+        if seen.len() >= shape.outer.len() {
+            break;
+        }
+    }
+    let mut a = seen.clone();
+    let mut b = shape.outer.clone();
+    a.sort_by_key(|v| v.name());
+    b.sort_by_key(|v| v.name());
+    if a != b {
+        return certify(shape, full, budget);
+    }
+    let map: HashMap<Var, Rat> = shape.outer.iter().copied().zip(full.iter().cloned()).collect();
+    let inst = g.subst_free_budgeted(&map, budget)?;
+    if !inst.free_vars().is_empty() || inst.all_vars().len() > 1 {
+        return certify(shape, full, budget);
+    }
+    Ok(decide_closed(&inst, budget)?.truth)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Feasible side: the numerical search.
+
+struct Clearance {
+    n: usize,
+    plain: Vec<FFormula>,
+    timed: Vec<(Vec<FPoly>, Vec<FPoly>, FFormula)>,
+    lin: Vec<Vec<FPoly>>,
+    rhs: Vec<FPoly>,
+    cost: u64,
+}
+
+impl Clearance {
+    fn new(shape: &Shape, p: &Param) -> Option<Clearance> {
+        let mut vars = shape.outer.clone();
+        vars.push(shape.t);
+        let plain = shape
+            .plain
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !p.solved.contains(i))
+            .map(|(_, c)| FFormula::of(c, &vars))
+            .collect::<Option<Vec<_>>>()?;
+        let mut timed = Vec::new();
+        for tm in &shape.timed {
+            let lo = tm.lo.iter().map(|q| FPoly::of(q, &vars)).collect::<Option<Vec<_>>>()?;
+            let hi = tm.hi.iter().map(|q| FPoly::of(q, &vars)).collect::<Option<Vec<_>>>()?;
+            timed.push((lo, hi, FFormula::of(&tm.body, &vars)?));
+        }
+        let lin = p.lin.iter().map(|row| row.iter().map(|q| FPoly::of(q, &vars)).collect::<Option<Vec<_>>>()).collect::<Option<Vec<_>>>()?;
+        let rhs = p.rhs.iter().map(|q| FPoly::of(q, &vars)).collect::<Option<Vec<_>>>()?;
+        let m = p.dep.len() as u64;
+        let cost = plain.iter().map(FFormula::cost).sum::<u64>()
+            + timed.iter().map(|(l, h, b)| l.iter().chain(h).map(FPoly::cost).sum::<u64>() + (SAMPLES as u64 + 1) * b.cost()).sum::<u64>()
+            + lin.iter().flatten().chain(&rhs).map(FPoly::cost).sum::<u64>()
+            + m * m * m
+            + 1;
+        Some(Clearance { n: shape.outer.len(), plain, timed, lin, rhs, cost })
+    }
+
+    /// The full f64 point for free values `z` (`None`: singular or not finite).
+    fn point(&self, p: &Param, z: &[f64]) -> Option<Vec<f64>> {
+        let mut x = vec![0.0; self.n + 1];
+        for (&i, v) in p.free.iter().zip(z) {
+            if !v.is_finite() {
+                return None;
+            }
+            x[i] = *v;
+        }
+        if !p.dep.is_empty() {
+            let a: Vec<Vec<f64>> = self.lin.iter().map(|row| row.iter().map(|q| q.eval(&x)).collect()).collect();
+            let b: Vec<f64> = self.rhs.iter().map(|q| -q.eval(&x)).collect();
+            let d = solve_f64(a, b)?;
+            for (&i, v) in p.dep.iter().zip(d) {
+                x[i] = v;
+            }
+        }
+        Some(x)
+    }
+
+    /// The minimum margin (positive: every sampled constraint holds with room).
+    fn value(&self, p: &Param, z: &[f64]) -> f64 {
+        let Some(mut x) = self.point(p, z) else { return -BIG };
+        let mut worst = BIG;
+        for g in &self.plain {
+            worst = worst.min(g.margin(&x));
+        }
+        for (lo, hi, body) in &self.timed {
+            let l = lo.iter().map(|q| q.eval(&x)).fold(f64::NEG_INFINITY, f64::max);
+            let h = hi.iter().map(|q| q.eval(&x)).fold(f64::INFINITY, f64::min);
+            if !(l <= h) || !l.is_finite() || !h.is_finite() {
+                continue;
+            }
+            for k in 0..=SAMPLES {
+                x[self.n] = l + (h - l) * k as f64 / SAMPLES as f64;
+                worst = worst.min(body.margin(&x));
+            }
+        }
+        if worst.is_finite() {
+            worst
+        } else {
+            -BIG
+        }
+    }
+}
+
+/// Starting points: the all-ones point, pushed along differences of two coordinates (they break
+/// the symmetry of a straight path through an obstacle) and along each coordinate, at two sizes.
+fn starts(k: usize) -> Vec<(Vec<f64>, f64)> {
+    let base = vec![1.0; k];
+    let mut out = vec![(base.clone(), 1.0)];
+    for s in [4.0, 40.0] {
+        for i in 0..k {
+            for j in 0..k {
+                if i != j {
+                    let mut v = base.clone();
+                    v[i] += s;
+                    v[j] -= s;
+                    out.push((v, s / 4.0));
+                }
+            }
+        }
+        for i in 0..k {
+            for sign in [1.0, -1.0] {
+                let mut v = base.clone();
+                v[i] += sign * s;
+                out.push((v, s / 4.0));
+            }
+        }
+    }
+    out
+}
+
+/// The feasible side: the free values of a certified witness (as the full point).
+fn search(shape: &Shape, p: &Param, report: &mut EfReport, budget: &Budget) -> Result<Option<Vec<Rat>>> {
+    let Some(cl) = Clearance::new(shape, p) else { return Ok(None) };
+    let k = p.free.len();
+    for (x0, step) in starts(k) {
+        let mut f = |z: &[f64]| -> std::result::Result<f64, BudgetExceeded> {
+            budget.charge_words("exists-forall search", u128::from(cl.cost))?;
+            Ok(-cl.value(p, z))
+        };
+        let (z, v) = nelder_mead(&mut f, &x0, step, ITERS)?;
+        if -v <= 0.0 {
+            continue;
+        }
+        if let Some(w) = round_and_certify(shape, p, &z, report, budget)? {
+            return Ok(Some(w));
+        }
+    }
+    Ok(None)
+}
+
+fn round_and_certify(shape: &Shape, p: &Param, z: &[f64], report: &mut EfReport, budget: &Budget) -> Result<Option<Vec<Rat>>> {
+    let mut last: Option<Vec<Rat>> = None;
+    for den in DENOMINATORS {
+        let Some(q) = z.iter().map(|v| round_rational(*v, den)).collect::<Option<Vec<Rat>>>() else { return Ok(None) };
+        if last.as_ref() == Some(&q) {
+            continue;
+        }
+        last = Some(q.clone());
+        let Some(full) = solve_exact(shape, p, &q, budget)? else { continue };
+        report.candidates += 1;
+        if certify(shape, &full, budget)? {
+            return Ok(Some(full));
+        }
+    }
+    Ok(None)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Infeasible side: the refinement.
+
+enum Refined {
+    False,
+    True(Vec<Rat>),
+    Undecided(String),
+}
+
+fn instance(shape: &Shape, j: usize, sigma: &Rat) -> TimeInstance {
+    let tm = &shape.timed[j];
+    let (lo, hi) = (&tm.lo[0], &tm.hi[0]);
+    let time = lo + &(&(hi - lo)).scale(sigma);
+    TimeInstance { conjunct: j, fraction: sigma.clone(), time }
+}
+
+fn refine(shape: &Shape, p: &Param, report: &mut EfReport, budget: &Budget) -> Result<Refined> {
+    let mut times: Vec<TimeInstance> = (0..shape.timed.len()).map(|j| instance(shape, j, &Rat::frac(1, 2))).collect();
+    for round in 0..ROUNDS {
+        report.rounds = round + 1;
+        // The relaxation: A and every timed conjunct at its instances (universal instantiation).
+        let mut parts = shape.plain.clone();
+        for inst in &times {
+            let tm = &shape.timed[inst.conjunct];
+            let stage = "exists-forall refinement";
+            let g = tm.formula.map_atoms(&mut |a: &Atom| Formula::atom(a.poly.subst(shape.t, &inst.time), a.rel));
+            budget.charge_words(stage, g.atoms().iter().map(|a| a.poly.len() as u128 * 8).sum::<u128>() + 1)?;
+            parts.push(g);
+        }
+        let sentence = Formula::exists(shape.outer.clone(), Formula::And(parts));
+        let sub = Budget::new(budget.remaining());
+        let out = super::eliminate(&sentence, &QeOptions::default(), &sub);
+        budget.spend("exists-forall refinement", sub.spent().max(1))?;
+        let out = match out {
+            Ok(o) => o,
+            Err(Error::Unsupported { .. }) => return Ok(Refined::Undecided(format!("the relaxation over {} instance(s) was not decided", times.len()))),
+            Err(e) => return Err(e),
+        };
+        if out.result == Formula::False {
+            report.times = times;
+            report.relaxation = Some(sentence);
+            report.relaxation_method = Some(out.method);
+            return Ok(Refined::False);
+        }
+        // A candidate from the relaxation's witness point.
+        let Some(point) = out.point else { return Ok(Refined::Undecided("the relaxation is true but gave no witness point".to_string())) };
+        let value = |v: Var| point.iter().find(|(w, _)| *w == v).map(|(_, r)| simple_rational(r)).unwrap_or_else(Rat::zero);
+        let raw: Vec<Rat> = shape.outer.iter().map(|&v| value(v)).collect();
+        let free_vals: Vec<Rat> = p.free.iter().map(|&i| raw[i].clone()).collect();
+        let full = solve_exact(shape, p, &free_vals, budget)?.unwrap_or(raw);
+        report.candidates += 1;
+        if certify(shape, &full, budget)? {
+            return Ok(Refined::True(full));
+        }
+        let new = violations(shape, &full, budget)?;
+        let before = times.len();
+        for inst in new {
+            if !times.iter().any(|i| i.conjunct == inst.conjunct && i.fraction == inst.fraction) {
+                times.push(inst);
+            }
+        }
+        if times.len() == before {
+            report.times = times;
+            return Ok(Refined::Undecided("the candidate gave no new rational violating time".to_string()));
+        }
+    }
+    let n = times.len();
+    report.times = times;
+    Ok(Refined::Undecided(format!("no verdict after {ROUNDS} rounds ({n} instances)")))
+}
+
+/// A rational inside the isolating interval of `r` (`r` itself when rational).
+fn simple_rational(r: &Real) -> Rat {
+    match r.as_rat() {
+        Some(q) => q.clone(),
+        None => {
+            let (lo, hi) = r.enclosure();
+            Rat::simplest_between(&lo, &hi)
+        }
+    }
+}
+
+/// Per timed conjunct that fails at the candidate: its earliest violating time (the first
+/// failing cell's sample, when rational) as a fraction of the candidate's guard range.
+fn violations(shape: &Shape, full: &[Rat], budget: &Budget) -> Result<Vec<TimeInstance>> {
+    let map: HashMap<Var, Rat> = shape.outer.iter().copied().zip(full.iter().cloned()).collect();
+    let val = |q: &MPoly| q.eval(&|v| map.get(&v).cloned());
+    let mut out = Vec::new();
+    for (j, tm) in shape.timed.iter().enumerate() {
+        let g = tm.formula.subst_free_budgeted(&map, budget)?.fold_constants();
+        let d = match &g {
+            Formula::True | Formula::False => continue,
+            g => decide_interval(Quantifier::Forall, shape.t, g, &Interval::whole(), budget)?,
+        };
+        if d.holds {
+            continue;
+        }
+        let Some(q) = d.point.as_ref().and_then(|r| r.as_rat().cloned()) else { continue };
+        let (Some(lo), Some(hi)) = (val(&tm.lo[0]), val(&tm.hi[0])) else { continue };
+        let width = hi - lo.clone();
+        if !width.is_positive() {
+            continue;
+        }
+        let sigma = (q - lo) / width;
+        out.push(instance(shape, j, &sigma));
+    }
+    Ok(out)
+}
