@@ -51,7 +51,7 @@
 use std::collections::HashMap;
 
 use crate::algebraic::Real;
-use crate::arith::{Interval, Rat, Rel};
+use crate::arith::{Bound, Interval, Rat, Rel};
 use crate::budget::{Budget, BudgetExceeded};
 use crate::error::{Error, Result};
 use crate::logic::{Atom, Formula};
@@ -65,6 +65,8 @@ use super::{decide_closed, decide_interval, DecidedBy, QeOptions, QeOutput, Quan
 const SAMPLES: usize = 32;
 /// Nelder–Mead iterations per start.
 const ITERS: usize = 250;
+/// The clearance's cap (in the variables' units: margins are values over gradient lengths).
+const CAP: f64 = 1.0;
 /// Rounds of counterexample-guided refinement.
 pub const ROUNDS: usize = 12;
 /// Denominator bounds tried when rounding an optimum, simplest first.
@@ -551,8 +553,10 @@ impl Clearance {
                 worst = worst.min(body.margin(&x));
             }
         }
+        // Capped: beyond CAP the room is plenty, and the cap keeps the optimum near simple
+        // values (unbounded margins would send the search to huge coordinates).
         if worst.is_finite() {
-            worst
+            worst.min(CAP)
         } else {
             -BIG
         }
@@ -596,7 +600,9 @@ fn search(shape: &Shape, p: &Param, report: &mut EfReport, budget: &Budget) -> R
             Ok(-cl.value(p, z))
         };
         let (z, v) = nelder_mead(&mut f, &x0, step, ITERS)?;
-        if -v <= 0.0 {
+        // A clearance that is not clearly negative is worth an exact try: tight sentences
+        // (a bound reached exactly) have optimum 0, and rounding may land on it.
+        if -v < -1e-6 {
             continue;
         }
         if let Some(w) = round_and_certify(shape, p, &z, report, budget)? {
@@ -713,14 +719,27 @@ fn violations(shape: &Shape, full: &[Rat], budget: &Budget) -> Result<Vec<TimeIn
     let mut out = Vec::new();
     for (j, tm) in shape.timed.iter().enumerate() {
         let g = tm.formula.subst_free_budgeted(&map, budget)?.fold_constants();
-        let d = match &g {
-            Formula::True | Formula::False => continue,
-            g => decide_interval(Quantifier::Forall, shape.t, g, &Interval::whole(), budget)?,
-        };
+        if matches!(g, Formula::True | Formula::False) {
+            continue;
+        }
+        let d = decide_interval(Quantifier::Forall, shape.t, &g, &Interval::whole(), budget)?;
         if d.holds {
             continue;
         }
-        let Some(q) = d.point.as_ref().and_then(|r| r.as_rat().cloned()) else { continue };
+        let Some(mut r) = d.point else { continue };
+        // A strict inequality first fails at an (often irrational) root: the earliest rational
+        // violating time is then in the cells after it (up to a few roots on).
+        for _ in 0..4 {
+            if r.as_rat().is_some() {
+                break;
+            }
+            let after = Interval::new(Bound::Open(r.clone()), Bound::Unbounded);
+            match decide_interval(Quantifier::Forall, shape.t, &g, &after, budget)?.point {
+                Some(next) => r = next,
+                None => break,
+            }
+        }
+        let Some(q) = r.as_rat().cloned() else { continue };
         let (Some(lo), Some(hi)) = (val(&tm.lo[0]), val(&tm.hi[0])) else { continue };
         let width = hi - lo.clone();
         if !width.is_positive() {
