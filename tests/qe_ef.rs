@@ -177,11 +177,18 @@ fn tangency_closed_obstacle_touched_is_false_open_is_true() {
     let out = auto(open, QE_BUDGET);
     let w = check_true(open, &out);
     assert!(w[0].1.is_zero());
-    // With an equation instead of c^2 <= 0 (a dependent variable): the same both ways.
+    // With an equation instead of c^2 <= 0: once `c = 0` is substituted no existential variable
+    // is left, so the existing dispatch decides the universal sentence (the same both ways).
     let eq_closed = "ex c: all t: c = 0 and (0 <= t <= 1 ==> (t - 1/2)^2 + (c*t*(1 - t) - 1)^2 > 1)";
-    check_false(eq_closed, &auto(eq_closed, QE_BUDGET));
+    assert_eq!(auto(eq_closed, QE_BUDGET).result, Formula::False);
     let eq_open = "ex c: all t: c = 0 and (0 <= t <= 1 ==> (t - 1/2)^2 + (c*t*(1 - t) - 1)^2 >= 1)";
-    check_true(eq_open, &auto(eq_open, QE_BUDGET));
+    assert_eq!(auto(eq_open, QE_BUDGET).result, Formula::True);
+    // A dependent variable (c from an equation with a parametric pivot, d searched): d = 1 forces
+    // c = 0, the same tangency.
+    let dep_closed = "ex c, d: all t: d^2 <= 1 and d >= 1 and d*c = 0 and (0 <= t <= 1 ==> (t - 1/2)^2 + (c*t*(1 - t) - 1)^2 > 1)";
+    check_false(dep_closed, &auto(dep_closed, QE_BUDGET));
+    let dep_open = "ex c, d: all t: d^2 <= 1 and d >= 1 and d*c = 0 and (0 <= t <= 1 ==> (t - 1/2)^2 + (c*t*(1 - t) - 1)^2 >= 1)";
+    check_true(dep_open, &auto(dep_open, QE_BUDGET));
 }
 
 #[test]
@@ -305,4 +312,42 @@ fn random_small_sentences_agree_with_cad() {
     }
     eprintln!("{compared} of {cases} compared with CAD, {decided} decided by the exists-forall decision ({falses} false)");
     assert!(compared * 2 >= cases && decided * 2 >= cases, "compared {compared}, decided {decided} of {cases}");
+}
+
+/// Formula (10) as `qeplan formula --form 10` writes it for a scene (15 existential variables,
+/// the states and boundary equations included): equations with constant pivots are substituted
+/// first, and the closed tangency (the straight path touches the disk at an irrational time) is
+/// refuted with an algebraic instance.
+#[test]
+fn generated_formula_10_for_the_scenes() {
+    let scenes: [(&str, &str, bool); 4] = [
+        ("curved-figure1-degree2-free", include_str!("../examples/scenes/curved-figure1-degree2-free.json"), true),
+        ("figure1-direct", include_str!("../examples/scenes/figure1-direct.json"), false),
+        ("tangent-closed", include_str!("../examples/scenes/tangent-closed.json"), false),
+        ("tangent-open", include_str!("../examples/scenes/tangent-open.json"), true),
+    ];
+    for (name, scene, truth) in scenes {
+        let text = api::formula(&api::FormulaRequest {
+            problem: serde_json::from_str(scene).unwrap(),
+            form: "10".into(),
+            syntax: None,
+            segment: None,
+            pattern: None,
+            budget: None,
+        })
+        .unwrap()
+        .text;
+        let src = text.trim();
+        let out = auto(src, QE_BUDGET);
+        eprintln!("{name}: {} ({})", out.result, out.method);
+        if truth {
+            check_true(src, &out);
+        } else {
+            check_false(src, &out);
+        }
+        if name == "tangent-closed" {
+            let ef = out.exists_forall.unwrap();
+            assert!(ef.times.iter().any(|i| i.algebraic.is_some()), "{:?}", ef.times);
+        }
+    }
 }

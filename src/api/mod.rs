@@ -257,7 +257,9 @@ pub struct ExistsForallReply {
 pub struct TimeInstanceReply {
     /// Which guarded conjunct of the matrix (1-based, in the prenex matrix's order).
     pub conjunct: usize,
-    /// The fraction of the conjunct's guard range, exact (`"1/2"`).
+    /// The fraction of the conjunct's guard range, exact: `"1/2"`, or for a tangency at an
+    /// irrational time `"sigma1 where sigma1 is the root of P in (lo, hi)"` (then `time` and the
+    /// relaxation mention `sigma1`, an existential variable pinned to that root).
     pub fraction: String,
     /// The instance as a term in the existential variables (`"1/2*t"`).
     pub time: String,
@@ -272,7 +274,7 @@ impl From<&crate::qe::ef::EfReport> for ExistsForallReply {
             times: r
                 .times
                 .iter()
-                .map(|i| TimeInstanceReply { conjunct: i.conjunct + 1, fraction: i.fraction.to_string(), time: i.time.to_string() })
+                .map(|i| TimeInstanceReply { conjunct: i.conjunct + 1, fraction: i.fraction_text(), time: i.time.to_string() })
                 .collect(),
             relaxation: r.relaxation.as_ref().map(|f| f.to_string()),
             relaxation_method: r.relaxation_method.clone(),

@@ -55,7 +55,7 @@ use crate::arith::{Bound, Interval, Rat, Rel};
 use crate::budget::{Budget, BudgetExceeded};
 use crate::error::{Error, Result};
 use crate::logic::{Atom, Formula};
-use crate::poly::{MPoly, Var};
+use crate::poly::{MPoly, UPoly, Var};
 
 use super::normal::prenex;
 use super::numeric::{nelder_mead, round_rational, solve_f64, FFormula, FPoly, BIG};
@@ -79,8 +79,60 @@ const MAX_VARS: usize = 16;
 #[derive(Debug, Clone, PartialEq)]
 pub struct TimeInstance {
     pub conjunct: usize,
+    /// The fraction when rational; for an algebraic fraction a rational inside its isolating
+    /// interval (display only: [`TimeInstance::algebraic`] is exact).
     pub fraction: Rat,
+    /// An irrational fraction (a tangency at an irrational time): the auxiliary existential
+    /// variable `var` of the relaxation standing for it, pinned by `poly(var) = 0` and
+    /// `lo < var < hi` (the unique root of `poly` there); `time` then mentions `var`.
+    pub algebraic: Option<AlgebraicFraction>,
     pub time: MPoly,
+}
+
+/// An algebraic fraction of a guard range: the unique root of `poly` in `(lo, hi)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AlgebraicFraction {
+    pub var: Var,
+    pub poly: UPoly,
+    pub lo: Rat,
+    pub hi: Rat,
+}
+
+impl TimeInstance {
+    /// The exact fraction in words: `1/2`, or `the root of 4*w^3 - ... in (1/2, 3/4)`.
+    pub fn fraction_text(&self) -> String {
+        match &self.algebraic {
+            None => self.fraction.to_string(),
+            Some(a) => format!("{} where {} is the root of {} in ({}, {})", self.fraction_display(), a.var, MPoly::from_upoly(&a.poly, a.var), a.lo, a.hi),
+        }
+    }
+
+    fn fraction_display(&self) -> String {
+        match &self.algebraic {
+            None => self.fraction.to_string(),
+            Some(a) => a.var.to_string(),
+        }
+    }
+
+    /// The constraints pinning the auxiliary variable (none for a rational fraction).
+    fn side(&self) -> Vec<Formula> {
+        let Some(a) = &self.algebraic else { return Vec::new() };
+        let w = MPoly::var(a.var);
+        vec![
+            Formula::atom(MPoly::from_upoly(&a.poly, a.var), Rel::Eq),
+            Formula::atom(&w - &MPoly::constant(a.lo.clone()), Rel::Gt),
+            Formula::atom(&w - &MPoly::constant(a.hi.clone()), Rel::Lt),
+        ]
+    }
+
+    fn same(&self, o: &TimeInstance) -> bool {
+        self.conjunct == o.conjunct
+            && match (&self.algebraic, &o.algebraic) {
+                (None, None) => self.fraction == o.fraction,
+                (Some(a), Some(b)) => a.poly == b.poly && a.lo < b.hi && b.lo < a.hi,
+                _ => false,
+            }
+    }
 }
 
 /// What an exists-forall decision found: the certificate either way.
@@ -113,6 +165,11 @@ struct Timed {
 /// A recognised sentence.
 #[derive(Debug, Clone)]
 struct Shape {
+    /// The existential variables as written (prenex order), and those presolved by equations
+    /// with a constant pivot, in order of elimination, with their values.
+    written: Vec<Var>,
+    presolved: Vec<(Var, MPoly)>,
+    /// The existential variables left.
     outer: Vec<Var>,
     t: Var,
     matrix: Formula,
@@ -140,7 +197,7 @@ struct Param {
 /// # Errors
 /// [`Error::Budget`] naming the stage (with what was reached).
 pub fn decide(f: &Formula, budget: &Budget, notes: &mut Vec<String>) -> Result<Option<QeOutput>> {
-    let Some(shape) = recognise(f) else { return Ok(None) };
+    let Some(shape) = recognise(f, budget)? else { return Ok(None) };
     let param = parametrise(&shape, budget)?;
     let mut report = EfReport { var: shape.t, witness: Vec::new(), times: Vec::new(), relaxation: None, relaxation_method: None, candidates: 0, rounds: 0 };
     let reached = |r: &EfReport, what: &str| format!("exists-forall decision: {what}; {} candidate(s) certified, {} refinement round(s)", r.candidates, r.rounds);
@@ -171,12 +228,13 @@ pub fn decide(f: &Formula, budget: &Budget, notes: &mut Vec<String>) -> Result<O
     };
     let Some(w) = witness else { return Ok(None) };
     // The witness is re-checked on the sentence as written before it is reported.
+    let w = shape.expand(&w);
     if !recheck(f, &shape, &w, budget)? {
         // Never expected (both checks are exact); if it happens, no verdict is claimed.
-        notes.push(format!("exists-forall: the certified witness {} failed the independent re-check", fmt_values(&shape.outer, &w)));
+        notes.push(format!("exists-forall: the certified witness {} failed the independent re-check", fmt_values(&shape.written, &w)));
         return Ok(None);
     }
-    report.witness = shape.outer.iter().copied().zip(w).collect();
+    report.witness = shape.written.iter().copied().zip(w).collect();
     Ok(Some(output(&shape, report, true)))
 }
 
@@ -212,7 +270,7 @@ fn output(shape: &Shape, report: EfReport, truth: bool) -> QeOutput {
 
 /// `t = 1/2*T` style list of the instances.
 pub fn fmt_times(t: Var, times: &[TimeInstance]) -> String {
-    let parts: Vec<String> = times.iter().map(|i| format!("{t} = {} (conjunct {}, fraction {})", i.time, i.conjunct + 1, i.fraction)).collect();
+    let parts: Vec<String> = times.iter().map(|i| format!("{t} = {} (conjunct {}, fraction {})", i.time, i.conjunct + 1, i.fraction_text())).collect();
     parts.join("; ")
 }
 
@@ -224,34 +282,96 @@ fn fmt_values(vars: &[Var], vals: &[Rat]) -> String {
 // ---------------------------------------------------------------------------------------------
 // Recognition.
 
-fn recognise(f: &Formula) -> Option<Shape> {
+fn recognise(f: &Formula, budget: &Budget) -> Result<Option<Shape>> {
     if !f.is_closed() {
-        return None;
+        return Ok(None);
     }
     let p = prenex(f);
-    let [(Quantifier::Exists, outer), (Quantifier::Forall, inner)] = p.blocks.as_slice() else { return None };
-    let [t] = inner.as_slice() else { return None };
+    let [(Quantifier::Exists, outer), (Quantifier::Forall, inner)] = p.blocks.as_slice() else { return Ok(None) };
+    let [t] = inner.as_slice() else { return Ok(None) };
     let t = *t;
-    if outer.is_empty() || outer.len() > MAX_VARS {
-        return None;
-    }
-    let conjuncts = match &p.matrix {
+    let mut conjuncts = match &p.matrix {
         Formula::And(cs) => cs.clone(),
         m => vec![m.clone()],
     };
+    let written = outer.clone();
+    let mut outer = outer.clone();
+    let mut presolved = Vec::new();
+    // Equations with a constant pivot first: `ex v: all t: (a*v + b = 0 and R)` is
+    // `ex: all t: R[v := -b/a]` when `a` is a non-zero constant and the equation has no `t`
+    // (it commutes with `all t`); `v` is recovered from the others at the end.
+    while let Some((i, v, value)) = conjuncts.iter().enumerate().find_map(|(i, c)| pivot(c, &outer, t).map(|(v, q)| (i, v, q))) {
+        conjuncts.remove(i);
+        let mut next = Vec::with_capacity(conjuncts.len());
+        for c in &conjuncts {
+            let mut failed = None;
+            let g = c.map_atoms(&mut |a: &Atom| match a.poly.subst_budgeted(v, &value, "exists-forall certification", budget) {
+                Ok(q) => Formula::atom(q, a.rel),
+                Err(e) => {
+                    failed = Some(e);
+                    Formula::True
+                }
+            });
+            if let Some(e) = failed {
+                return Err(Error::Budget(e));
+            }
+            match g.fold_constants() {
+                Formula::True => {}
+                // The matrix is false whatever the values: leave it to the general dispatch.
+                Formula::False => return Ok(None),
+                g => next.push(g),
+            }
+        }
+        conjuncts = next;
+        outer.retain(|w| *w != v);
+        presolved.push((v, value));
+    }
+    if outer.is_empty() || outer.len() > MAX_VARS {
+        return Ok(None);
+    }
     let mut plain = Vec::new();
     let mut timed = Vec::new();
-    for c in conjuncts {
+    for c in &conjuncts {
         if c.all_vars().contains(&t) {
-            timed.push(guarded(&c, t)?);
+            let Some(tm) = guarded(c, t) else { return Ok(None) };
+            timed.push(tm);
         } else {
-            plain.push(c);
+            plain.push(c.clone());
         }
     }
     if timed.is_empty() {
+        return Ok(None);
+    }
+    Ok(Some(Shape { written, presolved, outer, t, matrix: Formula::And(conjuncts), plain, timed }))
+}
+
+/// A conjunct `a*v + b = 0` with `v` existential, `a` a non-zero constant and no `t`: `(v, -b/a)`.
+fn pivot(c: &Formula, outer: &[Var], t: Var) -> Option<(Var, MPoly)> {
+    let Formula::Atom(a) = c else { return None };
+    if a.rel != Rel::Eq || a.poly.contains_var(t) {
         return None;
     }
-    Some(Shape { outer: outer.clone(), t, matrix: p.matrix.clone(), plain, timed })
+    outer.iter().find_map(|&v| {
+        if a.poly.degree_in(v) != 1 {
+            return None;
+        }
+        let cs = a.poly.coeffs_in(v);
+        let k = cs[1].as_constant()?;
+        Some((v, cs[0].scale(&(-(k.recip()?)))))
+    })
+}
+
+impl Shape {
+    /// The values of the written existential variables from those of the remaining ones (the
+    /// presolved ones recomputed, last eliminated first: each value may mention later ones).
+    fn expand(&self, full: &[Rat]) -> Vec<Rat> {
+        let mut map: HashMap<Var, Rat> = self.outer.iter().copied().zip(full.iter().cloned()).collect();
+        for (v, q) in self.presolved.iter().rev() {
+            let val = q.eval(&|w| map.get(&w).cloned()).unwrap_or_else(Rat::zero);
+            map.insert(*v, val);
+        }
+        self.written.iter().map(|v| map.get(v).cloned().unwrap_or_else(Rat::zero)).collect()
+    }
 }
 
 /// A timed conjunct `t < lo or t > hi or body...` (guard atoms anywhere in the disjunction).
@@ -450,29 +570,34 @@ fn certify(shape: &Shape, full: &[Rat], budget: &Budget) -> Result<bool> {
 /// The independent re-check on the sentence as written: peel its leading `ex` blocks down to
 /// the existential variables, substitute the witness, decide the closed rest. When the written
 /// sentence does not start with exactly those blocks, the prenex matrix is checked again.
-fn recheck(f: &Formula, shape: &Shape, full: &[Rat], budget: &Budget) -> Result<bool> {
+fn recheck(f: &Formula, shape: &Shape, written: &[Rat], budget: &Budget) -> Result<bool> {
+    let map: HashMap<Var, Rat> = shape.written.iter().copied().zip(written.iter().cloned()).collect();
     let mut g = f;
     let mut seen: Vec<Var> = Vec::new();
     while let Formula::Exists(vs, body) = g {
         seen.extend(vs.iter().copied());
         g = body;
-        if seen.len() >= shape.outer.len() {
+        if seen.len() >= shape.written.len() {
             break;
         }
     }
     let mut a = seen.clone();
-    let mut b = shape.outer.clone();
+    let mut b = shape.written.clone();
     a.sort_by_key(|v| v.name());
     b.sort_by_key(|v| v.name());
-    if a != b {
-        return certify(shape, full, budget);
+    let inst = if a == b { Some(g.subst_free_budgeted(&map, budget)?) } else { None };
+    match inst {
+        Some(inst) if inst.free_vars().is_empty() && inst.all_vars().len() <= 1 => Ok(decide_closed(&inst, budget)?.truth),
+        // Not peelable as written: the prenex matrix with every written value substituted.
+        _ => {
+            let inst = prenex(f).matrix.subst_free_budgeted(&map, budget)?.fold_constants();
+            match inst {
+                Formula::True => Ok(true),
+                Formula::False => Ok(false),
+                g => Ok(decide_interval(Quantifier::Forall, shape.t, &g, &Interval::whole(), budget)?.holds),
+            }
+        }
     }
-    let map: HashMap<Var, Rat> = shape.outer.iter().copied().zip(full.iter().cloned()).collect();
-    let inst = g.subst_free_budgeted(&map, budget)?;
-    if !inst.free_vars().is_empty() || inst.all_vars().len() > 1 {
-        return certify(shape, full, budget);
-    }
-    Ok(decide_closed(&inst, budget)?.truth)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -642,23 +767,45 @@ fn instance(shape: &Shape, j: usize, sigma: &Rat) -> TimeInstance {
     let tm = &shape.timed[j];
     let (lo, hi) = (&tm.lo[0], &tm.hi[0]);
     let time = lo + &(&(hi - lo)).scale(sigma);
-    TimeInstance { conjunct: j, fraction: sigma.clone(), time }
+    TimeInstance { conjunct: j, fraction: sigma.clone(), algebraic: None, time }
+}
+
+/// The instance at the algebraic fraction `(r - lo) / width` (`r` irrational, `width > 0`):
+/// `r` is the root of `P` in `(rl, rh)`, so the fraction is the root of `P(lo + width*w)` in
+/// `((rl - lo)/width, (rh - lo)/width)` (an increasing affine map keeps the isolation).
+fn algebraic_instance(shape: &Shape, j: usize, r: &Real, lo: &Rat, width: &Rat, var: Var) -> Option<TimeInstance> {
+    let p = r.defining_poly()?;
+    let pq = UPoly::new(p.coeffs().iter().map(|c| Rat::from_int(c.clone())).collect());
+    let q = pq.compose(&UPoly::new(vec![lo.clone(), width.clone()]));
+    let (rl, rh) = r.enclosure();
+    let (l, h) = ((rl - lo.clone()) / width.clone(), (rh - lo.clone()) / width.clone());
+    let tm = &shape.timed[j];
+    let (tlo, thi) = (&tm.lo[0], &tm.hi[0]);
+    let time = tlo + &(&(thi - tlo) * &MPoly::var(var));
+    let fraction = Rat::simplest_between(&l, &h);
+    Some(TimeInstance { conjunct: j, fraction, algebraic: Some(AlgebraicFraction { var, poly: q, lo: l, hi: h }), time })
 }
 
 fn refine(shape: &Shape, p: &Param, report: &mut EfReport, budget: &Budget) -> Result<Refined> {
     let mut times: Vec<TimeInstance> = (0..shape.timed.len()).map(|j| instance(shape, j, &Rat::frac(1, 2))).collect();
+    let mut next_aux = 1;
     for round in 0..ROUNDS {
         report.rounds = round + 1;
         // The relaxation: A and every timed conjunct at its instances (universal instantiation).
         let mut parts = shape.plain.clone();
+        let mut vars = shape.outer.clone();
         for inst in &times {
+            if let Some(a) = &inst.algebraic {
+                vars.push(a.var);
+                parts.extend(inst.side());
+            }
             let tm = &shape.timed[inst.conjunct];
             let stage = "exists-forall refinement";
             let g = tm.formula.map_atoms(&mut |a: &Atom| Formula::atom(a.poly.subst(shape.t, &inst.time), a.rel));
             budget.charge_words(stage, g.atoms().iter().map(|a| a.poly.len() as u128 * 8).sum::<u128>() + 1)?;
             parts.push(g);
         }
-        let sentence = Formula::exists(shape.outer.clone(), Formula::And(parts));
+        let sentence = Formula::exists(vars, Formula::And(parts));
         let sub = Budget::new(budget.remaining());
         let out = super::eliminate(&sentence, &QeOptions::default(), &sub);
         budget.spend("exists-forall refinement", sub.spent().max(1))?;
@@ -683,10 +830,10 @@ fn refine(shape: &Shape, p: &Param, report: &mut EfReport, budget: &Budget) -> R
         if certify(shape, &full, budget)? {
             return Ok(Refined::True(full));
         }
-        let new = violations(shape, &full, budget)?;
+        let new = violations(shape, &full, &mut next_aux, budget)?;
         let before = times.len();
         for inst in new {
-            if !times.iter().any(|i| i.conjunct == inst.conjunct && i.fraction == inst.fraction) {
+            if !times.iter().any(|i| i.same(&inst)) {
                 times.push(inst);
             }
         }
@@ -698,6 +845,16 @@ fn refine(shape: &Shape, p: &Param, report: &mut EfReport, budget: &Budget) -> R
     let n = times.len();
     report.times = times;
     Ok(Refined::Undecided(format!("no verdict after {ROUNDS} rounds ({n} instances)")))
+}
+
+/// A variable for the `k`-th algebraic fraction that the sentence does not use (`sigma1`, ...).
+fn fresh(shape: &Shape, k: usize) -> Var {
+    let used: Vec<&str> = shape.written.iter().map(|v| v.name()).chain(std::iter::once(shape.t.name())).collect();
+    let mut name = format!("sigma{k}");
+    while used.contains(&name.as_str()) {
+        name.push('_');
+    }
+    Var::new(&name)
 }
 
 /// A rational inside the isolating interval of `r` (`r` itself when rational).
@@ -713,7 +870,7 @@ fn simple_rational(r: &Real) -> Rat {
 
 /// Per timed conjunct that fails at the candidate: its earliest violating time (the first
 /// failing cell's sample, when rational) as a fraction of the candidate's guard range.
-fn violations(shape: &Shape, full: &[Rat], budget: &Budget) -> Result<Vec<TimeInstance>> {
+fn violations(shape: &Shape, full: &[Rat], next_aux: &mut usize, budget: &Budget) -> Result<Vec<TimeInstance>> {
     let map: HashMap<Var, Rat> = shape.outer.iter().copied().zip(full.iter().cloned()).collect();
     let val = |q: &MPoly| q.eval(&|v| map.get(&v).cloned());
     let mut out = Vec::new();
@@ -726,7 +883,8 @@ fn violations(shape: &Shape, full: &[Rat], budget: &Budget) -> Result<Vec<TimeIn
         if d.holds {
             continue;
         }
-        let Some(mut r) = d.point else { continue };
+        let Some(first) = d.point else { continue };
+        let mut r = first.clone();
         // A strict inequality first fails at an (often irrational) root: the earliest rational
         // violating time is then in the cells after it (up to a few roots on).
         for _ in 0..4 {
@@ -739,14 +897,22 @@ fn violations(shape: &Shape, full: &[Rat], budget: &Budget) -> Result<Vec<TimeIn
                 None => break,
             }
         }
-        let Some(q) = r.as_rat().cloned() else { continue };
         let (Some(lo), Some(hi)) = (val(&tm.lo[0]), val(&tm.hi[0])) else { continue };
         let width = hi - lo.clone();
         if !width.is_positive() {
             continue;
         }
-        let sigma = (q - lo) / width;
-        out.push(instance(shape, j, &sigma));
+        match r.as_rat() {
+            Some(q) => out.push(instance(shape, j, &((q.clone() - lo) / width))),
+            // Only irrational failing points (a tangency): the first one, exactly.
+            None => {
+                let var = fresh(shape, *next_aux);
+                *next_aux += 1;
+                if let Some(inst) = algebraic_instance(shape, j, &first, &lo, &width, var) {
+                    out.push(inst);
+                }
+            }
+        }
     }
     Ok(out)
 }
