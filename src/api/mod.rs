@@ -537,7 +537,7 @@ pub fn qe(req: &QeRequest) -> Result<QeReply, ApiError> {
         Some(other) => {
             return Err(ApiError::from_error(
                 &Error::invalid("method", format!("\"{other}\" is not a quantifier-elimination method"))
-                    .with_hint("use auto, vs, cad or ef (exists-forall)"),
+                    .with_hint("use auto, vs or cad (or ef: the exists-forall decision alone)"),
                 None,
             ))
         }
