@@ -144,24 +144,22 @@ pub fn eliminate(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOut
 /// Method `auto` after the one-variable and exists-forall decisions: the pipeline in half the
 /// budget, then CAD.
 fn auto(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOutput> {
-    {
-        // CAD for what the pipeline cannot do (degree above 2 everywhere), and for what it
-        // cannot do in half the budget (virtual substitution's case splits explode where CAD's
-        // cells stay few).
-        let half = Budget::new(budget.remaining() / 2);
-        let first = pipeline(f, opts, &half);
-        budget.spend("quantifier elimination", half.spent().max(1))?;
-        return match first {
-            Err(Error::Unsupported { .. }) => super::cad::eliminate(f, opts, budget),
-            // Out of budget in CAD on a disjunct virtual substitution left: CAD on the whole
-            // formula would only be larger.
-            Err(Error::Budget(b)) if b.reached.as_deref().is_some_and(|r| r.contains(RESIDUAL)) => {
-                Err(Error::Budget(crate::budget::BudgetExceeded { limit: budget.limit(), ..b }))
-            }
-            Err(Error::Budget(b)) if !b.is_size_limit() => super::cad::eliminate(f, opts, budget),
-            Err(Error::Budget(b)) => Err(Error::Budget(crate::budget::BudgetExceeded { limit: budget.limit(), ..b })),
-            other => other,
-        };
+    // CAD for what the pipeline cannot do (degree above 2 everywhere), and for what it
+    // cannot do in half the budget (virtual substitution's case splits explode where CAD's
+    // cells stay few).
+    let half = Budget::new(budget.remaining() / 2);
+    let first = pipeline(f, opts, &half);
+    budget.spend("quantifier elimination", half.spent().max(1))?;
+    match first {
+        Err(Error::Unsupported { .. }) => super::cad::eliminate(f, opts, budget),
+        // Out of budget in CAD on a disjunct virtual substitution left: CAD on the whole
+        // formula would only be larger.
+        Err(Error::Budget(b)) if b.reached.as_deref().is_some_and(|r| r.contains(RESIDUAL)) => {
+            Err(Error::Budget(crate::budget::BudgetExceeded { limit: budget.limit(), ..b }))
+        }
+        Err(Error::Budget(b)) if !b.is_size_limit() => super::cad::eliminate(f, opts, budget),
+        Err(Error::Budget(b)) => Err(Error::Budget(crate::budget::BudgetExceeded { limit: budget.limit(), ..b })),
+        other => other,
     }
 }
 

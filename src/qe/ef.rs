@@ -523,6 +523,7 @@ fn solve_exact(shape: &Shape, p: &Param, free_vals: &[Rat], budget: &Budget) -> 
 }
 
 /// Gaussian elimination over Q; `None` when singular.
+#[allow(clippy::needless_range_loop)] // row operations index two rows of the same matrix
 fn solve_rat(mut a: Vec<Vec<Rat>>, mut b: Vec<Rat>) -> Option<Vec<Rat>> {
     let n = b.len();
     for col in 0..n {
@@ -546,7 +547,7 @@ fn solve_rat(mut a: Vec<Vec<Rat>>, mut b: Vec<Rat>) -> Option<Vec<Rat>> {
     for r in (0..n).rev() {
         let mut s = b[r].clone();
         for c in r + 1..n {
-            s = s - a[r][c].clone() * x[c].clone();
+            s -= a[r][c].clone() * x[c].clone();
         }
         x[r] = s / a[r][r].clone();
     }
@@ -670,7 +671,7 @@ impl Clearance {
         for (lo, hi, body) in &self.timed {
             let l = lo.iter().map(|q| q.eval(&x)).fold(f64::NEG_INFINITY, f64::max);
             let h = hi.iter().map(|q| q.eval(&x)).fold(f64::INFINITY, f64::min);
-            if !(l <= h) || !l.is_finite() || !h.is_finite() {
+            if !l.is_finite() || !h.is_finite() || l > h {
                 continue;
             }
             for k in 0..=SAMPLES {
@@ -766,7 +767,7 @@ enum Refined {
 fn instance(shape: &Shape, j: usize, sigma: &Rat) -> TimeInstance {
     let tm = &shape.timed[j];
     let (lo, hi) = (&tm.lo[0], &tm.hi[0]);
-    let time = lo + &(&(hi - lo)).scale(sigma);
+    let time = lo + &(hi - lo).scale(sigma);
     TimeInstance { conjunct: j, fraction: sigma.clone(), algebraic: None, time }
 }
 

@@ -222,12 +222,14 @@ impl FFormula {
 
 /// Solve the square system `a x = b` in f64 by Gaussian elimination with partial pivoting;
 /// `None` when (numerically) singular or not finite.
+#[allow(clippy::needless_range_loop)] // row operations index two rows of the same matrix
 pub fn solve_f64(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
     let n = b.len();
     let scale = a.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300);
     for col in 0..n {
         let piv = (col..n).max_by(|&i, &j| a[i][col].abs().partial_cmp(&a[j][col].abs()).unwrap_or(std::cmp::Ordering::Equal))?;
-        if !(a[piv][col].abs() > 1e-12 * scale) {
+        let p = a[piv][col].abs();
+        if p.is_nan() || p <= 1e-12 * scale {
             return None;
         }
         a.swap(col, piv);
