@@ -351,3 +351,31 @@ fn generated_formula_10_for_the_scenes() {
         }
     }
 }
+
+/// Regressions found by the random sentences: (1) the clearance was unbounded (`3*a` grows with
+/// `a`), so the search ran to huge coordinates and never certified; (2) a strict inequality
+/// first fails at an irrational root, so the refinement found no rational violating time.
+#[test]
+fn regressions_unbounded_clearance_and_strict_first_root() {
+    let unbounded = "ex a, b: all t: 0 <= t <= 1 ==> 3*a - t + 3*t^2 + a*b*t >= 0";
+    check_true(unbounded, &auto(unbounded, QE_BUDGET));
+    let strict = "ex a, b: all t: 0 <= t <= 1 ==> -a - b - 3*t + 3*b*t^2 - t^2 - 3*a^2 > 0";
+    check_false(strict, &auto(strict, QE_BUDGET));
+}
+
+/// Method ef under a budget too small for the refinement's relaxation: the error reports the
+/// request's limit (not the inner call's) and where the refinement was.
+#[test]
+fn method_ef_budget_error_reports_the_request_limit() {
+    let ef = QeOptions { method: Method::ExistsForall, ..QeOptions::default() };
+    match eliminate(&parse(FORM10_FREE), &ef, &Budget::new(300_000)) {
+        Err(Error::Budget(b)) => {
+            assert_eq!(b.limit, 300_000);
+            assert!(b.reached.as_deref().is_some_and(|r| r.contains("exists-forall")), "{b}");
+        }
+        Ok(out) => {
+            check_true(FORM10_FREE, &out);
+        }
+        Err(e) => panic!("{e}"),
+    }
+}

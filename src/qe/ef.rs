@@ -813,6 +813,13 @@ fn refine(shape: &Shape, p: &Param, report: &mut EfReport, budget: &Budget) -> R
         let out = match out {
             Ok(o) => o,
             Err(Error::Unsupported { .. }) => return Ok(Refined::Undecided(format!("the relaxation over {} instance(s) was not decided", times.len()))),
+            // The inner call's budget was what remained of this one: report this one's limit,
+            // and say where the refinement was.
+            Err(Error::Budget(b)) => {
+                let inner = b.reached.clone().map(|r| format!(": {r}")).unwrap_or_default();
+                let reached = format!("exists-forall refinement, round {} over {} instance(s), deciding the relaxation{inner}", round + 1, times.len());
+                return Err(Error::Budget(BudgetExceeded { limit: budget.limit(), reached: Some(reached), ..b }));
+            }
             Err(e) => return Err(e),
         };
         if out.result == Formula::False {
