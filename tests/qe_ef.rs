@@ -1,4 +1,4 @@
-//! The exists-forall decision (issue 12, `src/qe/ef.rs`) through `qe::eliminate` and the API.
+//! The exists-forall decision (issue 12, `src/qe/ef/`) through `qe::eliminate` and the API.
 //!
 //! Oracles, independent of the search that found the certificate:
 //! * a true verdict's witness: the sentence's body with the witness substituted, decided again

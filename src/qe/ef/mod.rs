@@ -51,15 +51,17 @@
 use std::collections::HashMap;
 
 use crate::algebraic::Real;
-use crate::arith::{Bound, Interval, Rat, Rel};
-use crate::budget::{Budget, BudgetExceeded};
+use crate::arith::{Interval, Rat, Rel};
+use crate::budget::Budget;
 use crate::error::{Error, Result};
 use crate::logic::{Atom, Formula};
 use crate::poly::{MPoly, UPoly, Var};
 
+mod refine;
+mod search;
+
 use super::normal::prenex;
-use super::numeric::{nelder_mead, round_rational, solve_f64, FFormula, FPoly, BIG};
-use super::{decide_closed, decide_interval, DecidedBy, QeOptions, QeOutput, Quantifier};
+use super::{decide_closed, decide_interval, DecidedBy, QeOutput, Quantifier};
 
 /// Samples of each guard range in the numerical clearance.
 const SAMPLES: usize = 32;
@@ -203,7 +205,7 @@ pub fn decide(f: &Formula, budget: &Budget, notes: &mut Vec<String>) -> Result<O
     let reached = |r: &EfReport, what: &str| format!("exists-forall decision: {what}; {} candidate(s) certified, {} refinement round(s)", r.candidates, r.rounds);
     // Feasible side, in half of the budget: when it runs out the refinement still runs.
     let search_budget = Budget::new(budget.remaining() / 2);
-    let found = search(&shape, &param, &mut report, &search_budget);
+    let found = search::search(&shape, &param, &mut report, &search_budget);
     budget.spend("exists-forall search", search_budget.spent().max(1)).map_err(|b| Error::Budget(b.with_reached(reached(&report, "search"))))?;
     let found = match found {
         Ok(w) => w,
@@ -215,10 +217,10 @@ pub fn decide(f: &Formula, budget: &Budget, notes: &mut Vec<String>) -> Result<O
     };
     let witness = match found {
         Some(w) => Some(w),
-        None => match refine(&shape, &param, &mut report, budget) {
-            Ok(Refined::False) => return Ok(Some(output(&shape, report, false))),
-            Ok(Refined::True(w)) => Some(w),
-            Ok(Refined::Undecided(why)) => {
+        None => match refine::refine(&shape, &param, &mut report, budget) {
+            Ok(refine::Refined::False) => return Ok(Some(output(&shape, report, false))),
+            Ok(refine::Refined::True(w)) => Some(w),
+            Ok(refine::Refined::Undecided(why)) => {
                 notes.push(format!("exists-forall decision undecided: {why} ({} candidate(s), {} round(s))", report.candidates, report.rounds));
                 None
             }
@@ -599,328 +601,4 @@ fn recheck(f: &Formula, shape: &Shape, written: &[Rat], budget: &Budget) -> Resu
             }
         }
     }
-}
-
-// ---------------------------------------------------------------------------------------------
-// Feasible side: the numerical search.
-
-struct Clearance {
-    n: usize,
-    plain: Vec<FFormula>,
-    timed: Vec<(Vec<FPoly>, Vec<FPoly>, FFormula)>,
-    lin: Vec<Vec<FPoly>>,
-    rhs: Vec<FPoly>,
-    cost: u64,
-}
-
-impl Clearance {
-    fn new(shape: &Shape, p: &Param) -> Option<Clearance> {
-        let mut vars = shape.outer.clone();
-        vars.push(shape.t);
-        let plain = shape
-            .plain
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| !p.solved.contains(i))
-            .map(|(_, c)| FFormula::of(c, &vars))
-            .collect::<Option<Vec<_>>>()?;
-        let mut timed = Vec::new();
-        for tm in &shape.timed {
-            let lo = tm.lo.iter().map(|q| FPoly::of(q, &vars)).collect::<Option<Vec<_>>>()?;
-            let hi = tm.hi.iter().map(|q| FPoly::of(q, &vars)).collect::<Option<Vec<_>>>()?;
-            timed.push((lo, hi, FFormula::of(&tm.body, &vars)?));
-        }
-        let lin = p.lin.iter().map(|row| row.iter().map(|q| FPoly::of(q, &vars)).collect::<Option<Vec<_>>>()).collect::<Option<Vec<_>>>()?;
-        let rhs = p.rhs.iter().map(|q| FPoly::of(q, &vars)).collect::<Option<Vec<_>>>()?;
-        let m = p.dep.len() as u64;
-        let cost = plain.iter().map(FFormula::cost).sum::<u64>()
-            + timed.iter().map(|(l, h, b)| l.iter().chain(h).map(FPoly::cost).sum::<u64>() + (SAMPLES as u64 + 1) * b.cost()).sum::<u64>()
-            + lin.iter().flatten().chain(&rhs).map(FPoly::cost).sum::<u64>()
-            + m * m * m
-            + 1;
-        Some(Clearance { n: shape.outer.len(), plain, timed, lin, rhs, cost })
-    }
-
-    /// The full f64 point for free values `z` (`None`: singular or not finite).
-    fn point(&self, p: &Param, z: &[f64]) -> Option<Vec<f64>> {
-        let mut x = vec![0.0; self.n + 1];
-        for (&i, v) in p.free.iter().zip(z) {
-            if !v.is_finite() {
-                return None;
-            }
-            x[i] = *v;
-        }
-        if !p.dep.is_empty() {
-            let a: Vec<Vec<f64>> = self.lin.iter().map(|row| row.iter().map(|q| q.eval(&x)).collect()).collect();
-            let b: Vec<f64> = self.rhs.iter().map(|q| -q.eval(&x)).collect();
-            let d = solve_f64(a, b)?;
-            for (&i, v) in p.dep.iter().zip(d) {
-                x[i] = v;
-            }
-        }
-        Some(x)
-    }
-
-    /// The minimum margin (positive: every sampled constraint holds with room).
-    fn value(&self, p: &Param, z: &[f64]) -> f64 {
-        let Some(mut x) = self.point(p, z) else { return -BIG };
-        let mut worst = BIG;
-        for g in &self.plain {
-            worst = worst.min(g.margin(&x));
-        }
-        for (lo, hi, body) in &self.timed {
-            let l = lo.iter().map(|q| q.eval(&x)).fold(f64::NEG_INFINITY, f64::max);
-            let h = hi.iter().map(|q| q.eval(&x)).fold(f64::INFINITY, f64::min);
-            if !l.is_finite() || !h.is_finite() || l > h {
-                continue;
-            }
-            for k in 0..=SAMPLES {
-                x[self.n] = l + (h - l) * k as f64 / SAMPLES as f64;
-                worst = worst.min(body.margin(&x));
-            }
-        }
-        // Capped: beyond CAP the room is plenty, and the cap keeps the optimum near simple
-        // values (unbounded margins would send the search to huge coordinates).
-        if worst.is_finite() {
-            worst.min(CAP)
-        } else {
-            -BIG
-        }
-    }
-}
-
-/// Starting points: the all-ones point, pushed along differences of two coordinates (they break
-/// the symmetry of a straight path through an obstacle) and along each coordinate, at two sizes.
-fn starts(k: usize) -> Vec<(Vec<f64>, f64)> {
-    let base = vec![1.0; k];
-    let mut out = vec![(base.clone(), 1.0)];
-    for s in [4.0, 40.0] {
-        for i in 0..k {
-            for j in 0..k {
-                if i != j {
-                    let mut v = base.clone();
-                    v[i] += s;
-                    v[j] -= s;
-                    out.push((v, s / 4.0));
-                }
-            }
-        }
-        for i in 0..k {
-            for sign in [1.0, -1.0] {
-                let mut v = base.clone();
-                v[i] += sign * s;
-                out.push((v, s / 4.0));
-            }
-        }
-    }
-    out
-}
-
-/// The feasible side: the free values of a certified witness (as the full point).
-fn search(shape: &Shape, p: &Param, report: &mut EfReport, budget: &Budget) -> Result<Option<Vec<Rat>>> {
-    let Some(cl) = Clearance::new(shape, p) else { return Ok(None) };
-    let k = p.free.len();
-    for (x0, step) in starts(k) {
-        let mut f = |z: &[f64]| -> std::result::Result<f64, BudgetExceeded> {
-            budget.charge_words("exists-forall search", u128::from(cl.cost))?;
-            Ok(-cl.value(p, z))
-        };
-        let (z, v) = nelder_mead(&mut f, &x0, step, ITERS)?;
-        // A clearance that is not clearly negative is worth an exact try: tight sentences
-        // (a bound reached exactly) have optimum 0, and rounding may land on it.
-        if -v < -1e-6 {
-            continue;
-        }
-        if let Some(w) = round_and_certify(shape, p, &z, report, budget)? {
-            return Ok(Some(w));
-        }
-    }
-    Ok(None)
-}
-
-fn round_and_certify(shape: &Shape, p: &Param, z: &[f64], report: &mut EfReport, budget: &Budget) -> Result<Option<Vec<Rat>>> {
-    let mut last: Option<Vec<Rat>> = None;
-    for den in DENOMINATORS {
-        let Some(q) = z.iter().map(|v| round_rational(*v, den)).collect::<Option<Vec<Rat>>>() else { return Ok(None) };
-        if last.as_ref() == Some(&q) {
-            continue;
-        }
-        last = Some(q.clone());
-        let Some(full) = solve_exact(shape, p, &q, budget)? else { continue };
-        report.candidates += 1;
-        if certify(shape, &full, budget)? {
-            return Ok(Some(full));
-        }
-    }
-    Ok(None)
-}
-
-// ---------------------------------------------------------------------------------------------
-// Infeasible side: the refinement.
-
-enum Refined {
-    False,
-    True(Vec<Rat>),
-    Undecided(String),
-}
-
-fn instance(shape: &Shape, j: usize, sigma: &Rat) -> TimeInstance {
-    let tm = &shape.timed[j];
-    let (lo, hi) = (&tm.lo[0], &tm.hi[0]);
-    let time = lo + &(hi - lo).scale(sigma);
-    TimeInstance { conjunct: j, fraction: sigma.clone(), algebraic: None, time }
-}
-
-/// The instance at the algebraic fraction `(r - lo) / width` (`r` irrational, `width > 0`):
-/// `r` is the root of `P` in `(rl, rh)`, so the fraction is the root of `P(lo + width*w)` in
-/// `((rl - lo)/width, (rh - lo)/width)` (an increasing affine map keeps the isolation).
-fn algebraic_instance(shape: &Shape, j: usize, r: &Real, lo: &Rat, width: &Rat, var: Var) -> Option<TimeInstance> {
-    let p = r.defining_poly()?;
-    let pq = UPoly::new(p.coeffs().iter().map(|c| Rat::from_int(c.clone())).collect());
-    let q = pq.compose(&UPoly::new(vec![lo.clone(), width.clone()]));
-    let (rl, rh) = r.enclosure();
-    let (l, h) = ((rl - lo.clone()) / width.clone(), (rh - lo.clone()) / width.clone());
-    let tm = &shape.timed[j];
-    let (tlo, thi) = (&tm.lo[0], &tm.hi[0]);
-    let time = tlo + &(&(thi - tlo) * &MPoly::var(var));
-    let fraction = Rat::simplest_between(&l, &h);
-    Some(TimeInstance { conjunct: j, fraction, algebraic: Some(AlgebraicFraction { var, poly: q, lo: l, hi: h }), time })
-}
-
-fn refine(shape: &Shape, p: &Param, report: &mut EfReport, budget: &Budget) -> Result<Refined> {
-    let mut times: Vec<TimeInstance> = (0..shape.timed.len()).map(|j| instance(shape, j, &Rat::frac(1, 2))).collect();
-    let mut next_aux = 1;
-    for round in 0..ROUNDS {
-        report.rounds = round + 1;
-        // The relaxation: A and every timed conjunct at its instances (universal instantiation).
-        let mut parts = shape.plain.clone();
-        let mut vars = shape.outer.clone();
-        for inst in &times {
-            if let Some(a) = &inst.algebraic {
-                vars.push(a.var);
-                parts.extend(inst.side());
-            }
-            let tm = &shape.timed[inst.conjunct];
-            let stage = "exists-forall refinement";
-            let g = tm.formula.map_atoms(&mut |a: &Atom| Formula::atom(a.poly.subst(shape.t, &inst.time), a.rel));
-            budget.charge_words(stage, g.atoms().iter().map(|a| a.poly.len() as u128 * 8).sum::<u128>() + 1)?;
-            parts.push(g);
-        }
-        let sentence = Formula::exists(vars, Formula::And(parts));
-        let sub = Budget::new(budget.remaining());
-        let out = super::eliminate(&sentence, &QeOptions::default(), &sub);
-        budget.spend("exists-forall refinement", sub.spent().max(1))?;
-        let out = match out {
-            Ok(o) => o,
-            Err(Error::Unsupported { .. }) => return Ok(Refined::Undecided(format!("the relaxation over {} instance(s) was not decided", times.len()))),
-            // The inner call's budget was what remained of this one: report this one's limit,
-            // and say where the refinement was.
-            Err(Error::Budget(b)) => {
-                let inner = b.reached.clone().map(|r| format!(": {r}")).unwrap_or_default();
-                let reached = format!("exists-forall refinement, round {} over {} instance(s), deciding the relaxation{inner}", round + 1, times.len());
-                return Err(Error::Budget(BudgetExceeded { limit: budget.limit(), reached: Some(reached), ..b }));
-            }
-            Err(e) => return Err(e),
-        };
-        if out.result == Formula::False {
-            report.times = times;
-            report.relaxation = Some(sentence);
-            report.relaxation_method = Some(out.method);
-            return Ok(Refined::False);
-        }
-        // A candidate from the relaxation's witness point.
-        let Some(point) = out.point else { return Ok(Refined::Undecided("the relaxation is true but gave no witness point".to_string())) };
-        let value = |v: Var| point.iter().find(|(w, _)| *w == v).map(|(_, r)| simple_rational(r)).unwrap_or_else(Rat::zero);
-        let raw: Vec<Rat> = shape.outer.iter().map(|&v| value(v)).collect();
-        let free_vals: Vec<Rat> = p.free.iter().map(|&i| raw[i].clone()).collect();
-        let full = solve_exact(shape, p, &free_vals, budget)?.unwrap_or(raw);
-        report.candidates += 1;
-        if certify(shape, &full, budget)? {
-            return Ok(Refined::True(full));
-        }
-        let new = violations(shape, &full, &mut next_aux, budget)?;
-        let before = times.len();
-        for inst in new {
-            if !times.iter().any(|i| i.same(&inst)) {
-                times.push(inst);
-            }
-        }
-        if times.len() == before {
-            report.times = times;
-            return Ok(Refined::Undecided("the candidate gave no new rational violating time".to_string()));
-        }
-    }
-    let n = times.len();
-    report.times = times;
-    Ok(Refined::Undecided(format!("no verdict after {ROUNDS} rounds ({n} instances)")))
-}
-
-/// A variable for the `k`-th algebraic fraction that the sentence does not use (`sigma1`, ...).
-fn fresh(shape: &Shape, k: usize) -> Var {
-    let used: Vec<&str> = shape.written.iter().map(|v| v.name()).chain(std::iter::once(shape.t.name())).collect();
-    let mut name = format!("sigma{k}");
-    while used.contains(&name.as_str()) {
-        name.push('_');
-    }
-    Var::new(&name)
-}
-
-/// A rational inside the isolating interval of `r` (`r` itself when rational).
-fn simple_rational(r: &Real) -> Rat {
-    match r.as_rat() {
-        Some(q) => q.clone(),
-        None => {
-            let (lo, hi) = r.enclosure();
-            Rat::simplest_between(&lo, &hi)
-        }
-    }
-}
-
-/// Per timed conjunct that fails at the candidate: its earliest violating time (the first
-/// failing cell's sample, when rational) as a fraction of the candidate's guard range.
-fn violations(shape: &Shape, full: &[Rat], next_aux: &mut usize, budget: &Budget) -> Result<Vec<TimeInstance>> {
-    let map: HashMap<Var, Rat> = shape.outer.iter().copied().zip(full.iter().cloned()).collect();
-    let val = |q: &MPoly| q.eval(&|v| map.get(&v).cloned());
-    let mut out = Vec::new();
-    for (j, tm) in shape.timed.iter().enumerate() {
-        let g = tm.formula.subst_free_budgeted(&map, budget)?.fold_constants();
-        if matches!(g, Formula::True | Formula::False) {
-            continue;
-        }
-        let d = decide_interval(Quantifier::Forall, shape.t, &g, &Interval::whole(), budget)?;
-        if d.holds {
-            continue;
-        }
-        let Some(first) = d.point else { continue };
-        let mut r = first.clone();
-        // A strict inequality first fails at an (often irrational) root: the earliest rational
-        // violating time is then in the cells after it (up to a few roots on).
-        for _ in 0..4 {
-            if r.as_rat().is_some() {
-                break;
-            }
-            let after = Interval::new(Bound::Open(r.clone()), Bound::Unbounded);
-            match decide_interval(Quantifier::Forall, shape.t, &g, &after, budget)?.point {
-                Some(next) => r = next,
-                None => break,
-            }
-        }
-        let (Some(lo), Some(hi)) = (val(&tm.lo[0]), val(&tm.hi[0])) else { continue };
-        let width = hi - lo.clone();
-        if !width.is_positive() {
-            continue;
-        }
-        match r.as_rat() {
-            Some(q) => out.push(instance(shape, j, &((q.clone() - lo) / width))),
-            // Only irrational failing points (a tangency): the first one, exactly.
-            None => {
-                let var = fresh(shape, *next_aux);
-                *next_aux += 1;
-                if let Some(inst) = algebraic_instance(shape, j, &first, &lo, &width, var) {
-                    out.push(inst);
-                }
-            }
-        }
-    }
-    Ok(out)
 }
