@@ -4,6 +4,10 @@
 //! # Method
 //! 1. A closed formula in at most one variable goes to the exact one-variable decision
 //!    ([`super::decide_closed`]) as before (method `auto` only).
+//! 1b. A closed sentence `ex c: all t: lo <= t <= hi ==> phi` (one universal variable, guarded
+//!    conjuncts) goes to the exists-forall decision ([`super::ef`], method `auto`, in half the
+//!    budget; method `ef` alone); without a verdict the steps below run unchanged on what is left,
+//!    and the reply's `method` (or budget error) says what was tried.
 //! 2. [`super::normal::prenex`]: negation normal form, bound variables renamed apart, blocks of
 //!    equal quantifiers with the fewest alternations.
 //! 3. Equations first, across inner blocks: for an `ex` block, a top-level conjunct
