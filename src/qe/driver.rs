@@ -4,6 +4,10 @@
 //! # Method
 //! 1. A closed formula in at most one variable goes to the exact one-variable decision
 //!    ([`super::decide_closed`]) as before (method `auto` only).
+//! 1b. A closed sentence `ex c: all t: lo <= t <= hi ==> phi` (one universal variable, guarded
+//!    conjuncts) goes to the exists-forall decision ([`super::ef`], method `auto`, in half the
+//!    budget; method `ef` alone); without a verdict the steps below run unchanged on what is left,
+//!    and the reply's `method` (or budget error) says what was tried.
 //! 2. [`super::normal::prenex`]: negation normal form, bound variables renamed apart, blocks of
 //!    equal quantifiers with the fewest alternations.
 //! 3. Equations first, across inner blocks: for an `ex` block, a top-level conjunct
@@ -87,6 +91,7 @@ pub fn eliminate(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOut
             method: "simplification (the formula has no quantifiers)".to_string(),
             decided_by: DecidedBy::Simplification,
             cad: None,
+            exists_forall: None,
         });
     }
     if opts.method == Method::Auto && f.is_closed() && f.all_vars().len() <= 1 {
@@ -95,26 +100,71 @@ pub fn eliminate(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOut
     if opts.method == Method::Cad {
         return super::cad::eliminate(f, opts, budget);
     }
-    if opts.method == Method::Auto {
-        // CAD for what the pipeline cannot do (degree above 2 everywhere), and for what it
-        // cannot do in half the budget (virtual substitution's case splits explode where CAD's
-        // cells stay few).
-        let half = Budget::new(budget.remaining() / 2);
-        let first = pipeline(f, opts, &half);
-        budget.spend("quantifier elimination", half.spent().max(1))?;
-        return match first {
-            Err(Error::Unsupported { .. }) => super::cad::eliminate(f, opts, budget),
-            // Out of budget in CAD on a disjunct virtual substitution left: CAD on the whole
-            // formula would only be larger.
-            Err(Error::Budget(b)) if b.reached.as_deref().is_some_and(|r| r.contains(RESIDUAL)) => {
-                Err(Error::Budget(crate::budget::BudgetExceeded { limit: budget.limit(), ..b }))
-            }
-            Err(Error::Budget(b)) if !b.is_size_limit() => super::cad::eliminate(f, opts, budget),
-            Err(Error::Budget(b)) => Err(Error::Budget(crate::budget::BudgetExceeded { limit: budget.limit(), ..b })),
-            other => other,
+    if opts.method == Method::ExistsForall {
+        let mut notes = Vec::new();
+        return match super::ef::decide(f, budget, &mut notes)? {
+            Some(out) => Ok(out),
+            None if notes.is_empty() => Err(Error::unsupported(
+                "the exists-forall decision needs a closed sentence `ex c1, ..., cn: all t: lo <= t <= hi ==> phi` (one universal variable; every conjunct with t guarded by bounds on t)",
+                Some("use method auto, which decides every formula (CAD is its complete fallback)".to_string()),
+            )),
+            None => Err(Error::unsupported(notes.join("; "), Some("use method auto: CAD is the complete fallback".to_string()))),
         };
     }
+    if opts.method == Method::Auto && f.is_closed() {
+        // Exists-forall sentences first, in half the budget (issue 12); without a verdict the
+        // dispatch below runs unchanged with what is left, and says what was tried.
+        let half = Budget::new(budget.remaining() / 2);
+        let mut notes = Vec::new();
+        let tried = super::ef::decide(f, &half, &mut notes);
+        budget.spend("exists-forall refinement", half.spent().max(1))?;
+        match tried {
+            Ok(Some(out)) => return Ok(out),
+            Ok(None) => {}
+            Err(Error::Budget(b)) => notes.push(format!("the exists-forall decision ran out of its half of the budget: {b}")),
+            Err(e) => return Err(e),
+        }
+        if !notes.is_empty() {
+            return match auto(f, opts, budget) {
+                Ok(mut out) => {
+                    out.method.push_str(&format!("; before: {}", notes.join("; ")));
+                    Ok(out)
+                }
+                Err(Error::Budget(mut b)) => {
+                    let r = b.reached.take().map(|r| format!("{r}; ")).unwrap_or_default();
+                    b.reached = Some(format!("{r}before: {}", notes.join("; ")));
+                    Err(Error::Budget(b))
+                }
+                Err(e) => Err(e),
+            };
+        }
+    }
+    if opts.method == Method::Auto {
+        return auto(f, opts, budget);
+    }
     pipeline(f, opts, budget)
+}
+
+/// Method `auto` after the one-variable and exists-forall decisions: the pipeline in half the
+/// budget, then CAD.
+fn auto(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOutput> {
+    // CAD for what the pipeline cannot do (degree above 2 everywhere), and for what it
+    // cannot do in half the budget (virtual substitution's case splits explode where CAD's
+    // cells stay few).
+    let half = Budget::new(budget.remaining() / 2);
+    let first = pipeline(f, opts, &half);
+    budget.spend("quantifier elimination", half.spent().max(1))?;
+    match first {
+        Err(Error::Unsupported { .. }) => super::cad::eliminate(f, opts, budget),
+        // Out of budget in CAD on a disjunct virtual substitution left: CAD on the whole
+        // formula would only be larger.
+        Err(Error::Budget(b)) if b.reached.as_deref().is_some_and(|r| r.contains(RESIDUAL)) => {
+            Err(Error::Budget(crate::budget::BudgetExceeded { limit: budget.limit(), ..b }))
+        }
+        Err(Error::Budget(b)) if !b.is_size_limit() => super::cad::eliminate(f, opts, budget),
+        Err(Error::Budget(b)) => Err(Error::Budget(crate::budget::BudgetExceeded { limit: budget.limit(), ..b })),
+        other => other,
+    }
 }
 
 /// Marks a budget error from CAD on a disjunct that virtual substitution left.
@@ -239,7 +289,7 @@ fn pipeline(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOutput> 
         }
         (result, kept)
     };
-    Ok(QeOutput { result, answers, assumptions, point, method, decided_by: DecidedBy::Elimination, cad: None })
+    Ok(QeOutput { result, answers, assumptions, point, method, decided_by: DecidedBy::Elimination, cad: None, exists_forall: None })
 }
 
 /// `f` with every atom decided by the (normalised, `p <> 0`) assumptions replaced by its truth
@@ -319,6 +369,7 @@ fn closed_one_variable(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result
         method: "one-variable decision (exact real root isolation and sign evaluation)".to_string(),
         decided_by: DecidedBy::OneVariableDecision,
         cad: None,
+        exists_forall: None,
     })
 }
 
