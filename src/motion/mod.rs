@@ -8,6 +8,7 @@ pub mod formulas;
 pub mod json;
 pub mod linear;
 pub mod model;
+pub mod numeric;
 pub mod plan;
 pub mod segment;
 pub mod trajectory;
