@@ -22,7 +22,7 @@ pub use cad::{
     CAD_VIEW_DEFAULT_SAMPLES, CAD_VIEW_MAX_SAMPLES, DEFAULT_WINDOW,
 };
 pub use motion::{
-    ContactReply, FailureReply, InfeasibilityReply, ParameterSetReply, PlanReply, SegmentReply, VerifyReply, MAX_COEFFICIENT_DIGITS,
+    ContactReply, FailureReply, InfeasibilityReply, ParameterRegionReply, ParameterSetReply, PlanReply, SegmentReply, VerifyReply, MAX_COEFFICIENT_DIGITS,
 };
 pub use replan::{Replanner, REPLAN_CACHE_SEGMENTS};
 

@@ -68,6 +68,54 @@ pub struct SegmentReply {
     pub duration_independent: bool,
     /// What the curved-family decision reached, when it ran.
     pub curved: Option<CurvedReply>,
+    /// The exact feasible-parameter set of a family of one or two parameters; `null` when the
+    /// segment has none (determined, more parameters, or a free duration its shape depends on).
+    pub parameter_region: Option<ParameterRegionReply>,
+}
+
+/// The exact feasible-parameter set of a segment family ([`crate::motion::region`]).
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct ParameterRegionReply {
+    /// One or two names, in order.
+    pub variables: Vec<String>,
+    pub directions: String,
+    /// Per axis, the particular input's coefficients (lowest degree first), exact strings.
+    pub particular: Vec<Vec<String>>,
+    /// Per variable, per axis.
+    pub direction_inputs: Vec<Vec<Vec<String>>>,
+    /// The quantifier-free formula in the variables (qeplan syntax), `null` when not computed.
+    pub formula: Option<String>,
+    /// `true`: the formula is exact (nothing here is approximated).
+    pub exact: bool,
+    pub witness: Option<Vec<String>>,
+    pub window: Vec<[String; 2]>,
+    pub times_are: &'static str,
+    pub method: Option<String>,
+    pub reason: String,
+}
+
+impl ParameterRegionReply {
+    fn of(r: &crate::motion::region::ParameterRegion) -> ParameterRegionReply {
+        let strs = |v: &[Rat]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
+        let terms: Vec<String> = r.variables.iter().enumerate().map(|(i, v)| format!("{v}*D{}", i + 1)).collect();
+        let mut directions = format!("input = particular + {} per axis (coefficients lowest degree first)", terms.join(" + "));
+        if r.scaled {
+            directions.push_str("; the family at T = 1: the planned input of duration T is u(t/T)/T^k (k integrators)");
+        }
+        ParameterRegionReply {
+            variables: r.variables.clone(),
+            directions,
+            particular: r.particular.iter().map(|c| strs(c)).collect(),
+            direction_inputs: r.direction_inputs.iter().map(|d| d.iter().map(|c| strs(c)).collect()).collect(),
+            formula: r.formula.clone(),
+            exact: true,
+            witness: r.witness.as_ref().map(|w| strs(w)),
+            window: r.window.iter().map(|(a, b)| [a.to_string(), b.to_string()]).collect(),
+            times_are: if r.times_are_fractions { "fractions s = t/T of the segment" } else { "local time t in [0, T]" },
+            method: r.method.clone(),
+            reason: r.reason.clone(),
+        }
+    }
 }
 
 /// The curved-family decision of a segment ([`crate::motion::curved`]): candidates certified,
@@ -242,5 +290,6 @@ fn segment_reply(p: &Problem, s: &PlannedSegment) -> Result<SegmentReply> {
         failure,
         duration_independent: plan.duration_independent,
         curved: plan.curved.as_ref().map(CurvedReply::of),
+        parameter_region: plan.parameter_region.as_ref().map(ParameterRegionReply::of),
     })
 }

@@ -110,15 +110,15 @@ pub enum Outcome {
 }
 
 /// The affine family of one segment for one duration.
-struct Family {
+pub(crate) struct Family {
     /// Per axis: the exact solution set of the boundary equations.
-    sets: Vec<Affine>,
+    pub(crate) sets: Vec<Affine>,
     /// Per axis: the initial state (derivatives 0..k-1).
-    init: Vec<Vec<Rat>>,
+    pub(crate) init: Vec<Vec<Rat>>,
     /// The duration the family was solved for (1 in scaled mode).
-    t_end: Rat,
+    pub(crate) t_end: Rat,
     /// Axis of each parameter.
-    owner: Vec<usize>,
+    pub(crate) owner: Vec<usize>,
     /// f64 copies: per axis the particular position's coefficients, per parameter its
     /// direction's position coefficients (zero initial state).
     base_f: Vec<Vec<f64>>,
@@ -126,7 +126,7 @@ struct Family {
 }
 
 impl Family {
-    fn new(p: &Problem, from: &State, to: &State, t_end: &Rat, budget: &Budget) -> Result<Option<Family>> {
+    pub(crate) fn new(p: &Problem, from: &State, to: &State, t_end: &Rat, budget: &Budget) -> Result<Option<Family>> {
         // The boundary system per axis: about n^3 products of numbers of up to n bits(T) bits
         // (powers of T up to n), charged before it is solved.
         let n = (p.input_degree + 1 + p.integrators) as u64;
@@ -158,12 +158,12 @@ impl Family {
         Some(Family { sets, init, t_end: t_end.clone(), owner, base_f, dir_f })
     }
 
-    fn params(&self) -> usize {
+    pub(crate) fn params(&self) -> usize {
         self.owner.len()
     }
 
     /// The input coefficients per axis for parameters `z`.
-    fn inputs(&self, z: &[Rat]) -> Vec<Vec<Rat>> {
+    pub(crate) fn inputs(&self, z: &[Rat]) -> Vec<Vec<Rat>> {
         let mut at = 0;
         self.sets
             .iter()
@@ -176,7 +176,7 @@ impl Family {
             .collect()
     }
 
-    fn positions(&self, k: usize, z: &[Rat]) -> Vec<UPoly> {
+    pub(crate) fn positions(&self, k: usize, z: &[Rat]) -> Vec<UPoly> {
         self.inputs(z).iter().zip(&self.init).map(|(c, i)| sg::position_from_input(k, c, i)).collect()
     }
 
@@ -393,7 +393,7 @@ fn optimise(
 }
 
 /// Certify the parameters `z` of `fam` exactly; the feasible outcome's data if it passes.
-fn certify(p: &Problem, fam: &Family, mode: &Mode, z: &[Rat], budget: &Budget) -> Result<Option<(Rat, String, Option<MinDuration>, Vec<UPoly>)>> {
+pub(crate) fn certify(p: &Problem, fam: &Family, mode: &Mode, z: &[Rat], budget: &Budget) -> Result<Option<(Rat, String, Option<MinDuration>, Vec<UPoly>)>> {
     budget.spend("curved certification", 1)?;
     let k = p.integrators;
     let positions = fam.positions(k, z);
@@ -740,7 +740,7 @@ fn first_violation(p: &Problem, positions: &[UPoly], t_end: &Rat, budget: &Budge
 }
 
 /// The region with the position variables replaced by polynomials.
-fn substitute(region: &Formula, vars: &[Var], xs: &[MPoly]) -> Formula {
+pub(crate) fn substitute(region: &Formula, vars: &[Var], xs: &[MPoly]) -> Formula {
     region.map_atoms(&mut |a: &Atom| {
         let mut q = a.poly.clone();
         for (v, x) in vars.iter().zip(xs) {
@@ -763,7 +763,7 @@ pub(crate) fn apply(out: &mut SegmentPlan, outcome: Outcome, grid: usize, scalab
         Outcome::Feasible { duration, duration_choice, min_duration, position, report } => {
             out.verdict = Verdict::Feasible;
             out.reason = format!(
-                "a certified curved trajectory was found after {grid} simple choice(s) failed: {} rounded candidate(s) of the numerical clearance search certified exactly, witness input coefficients {}; parameter_set lists the boundary conditions only",
+                "a certified curved trajectory was found after {grid} simple choice(s) failed: {} rounded candidate(s) of the numerical clearance search certified exactly, witness input coefficients {}; parameter_set lists the boundary conditions only; the exact feasible set of the family, when it has one or two parameters, is parameter_region",
                 report.candidates,
                 report.witness.as_ref().map(|w| fmt_witness(w)).unwrap_or_default()
             );

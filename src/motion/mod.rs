@@ -10,10 +10,11 @@ pub mod linear;
 pub mod model;
 pub mod numeric;
 pub mod plan;
+pub mod region;
 pub mod segment;
 pub mod trajectory;
 pub mod validate;
 pub mod verify;
 
-pub use model::{InitialAcceleration, Problem, Region, State};
+pub use model::{Continuity, FamilyChoice, InitialAcceleration, Problem, Region, State};
 pub use trajectory::{Segment, Trajectory};

@@ -57,6 +57,48 @@ pub enum InitialAcceleration {
     Free,
 }
 
+/// How neighbouring segments are coupled at the waypoints (`"continuity"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Continuity {
+    /// Each waypoint's full state is given (a derivative left out is 0): the segments are
+    /// independent (the paper's setting, and the default).
+    #[default]
+    Position,
+    /// A waypoint velocity left out is a shared unknown of its two segments.
+    Velocity,
+    /// A waypoint velocity or acceleration (chains of three or more integrators) left out is a
+    /// shared unknown of its two segments.
+    Acceleration,
+}
+
+impl Continuity {
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Continuity::Position => "position",
+            Continuity::Velocity => "velocity",
+            Continuity::Acceleration => "acceleration",
+        }
+    }
+    /// Derivative orders (1 velocity, 2 acceleration) shared across waypoints when left out.
+    pub fn shared_orders(&self) -> usize {
+        match self {
+            Continuity::Position => 0,
+            Continuity::Velocity => 1,
+            Continuity::Acceleration => 2,
+        }
+    }
+}
+
+/// One entry of `"family_parameters"`: the family member chosen for a segment.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FamilyChoice {
+    pub segment: usize,
+    pub values: Vec<Rat>,
+}
+
+/// Most `family_parameters` entries / values per entry.
+pub const MAX_FAMILY_VALUES: usize = 8;
+
 /// `[min, max]` per axis; `None` means unbounded on that axis.
 pub type Bounds = Vec<Option<(Rat, Rat)>>;
 
@@ -88,6 +130,12 @@ pub struct Problem {
     pub obstacles: Vec<Region>,
     /// A fixed duration per segment, where given.
     pub durations: Vec<Option<Rat>>,
+    /// How segments are coupled at the waypoints.
+    pub continuity: Continuity,
+    /// Per state (start, waypoints, goal), per derivative order: whether the file left it out.
+    pub left_out: Vec<Vec<bool>>,
+    /// Chosen family members, by segment.
+    pub family_parameters: Vec<FamilyChoice>,
 }
 
 const DEFAULT_NAMES: [&str; 3] = ["x", "y", "z"];
@@ -165,18 +213,19 @@ impl Problem {
             None => 2,
             Some(r) => json::natural(r, "input_degree", 0, MAX_INPUT_DEGREE)? as usize,
         };
-        let start = parse_state(o.req("start")?, "start", dimension, integrators)?;
-        let goal = parse_state(o.req("goal")?, "goal", dimension, integrators)?;
+        let mut left_out = Vec::new();
+        let start = parse_state(o.req("start")?, "start", dimension, integrators, &mut left_out)?;
         let waypoints = match o.get("waypoints") {
             None => Vec::new(),
             Some(w) => {
                 let a = json::array(w, "waypoints", MAX_WAYPOINTS)?;
                 a.iter()
                     .enumerate()
-                    .map(|(i, s)| parse_state(s, &json::index("waypoints", i), dimension, integrators))
+                    .map(|(i, s)| parse_state(s, &json::index("waypoints", i), dimension, integrators, &mut left_out))
                     .collect::<Result<Vec<_>, _>>()?
             }
         };
+        let goal = parse_state(o.req("goal")?, "goal", dimension, integrators, &mut left_out)?;
         let initial_acceleration = match o.get("initial_acceleration") {
             None => InitialAcceleration::Zero,
             Some(Value::String(s)) if s == "zero" => InitialAcceleration::Zero,
@@ -240,6 +289,28 @@ impl Problem {
                 out
             }
         };
+        let continuity = match o.get("continuity") {
+            None => Continuity::Position,
+            Some(Value::String(s)) if s == "position" => Continuity::Position,
+            Some(Value::String(s)) if s == "velocity" => Continuity::Velocity,
+            Some(Value::String(s)) if s == "acceleration" => Continuity::Acceleration,
+            Some(other) => {
+                return Err(Error::invalid("continuity", format!("{} is not allowed", json::show(other)))
+                    .with_hint("use \"position\" (every waypoint state given; the default), \"velocity\" or \"acceleration\""))
+            }
+        };
+        if continuity.shared_orders() >= 1 && integrators < 2 {
+            return Err(Error::invalid("continuity", format!("\"{}\" needs a velocity state, but a chain of one integrator has none", continuity.as_str()))
+                .with_hint("use \"integrators\": 2 or more, or \"continuity\": \"position\""));
+        }
+        if continuity == Continuity::Acceleration && integrators < 3 {
+            return Err(Error::invalid("continuity", format!("\"acceleration\" continuity with a chain of {integrators} integrators (the acceleration is the input, not a state) is not supported yet"))
+                .with_hint("use \"integrators\": 3 (the acceleration is then a state shared at the waypoints), or \"continuity\": \"velocity\""));
+        }
+        let family_parameters = match o.get("family_parameters") {
+            None => Vec::new(),
+            Some(a) => parse_family_parameters(a, segments)?,
+        };
         o.finish()?;
         let p = Problem {
             dimension,
@@ -255,6 +326,9 @@ impl Problem {
             workspace,
             obstacles,
             durations,
+            continuity,
+            left_out,
+            family_parameters,
         };
         super::validate::validate(&p, budget)?;
         Ok(p)
@@ -301,11 +375,38 @@ impl Problem {
             "acceleration_bounds": bounds(&self.acceleration_bounds),
             "workspace": self.workspace.as_ref().map(|w| w.source.clone()),
             "obstacles": self.obstacles.iter().map(|o| json!({"name": o.name, "region": o.source})).collect::<Vec<_>>(),
+            "continuity": self.continuity.as_str(),
+            "family_parameters": self.family_parameters.iter().map(|c| json!({"segment": c.segment, "values": strings(&c.values)})).collect::<Vec<_>>(),
             "durations": if self.durations.iter().all(|d| d.is_none()) { Value::Null } else {
                 Value::Array(self.durations.iter().map(|d| d.as_ref().map_or(Value::Null, |t| Value::String(t.to_string()))).collect())
             },
         })
     }
+}
+
+fn parse_family_parameters(v: &Value, segments: usize) -> Result<Vec<FamilyChoice>, Error> {
+    let a = json::array(v, "family_parameters", MAX_WAYPOINTS + 1)?;
+    let mut out: Vec<FamilyChoice> = Vec::with_capacity(a.len());
+    for (i, e) in a.iter().enumerate() {
+        let path = json::index("family_parameters", i);
+        let mut o = Obj::new(e, &path)?;
+        let sf = o.field("segment");
+        let segment = json::natural(o.req("segment")?, &sf, 0, segments as u64 - 1)
+            .map_err(|e| e.with_hint(format!("the problem has {segments} segment(s), numbered from 0")))? as usize;
+        if out.iter().any(|c| c.segment == segment) {
+            return Err(Error::invalid(sf, format!("segment {segment} is chosen twice")).with_hint("give one entry per segment"));
+        }
+        let vf = o.field("values");
+        let vals = json::array(o.req("values")?, &vf, MAX_FAMILY_VALUES)?;
+        let values = vals
+            .iter()
+            .enumerate()
+            .map(|(j, x)| json::number(x, &json::index(&vf, j)).map_err(|e| e.with_hint("give each value as an exact rational string, e.g. \"3/2\" or \"-7\"")))
+            .collect::<Result<Vec<_>, _>>()?;
+        o.finish()?;
+        out.push(FamilyChoice { segment, values });
+    }
+    Ok(out)
 }
 
 fn strings(v: &[Rat]) -> Value {
@@ -341,8 +442,13 @@ fn parse_variables(v: &Value, dimension: usize) -> Result<Vec<Var>, Error> {
     Ok(out)
 }
 
-fn parse_state(v: &Value, path: &str, dimension: usize, integrators: usize) -> Result<State, Error> {
+fn parse_state(v: &Value, path: &str, dimension: usize, integrators: usize, left_out: &mut Vec<Vec<bool>>) -> Result<State, Error> {
     let mut o = Obj::new(v, path)?;
+    left_out.push((0..integrators).map(|j| match j {
+        0 => false,
+        1 => !o.has("velocity"),
+        _ => !o.has("higher"),
+    }).collect());
     let position = json::vector(o.req("position")?, &o.field("position"), dimension, "coordinate")?;
     let mut derivs = vec![position];
     if integrators >= 2 {

@@ -68,6 +68,9 @@ pub struct SegmentPlan {
     pub duration_independent: bool,
     /// What the curved-family decision reached (when it ran), see [`super::curved`].
     pub curved: Option<super::curved::CurvedReport>,
+    /// The exact feasible-parameter set of a family of one or two parameters
+    /// ([`super::region`]), when the segment has one.
+    pub parameter_region: Option<super::region::ParameterRegion>,
 }
 
 fn fmt_point(p: &[Rat]) -> String {
@@ -122,8 +125,74 @@ pub fn path_failure(p: &Problem, positions: &[UPoly], t_end: &Rat, budget: &Budg
     Ok(best)
 }
 
-/// Plan one segment.
+/// Plan one segment: its decision, then the exact parameter region of its family (when it has
+/// one or two parameters), with the planned member as the witness. A segment chosen by
+/// `family_parameters` is planned with that member only.
+///
+/// # Errors
+/// Budget errors naming the stage; [`crate::Error::Invalid`] naming `family_parameters[i]` when
+/// the chosen values do not fit the segment's family.
 pub fn plan_segment(p: &Problem, index: usize, from: &State, to: &State, budget: &Budget) -> Result<SegmentPlan> {
+    if let Some((entry, choice)) = p.family_parameters.iter().enumerate().find(|(_, c)| c.segment == index) {
+        return plan_chosen(p, index, entry, &choice.values, from, to, budget);
+    }
+    let mut out = decide_segment(p, index, from, to, budget)?;
+    let planned = match (&out.verdict, &out.position, &out.duration) {
+        (Verdict::Feasible, Some(pos), Some(t)) => Some((pos.as_slice(), t)),
+        _ => None,
+    };
+    out.parameter_region = super::region::region(p, index, from, to, planned, budget)?;
+    Ok(out)
+}
+
+fn empty_plan(p: &Problem, index: usize, from: &State, to: &State) -> SegmentPlan {
+    SegmentPlan {
+        index,
+        verdict: Verdict::Unknown,
+        reason: String::new(),
+        method: String::new(),
+        duration: None,
+        duration_choice: None,
+        min_duration: None,
+        position: None,
+        parameter_set: sg::boundary_formula(p, from, to).to_string(),
+        parameter_set_exact: false,
+        failure: None,
+        duration_independent: false,
+        curved: None,
+        parameter_region: None,
+    }
+}
+
+/// The segment planned with the family member chosen by `family_parameters[entry]`.
+fn plan_chosen(p: &Problem, index: usize, entry: usize, values: &[Rat], from: &State, to: &State, budget: &Budget) -> Result<SegmentPlan> {
+    use super::region::{chosen_member, Chosen};
+    let mut out = empty_plan(p, index, from, to);
+    out.method = "the family member chosen by family_parameters, certified by the exact one-variable decision".into();
+    match chosen_member(p, index, entry, values, from, to, budget)? {
+        Chosen::Feasible(t, how, md, pos) => {
+            out.verdict = Verdict::Feasible;
+            out.reason = "the chosen family member avoids every obstacle and stays in the workspace for all times, within the bounds (certified exactly)".into();
+            out.duration = Some(t);
+            out.duration_choice = Some(how);
+            out.min_duration = md;
+            out.position = Some(pos);
+        }
+        Chosen::Fails(reason, failure) => {
+            out.verdict = Verdict::Infeasible;
+            out.reason = reason;
+            out.failure = failure;
+        }
+    }
+    let mut region = super::region::region(p, index, from, to, None, budget)?;
+    if let Some(r) = region.as_mut() {
+        r.set_witness(values.to_vec());
+    }
+    out.parameter_region = region;
+    Ok(out)
+}
+
+fn decide_segment(p: &Problem, index: usize, from: &State, to: &State, budget: &Budget) -> Result<SegmentPlan> {
     let fixed = p.durations[index].clone();
     let boundary = sg::boundary_formula(p, from, to);
     let mut out = SegmentPlan {
@@ -140,6 +209,7 @@ pub fn plan_segment(p: &Problem, index: usize, from: &State, to: &State, budget:
         failure: None,
         duration_independent: false,
         curved: None,
+        parameter_region: None,
     };
     if sg::is_scalable(from, to) {
         return plan_scalable(p, from, to, fixed, boundary, out, budget);
@@ -338,7 +408,7 @@ fn plan_scalable(
             out.reason = "the straight path between the waypoints avoids every obstacle and stays in the workspace; every duration at or above the minimal one keeps the bounds".into();
         } else {
             out.parameter_set = boundary.to_string();
-            out.reason = format!("a certified trajectory was found with free coefficients {}; the exact parameter set of this family needs quantifier elimination (not yet available), so parameter_set lists the boundary conditions only", fmt_combo(&combo));
+            out.reason = format!("a certified trajectory was found with free coefficients {}; parameter_set lists the boundary conditions only; the exact feasible set of the family, when it has one or two parameters, is parameter_region", fmt_combo(&combo));
         }
         out.min_duration = Some(md);
         return Ok(out);
