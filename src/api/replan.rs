@@ -55,14 +55,28 @@ impl Replanner {
         let budget = budget_of(req.budget);
         let v = problem_value(&req.problem)?;
         let p = load_problem(&v, &budget)?;
+        let err = |e: crate::error::Error| ApiError::from_error(&e, None);
+        if p.coupled() {
+            // Shared waypoint unknowns couple the segments: no segment is independent, so the
+            // whole problem is planned (as plan does, without its certificate).
+            let out = crate::motion::plan::plan(&p, &budget).map_err(err)?;
+            let n = out.segments.len();
+            let plans = out.segments.into_iter().map(|s| s.plan).collect();
+            let out = report(&p, plans, false, &budget).map_err(err)?;
+            let mut reply = PlanReply::new(&p, out, 0).map_err(err)?;
+            reply.live = Some(true);
+            reply.replanned = Some((0..n).collect());
+            reply.steps = budget.spent();
+            return Ok(reply);
+        }
         let settings = settings_key(&p);
         let states = p.states();
         let mut plans = Vec::with_capacity(p.segment_count());
         let mut replanned = Vec::new();
-        let err = |e: crate::error::Error| ApiError::from_error(&e, None);
         for i in 0..p.segment_count() {
             budget.spend("planning", 1).map_err(|e| err(e.into()))?;
-            let key = segment_key(&settings, states[i], states[i + 1], p.durations[i].as_ref());
+            let choice = p.family_parameters.iter().find(|c| c.segment == i).map(|c| c.values.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(","));
+            let key = format!("{}|{}", segment_key(&settings, states[i], states[i + 1], p.durations[i].as_ref()), choice.unwrap_or_default());
             let plan = match self.cache.get(&key) {
                 // The index is the segment's place in this problem, not where it was planned.
                 Some(hit) => SegmentPlan { index: i, ..hit.clone() },

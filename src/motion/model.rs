@@ -164,6 +164,15 @@ impl Problem {
         v.push(&self.goal);
         v
     }
+    /// Whether derivative `j` of state `i` (of [`Problem::states`]) is a shared unknown of its
+    /// two segments: a waypoint's velocity (or acceleration) left out under `"continuity"`.
+    pub fn shares(&self, i: usize, j: usize) -> bool {
+        j >= 1 && j <= self.continuity.shared_orders() && i > 0 && i < self.segment_count() && self.left_out.get(i).and_then(|l| l.get(j)).copied().unwrap_or(false)
+    }
+    /// Whether any waypoint state is shared (see [`Problem::shares`]).
+    pub fn coupled(&self) -> bool {
+        (1..self.segment_count()).any(|i| (1..self.integrators).any(|j| self.shares(i, j)))
+    }
     pub fn segment_count(&self) -> usize {
         self.waypoints.len() + 1
     }

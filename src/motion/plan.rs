@@ -563,14 +563,63 @@ fn trajectory_of<'a>(plans: impl Iterator<Item = &'a SegmentPlan>) -> Option<Tra
 }
 
 /// Plan the whole problem: every segment, then the verdict and its certificate.
+///
+/// With `"continuity"` and waypoint derivatives left out, those are shared unknowns of their two
+/// segments: the planner proposes values (first all zero, which keeps rest-to-rest segments on
+/// the paper's fast path; then the central differences `(x_{i+1} - x_{i-1}) / 2` for velocities,
+/// exact rationals), plans each segment with them (certified exactly as always), and `verify`
+/// checks the continuity exactly. A segment that fails with the proposed values proves nothing
+/// about the coupled family, so it is reported `unknown` (a certificate over the shared unknowns
+/// is not built yet).
 pub fn plan(p: &Problem, budget: &Budget) -> Result<PlanOutput> {
-    let states = p.states();
+    let given: Vec<State> = p.states().into_iter().cloned().collect();
+    let mut plans = plan_states(p, &given, budget)?;
+    if p.coupled() && plans.iter().any(|s| s.verdict != Verdict::Feasible) {
+        let proposed = central_differences(p, &given);
+        let second = plan_states(p, &proposed, budget)?;
+        if second.iter().all(|s| s.verdict == Verdict::Feasible) {
+            plans = second;
+        }
+    }
+    if p.coupled() {
+        for s in plans.iter_mut() {
+            let shared = (1..p.integrators).any(|j| p.shares(s.index, j) || p.shares(s.index + 1, j));
+            let chosen = p.family_parameters.iter().any(|c| c.segment == s.index);
+            if s.verdict == Verdict::Infeasible && shared && !chosen {
+                s.verdict = Verdict::Unknown;
+                s.reason = format!(
+                    "unknown: with the proposed values of the waypoint {} shared under continuity \"{}\" (zero, then central differences) this segment {}; other shared values may work, and a proof of infeasibility over the shared unknowns is not built yet; this is not a proof of infeasibility",
+                    if p.continuity.shared_orders() >= 2 { "velocities and accelerations" } else { "velocities" },
+                    p.continuity.as_str(),
+                    s.reason
+                );
+                s.duration_independent = false;
+            }
+        }
+    }
+    report(p, plans, true, budget)
+}
+
+fn plan_states(p: &Problem, states: &[State], budget: &Budget) -> Result<Vec<SegmentPlan>> {
     let mut plans = Vec::with_capacity(p.segment_count());
     for i in 0..p.segment_count() {
         budget.spend("planning", 1)?;
-        plans.push(plan_segment(p, i, states[i], states[i + 1], budget)?);
+        plans.push(plan_segment(p, i, &states[i], &states[i + 1], budget)?);
     }
-    report(p, plans, true, budget)
+    Ok(plans)
+}
+
+/// The states with each shared waypoint velocity set to the central difference
+/// `(x_{i+1} - x_{i-1}) / 2` and each shared higher derivative to 0 (exact).
+fn central_differences(p: &Problem, given: &[State]) -> Vec<State> {
+    let mut out = given.to_vec();
+    let half = Rat::frac(1, 2);
+    for i in 1..p.segment_count() {
+        if p.shares(i, 1) {
+            out[i].derivs[1] = (0..p.dimension).map(|a| &(&given[i + 1].derivs[0][a] - &given[i - 1].derivs[0][a]) * &half).collect();
+        }
+    }
+    out
 }
 
 /// The plan output for the segment plans of `p` (`plans[i]` of segment `i`, in order). With

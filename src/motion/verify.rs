@@ -297,10 +297,21 @@ pub fn verify(problem: &Problem, traj: &Trajectory, budget: &Budget) -> Result<R
         let zero = Rat::zero();
         // Step 1: boundary conditions (position and derivatives below the chain length).
         for (end, state, time) in [(false, states[i], &zero), (true, states[i + 1], &seg.duration)] {
+            let si = if end { i + 1 } else { i };
             for j in 0..k {
                 let got: Vec<Rat> = seg.derivative(j).iter().map(|p| p.eval(time)).collect();
-                let want = &state.derivs[j];
-                let name = format!("{}.{}", problem.state_field(if end { i + 1 } else { i }), deriv_name(j));
+                let next;
+                let (want, name) = if problem.shares(si, j) {
+                    // A shared waypoint derivative: continuity with the next segment (checked once,
+                    // at this segment's end).
+                    if !end {
+                        continue;
+                    }
+                    next = traj.segments[i + 1].derivative(j).iter().map(|p| p.eval(&zero)).collect::<Vec<Rat>>();
+                    (&next, format!("continuity of the {} at {}", deriv_name(j), problem.state_field(si)))
+                } else {
+                    (&state.derivs[j], format!("{}.{}", problem.state_field(si), deriv_name(j)))
+                };
                 let ok = got == *want;
                 cx.check(i, name.clone(), ok);
                 if !ok {
@@ -309,7 +320,7 @@ pub fn verify(problem: &Problem, traj: &Trajectory, budget: &Budget) -> Result<R
                         constraint: name,
                         message: format!(
                             "segment {i}: {} at t = {time} is {}, but {} requires {}",
-                            deriv_name(j), fmt_vec(&got), problem.state_field(if end { i + 1 } else { i }), fmt_vec(want)
+                            deriv_name(j), fmt_vec(&got), if problem.shares(si, j) { format!("continuity with segment {}", i + 1) } else { problem.state_field(si) }, fmt_vec(want)
                         ),
                         time: Some(ExactValue::rat(time)),
                         global_time: Some(ExactValue::rat(&(&start_time + time))),
