@@ -111,7 +111,7 @@ impl Trajectory {
                 Some(p) => Some(json::string(p, &so.field("pattern"))?.to_string()),
             };
             // Fields of plan's output that verify recomputes itself (`curved` is the search's report).
-            for k in ["index", "from", "to", "decision", "reason", "method", "duration_approx", "duration_choice", "min_duration", "parameter_set", "failure", "duration_independent", "curved"] {
+            for k in ["index", "from", "to", "decision", "reason", "method", "duration_approx", "duration_choice", "min_duration", "parameter_set", "failure", "duration_independent", "curved", "parameter_region"] {
                 so.get(k);
             }
             so.finish()?;
