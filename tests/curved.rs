@@ -376,3 +376,73 @@ fn an_unknown_from_the_duration_search_says_it_is_not_a_proof() {
     }
     assert_ne!(out["feasible"], serde_json::json!(false), "{}", out["reason"]);
 }
+
+/// The corridor with a goal velocity `(1, 1)` and `a(0) = 0`: the family depends on its free
+/// duration (item C of issue 12). The relaxation over the reported fractions, written
+/// independently in the unscaled coordinates: `T` and the four input coefficients unknown, the
+/// boundary equations as constraints, the positions at `t = s T`.
+fn corridor_velocity_relaxation(times: &[Rat]) -> String {
+    let mut parts = vec![
+        "T > 0".to_string(),
+        "1 + a1*T^3/6 + a2*T^4/12 = 4".into(),
+        "a1*T^2/2 + a2*T^3/3 = 1".into(),
+        "1 + b1*T^3/6 + b2*T^4/12 = 4".into(),
+        "b1*T^2/2 + b2*T^3/3 = 1".into(),
+    ];
+    for s in times {
+        let x = format!("(1 + a1*(({s})*T)^3/6 + a2*(({s})*T)^4/12)");
+        let y = format!("(1 + b1*(({s})*T)^3/6 + b2*(({s})*T)^4/12)");
+        parts.push(format!("({x} - 5/2)^2 + ({y} - 5/2)^2 > 1"));
+        parts.push(format!("{y} - {x} <= 1/2 and {x} - {y} <= 1/2 and {x} >= 0 and {y} >= 0 and {x} <= 5 and {y} <= 5"));
+    }
+    parts.join(" and ")
+}
+
+#[test]
+fn a_free_duration_family_is_proved_infeasible_for_every_duration() {
+    let out = plan(scene("curved-corridor-goal-velocity-infeasible"));
+    assert_eq!(out["feasible"], false, "{}", out["reason"]);
+    let seg = &out["segments"][0];
+    assert_eq!(seg["decision"], "infeasible");
+    let reason = seg["reason"].as_str().unwrap();
+    assert!(reason.contains("whatever its duration") && reason.contains("at some time in {"), "{reason}");
+    let c = &seg["curved"];
+    assert_eq!(c["times_are"], "fractions s = t/T of the segment");
+    let times: Vec<Rat> = c["times"].as_array().unwrap().iter().map(rat).collect();
+    assert!(!times.is_empty() && times.iter().all(|s| s.is_positive() && s < &Rat::one()));
+    // Independent re-check 1: qeplan on the unscaled five-unknown encoding.
+    let text = corridor_velocity_relaxation(&times);
+    let q = api::qe(&api::QeRequest { formula: format!("ex T, a1, a2, b1, b2: {text}"), ..Default::default() }).unwrap();
+    assert_eq!(q.result, "false");
+    // Independent re-check 2, by CAD: solved by hand, A = a1 T^3 = 72 - 6T and B = a2 T^4 =
+    // 12T - 108 (the same for b), so x(sT) = y(sT) = 1 + (12 - T) s^3 + (T - 9) s^4.
+    let mut parts = vec!["T > 0".to_string()];
+    for s in &times {
+        let x = format!("(1 + (12 - T)*({s})^3 + (T - 9)*({s})^4)");
+        parts.push(format!("2*({x} - 5/2)^2 > 1 and {x} >= 0 and {x} <= 5"));
+    }
+    let cad = api::qe(&api::QeRequest { formula: format!("ex T: {}", parts.join(" and ")), method: Some("cad".into()), ..Default::default() }).unwrap();
+    assert_eq!(cad.result, "false", "{}", cad.method);
+    // A smaller set is no certificate: at the first fraction alone a duration works.
+    let one = api::qe(&api::QeRequest { formula: format!("ex T, a1, a2, b1, b2: {}", corridor_velocity_relaxation(&times[..1])), ..Default::default() }).unwrap();
+    assert_eq!(one.result, "true");
+    if z3_available() {
+        assert_eq!(z3_check(&parse(&text)), "unsat", "{text}");
+    } else {
+        eprintln!("SKIP z3 part: z3 is not installed (scripts/setup.sh installs it)");
+    }
+}
+
+#[test]
+fn a_free_duration_escaping_every_finite_time_set_stays_unknown_and_says_why() {
+    // Figure 1 with a(0) = 0 arriving with velocity (0, -4): y(s) = x(s) + 4 T s^3 (1 - s) on
+    // the straight profile x; every duration meets the disk, at a fraction that tends to 0 as
+    // T grows, so no finite set of fractions is a certificate.
+    let mut p = scene("curved-figure1-degree2-free");
+    p["initial_acceleration"] = json!("zero");
+    p["goal"]["velocity"] = json!(["0", "-4"]);
+    let out = plan(p);
+    assert!(out["feasible"].is_null(), "{}", out["reason"]);
+    let reason = out["segments"][0]["reason"].as_str().unwrap();
+    assert!(reason.contains("not a proof of infeasibility") && reason.contains("durations"), "{reason}");
+}

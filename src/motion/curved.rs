@@ -217,7 +217,7 @@ impl Family {
 }
 
 /// The numerical clearance of a family.
-struct Clearance<'a> {
+pub(crate) struct Clearance<'a> {
     p: &'a Problem,
     /// Positive where free: `not obstacle` for each obstacle, and the workspace.
     free: Vec<FFormula>,
@@ -228,7 +228,7 @@ struct Clearance<'a> {
 }
 
 impl<'a> Clearance<'a> {
-    fn new(p: &'a Problem, from: &State, to: &State, with_bounds: bool) -> Option<Clearance<'a>> {
+    pub(crate) fn new(p: &'a Problem, from: &State, to: &State, with_bounds: bool) -> Option<Clearance<'a>> {
         let mut free = Vec::new();
         for ob in &p.obstacles {
             free.push(FFormula::Not(Box::new(FFormula::of(&ob.formula, &p.variables)?)));
@@ -555,14 +555,10 @@ pub fn decide(p: &Problem, from: &State, to: &State, mode: Mode, budget: &Budget
             }
         }
     }
-    // Step 4: the infeasible side, where the family does not depend on a free duration.
+    // Step 4: the infeasible side. A free duration the family depends on is one more unknown
+    // of the refinement ([`super::freeduration`]).
     if mode == Mode::DurationSearch {
-        let reason = format!(
-            "unknown: the family's shape depends on its free duration; {} rounded candidate(s) over {} durations were certified exactly and none passed; the refinement over times needs a fixed duration or a scalable segment; this is not a proof of infeasibility",
-            report.candidates,
-            families.len()
-        );
-        return Ok(Outcome::Unknown { reason, report });
+        return super::freeduration::refine(p, from, to, &cl, report, budget);
     }
     let (fam, _) = &families[0];
     refine(p, fam, &cl, &mode, report, budget)
@@ -663,7 +659,7 @@ fn refine(p: &Problem, fam: &Family, cl: &Clearance, mode: &Mode, mut report: Cu
 }
 
 /// A rational inside the isolating interval of `r` (r itself when rational).
-fn simple_rational(r: &Real) -> Rat {
+pub(crate) fn simple_rational(r: &Real) -> Rat {
     match r.as_rat() {
         Some(q) => q.clone(),
         None => {
@@ -677,7 +673,7 @@ fn simple_rational(r: &Real) -> Rat {
 /// a fine f64 grid, rounded to the simplest rational (increasing denominators) at which the
 /// violation holds exactly. Deep counterexamples make the refinement converge in few rounds
 /// (the first violating instant of a witness that grazes the last time set would only creep).
-fn deepest_violation(p: &Problem, cl: &Clearance, positions: &[UPoly], t_end: &Rat, budget: &Budget) -> Result<Option<Rat>> {
+pub(crate) fn deepest_violation(p: &Problem, cl: &Clearance, positions: &[UPoly], t_end: &Rat, budget: &Budget) -> Result<Option<Rat>> {
     const FINE: usize = 512;
     budget.spend("curved refinement", FINE as u64)?;
     let pos: Vec<Vec<f64>> = positions.iter().map(to_f64s).collect();
@@ -714,7 +710,7 @@ fn deepest_violation(p: &Problem, cl: &Clearance, positions: &[UPoly], t_end: &R
 /// A rational time inside the first cell of `[0, T]` where the path is not free (inside an
 /// obstacle or outside the workspace); `None` when there is none or the cell is an irrational
 /// point.
-fn first_violation(p: &Problem, positions: &[UPoly], t_end: &Rat, budget: &Budget) -> Result<Option<Rat>> {
+pub(crate) fn first_violation(p: &Problem, positions: &[UPoly], t_end: &Rat, budget: &Budget) -> Result<Option<Rat>> {
     let t = Var::new("t");
     let iv = Interval::closed(Real::from_rat(Rat::zero()), Real::from_rat(t_end.clone()));
     let mut free = Vec::new();
@@ -752,7 +748,7 @@ pub(crate) fn substitute(region: &Formula, vars: &[Var], xs: &[MPoly]) -> Formul
     })
 }
 
-fn fmt_times(ts: &[Rat]) -> String {
+pub(crate) fn fmt_times(ts: &[Rat]) -> String {
     ts.iter().map(|t| t.to_string()).collect::<Vec<_>>().join(", ")
 }
 

@@ -5,6 +5,7 @@
 pub mod curved;
 pub mod dynamics;
 pub mod formulas;
+pub mod freeduration;
 pub mod json;
 pub mod linear;
 pub mod model;

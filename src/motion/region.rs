@@ -153,15 +153,20 @@ fn atom(poly: MPoly, rel: Rel) -> Formula {
     Formula::Atom(Atom { poly, rel })
 }
 
-/// The sentence of the module header, with the parameters `zs` free.
-fn sentence(p: &Problem, fam: &Family, with_bounds: bool, zs: &[Var], s: Var) -> Formula {
+/// The sentence of the module header, with the parameters `zs` free, as its conjuncts: `all s`
+/// distributes over `and`, so each obstacle, each conjunct of the workspace and each bound is
+/// its own smaller sentence `all s: 0 <= s <= T ==> part` (often in one parameter only).
+fn sentences(p: &Problem, fam: &Family, with_bounds: bool, zs: &[Var], s: Var) -> Vec<Formula> {
     let xs = positions_in(p, fam, zs, s);
     let mut parts = Vec::new();
     for ob in &p.obstacles {
         parts.push(Formula::Not(Box::new(substitute(&ob.formula, &p.variables, &xs))));
     }
     if let Some(w) = &p.workspace {
-        parts.push(substitute(&w.formula, &p.variables, &xs));
+        match &w.formula {
+            Formula::And(gs) => parts.extend(gs.iter().map(|g| substitute(g, &p.variables, &xs))),
+            g => parts.push(substitute(g, &p.variables, &xs)),
+        }
     }
     if with_bounds {
         for (j, bounds) in [(1usize, &p.velocity_bounds), (2usize, &p.acceleration_bounds)] {
@@ -177,7 +182,33 @@ fn sentence(p: &Problem, fam: &Family, with_bounds: bool, zs: &[Var], s: Var) ->
         }
     }
     let range = Formula::And(vec![atom(-&MPoly::var(s), Rel::Le), atom(&MPoly::var(s) - &MPoly::constant(fam.t_end.clone()), Rel::Le)]);
-    Formula::Forall(vec![s], Box::new(Formula::Implies(Box::new(range), Box::new(Formula::And(parts)))))
+    parts.into_iter().map(|part| Formula::Forall(vec![s], Box::new(Formula::Implies(Box::new(range.clone()), Box::new(part))))).collect()
+}
+
+/// Eliminate each part under the shared sub-budget; the conjunction of the answers (simplified
+/// once more), the methods used, and the first part that failed with its error.
+fn eliminate_parts(parts: &[Formula], sub: &Budget) -> Result<(Formula, Vec<String>, Vec<String>), (usize, Error)> {
+    let mut answers = Vec::with_capacity(parts.len());
+    let mut labels: Vec<String> = Vec::new();
+    let mut methods: Vec<String> = Vec::new();
+    for (i, phi) in parts.iter().enumerate() {
+        let o = eliminate(phi, &QeOptions::default(), sub).map_err(|e| (i, e))?;
+        if o.result == Formula::False {
+            return Ok((Formula::False, vec![method_label(&o)], vec![o.method]));
+        }
+        let l = method_label(&o);
+        if !labels.contains(&l) {
+            labels.push(l);
+        }
+        if !methods.contains(&o.method) {
+            methods.push(o.method.clone());
+        }
+        answers.push(o.result);
+    }
+    let conj = Formula::And(answers);
+    // The conjunction is quantifier-free: the engine only simplifies it.
+    let out = eliminate(&conj, &QeOptions::default(), sub).map(|o| o.result).unwrap_or(conj);
+    Ok((out, labels, methods))
 }
 
 fn window_of(witness: Option<&[Rat]>, n: usize) -> Vec<(Rat, Rat)> {
@@ -255,23 +286,33 @@ pub fn region(p: &Problem, index: usize, from: &State, to: &State, planned: Opti
         region.reason = format!("not computed: the plan's budget has too little left for the QE engine ({} steps remain); the set would be {what}", budget.remaining());
         return Ok(Some(region));
     }
-    let phi = sentence(p, &fam, !scaled, &zs, s);
+    let parts = sentences(p, &fam, !scaled, &zs, s);
     let sub = Budget::new(share);
-    let out = eliminate(&phi, &QeOptions::default(), &sub);
-    budget.spend("parameter region", sub.spent().max(1))?;
+    let out = eliminate_parts(&parts, &sub);
+    // A failed attempt is charged its whole share (an engine stage that ran under its own
+    // budget may not have passed all it spent back to `sub`).
+    let cost = if out.is_err() { share } else { sub.spent().max(1) };
+    budget.spend("parameter region", cost)?;
+    let part_name = |i: usize| -> String {
+        if i < p.obstacles.len() {
+            format!("the sentence for obstacle \"{}\"", p.obstacles[i].name)
+        } else {
+            format!("sentence {} of {} (workspace and bounds)", i + 1, parts.len())
+        }
+    };
     match out {
-        Ok(o) => {
-            region.method = Some(method_label(&o));
-            region.formula = Some(o.result.to_string());
-            region.reason = format!("exactly {what} (quantifier elimination: {})", o.method);
+        Ok((f, labels, methods)) => {
+            region.method = Some(labels.join(" + "));
+            region.formula = Some(f.to_string());
+            region.reason = format!("exactly {what} (quantifier elimination, one sentence per obstacle, workspace conjunct and bound: {})", methods.join("; "));
         }
-        Err(Error::Budget(b)) => {
-            region.reason = format!("not computed: the QE engine's share of {share} steps of the plan's budget did not suffice ({b}); the set would be {what}");
+        Err((i, Error::Budget(b))) => {
+            region.reason = format!("not computed: the QE engine's share of {share} steps of the plan's budget did not suffice for {} ({b}); the set would be {what}", part_name(i));
         }
-        Err(Error::Unsupported { what: w, .. }) => {
-            region.reason = format!("not computed: the QE engine does not handle this sentence yet ({w}); the set would be {what}");
+        Err((i, Error::Unsupported { what: w, .. })) => {
+            region.reason = format!("not computed: the QE engine does not handle {} yet ({w}); the set would be {what}", part_name(i));
         }
-        Err(e) => return Err(e),
+        Err((_, e)) => return Err(e),
     }
     Ok(Some(region))
 }

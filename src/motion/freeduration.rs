@@ -1,0 +1,272 @@
+//! The refinement over times for a segment whose family depends on a free duration (non-zero
+//! boundary velocities, no fixed duration), issue 12.
+//!
+//! For a chain of two integrators the duration becomes one more unknown without leaving linear
+//! algebra: write the input `u(t) = sum_j c_j t^j` through scaled coefficients
+//! `c'_j = c_j T^(j+2)`. At the fraction `s = t/T` of the segment
+//!
+//! `x(sT) = x0 + v0 s T + sum_j c'_j s^(j+2) / ((j+1)(j+2))`,
+//!
+//! and the boundary conditions `x(T) = x1`, `T v(T) = T v1` and `a(0) = 0` (`c'_0 = 0`) are
+//! linear in `(c', T)`. Their exact solution is an affine set in the parameters `z`, and the
+//! position at a fixed fraction is affine in `z` too. So for a finite set `S` of fractions
+//!
+//! `ex z: T(z) > 0 and and_{s in S} (outside every obstacle and inside the workspace at x(z, s))`
+//!
+//! is a polynomial sentence for the QE engine. False is a proof for every duration at once (the
+//! bounds are left out: a relaxation); true gives a candidate, certified exactly at its duration
+//! `T(z)`, whose deepest violation joins `S`.
+//!
+//! Budget stage: "curved refinement".
+
+use super::curved::{deepest_violation, first_violation, fmt_times, simple_rational, substitute, Clearance, CurvedReport, Outcome};
+use super::linear;
+use super::model::{InitialAcceleration, Problem, State};
+use super::plan::{bounds_hold_t, path_failure};
+use super::segment as sg;
+use super::trajectory::Segment;
+use crate::arith::{Rat, Rel};
+use crate::budget::Budget;
+use crate::error::{Error, Result};
+use crate::logic::{Atom, Formula};
+use crate::poly::{MPoly, UPoly, Var};
+use crate::qe::{eliminate, QeOptions};
+
+/// Rounds of refinement.
+const ROUNDS: usize = 8;
+/// Steps one QE call may use (charged to the plan's budget afterwards).
+const QE_STEPS: u64 = 1_000_000;
+
+/// The joint affine family in `(c'_{axis, j}, T)`.
+struct Joint {
+    set: linear::Affine,
+    /// Unknowns per axis (`r + 1`); `T` is the last unknown.
+    per_axis: usize,
+    x0: Vec<Rat>,
+    v0: Vec<Rat>,
+}
+
+impl Joint {
+    fn new(p: &Problem, from: &State, to: &State) -> Option<Joint> {
+        let (dim, r) = (p.dimension, p.input_degree);
+        let per_axis = r + 1;
+        let n = dim * per_axis + 1;
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        for axis in 0..dim {
+            let (x0, x1) = (&from.derivs[0][axis], &to.derivs[0][axis]);
+            let (v0, v1) = (from.derivs[1][axis].clone(), to.derivs[1][axis].clone());
+            let mut pos = vec![Rat::zero(); n];
+            let mut vel = vec![Rat::zero(); n];
+            for j in 0..per_axis {
+                pos[axis * per_axis + j] = Rat::frac(1, ((j + 1) * (j + 2)) as i64);
+                vel[axis * per_axis + j] = Rat::frac(1, (j + 1) as i64);
+            }
+            pos[n - 1] = v0.clone();
+            vel[n - 1] = &v0 - &v1;
+            a.push(pos);
+            b.push(x1 - x0);
+            a.push(vel);
+            b.push(Rat::zero());
+            if p.initial_acceleration == InitialAcceleration::Zero {
+                let mut row = vec![Rat::zero(); n];
+                row[axis * per_axis] = Rat::one();
+                a.push(row);
+                b.push(Rat::zero());
+            }
+        }
+        let set = linear::solve(&a, &b, n)?;
+        Some(Joint { set, per_axis, x0: from.derivs[0].clone(), v0: from.derivs[1].clone() })
+    }
+
+    fn params(&self) -> usize {
+        self.set.directions.len()
+    }
+
+    /// Unknown `i` as a polynomial in the parameters.
+    fn unknown(&self, i: usize, zs: &[Var]) -> MPoly {
+        let mut q = MPoly::constant(self.set.particular[i].clone());
+        for (d, z) in self.set.directions.iter().zip(zs) {
+            if !d[i].is_zero() {
+                q = &q + &MPoly::var(*z).scale(&d[i]);
+            }
+        }
+        q
+    }
+
+    fn duration(&self, zs: &[Var]) -> MPoly {
+        self.unknown(self.set.particular.len() - 1, zs)
+    }
+
+    /// The position of each axis at the fraction `s`, in the parameters.
+    fn positions_at(&self, s: &Rat, zs: &[Var]) -> Vec<MPoly> {
+        let t = self.duration(zs);
+        (0..self.x0.len())
+            .map(|axis| {
+                let mut x = &MPoly::constant(self.x0[axis].clone()) + &t.scale(&(&self.v0[axis] * s));
+                for j in 0..self.per_axis {
+                    let k = &s.pow_u(j as u32 + 2) * &Rat::frac(1, ((j + 1) * (j + 2)) as i64);
+                    x = &x + &self.unknown(axis * self.per_axis + j, zs).scale(&k);
+                }
+                x
+            })
+            .collect()
+    }
+
+    /// The velocity and acceleration bounds at the fraction `s`, multiplied out by the positive
+    /// `T` and `T^2`: `lo T <= T v(sT) = v0 T + sum_j c'_j s^(j+1) / (j+1) <= hi T` and
+    /// `lo T^2 <= T^2 a(sT) = sum_j c'_j s^j <= hi T^2` (polynomial in the parameters).
+    fn bounds_at(&self, p: &Problem, s: &Rat, zs: &[Var]) -> Vec<Formula> {
+        let t = self.duration(zs);
+        let t2 = &t * &t;
+        let mut out = Vec::new();
+        for axis in 0..self.x0.len() {
+            let mut tv = t.scale(&self.v0[axis]);
+            let mut t2a = MPoly::zero();
+            for j in 0..self.per_axis {
+                let c = self.unknown(axis * self.per_axis + j, zs);
+                tv = &tv + &c.scale(&(&s.pow_u(j as u32 + 1) * &Rat::frac(1, (j + 1) as i64)));
+                t2a = &t2a + &c.scale(&s.pow_u(j as u32));
+            }
+            for (b, g, scale) in [(&p.velocity_bounds[axis], &tv, &t), (&p.acceleration_bounds[axis], &t2a, &t2)] {
+                let Some((lo, hi)) = b else { continue };
+                out.push(Formula::Atom(Atom { poly: g - &scale.scale(hi), rel: Rel::Le }));
+                out.push(Formula::Atom(Atom { poly: g - &scale.scale(lo), rel: Rel::Ge }));
+            }
+        }
+        out
+    }
+
+    /// The duration and the input coefficients `c_j = c'_j / T^(j+2)` per axis at rational
+    /// parameters; `None` unless the duration is positive.
+    fn member(&self, z: &[Rat]) -> Option<(Rat, Vec<Vec<Rat>>)> {
+        let u = sg::affine_point(&self.set, z);
+        let t = u.last()?.clone();
+        if !t.is_positive() {
+            return None;
+        }
+        let inputs = (0..self.x0.len())
+            .map(|axis| (0..self.per_axis).map(|j| &u[axis * self.per_axis + j] * &t.pow_u(j as u32 + 2).recip().expect("T > 0")).collect())
+            .collect();
+        Some((t, inputs))
+    }
+}
+
+/// The refinement of the module header; `report` carries what the search reached before.
+///
+/// # Errors
+/// Budget errors naming the stage ("curved refinement", ...).
+pub(crate) fn refine(p: &Problem, from: &State, to: &State, cl: &Clearance, mut report: CurvedReport, budget: &Budget) -> Result<Outcome> {
+    report.times_are_fractions = true;
+    if p.integrators != 2 {
+        let reason = format!(
+            "unknown: the family's shape depends on its free duration; {} rounded candidate(s) were certified exactly and none passed; the refinement with the duration as an unknown is built for chains of two integrators only (not yet for {}); this is not a proof of infeasibility",
+            report.candidates, p.integrators
+        );
+        return Ok(Outcome::Unknown { reason, report });
+    }
+    let Some(joint) = Joint::new(p, from, to) else {
+        let reason = "the boundary equations, with the duration as an unknown, have no solution: no input of this degree joins the two states for any duration".to_string();
+        return Ok(Outcome::Infeasible { reason, report });
+    };
+    let n = joint.params();
+    let zs: Vec<Var> = (0..n).map(|i| Var::new(&format!("c_{i}"))).collect();
+    let mut times = vec![Rat::frac(1, 2)];
+    let unit = "fractions s = t/T of the segment";
+    let has_bounds = p.velocity_bounds.iter().chain(&p.acceleration_bounds).any(|b| b.is_some());
+    // The candidates' durations, for the reason when the refinement does not close.
+    let mut durations: Vec<Rat> = Vec::new();
+    for round in 0..ROUNDS {
+        report.rounds = round + 1;
+        report.times = times.clone();
+        let mut parts = vec![Formula::Atom(Atom { poly: joint.duration(&zs), rel: Rel::Gt })];
+        for s in &times {
+            let xs = joint.positions_at(s, &zs);
+            for ob in &p.obstacles {
+                parts.push(Formula::Not(Box::new(substitute(&ob.formula, &p.variables, &xs))));
+            }
+            if let Some(w) = &p.workspace {
+                parts.push(substitute(&w.formula, &p.variables, &xs));
+            }
+            parts.extend(joint.bounds_at(p, s, &zs));
+        }
+        let body = Formula::And(parts);
+        let sentence = if n == 0 { body } else { Formula::Exists(zs.clone(), Box::new(body)) };
+        let sub = Budget::new(QE_STEPS.min(budget.remaining()));
+        let out = eliminate(&sentence, &QeOptions::default(), &sub);
+        budget.spend("curved refinement", if out.is_err() { sub.limit().max(1) } else { sub.spent().max(1) })?;
+        let out = match out {
+            Ok(o) => o,
+            Err(Error::Budget(_)) | Err(Error::Unsupported { .. }) => {
+                let why = match out { Err(Error::Budget(b)) => format!("ran out of its share of the budget ({b})"), Err(e) => format!("is not handled yet ({e})"), Ok(_) => unreachable!() };
+                let reason = format!(
+                    "unknown: {} rounded candidate(s) were certified exactly and none passed; the refinement's sentence with the duration as an unknown over {} time(s) {} ({unit} {}); this is not a proof of infeasibility",
+                    report.candidates, times.len(), why, fmt_times(&times)
+                );
+                return Ok(Outcome::Unknown { reason, report });
+            }
+            Err(e) => return Err(e),
+        };
+        report.refinement_method = Some(out.method.clone());
+        if out.result == Formula::False {
+            let names: Vec<String> = p.obstacles.iter().map(|o| format!("\"{}\"", o.name)).collect();
+            let reason = format!(
+                "every path of this family meets {}{} at some time in {{{}}} ({unit}), whatever its duration: the sentence 'ex duration T > 0 and free coefficients: the path avoids every obstacle{}{} at each of these fractions of T' is false (decided exactly by {}; the duration is an unknown through the scaled coefficients c_j T^(j+2), so this covers every duration); {} rounded candidate(s) were certified before",
+                if names.len() == 1 { format!("obstacle {}", names[0]) } else { format!("one of the obstacles {}", names.join(", ")) },
+                if p.workspace.is_some() { " or leaves the workspace" } else { "" },
+                fmt_times(&times),
+                if p.workspace.is_some() { " and stays in the workspace" } else { "" },
+                if has_bounds { " within the bounds" } else { "" },
+                out.method,
+                report.candidates
+            );
+            return Ok(Outcome::Infeasible { reason, report });
+        }
+        let Some(point) = out.point.filter(|pt| pt.len() == n) else { break };
+        let z: Vec<Rat> = point.iter().map(|(_, r)| simple_rational(r)).collect();
+        let Some((t, inputs)) = joint.member(&z) else { break };
+        report.candidates += 1;
+        durations.push(t.clone());
+        let positions: Vec<UPoly> = (0..p.dimension).map(|a| sg::position_from_input(2, &inputs[a], &[joint.x0[a].clone(), joint.v0[a].clone()])).collect();
+        let collision = path_failure(p, &positions, &t, budget)?;
+        if collision.is_none() {
+            let seg = Segment { duration: t.clone(), position: positions.clone(), claimed_pattern: None, claimed_velocity: None, claimed_input: None };
+            if bounds_hold_t(p, &seg, budget)? {
+                report.witness = Some(inputs);
+                return Ok(Outcome::Feasible {
+                    duration: t,
+                    duration_choice: "the duration of the refinement's witness (the duration an unknown of the sentence), certified exactly".into(),
+                    min_duration: None,
+                    position: positions,
+                    report,
+                });
+            }
+            // Clear of every obstacle but outside the bounds: the time set cannot say more yet.
+            break;
+        }
+        let local = match deepest_violation(p, cl, &positions, &t, budget)? {
+            Some(x) => Some(x),
+            None => first_violation(p, &positions, &t, budget)?,
+        };
+        let Some(local) = local else { break };
+        let s = &local * &t.recip().expect("T > 0");
+        if times.contains(&s) {
+            break;
+        }
+        times.push(s);
+        times.sort();
+    }
+    // Witnesses whose durations keep growing while their violations move towards the start
+    // escape every finite set of fractions: say so.
+    let growing = durations.len() >= 3 && durations.windows(2).filter(|w| w[1] > w[0]).count() * 2 > durations.len();
+    let reason = format!(
+        "unknown: {} rounded candidate(s) were certified exactly and none passed; the refinement with the duration as an unknown reached |S| = {} time(s) ({unit} {}) in {} round(s) without a proof either way (the candidates' durations: {}{}); this is not a proof of infeasibility",
+        report.candidates,
+        times.len(),
+        fmt_times(&times),
+        report.rounds,
+        fmt_times(&durations),
+        if growing { "; they grow while the violations move towards the start, which no finite set of fractions excludes" } else { "" }
+    );
+    report.times = times;
+    Ok(Outcome::Unknown { reason, report })
+}
