@@ -446,3 +446,53 @@ fn a_free_duration_escaping_every_finite_time_set_stays_unknown_and_says_why() {
     let reason = out["segments"][0]["reason"].as_str().unwrap();
     assert!(reason.contains("not a proof of infeasibility") && reason.contains("durations"), "{reason}");
 }
+
+fn verify_certificate(problem: &Value, cert: Value) -> Result<Value, api::ApiError> {
+    let mut p = problem.clone();
+    p["infeasibility_certificate"] = cert;
+    api::verify(&VerifyRequest { problem: p, budget: None }).map(|r| serde_json::to_value(r).unwrap())
+}
+
+/// Item 6 of issue 12: `verify` re-checks a time-set certificate from plan's reply on its own
+/// relaxation (all input coefficients unknown, the boundary equations as constraints).
+#[test]
+fn verify_re_checks_each_kind_of_time_set_certificate_and_refuses_a_too_small_one() {
+    let mut fixed = scene("curved-corridor-infeasible");
+    fixed["durations"] = json!(["4"]);
+    for p in [scene("curved-corridor-infeasible"), fixed, scene("curved-corridor-goal-velocity-infeasible")] {
+        let out = plan(p.clone());
+        assert_eq!(out["feasible"], false, "{}", out["reason"]);
+        let c = &out["segments"][0]["curved"];
+        let cert = json!({"segment": 0, "times": c["times"], "times_are": c["times_are"]});
+        let r = verify_certificate(&p, cert).unwrap_or_else(|e| panic!("{e:?}"));
+        assert_eq!(r["ok"], true, "{r}");
+        assert!(r["method"].as_str().unwrap().contains("independently of the planner's search"), "{r}");
+        let small = json!({"segment": 0, "times": [c["times"][0]], "times_are": c["times_are"]});
+        let r = verify_certificate(&p, small).unwrap();
+        assert_eq!(r["ok"], false, "one time is no certificate: {r}");
+        assert!(r["violations"][0]["message"].as_str().unwrap().contains("not a certificate"), "{r}");
+    }
+}
+
+#[test]
+fn bad_certificates_are_clear_errors() {
+    let p = scene("curved-corridor-infeasible");
+    let cases = [
+        (json!({"segment": 1, "times": ["1/2"]}), "infeasibility_certificate.segment"),
+        (json!({"segment": 0, "times": []}), "infeasibility_certificate.times"),
+        (json!({"segment": 0, "times": ["3/2"]}), "infeasibility_certificate.times[0]"),
+        (json!({"segment": 0, "times": ["x"]}), "infeasibility_certificate.times[0]"),
+        (json!({"segment": 0, "times": ["1/2"], "times_are": "local time t in [0, T]"}), "infeasibility_certificate.times_are"),
+        (json!({"segment": 0, "times": ["1/2"], "times_are": "seconds"}), "infeasibility_certificate.times_are"),
+        (json!({"segment": 0, "times": ["1/2"], "extra": 1}), "infeasibility_certificate.extra"),
+    ];
+    for (cert, field) in cases {
+        let e = verify_certificate(&p, cert.clone()).err().unwrap_or_else(|| panic!("{cert} should be refused"));
+        assert_eq!(e.code, "invalid_input", "{cert}: {e:?}");
+        assert_eq!(e.field.as_deref(), Some(field), "{cert}: {e:?}");
+    }
+    let mut both = p.clone();
+    both["trajectory"] = json!({"segments": []});
+    let e = verify_certificate(&both, json!({"segment": 0, "times": ["1/2"]})).err().unwrap();
+    assert!(e.message.contains("trajectory"), "{e:?}");
+}

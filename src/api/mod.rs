@@ -671,6 +671,7 @@ fn load_problem(v: &serde_json::Value, budget: &Budget) -> Result<crate::motion:
     let mut body = v.clone();
     if let Some(m) = body.as_object_mut() {
         m.remove("trajectory");
+        m.remove("infeasibility_certificate");
     }
     crate::motion::Problem::from_json(&body, budget).map_err(|e| ApiError::from_error(&e, region_src(v, &e)))
 }
@@ -698,8 +699,19 @@ pub fn verify(req: &VerifyRequest) -> Result<VerifyReply, ApiError> {
     let budget = budget_of(req.budget);
     let v = problem_value(&req.problem)?;
     let p = load_problem(&v, &budget)?;
+    if let Some(c) = v.get("infeasibility_certificate") {
+        // A time set S of plan's curved refinement, re-checked by its own relaxation.
+        let e = |e: Error| ApiError::from_error(&e, None);
+        if v.get("trajectory").is_some() {
+            return Err(e(Error::invalid("infeasibility_certificate", "is given with a trajectory").with_hint("verify checks one of them: remove the trajectory or the certificate")));
+        }
+        let field = "infeasibility_certificate";
+        let cert = crate::motion::certificate::parse(c, field, &p).map_err(e)?;
+        let report = crate::motion::certificate::check(&p, &cert, field, &budget).map_err(e)?;
+        return Ok(VerifyReply { report, steps: budget.spent() });
+    }
     let traj_v = v.get("trajectory").ok_or_else(|| {
-        ApiError::from_error(&Error::invalid("trajectory", "is missing").with_hint("add the trajectory to check, in the shape of plan's output: {\"segments\": [...]}"), None)
+        ApiError::from_error(&Error::invalid("trajectory", "is missing").with_hint("add the trajectory to check, in the shape of plan's output: {\"segments\": [...]}, or an infeasibility_certificate {\"segment\": i, \"times\": [...], \"times_are\": ...} from plan's segments[i].curved"), None)
     })?;
     let traj = crate::motion::Trajectory::from_json(traj_v, "trajectory", p.dimension).map_err(|e| ApiError::from_error(&e, None))?;
     let report = crate::motion::verify::verify(&p, &traj, &budget).map_err(|e| ApiError::from_error(&e, None))?;

@@ -2,6 +2,7 @@
 //! dynamics, the segment decomposition with exact minimal durations, certification of any
 //! piecewise-polynomial trajectory, and the planner that puts them together.
 
+pub mod certificate;
 pub mod curved;
 pub mod dynamics;
 pub mod formulas;

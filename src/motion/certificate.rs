@@ -1,0 +1,170 @@
+//! `verify` for an infeasibility certificate (issue 12, item 6): a finite time set `S` for one
+//! segment, as `plan` reports it (`segments[i].curved.times` and `times_are`), re-checked
+//! independently of the search that found it.
+//!
+//! The relaxation is rebuilt in the problem's own coordinates, not the planner's null-space
+//! parametrisation: every input coefficient of every axis is an unknown (`a0, a1, ...`,
+//! `b0, ...`), the boundary equations of the segment (the `parameter_set` formula,
+//! [`super::segment::boundary_formula`]) are constraints, and the positions at each time of `S`
+//! come from integrating the chain ([`super::dynamics::chain`]):
+//!
+//! `ex coefficients [, T]: boundary(T, c) and and_{t in S} (outside every obstacle and inside the workspace at x(c, t))`
+//!
+//! - times as fractions `s = t/T` of a rest-to-rest segment with a free duration: `T = 1` (the
+//!   time change `t = T s` carries every duration's family to this one);
+//! - fractions of a segment with a fixed duration: `t = s T` with that `T`;
+//! - fractions of a segment with a free duration whose shape depends on it: `T` is one more
+//!   unknown (`T > 0`), at `t = s T`;
+//! - local times: the segment's fixed duration.
+//!
+//! The sentence is decided by the QE engine ([`crate::qe::eliminate`]); false means the
+//! certificate holds (every member of the family, for every duration covered, meets an obstacle
+//! or leaves the workspace at one of the times).
+
+use super::dynamics;
+use super::model::Problem;
+use super::segment::{self as sg};
+use super::verify::{Check, Report, Violation};
+use crate::arith::Rat;
+use crate::budget::Budget;
+use crate::error::{Error, Result};
+use crate::logic::Formula;
+use crate::poly::{MPoly, Var};
+use crate::qe::{eliminate, QeOptions};
+
+/// Most times in a certificate.
+pub const MAX_CERTIFICATE_TIMES: usize = 256;
+
+/// A certificate as read from the request.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimeSetCertificate {
+    pub segment: usize,
+    pub times: Vec<Rat>,
+    /// Fractions `s = t/T` (true) or local times.
+    pub fractions: bool,
+}
+
+/// Read `{"segment": i, "times": [...], "times_are": "..."}` (the field `field`).
+///
+/// # Errors
+/// [`Error::Invalid`] naming the field.
+pub fn parse(v: &serde_json::Value, field: &str, p: &Problem) -> Result<TimeSetCertificate> {
+    use super::json::{self, Obj};
+    let mut o = Obj::new(v, field)?;
+    let sf = o.field("segment");
+    let segment = json::natural(o.req("segment")?, &sf, 0, p.segment_count() as u64 - 1)
+        .map_err(|e| e.with_hint(format!("the problem has {} segment(s), numbered from 0", p.segment_count())))? as usize;
+    let tf = o.field("times");
+    let a = json::array(o.req("times")?, &tf, MAX_CERTIFICATE_TIMES)?;
+    if a.is_empty() {
+        return Err(Error::invalid(tf, "is empty").with_hint("give the time set S of plan's segments[i].curved.times"));
+    }
+    let times = a.iter().enumerate().map(|(i, x)| json::number(x, &json::index(&tf, i))).collect::<Result<Vec<_>>>()?;
+    let af = o.field("times_are");
+    let fractions = match o.get("times_are") {
+        None => true,
+        Some(serde_json::Value::String(s)) if s.starts_with("fractions") => true,
+        Some(serde_json::Value::String(s)) if s.starts_with("local") => false,
+        Some(other) => {
+            return Err(Error::invalid(af, format!("{} is not allowed", json::show(other)))
+                .with_hint("use plan's curved.times_are: \"fractions s = t/T of the segment\" or \"local time t in [0, T]\""))
+        }
+    };
+    o.finish()?;
+    Ok(TimeSetCertificate { segment, times, fractions })
+}
+
+/// Re-check `cert` (see the module header); the report says `ok` when the relaxation is false.
+///
+/// # Errors
+/// [`Error::Invalid`] for times outside the segment, local times without a fixed duration, or a
+/// segment whose waypoint states are shared (`continuity`); budget errors.
+pub fn check(p: &Problem, cert: &TimeSetCertificate, field: &str, budget: &Budget) -> Result<Report> {
+    let i = cert.segment;
+    if (1..p.integrators).any(|j| p.shares(i, j) || p.shares(i + 1, j)) {
+        return Err(Error::invalid(format!("{field}.segment"), format!("segment {i} has a waypoint state shared under continuity \"{}\"; a time set of one segment is no certificate for a coupled family", p.continuity.as_str())));
+    }
+    let states = p.states();
+    let (from, to) = (states[i], states[i + 1]);
+    let fixed = p.durations[i].clone();
+    let tv = Var::new("T");
+    // The time of each entry of S, as a polynomial in T (or a number), and T's role.
+    let (t_end, free_t, how) = match (cert.fractions, &fixed, sg::is_scalable(from, to)) {
+        (false, None, _) => {
+            return Err(Error::invalid(format!("{field}.times_are"), format!("local times need a fixed duration, but segment {i} has none"))
+                .with_hint("give the times as fractions s = t/T of the segment"))
+        }
+        (_, Some(t), _) => (MPoly::constant(t.clone()), false, format!("the fixed duration T = {t}")),
+        (true, None, true) => (MPoly::one(), false, "T = 1: the segment is rest to rest with a free duration, and the time change t = T s carries every duration's family to this one".to_string()),
+        (true, None, false) => (MPoly::var(tv), true, "T an unknown (T > 0): the segment's shape depends on its free duration".to_string()),
+    };
+    for (j, s) in cert.times.iter().enumerate() {
+        let bad = if cert.fractions { s.is_negative() || s > &Rat::one() } else { s.is_negative() || fixed.as_ref().is_some_and(|t| s > t) };
+        if bad {
+            return Err(Error::invalid(format!("{field}.times[{j}]"), format!("{s} is outside the segment")).with_hint(if cert.fractions { "fractions lie in [0, 1]" } else { "local times lie in [0, T]" }));
+        }
+    }
+    let k = p.integrators;
+    let mut parts = Vec::new();
+    // The boundary equations in T and all input coefficients (T > 0 among them).
+    let boundary = sg::boundary_formula(p, from, to);
+    let boundary = if free_t { boundary } else { boundary.map_atoms(&mut |a| Formula::Atom(crate::logic::Atom { poly: a.poly.subst(tv, &t_end), rel: a.rel })) };
+    parts.push(boundary);
+    let tau = Var::new("t");
+    let mut unknowns: Vec<Var> = Vec::new();
+    let mut positions_at_tau = Vec::new();
+    for axis in 0..p.dimension {
+        let c: Vec<MPoly> = (0..=p.input_degree).map(|j| MPoly::var(sg::coeff_var(axis, j))).collect();
+        unknowns.extend((0..=p.input_degree).map(|j| sg::coeff_var(axis, j)));
+        let s0: Vec<MPoly> = (0..k).map(|m| MPoly::constant(from.derivs[m][axis].clone())).collect();
+        positions_at_tau.push(dynamics::chain(k, &c, &s0, tau).swap_remove(0));
+    }
+    for s in &cert.times {
+        budget.spend("certificate check", 1)?;
+        let at = if cert.fractions { t_end.scale(s) } else { MPoly::constant(s.clone()) };
+        let xs: Vec<MPoly> = positions_at_tau.iter().map(|x| x.subst(tau, &at)).collect();
+        for ob in &p.obstacles {
+            parts.push(Formula::Not(Box::new(super::curved::substitute(&ob.formula, &p.variables, &xs))));
+        }
+        if let Some(w) = &p.workspace {
+            parts.push(super::curved::substitute(&w.formula, &p.variables, &xs));
+        }
+    }
+    if free_t {
+        unknowns.insert(0, tv);
+    }
+    let sentence = Formula::Exists(unknowns, Box::new(Formula::And(parts)));
+    let out = eliminate(&sentence, &QeOptions::default(), budget)?;
+    let holds = out.result == Formula::False;
+    let unit = if cert.fractions { "fractions s = t/T" } else { "local times" };
+    let times: Vec<String> = cert.times.iter().map(|t| t.to_string()).collect();
+    let constraint = format!("infeasibility certificate: segment {i}, {unit} {{{}}}", times.join(", "));
+    let mut violations = Vec::new();
+    if !holds {
+        violations.push(Violation {
+            segment: i,
+            constraint: constraint.clone(),
+            message: format!(
+                "segment {i}: the time set is not a certificate: some member of the family avoids every obstacle and stays in the workspace at each of these times ({how}; the relaxation decided by {} is {})",
+                out.method, out.result
+            ),
+            time: None,
+            global_time: None,
+            position: None,
+            worst: None,
+        });
+    }
+    Ok(Report {
+        ok: holds,
+        violations,
+        checks: vec![Check { segment: i, constraint, holds }],
+        patterns: Vec::new(),
+        nearest_approach: Vec::new(),
+        method: format!(
+            "exact: the finite relaxation 'ex all input coefficients{}: the boundary equations and, at each time, outside every obstacle and inside the workspace' ({how}), built from the problem independently of the planner's search and decided by {}: {}",
+            if free_t { " and T" } else { "" },
+            out.method,
+            out.result
+        ),
+    })
+}
