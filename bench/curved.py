@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
 """The curved-family benchmark (issue 12): per curved scene the verdict, the native time of
-`qeplan plan` (best of N runs, process start included), the candidates certified exactly by the
-curved search and the size of the refinement's time set S. Writes a Markdown table to stdout.
+`qeplan plan` (best of N runs, process start included), the segments, the candidates certified
+exactly by the curved search (summed over segments), the size of the refinement's time set S
+(the largest over segments), and the parameter region of segment 0 (`formula` when the QE
+engine computed it, `null` when it ran out of its share, `—` when the family has none).
+Writes a Markdown table to stdout.
 
     python3 bench/curved.py [path/to/qeplan] [runs]
 """
@@ -28,17 +31,22 @@ for _ in range(runs):
     subprocess.run([exe, "--version"], capture_output=True)
 start_ms = (time.perf_counter() - t0) / runs * 1000
 
-print("| scene | verdict | certificate | native ms | CPU ms | candidates | \\|S\\| | decided by |")
-print("|---|---|---|---:|---:|---:|---:|---|")
+print("| scene | verdict | certificate | native ms | CPU ms | segments | candidates | \\|S\\| | decided by | region |")
+print("|---|---|---|---:|---:|---:|---:|---:|---|---|")
 for path in scenes:
     results = [once(path) for _ in range(runs)]
     best, _, out = min(results, key=lambda r: r[0])
     best_cpu = min(r[1] for r in results)
-    seg = out["segments"][0]
-    c = seg.get("curved") or {}
+    segs = out["segments"]
+    cs = [s.get("curved") for s in segs if s.get("curved")]
+    c = cs[0] if cs else {}
     verdict = {True: "feasible", False: "infeasible", None: "unknown"}[out["feasible"]]
     cert = "ok" if (out.get("certificate") or {}).get("ok") else ("time set" if c.get("times") and out["feasible"] is False else "—")
     by = "curved search" if c.get("witness_input") else ("curved refinement" if c and out["feasible"] is False else ("curved: unknown" if c else "existing path"))
-    print(f"| {os.path.basename(path)[:-5]} | {verdict} | {cert} | {best * 1000:.1f} | {best_cpu * 1000:.0f} | {c.get('candidates_tried', '—')} | "
-          f"{len(c.get('times', [])) if c else '—'} | {by} |")
+    cand = sum(x.get("candidates_tried", 0) for x in cs) if cs else "—"
+    size = max(len(x.get("times", [])) for x in cs) if cs else "—"
+    reg = segs[0].get("parameter_region")
+    region = "—" if reg is None else ("formula" if reg.get("formula") else "null")
+    print(f"| {os.path.basename(path)[:-5]} | {verdict} | {cert} | {best * 1000:.1f} | {best_cpu * 1000:.0f} | {len(segs)} | {cand} | "
+          f"{size} | {by} | {region} |")
 print(f"\nProcess start (`qeplan --version`): {start_ms:.1f} ms, included in every figure; best of {runs} runs (wall and CPU = user + system of the process, each the best; CPU is the steadier figure on a loaded machine, at microsecond resolution from getrusage).")
