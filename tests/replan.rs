@@ -144,3 +144,31 @@ fn a_live_plan_fed_back_to_verify_verifies() {
     let report = wire(api::verify(&api::VerifyRequest { problem: p, budget: None }).unwrap_or_else(|e| panic!("{e:?}")));
     assert_eq!(report["ok"], json!(true), "{report}");
 }
+
+/// Regression: with continuity the segments share waypoint unknowns, so a live plan must be
+/// the full plan's (not independent segments at rest, which the posts block and which would
+/// claim infeasibility the coupled family does not have).
+#[test]
+fn a_coupled_problem_is_replanned_as_a_whole() {
+    let p = scene("curved-10-waypoints-velocity-continuity");
+    let full = wire(api::plan(&request(&p)).unwrap());
+    let mut r = Replanner::new();
+    let live = wire(r.replan(&request(&p)).unwrap());
+    assert_eq!(comparable(live.clone())["segments"], comparable(full.clone())["segments"]);
+    assert_eq!(live["feasible"], true);
+    assert_eq!(live["replanned"].as_array().unwrap().len(), 11);
+}
+
+/// Regression: a chosen family member is part of its segment's cache key.
+#[test]
+fn a_chosen_family_member_is_not_taken_from_the_cache() {
+    let p = scene("curved-figure1-degree2-free");
+    let mut r = Replanner::new();
+    let first = wire(r.replan(&request(&p)).unwrap());
+    assert_eq!(first["feasible"], true);
+    let mut chosen = p.clone();
+    chosen["family_parameters"] = json!([{"segment": 0, "values": ["0", "0"]}]);
+    let live = wire(r.replan(&request(&chosen)).unwrap());
+    assert_eq!(live["feasible"], false, "the straight member meets the disk");
+    assert_eq!(live["replanned"], json!([0]));
+}

@@ -32,8 +32,11 @@ use crate::logic::{Atom, Formula};
 use crate::poly::{MPoly, UPoly, Var};
 use crate::qe::{eliminate, QeOptions};
 
-/// Steps the QE call of one region may use, at most (and at most a quarter of what is left).
-pub const REGION_STEPS: u64 = 4_000_000;
+/// Steps the QE calls of one region may use, at most (and at most a quarter of what is left).
+/// One-parameter parts need far less (the 1-D overshoot family: under 60k); a two-parameter
+/// disk part of Figure 1 needs more than 10^12 with today's CAD, so a larger share would only
+/// slow every curved plan down (4M steps are about 140 ms natively).
+pub const REGION_STEPS: u64 = 500_000;
 /// Below this share the region is not attempted.
 const MIN_REGION_STEPS: u64 = 20_000;
 
@@ -191,7 +194,11 @@ fn eliminate_parts(parts: &[Formula], sub: &Budget) -> Result<(Formula, Vec<Stri
     let mut answers = Vec::with_capacity(parts.len());
     let mut labels: Vec<String> = Vec::new();
     let mut methods: Vec<String> = Vec::new();
-    for (i, phi) in parts.iter().enumerate() {
+    // Parts in fewer parameters first: they are cheap, and one that is false decides the set.
+    let mut order: Vec<usize> = (0..parts.len()).collect();
+    order.sort_by_key(|&i| parts[i].free_vars().len());
+    for i in order {
+        let phi = &parts[i];
         let o = eliminate(phi, &QeOptions::default(), sub).map_err(|e| (i, e))?;
         if o.result == Formula::False {
             return Ok((Formula::False, vec![method_label(&o)], vec![o.method]));
