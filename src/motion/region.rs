@@ -37,6 +37,10 @@ use crate::qe::{eliminate, QeOptions};
 /// disk part of Figure 1 needs more than 10^12 with today's CAD, so a larger share would only
 /// slow every curved plan down (4M steps are about 140 ms natively).
 pub const REGION_STEPS: u64 = 500_000;
+/// Steps a part in two parameters may use: with today's CAD none of the measured ones (a disk
+/// or a box against a two-parameter family) finishes under 10^12, so a small share keeps every
+/// two-parameter curved plan fast while a better engine would still be used.
+const TWO_PARAMETER_STEPS: u64 = 100_000;
 /// Below this share the region is not attempted.
 const MIN_REGION_STEPS: u64 = 20_000;
 
@@ -199,7 +203,17 @@ fn eliminate_parts(parts: &[Formula], sub: &Budget) -> Result<(Formula, Vec<Stri
     order.sort_by_key(|&i| parts[i].free_vars().len());
     for i in order {
         let phi = &parts[i];
-        let o = eliminate(phi, &QeOptions::default(), sub).map_err(|e| (i, e))?;
+        // A part in two parameters gets a small share of its own (see [`TWO_PARAMETER_STEPS`]),
+        // charged to `sub` afterwards.
+        let o = if phi.free_vars().len() >= 2 {
+            let two = Budget::new(TWO_PARAMETER_STEPS.min(sub.remaining()));
+            let o = eliminate(phi, &QeOptions::default(), &two);
+            let _ = sub.spend("parameter region", if o.is_err() { two.limit() } else { two.spent() });
+            o
+        } else {
+            eliminate(phi, &QeOptions::default(), sub)
+        };
+        let o = o.map_err(|e| (i, e))?;
         if o.result == Formula::False {
             return Ok((Formula::False, vec![method_label(&o)], vec![o.method]));
         }
@@ -309,12 +323,14 @@ pub fn region(p: &Problem, index: usize, from: &State, to: &State, planned: Opti
     };
     match out {
         Ok((f, labels, methods)) => {
-            region.method = Some(labels.join(" + "));
+            // One word for the page: CAD if any part needed it, else the first method used.
+            let label = if labels.iter().any(|l| l == "cad") { "cad".to_string() } else if labels.iter().any(|l| l == "vs") { "vs".to_string() } else { labels.first().cloned().unwrap_or_else(|| "simplification".into()) };
+            region.method = Some(label);
             region.formula = Some(f.to_string());
             region.reason = format!("exactly {what} (quantifier elimination, one sentence per obstacle, workspace conjunct and bound: {})", methods.join("; "));
         }
         Err((i, Error::Budget(b))) => {
-            region.reason = format!("not computed: the QE engine's share of {share} steps of the plan's budget did not suffice for {} ({b}); the set would be {what}", part_name(i));
+            region.reason = format!("not computed: the QE engine's share of the plan's budget ({share} steps, at most {TWO_PARAMETER_STEPS} for a part in two parameters) did not suffice for {} ({b}); the set would be {what}", part_name(i));
         }
         Err((i, Error::Unsupported { what: w, .. })) => {
             region.reason = format!("not computed: the QE engine does not handle {} yet ({w}); the set would be {what}", part_name(i));
