@@ -85,11 +85,18 @@ fn family_for(p: &Problem, from: &State, to: &State, index: usize, budget: &Budg
         (None, true) => Mode::Scaled,
         (None, false) => return Ok(None),
     };
-    let t_end = match &mode {
-        Mode::Fixed(t) => t.clone(),
-        _ => Rat::one(),
-    };
-    Ok(Family::new(p, from, to, &t_end, budget)?.map(|f| (f, mode)))
+    // The number of parameters does not depend on the duration (scaling the columns by `T^j`
+    // and the rows by `T^i` turns the boundary matrix of `T` into that of `T = 1`), so count
+    // them at `T = 1` first: a determined family costs nothing more, whatever its duration.
+    let one = Rat::one();
+    let Some(unit) = Family::new(p, from, to, &one, budget)? else { return Ok(None) };
+    if !(1..=2).contains(&unit.params()) {
+        return Ok(None);
+    }
+    match &mode {
+        Mode::Fixed(t) if *t != one => Ok(Family::new(p, from, to, t, budget)?.map(|f| (f, mode))),
+        _ => Ok(Some((unit, mode))),
+    }
 }
 
 /// Parameter names that no position variable (and not `s`, `t`) uses: `p`, `q`, else with a
@@ -270,9 +277,6 @@ fn method_label(out: &crate::qe::QeOutput) -> String {
 pub fn region(p: &Problem, index: usize, from: &State, to: &State, planned: Option<(&[UPoly], &Rat)>, budget: &Budget) -> Result<Option<ParameterRegion>> {
     let Some((fam, mode)) = family_for(p, from, to, index, budget)? else { return Ok(None) };
     let n = fam.params();
-    if n == 0 || n > 2 {
-        return Ok(None);
-    }
     let scaled = mode == Mode::Scaled;
     let zs = names(p, n);
     let s = Var::new(if scaled { "s" } else { "t" });
@@ -357,7 +361,7 @@ pub enum Chosen {
 pub fn chosen_member(p: &Problem, index: usize, entry: usize, values: &[Rat], from: &State, to: &State, budget: &Budget) -> Result<Chosen> {
     let field = format!("family_parameters[{entry}]");
     let fam = family_for(p, from, to, index, budget)?;
-    let Some((fam, mode)) = fam.filter(|(f, _)| (1..=2).contains(&f.params())) else {
+    let Some((fam, mode)) = fam else {
         return Err(Error::invalid(format!("{field}.segment"), format!("segment {index} has no family of one or two parameters (its parameter_region is null)"))
             .with_hint("choose parameters only for segments whose plan reports a parameter_region"));
     };
