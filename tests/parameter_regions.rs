@@ -270,3 +270,19 @@ fn bad_continuity_inputs_are_clear_errors() {
         assert!(format!("{e:?}").contains(needle), "{c}, {k} integrators: {e:?}");
     }
 }
+
+/// Regression: the paper's waypoint formulas took a shared (continuity) waypoint velocity as 0
+/// silently; they now say they do not handle it.
+#[test]
+fn waypoint_formulas_refuse_shared_waypoint_states() {
+    let p = scene("curved-10-waypoints-velocity-continuity");
+    for form in ["11", "12", "segment"] {
+        let e = api::formula(&api::FormulaRequest { problem: p.clone(), form: form.into(), syntax: None, segment: None, pattern: None, budget: None })
+            .err()
+            .unwrap_or_else(|| panic!("form {form} should be refused"));
+        assert_eq!(e.code, "unsupported", "{form}: {e:?}");
+        assert!(e.message.contains("continuity"), "{e:?}");
+    }
+    // The start-to-goal forms do not involve the waypoints.
+    assert!(api::formula(&api::FormulaRequest { problem: p, form: "9".into(), syntax: None, segment: None, pattern: None, budget: None }).is_ok());
+}

@@ -272,6 +272,17 @@ fn pattern_atoms(p: &Problem, b_s: &Built, pattern: &str) -> Vec<Formula> {
         .collect()
 }
 
+fn form_name(f: Form) -> &'static str {
+    match f {
+        Form::Post => "(8)",
+        Form::Feasible => "(9)",
+        Form::WithObstacles => "(10)",
+        Form::Pattern => "(11)",
+        Form::Decomposition => "(12)",
+        Form::Segment => "segment",
+    }
+}
+
 /// Build a formula for the problem.
 ///
 /// # Errors
@@ -289,6 +300,13 @@ pub fn build_form(p: &Problem, form: Form, segment: usize, pattern: Option<&str>
             return Err(Error::invalid("pattern", format!("\"{pt}\" is not a velocity pattern for dimension {}", p.dimension))
                 .with_hint("one of + - 0 per axis, e.g. +-"));
         }
+    }
+    if p.coupled() && matches!(form, Form::Pattern | Form::Decomposition | Form::Segment) {
+        // These forms take each waypoint's state as given; a shared (continuity) state is not.
+        return Err(Error::unsupported(
+            format!("formula {} for a problem whose waypoint states are shared under continuity \"{}\" (not yet: the forms take every waypoint state as given)", form_name(form), p.continuity.as_str()),
+            Some("give the waypoint velocities, or use \"continuity\": \"position\"".into()),
+        ));
     }
     let t_nonneg = rel(MPoly::var(t), Rel::Ge, MPoly::zero());
     Ok(match form {
