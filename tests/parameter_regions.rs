@@ -286,3 +286,52 @@ fn waypoint_formulas_refuse_shared_waypoint_states() {
     // The start-to-goal forms do not involve the waypoints.
     assert!(api::formula(&api::FormulaRequest { problem: p, form: "9".into(), syntax: None, segment: None, pattern: None, budget: None }).is_ok());
 }
+
+/// A corridor blocked by a disk after a waypoint whose velocity is shared: the second segment
+/// alone, with that velocity and its duration free, is refuted over a finite time set, which
+/// proves the coupled problem infeasible; `verify` re-checks the set on its own encoding (all
+/// coefficients, the duration and the shared velocity unknown).
+#[test]
+fn a_coupled_problem_is_infeasible_only_with_a_certificate_that_verify_re_checks() {
+    let p = scene("curved-continuity-corridor-infeasible");
+    let out = plan(p.clone());
+    assert_eq!(out["feasible"], false, "{}", out["reason"]);
+    let seg = &out["segments"][1];
+    assert_eq!(seg["decision"], "infeasible");
+    let reason = seg["reason"].as_str().unwrap();
+    assert!(reason.contains("shared waypoint velocities") && reason.contains("relaxation of the coupled problem"), "{reason}");
+    let c = &seg["curved"];
+    let mut q = p.clone();
+    q["infeasibility_certificate"] = json!({"segment": 1, "times": c["times"], "times_are": c["times_are"]});
+    let r = serde_json::to_value(api::verify(&VerifyRequest { problem: q.clone(), budget: None }).unwrap()).unwrap();
+    assert_eq!(r["ok"], true, "{r}");
+    assert!(r["method"].as_str().unwrap().contains("shared under continuity"), "{r}");
+    q["infeasibility_certificate"]["times"] = json!([c["times"][0]]);
+    let r = serde_json::to_value(api::verify(&VerifyRequest { problem: q, budget: None }).unwrap()).unwrap();
+    assert_eq!(r["ok"], false, "one time is not enough: {r}");
+    // Independently, by hand in the unscaled coordinates: x(t) = 1/2 + u t + a1 t^3/6 + a2 t^4/12,
+    // y(t) = w t + b1 t^3/6 + b2 t^4/12 (a(0) = 0), at rest at (7/2, 0) at T.
+    let times: Vec<Rat> = c["times"].as_array().unwrap().iter().map(rat).collect();
+    let mut parts = vec![
+        "T > 0".to_string(),
+        "1/2 + u*T + a1*T^3/6 + a2*T^4/12 = 7/2".into(),
+        "u + a1*T^2/2 + a2*T^3/3 = 0".into(),
+        "w*T + b1*T^3/6 + b2*T^4/12 = 0".into(),
+        "w + b1*T^2/2 + b2*T^3/3 = 0".into(),
+    ];
+    for s in &times {
+        let x = format!("(1/2 + u*({s})*T + a1*(({s})*T)^3/6 + a2*(({s})*T)^4/12)");
+        let y = format!("(w*({s})*T + b1*(({s})*T)^3/6 + b2*(({s})*T)^4/12)");
+        parts.push(format!("({x} - 2)^2 + {y}^2 > 1 and {y} >= -1/2 and {y} <= 1/2 and {x} >= -2 and {x} <= 4"));
+    }
+    let text = parts.join(" and ");
+    match api::qe(&api::QeRequest { formula: format!("ex T, u, w, a1, a2, b1, b2: {text}"), ..Default::default() }) {
+        Ok(q) => assert_eq!(q.result, "false", "{text}"),
+        Err(e) => eprintln!("qeplan qe on the seven-unknown encoding: {} (z3 decides below where installed)", e.message),
+    }
+    if qe_common::z3_available() {
+        assert_eq!(qe_common::z3_check(&parse(&text)), "unsat", "{text}");
+    } else {
+        eprintln!("SKIP z3 part: z3 is not installed (scripts/setup.sh installs it)");
+    }
+}

@@ -81,15 +81,15 @@ pub fn parse(v: &serde_json::Value, field: &str, p: &Problem) -> Result<TimeSetC
 /// segment whose waypoint states are shared (`continuity`); budget errors.
 pub fn check(p: &Problem, cert: &TimeSetCertificate, field: &str, budget: &Budget) -> Result<Report> {
     let i = cert.segment;
-    if (1..p.integrators).any(|j| p.shares(i, j) || p.shares(i + 1, j)) {
-        return Err(Error::invalid(format!("{field}.segment"), format!("segment {i} has a waypoint state shared under continuity \"{}\"; a time set of one segment is no certificate for a coupled family", p.continuity.as_str())));
-    }
+    // Shared waypoint derivatives (continuity) are unknowns of the relaxation: the segment alone
+    // with them free is a relaxation of the coupled problem.
+    let shared = (1..p.integrators).any(|j| p.shares(i, j) || p.shares(i + 1, j));
     let states = p.states();
     let (from, to) = (states[i], states[i + 1]);
     let fixed = p.durations[i].clone();
     let tv = Var::new("T");
     // The time of each entry of S, as a polynomial in T (or a number), and T's role.
-    let (t_end, free_t, how) = match (cert.fractions, &fixed, sg::is_scalable(from, to)) {
+    let (t_end, free_t, how) = match (cert.fractions, &fixed, sg::is_scalable(from, to) && !shared) {
         (false, None, _) => {
             return Err(Error::invalid(format!("{field}.times_are"), format!("local times need a fixed duration, but segment {i} has none"))
                 .with_hint("give the times as fractions s = t/T of the segment"))
@@ -105,20 +105,43 @@ pub fn check(p: &Problem, cert: &TimeSetCertificate, field: &str, budget: &Budge
         }
     }
     let k = p.integrators;
-    let mut parts = Vec::new();
-    // The boundary equations in T and all input coefficients (T > 0 among them).
-    let boundary = sg::boundary_formula(p, from, to);
-    let boundary = if free_t { boundary } else { boundary.map_atoms(&mut |a| Formula::Atom(crate::logic::Atom { poly: a.poly.subst(tv, &t_end), rel: a.rel })) };
-    parts.push(boundary);
-    let tau = Var::new("t");
     let mut unknowns: Vec<Var> = Vec::new();
+    // A state component: its given value, or an unknown when it is shared.
+    let mut state = |idx: usize, j: usize, axis: usize, end: &str| -> MPoly {
+        if p.shares(idx, j) {
+            let v = Var::new(&format!("w_{end}{j}_{axis}"));
+            unknowns.push(v);
+            MPoly::var(v)
+        } else {
+            MPoly::constant(states[idx].derivs[j][axis].clone())
+        }
+    };
+    // The boundary equations in T and all input coefficients, written out here: the chain's
+    // end state equals the goal's, a(0) = 0 where asked, T > 0.
+    let mut parts = vec![Formula::Atom(crate::logic::Atom { poly: MPoly::var(tv), rel: crate::arith::Rel::Gt })];
+    let tau = Var::new("t");
     let mut positions_at_tau = Vec::new();
+    let mut coeffs: Vec<Var> = Vec::new();
     for axis in 0..p.dimension {
         let c: Vec<MPoly> = (0..=p.input_degree).map(|j| MPoly::var(sg::coeff_var(axis, j))).collect();
-        unknowns.extend((0..=p.input_degree).map(|j| sg::coeff_var(axis, j)));
-        let s0: Vec<MPoly> = (0..k).map(|m| MPoly::constant(from.derivs[m][axis].clone())).collect();
+        coeffs.extend((0..=p.input_degree).map(|j| sg::coeff_var(axis, j)));
+        let s0: Vec<MPoly> = (0..k).map(|m| state(i, m, axis, "start")).collect();
+        let s1: Vec<MPoly> = (0..k).map(|m| state(i + 1, m, axis, "end")).collect();
+        let ds = dynamics::chain(k, &c, &s0, tv);
+        for m in 0..k {
+            parts.push(Formula::Atom(crate::logic::Atom { poly: &ds[m] - &s1[m], rel: crate::arith::Rel::Eq }));
+        }
+        for (j, free) in sg::unknown_mask(p).iter().enumerate() {
+            if !free {
+                parts.push(Formula::Atom(crate::logic::Atom { poly: MPoly::var(sg::coeff_var(axis, j)), rel: crate::arith::Rel::Eq }));
+            }
+        }
         positions_at_tau.push(dynamics::chain(k, &c, &s0, tau).swap_remove(0));
     }
+    if !free_t {
+        parts = parts.into_iter().map(|f| f.map_atoms(&mut |a| Formula::Atom(crate::logic::Atom { poly: a.poly.subst(tv, &t_end), rel: a.rel }))).collect();
+    }
+    unknowns.extend(coeffs);
     for s in &cert.times {
         budget.spend("certificate check", 1)?;
         let at = if cert.fractions { t_end.scale(s) } else { MPoly::constant(s.clone()) };
@@ -133,6 +156,7 @@ pub fn check(p: &Problem, cert: &TimeSetCertificate, field: &str, budget: &Budge
     if free_t {
         unknowns.insert(0, tv);
     }
+    unknowns.dedup();
     let sentence = Formula::Exists(unknowns, Box::new(Formula::And(parts)));
     let out = eliminate(&sentence, &QeOptions::default(), budget)?;
     let holds = out.result == Formula::False;
@@ -161,8 +185,9 @@ pub fn check(p: &Problem, cert: &TimeSetCertificate, field: &str, budget: &Budge
         patterns: Vec::new(),
         nearest_approach: Vec::new(),
         method: format!(
-            "exact: the finite relaxation 'ex all input coefficients{}: the boundary equations and, at each time, outside every obstacle and inside the workspace' ({how}), built from the problem independently of the planner's search and decided by {}: {}",
+            "exact: the finite relaxation 'ex all input coefficients{}{}: the boundary equations and, at each time, outside every obstacle and inside the workspace' ({how}), built from the problem independently of the planner's search and decided by {}: {}",
             if free_t { " and T" } else { "" },
+            if shared { ", and the waypoint velocities shared under continuity (the segment alone: a relaxation of the coupled problem)" } else { "" },
             out.method,
             out.result
         ),

@@ -37,32 +37,69 @@ const ROUNDS: usize = 8;
 /// Steps one QE call may use (charged to the plan's budget afterwards).
 const QE_STEPS: u64 = 1_000_000;
 
-/// The joint affine family in `(c'_{axis, j}, T)`.
+/// Which boundary quantities of the segment are unknowns besides the scaled coefficients and
+/// the duration: shared waypoint velocities (continuity) at either end, through `w = v T` (so
+/// the equations stay linear), and whether the duration is fixed.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Freedom {
+    pub free_from: bool,
+    pub free_to: bool,
+    pub fixed_t: Option<Rat>,
+}
+
+/// The joint affine family in `(c'_{axis, j}, T[, w0_axis][, w1_axis])`.
 struct Joint {
     set: linear::Affine,
-    /// Unknowns per axis (`r + 1`); `T` is the last unknown.
+    /// Unknowns per axis (`r + 1`); `T` follows the coefficients.
     per_axis: usize,
+    dim: usize,
     x0: Vec<Rat>,
     v0: Vec<Rat>,
+    v1: Vec<Rat>,
+    freedom: Freedom,
 }
 
 impl Joint {
-    fn new(p: &Problem, from: &State, to: &State) -> Option<Joint> {
+    fn t_index(&self) -> usize {
+        self.dim * self.per_axis
+    }
+    fn w0_index(&self, axis: usize) -> Option<usize> {
+        self.freedom.free_from.then(|| self.t_index() + 1 + axis)
+    }
+    fn w1_index(&self, axis: usize) -> Option<usize> {
+        self.freedom.free_to.then(|| self.t_index() + 1 + if self.freedom.free_from { self.dim } else { 0 } + axis)
+    }
+
+    fn new(p: &Problem, from: &State, to: &State, freedom: Freedom) -> Option<Joint> {
         let (dim, r) = (p.dimension, p.input_degree);
         let per_axis = r + 1;
-        let n = dim * per_axis + 1;
+        let n = dim * per_axis + 1 + dim * (usize::from(freedom.free_from) + usize::from(freedom.free_to));
+        let mut j = Joint { set: linear::Affine { particular: Vec::new(), directions: Vec::new() }, per_axis, dim, x0: from.derivs[0].clone(), v0: from.derivs[1].clone(), v1: to.derivs[1].clone(), freedom };
+        let ti = j.t_index();
         let (mut a, mut b) = (Vec::new(), Vec::new());
         for axis in 0..dim {
             let (x0, x1) = (&from.derivs[0][axis], &to.derivs[0][axis]);
-            let (v0, v1) = (from.derivs[1][axis].clone(), to.derivs[1][axis].clone());
             let mut pos = vec![Rat::zero(); n];
             let mut vel = vec![Rat::zero(); n];
-            for j in 0..per_axis {
-                pos[axis * per_axis + j] = Rat::frac(1, ((j + 1) * (j + 2)) as i64);
-                vel[axis * per_axis + j] = Rat::frac(1, (j + 1) as i64);
+            for jj in 0..per_axis {
+                pos[axis * per_axis + jj] = Rat::frac(1, ((jj + 1) * (jj + 2)) as i64);
+                vel[axis * per_axis + jj] = Rat::frac(1, (jj + 1) as i64);
             }
-            pos[n - 1] = v0.clone();
-            vel[n - 1] = &v0 - &v1;
+            // v0 T (or w0) in both rows; - v1 T (or - w1) in the velocity row.
+            match j.w0_index(axis) {
+                Some(w) => {
+                    pos[w] = Rat::one();
+                    vel[w] = Rat::one();
+                }
+                None => {
+                    pos[ti] = &pos[ti] + &j.v0[axis];
+                    vel[ti] = &vel[ti] + &j.v0[axis];
+                }
+            }
+            match j.w1_index(axis) {
+                Some(w) => vel[w] = -Rat::one(),
+                None => vel[ti] = &vel[ti] - &j.v1[axis],
+            }
             a.push(pos);
             b.push(x1 - x0);
             a.push(vel);
@@ -74,8 +111,14 @@ impl Joint {
                 b.push(Rat::zero());
             }
         }
-        let set = linear::solve(&a, &b, n)?;
-        Some(Joint { set, per_axis, x0: from.derivs[0].clone(), v0: from.derivs[1].clone() })
+        if let Some(t) = &j.freedom.fixed_t {
+            let mut row = vec![Rat::zero(); n];
+            row[ti] = Rat::one();
+            a.push(row);
+            b.push(t.clone());
+        }
+        j.set = linear::solve(&a, &b, n)?;
+        Some(j)
     }
 
     fn params(&self) -> usize {
@@ -94,15 +137,22 @@ impl Joint {
     }
 
     fn duration(&self, zs: &[Var]) -> MPoly {
-        self.unknown(self.set.particular.len() - 1, zs)
+        self.unknown(self.t_index(), zs)
+    }
+
+    /// `v0 T` of one axis (the unknown `w0` when the start velocity is shared).
+    fn start_term(&self, axis: usize, zs: &[Var]) -> MPoly {
+        match self.w0_index(axis) {
+            Some(w) => self.unknown(w, zs),
+            None => self.duration(zs).scale(&self.v0[axis]),
+        }
     }
 
     /// The position of each axis at the fraction `s`, in the parameters.
     fn positions_at(&self, s: &Rat, zs: &[Var]) -> Vec<MPoly> {
-        let t = self.duration(zs);
-        (0..self.x0.len())
+        (0..self.dim)
             .map(|axis| {
-                let mut x = &MPoly::constant(self.x0[axis].clone()) + &t.scale(&(&self.v0[axis] * s));
+                let mut x = &MPoly::constant(self.x0[axis].clone()) + &self.start_term(axis, zs).scale(s);
                 for j in 0..self.per_axis {
                     let k = &s.pow_u(j as u32 + 2) * &Rat::frac(1, ((j + 1) * (j + 2)) as i64);
                     x = &x + &self.unknown(axis * self.per_axis + j, zs).scale(&k);
@@ -119,8 +169,8 @@ impl Joint {
         let t = self.duration(zs);
         let t2 = &t * &t;
         let mut out = Vec::new();
-        for axis in 0..self.x0.len() {
-            let mut tv = t.scale(&self.v0[axis]);
+        for axis in 0..self.dim {
+            let mut tv = self.start_term(axis, zs);
             let mut t2a = MPoly::zero();
             for j in 0..self.per_axis {
                 let c = self.unknown(axis * self.per_axis + j, zs);
@@ -136,18 +186,20 @@ impl Joint {
         out
     }
 
-    /// The duration and the input coefficients `c_j = c'_j / T^(j+2)` per axis at rational
-    /// parameters; `None` unless the duration is positive.
-    fn member(&self, z: &[Rat]) -> Option<(Rat, Vec<Vec<Rat>>)> {
+    /// The duration, the input coefficients `c_j = c'_j / T^(j+2)` per axis and the start
+    /// velocity per axis at rational parameters; `None` unless the duration is positive.
+    fn member(&self, z: &[Rat]) -> Option<(Rat, Vec<Vec<Rat>>, Vec<Rat>)> {
         let u = sg::affine_point(&self.set, z);
-        let t = u.last()?.clone();
+        let t = u.get(self.t_index())?.clone();
         if !t.is_positive() {
             return None;
         }
-        let inputs = (0..self.x0.len())
+        let inv = t.recip().expect("T > 0");
+        let inputs = (0..self.dim)
             .map(|axis| (0..self.per_axis).map(|j| &u[axis * self.per_axis + j] * &t.pow_u(j as u32 + 2).recip().expect("T > 0")).collect())
             .collect();
-        Some((t, inputs))
+        let v0 = (0..self.dim).map(|axis| self.w0_index(axis).map_or_else(|| self.v0[axis].clone(), |w| &u[w] * &inv)).collect();
+        Some((t, inputs, v0))
     }
 }
 
@@ -155,7 +207,17 @@ impl Joint {
 ///
 /// # Errors
 /// Budget errors naming the stage ("curved refinement", ...).
-pub(crate) fn refine(p: &Problem, from: &State, to: &State, cl: &Clearance, mut report: CurvedReport, budget: &Budget) -> Result<Outcome> {
+pub(crate) fn refine(p: &Problem, from: &State, to: &State, cl: &Clearance, report: CurvedReport, budget: &Budget) -> Result<Outcome> {
+    refine_with(p, from, to, cl, report, Freedom::default(), budget)
+}
+
+/// [`refine`] with shared waypoint velocities and a fixed duration as `freedom` says. With a
+/// shared end the family is a relaxation of the coupled problem (the neighbour's constraints
+/// are dropped): false still proves the coupled problem infeasible, and a candidate that passes
+/// proves nothing (its end velocities need not suit the neighbours), so it stops the refinement.
+pub(crate) fn refine_with(p: &Problem, from: &State, to: &State, cl: &Clearance, mut report: CurvedReport, freedom: Freedom, budget: &Budget) -> Result<Outcome> {
+    let coupled = freedom.free_from || freedom.free_to;
+    let fixed = freedom.fixed_t.clone();
     report.times_are_fractions = true;
     if p.integrators != 2 {
         let reason = format!(
@@ -164,7 +226,7 @@ pub(crate) fn refine(p: &Problem, from: &State, to: &State, cl: &Clearance, mut 
         );
         return Ok(Outcome::Unknown { reason, report });
     }
-    let Some(joint) = Joint::new(p, from, to) else {
+    let Some(joint) = Joint::new(p, from, to, freedom) else {
         let reason = "the boundary equations, with the duration as an unknown, have no solution: no input of this degree joins the two states for any duration".to_string();
         return Ok(Outcome::Infeasible { reason, report });
     };
@@ -210,24 +272,36 @@ pub(crate) fn refine(p: &Problem, from: &State, to: &State, cl: &Clearance, mut 
         if out.result == Formula::False {
             let names: Vec<String> = p.obstacles.iter().map(|o| format!("\"{}\"", o.name)).collect();
             let reason = format!(
-                "every path of this family meets {}{} at some time in {{{}}} ({unit}), whatever its duration: the sentence 'ex duration T > 0 and free coefficients: the path avoids every obstacle{}{} at each of these fractions of T' is false (decided exactly by {}; the duration is an unknown through the scaled coefficients c_j T^(j+2), so this covers every duration); {} rounded candidate(s) were certified before",
+                "every path of this family meets {}{} at some time in {{{}}} ({unit}), {}: the sentence 'ex duration T > 0{} and free coefficients: the path avoids every obstacle{}{} at each of these fractions of T' is false (decided exactly by {}{}); {} rounded candidate(s) were certified before",
                 if names.len() == 1 { format!("obstacle {}", names[0]) } else { format!("one of the obstacles {}", names.join(", ")) },
                 if p.workspace.is_some() { " or leaves the workspace" } else { "" },
                 fmt_times(&times),
+                match (&fixed, coupled) {
+                    (Some(t), false) => format!("at its fixed duration {t}"),
+                    (Some(t), true) => format!("at its fixed duration {t} and whatever its shared waypoint velocities"),
+                    (None, false) => "whatever its duration".to_string(),
+                    (None, true) => "whatever its duration and its shared waypoint velocities".to_string(),
+                },
+                if coupled { ", shared waypoint velocities" } else { "" },
                 if p.workspace.is_some() { " and stays in the workspace" } else { "" },
                 if has_bounds { " within the bounds" } else { "" },
                 out.method,
+                if fixed.is_some() { "" } else { "; the duration is an unknown through the scaled coefficients c_j T^(j+2), so this covers every duration" },
                 report.candidates
             );
             return Ok(Outcome::Infeasible { reason, report });
         }
         let Some(point) = out.point.filter(|pt| pt.len() == n) else { break };
         let z: Vec<Rat> = point.iter().map(|(_, r)| simple_rational(r)).collect();
-        let Some((t, inputs)) = joint.member(&z) else { break };
+        let Some((t, inputs, v0)) = joint.member(&z) else { break };
         report.candidates += 1;
         durations.push(t.clone());
-        let positions: Vec<UPoly> = (0..p.dimension).map(|a| sg::position_from_input(2, &inputs[a], &[joint.x0[a].clone(), joint.v0[a].clone()])).collect();
+        let positions: Vec<UPoly> = (0..p.dimension).map(|a| sg::position_from_input(2, &inputs[a], &[joint.x0[a].clone(), v0[a].clone()])).collect();
         let collision = path_failure(p, &positions, &t, budget)?;
+        if collision.is_none() && coupled {
+            // A member of the relaxation clears the obstacles: nothing more to learn here.
+            break;
+        }
         if collision.is_none() {
             let seg = Segment { duration: t.clone(), position: positions.clone(), claimed_pattern: None, claimed_velocity: None, claimed_input: None };
             if bounds_hold_t(p, &seg, budget)? {

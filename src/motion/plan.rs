@@ -569,8 +569,8 @@ fn trajectory_of<'a>(plans: impl Iterator<Item = &'a SegmentPlan>) -> Option<Tra
 /// the paper's fast path; then the central differences `(x_{i+1} - x_{i-1}) / 2` for velocities,
 /// exact rationals), plans each segment with them (certified exactly as always), and `verify`
 /// checks the continuity exactly. A segment that fails with the proposed values proves nothing
-/// about the coupled family, so it is reported `unknown` (a certificate over the shared unknowns
-/// is not built yet).
+/// about the coupled family: it is `infeasible` only when the segment alone, with its shared
+/// velocities free, is refuted over a finite time set (two integrators), else `unknown`.
 pub fn plan(p: &Problem, budget: &Budget) -> Result<PlanOutput> {
     let given: Vec<State> = p.states().into_iter().cloned().collect();
     let mut plans = plan_states(p, &given, budget)?;
@@ -586,18 +586,62 @@ pub fn plan(p: &Problem, budget: &Budget) -> Result<PlanOutput> {
             let shared = (1..p.integrators).any(|j| p.shares(s.index, j) || p.shares(s.index + 1, j));
             let chosen = p.family_parameters.iter().any(|c| c.segment == s.index);
             if s.verdict == Verdict::Infeasible && shared && !chosen {
+                // A certificate for the coupled problem: this segment alone, its shared
+                // waypoint velocities free (the neighbours' constraints dropped), refuted over
+                // a finite time set.
+                let tried = match coupled_certificate(p, &given, s.index, budget)? {
+                    Ok(cert) => {
+                        *s = cert;
+                        continue;
+                    }
+                    Err(why) => why,
+                };
                 s.verdict = Verdict::Unknown;
                 s.reason = format!(
-                    "unknown: with the proposed values of the waypoint {} shared under continuity \"{}\" (zero, then central differences) this segment {}; other shared values may work, and a proof of infeasibility over the shared unknowns is not built yet; this is not a proof of infeasibility",
+                    "unknown: with the proposed values of the waypoint {} shared under continuity \"{}\" (zero, then central differences) this segment {}; other shared values may work; the relaxation with the shared velocities free {}; this is not a proof of infeasibility",
                     if p.continuity.shared_orders() >= 2 { "velocities and accelerations" } else { "velocities" },
                     p.continuity.as_str(),
-                    s.reason
+                    s.reason,
+                    tried
                 );
                 s.duration_independent = false;
             }
         }
     }
     report(p, plans, true, budget)
+}
+
+/// Segment `i` of a coupled problem proved infeasible with its shared waypoint velocities free
+/// ([`super::freeduration::refine_with`]), as its plan; else what the attempt reached.
+fn coupled_certificate(p: &Problem, given: &[State], i: usize, budget: &Budget) -> Result<std::result::Result<SegmentPlan, String>> {
+    use super::curved::{Clearance, CurvedReport, Outcome};
+    use super::freeduration::{refine_with, Freedom};
+    if p.integrators != 2 {
+        return Ok(Err(format!("is built for chains of two integrators only (not yet for {})", p.integrators)));
+    }
+    let (from, to) = (&given[i], &given[i + 1]);
+    let Some(cl) = Clearance::new(p, from, to, true) else { return Ok(Err("was not tried (a region has quantifiers)".into())) };
+    let freedom = Freedom { free_from: p.shares(i, 1), free_to: p.shares(i + 1, 1), fixed_t: p.durations[i].clone() };
+    let report = CurvedReport { times_are_fractions: true, ..CurvedReport::default() };
+    match refine_with(p, from, to, &cl, report, freedom, budget)? {
+        Outcome::Infeasible { reason, report } => {
+            let mut out = empty_plan(p, i, from, to);
+            out.verdict = Verdict::Infeasible;
+            out.method = "counterexample-guided refinement over times with the shared waypoint velocities and the duration as unknowns (a relaxation of the coupled problem)".into();
+            out.reason = format!("{reason}; this segment alone (its neighbours' constraints dropped) is a relaxation of the coupled problem, so no choice of the shared velocities helps");
+            out.parameter_set = "false".into();
+            out.parameter_set_exact = true;
+            out.failure = Some(Failure { constraint: "curved family".into(), message: out.reason.clone(), time: None, position: None });
+            out.curved = Some(report);
+            Ok(Ok(out))
+        }
+        Outcome::Unknown { report, .. } | Outcome::Feasible { report, .. } => Ok(Err(format!(
+            "was not refuted ({} round(s), |S| = {}: {{{}}})",
+            report.rounds,
+            report.times.len(),
+            report.times.iter().map(|t| t.to_string()).collect::<Vec<_>>().join(", ")
+        ))),
+    }
 }
 
 fn plan_states(p: &Problem, states: &[State], budget: &Budget) -> Result<Vec<SegmentPlan>> {
