@@ -251,6 +251,30 @@ fn window_of(witness: Option<&[Rat]>, n: usize) -> Vec<(Rat, Rat)> {
         .collect()
 }
 
+/// A drawing box for a one-parameter region that shows its boundary: the real roots of its
+/// atoms' polynomials (exact isolation; their enclosures only pick the box) and the witness,
+/// widened by a quarter on each side.
+fn window_around_roots(f: &Formula, z: Var, witness: Option<&[Rat]>, budget: &Budget) -> Result<Option<(Rat, Rat)>> {
+    let mut pts: Vec<f64> = witness.map(|w| vec![w[0].to_f64_approx()]).unwrap_or_default();
+    for a in f.atoms() {
+        let Some(u) = a.poly.to_upoly(z) else { continue };
+        if u.degree().unwrap_or(0) == 0 {
+            continue;
+        }
+        for (r, _) in crate::algebraic::Real::roots_of(&u, budget)? {
+            let (lo, hi) = r.enclosure();
+            pts.push((lo.to_f64_approx() + hi.to_f64_approx()) / 2.0);
+        }
+    }
+    let (Some(lo), Some(hi)) = (pts.iter().copied().reduce(f64::min), pts.iter().copied().reduce(f64::max)) else { return Ok(None) };
+    let pad = ((hi - lo) / 4.0).max(1.0);
+    let (lo, hi) = ((lo - pad).floor(), (hi + pad).ceil());
+    if !lo.is_finite() || !hi.is_finite() || lo.abs() > 1e12 || hi.abs() > 1e12 {
+        return Ok(None);
+    }
+    Ok(Some((Rat::from_i64(lo as i64), Rat::from_i64(hi as i64))))
+}
+
 fn method_label(out: &crate::qe::QeOutput) -> String {
     let m = out.method.to_lowercase();
     if out.cad.is_some() || m.contains("cylindrical") {
@@ -327,6 +351,11 @@ pub fn region(p: &Problem, index: usize, from: &State, to: &State, planned: Opti
     };
     match out {
         Ok((f, labels, methods)) => {
+            if n == 1 {
+                if let Some(w) = window_around_roots(&f, zs[0], region.witness.as_deref(), budget)? {
+                    region.window = vec![w];
+                }
+            }
             // One word for the page: CAD if any part needed it, else the first method used.
             let label = if labels.iter().any(|l| l == "cad") { "cad".to_string() } else if labels.iter().any(|l| l == "vs") { "vs".to_string() } else { labels.first().cloned().unwrap_or_else(|| "simplification".into()) };
             region.method = Some(label);
