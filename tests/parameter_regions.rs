@@ -97,6 +97,16 @@ fn check_region_at_random_points(problem: Value, points: usize, span: i64) {
 #[test]
 fn a_one_parameter_region_in_scaled_mode_matches_every_members_exact_decision() {
     check_region_at_random_points(scene("curved-1d-overshoot-region"), 40, 400);
+    // The drawing window shows the whole set: p = -311 and 311 are outside it, 310 inside
+    // (the boundary is at about +-310.35).
+    let out = plan(scene("curved-1d-overshoot-region"));
+    let r = &out["segments"][0]["parameter_region"];
+    let (lo, hi) = (rat(&r["window"][0][0]), rat(&r["window"][0][1]));
+    assert!(lo < Rat::from_i64(-311) && hi > Rat::from_i64(311), "window {lo}..{hi}");
+    let f = parse(r["formula"].as_str().unwrap());
+    for (v, want) in [(-311, false), (310, true), (311, false)] {
+        assert_eq!(f.eval(&|_| Some(Rat::from_i64(v))), Some(want), "p = {v}");
+    }
 }
 
 #[test]
