@@ -36,12 +36,14 @@
 //! "curved certification" (per exact certification), "curved refinement" (the QE calls).
 
 use super::linear::Affine;
+use super::numeric::{deriv_f, eval_f, nelder_mead, to_f64s, FFormula};
+pub use super::numeric::round_rational;
 use super::model::{Problem, State};
 use super::plan::{bounds_hold_t, path_failure, Failure, SegmentPlan, Verdict};
 use super::segment::{self as sg, MinDuration};
 use super::trajectory::Segment;
 use crate::algebraic::Real;
-use crate::arith::{Interval, Rat, Rel};
+use crate::arith::{Interval, Rat};
 use crate::budget::Budget;
 use crate::error::{Error, Result};
 use crate::logic::{Atom, Formula};
@@ -108,15 +110,15 @@ pub enum Outcome {
 }
 
 /// The affine family of one segment for one duration.
-struct Family {
+pub(crate) struct Family {
     /// Per axis: the exact solution set of the boundary equations.
-    sets: Vec<Affine>,
+    pub(crate) sets: Vec<Affine>,
     /// Per axis: the initial state (derivatives 0..k-1).
-    init: Vec<Vec<Rat>>,
+    pub(crate) init: Vec<Vec<Rat>>,
     /// The duration the family was solved for (1 in scaled mode).
-    t_end: Rat,
+    pub(crate) t_end: Rat,
     /// Axis of each parameter.
-    owner: Vec<usize>,
+    pub(crate) owner: Vec<usize>,
     /// f64 copies: per axis the particular position's coefficients, per parameter its
     /// direction's position coefficients (zero initial state).
     base_f: Vec<Vec<f64>>,
@@ -124,7 +126,7 @@ struct Family {
 }
 
 impl Family {
-    fn new(p: &Problem, from: &State, to: &State, t_end: &Rat, budget: &Budget) -> Result<Option<Family>> {
+    pub(crate) fn new(p: &Problem, from: &State, to: &State, t_end: &Rat, budget: &Budget) -> Result<Option<Family>> {
         // The boundary system per axis: about n^3 products of numbers of up to n bits(T) bits
         // (powers of T up to n), charged before it is solved.
         let n = (p.input_degree + 1 + p.integrators) as u64;
@@ -156,12 +158,12 @@ impl Family {
         Some(Family { sets, init, t_end: t_end.clone(), owner, base_f, dir_f })
     }
 
-    fn params(&self) -> usize {
+    pub(crate) fn params(&self) -> usize {
         self.owner.len()
     }
 
     /// The input coefficients per axis for parameters `z`.
-    fn inputs(&self, z: &[Rat]) -> Vec<Vec<Rat>> {
+    pub(crate) fn inputs(&self, z: &[Rat]) -> Vec<Vec<Rat>> {
         let mut at = 0;
         self.sets
             .iter()
@@ -174,7 +176,7 @@ impl Family {
             .collect()
     }
 
-    fn positions(&self, k: usize, z: &[Rat]) -> Vec<UPoly> {
+    pub(crate) fn positions(&self, k: usize, z: &[Rat]) -> Vec<UPoly> {
         self.inputs(z).iter().zip(&self.init).map(|(c, i)| sg::position_from_input(k, c, i)).collect()
     }
 
@@ -214,112 +216,8 @@ impl Family {
     }
 }
 
-fn to_f64s(u: &UPoly) -> Vec<f64> {
-    u.coeffs().iter().map(|c| c.to_f64_approx()).collect()
-}
-
-fn eval_f(c: &[f64], t: f64) -> f64 {
-    c.iter().rev().fold(0.0, |acc, x| acc * t + x)
-}
-
-fn deriv_f(c: &[f64]) -> Vec<f64> {
-    c.iter().enumerate().skip(1).map(|(i, x)| x * i as f64).collect()
-}
-
-/// A polynomial in the position variables with f64 coefficients: terms (coefficient,
-/// (variable index, exponent)...).
-#[derive(Debug, Clone)]
-struct FPoly(Vec<(f64, Vec<(usize, u32)>)>);
-
-impl FPoly {
-    fn of(p: &MPoly, vars: &[Var]) -> Option<FPoly> {
-        let mut terms = Vec::new();
-        for (m, c) in p.terms() {
-            let mut pairs = Vec::new();
-            for (v, e) in m.pairs() {
-                pairs.push((vars.iter().position(|w| w == v)?, *e));
-            }
-            terms.push((c.to_f64_approx(), pairs));
-        }
-        Some(FPoly(terms))
-    }
-
-    fn eval(&self, x: &[f64]) -> f64 {
-        self.0.iter().map(|(c, ps)| ps.iter().fold(*c, |acc, (i, e)| acc * x[*i].powi(*e as i32))).sum()
-    }
-}
-
-/// A region formula for f64 margins (positive inside).
-#[derive(Debug, Clone)]
-enum FFormula {
-    Const(bool),
-    Atom { p: FPoly, grad: Vec<FPoly>, rel: Rel },
-    And(Vec<FFormula>),
-    Or(Vec<FFormula>),
-    Not(Box<FFormula>),
-}
-
-impl FFormula {
-    /// Terms evaluated per sample (the polynomial and its gradient at each atom).
-    fn terms(&self) -> u64 {
-        match self {
-            FFormula::Const(_) => 1,
-            FFormula::Atom { p, grad, .. } => (p.0.len() + grad.iter().map(|g| g.0.len()).sum::<usize>()) as u64 + 1,
-            FFormula::And(gs) | FFormula::Or(gs) => gs.iter().map(FFormula::terms).sum::<u64>() + 1,
-            FFormula::Not(g) => g.terms() + 1,
-        }
-    }
-
-    fn of(f: &Formula, vars: &[Var]) -> Option<FFormula> {
-        Some(match f {
-            Formula::True => FFormula::Const(true),
-            Formula::False => FFormula::Const(false),
-            Formula::Atom(a) => FFormula::Atom {
-                p: FPoly::of(&a.poly, vars)?,
-                grad: vars.iter().map(|v| FPoly::of(&a.poly.derivative(*v), vars)).collect::<Option<_>>()?,
-                rel: a.rel,
-            },
-            Formula::Not(g) => FFormula::Not(Box::new(FFormula::of(g, vars)?)),
-            Formula::And(gs) => FFormula::And(gs.iter().map(|g| FFormula::of(g, vars)).collect::<Option<_>>()?),
-            Formula::Or(gs) => FFormula::Or(gs.iter().map(|g| FFormula::of(g, vars)).collect::<Option<_>>()?),
-            Formula::Implies(a, b) => FFormula::Or(vec![FFormula::Not(Box::new(FFormula::of(a, vars)?)), FFormula::of(b, vars)?]),
-            Formula::Equiv(a, b) => {
-                let (fa, fb) = (FFormula::of(a, vars)?, FFormula::of(b, vars)?);
-                FFormula::Or(vec![
-                    FFormula::And(vec![fa.clone(), fb.clone()]),
-                    FFormula::And(vec![FFormula::Not(Box::new(fa)), FFormula::Not(Box::new(fb))]),
-                ])
-            }
-            Formula::Exists(..) | Formula::Forall(..) => return None,
-        })
-    }
-
-    /// An approximate signed distance: positive where the formula holds.
-    fn margin(&self, x: &[f64]) -> f64 {
-        const BIG: f64 = 1e6;
-        match self {
-            FFormula::Const(b) => if *b { BIG } else { -BIG },
-            FFormula::Atom { p, grad, rel } => {
-                let v = p.eval(x);
-                let g = grad.iter().map(|q| q.eval(x).powi(2)).sum::<f64>().sqrt();
-                let d = if g > 1e-9 { v / g } else { v * 1e9 };
-                let d = if d.is_finite() { d.clamp(-BIG, BIG) } else { -BIG };
-                match rel {
-                    Rel::Lt | Rel::Le => -d,
-                    Rel::Gt | Rel::Ge => d,
-                    Rel::Eq => -d.abs(),
-                    Rel::Ne => d.abs(),
-                }
-            }
-            FFormula::And(gs) => gs.iter().map(|g| g.margin(x)).fold(BIG, f64::min),
-            FFormula::Or(gs) => gs.iter().map(|g| g.margin(x)).fold(-BIG, f64::max),
-            FFormula::Not(g) => -g.margin(x),
-        }
-    }
-}
-
 /// The numerical clearance of a family.
-struct Clearance<'a> {
+pub(crate) struct Clearance<'a> {
     p: &'a Problem,
     /// Positive where free: `not obstacle` for each obstacle, and the workspace.
     free: Vec<FFormula>,
@@ -330,7 +228,7 @@ struct Clearance<'a> {
 }
 
 impl<'a> Clearance<'a> {
-    fn new(p: &'a Problem, from: &State, to: &State, with_bounds: bool) -> Option<Clearance<'a>> {
+    pub(crate) fn new(p: &'a Problem, from: &State, to: &State, with_bounds: bool) -> Option<Clearance<'a>> {
         let mut free = Vec::new();
         for ob in &p.obstacles {
             free.push(FFormula::Not(Box::new(FFormula::of(&ob.formula, &p.variables)?)));
@@ -400,98 +298,6 @@ fn duration_of(u: f64) -> Option<Rat> {
     round_rational(2f64.powf(u), 1024).filter(|t| t.is_positive())
 }
 
-/// Nelder–Mead minimisation of `f` from `x0` with initial step `step`; charges the budget.
-fn nelder_mead(f: &mut dyn FnMut(&[f64]) -> Result<f64>, x0: &[f64], step: f64, iters: usize) -> Result<(Vec<f64>, f64)> {
-    let n = x0.len();
-    let mut simplex: Vec<Vec<f64>> = vec![x0.to_vec()];
-    for i in 0..n {
-        let mut v = x0.to_vec();
-        v[i] += step;
-        simplex.push(v);
-    }
-    let mut vals: Vec<f64> = Vec::with_capacity(n + 1);
-    for v in &simplex {
-        vals.push(f(v)?);
-    }
-    for _ in 0..iters {
-        let mut idx: Vec<usize> = (0..=n).collect();
-        idx.sort_by(|&a, &b| vals[a].partial_cmp(&vals[b]).unwrap_or(std::cmp::Ordering::Equal));
-        simplex = idx.iter().map(|&i| simplex[i].clone()).collect();
-        vals = idx.iter().map(|&i| vals[i]).collect();
-        if (vals[n] - vals[0]).abs() < 1e-12 && simplex_size(&simplex) < 1e-9 {
-            break;
-        }
-        let centroid: Vec<f64> = (0..n).map(|j| simplex[..n].iter().map(|v| v[j]).sum::<f64>() / n as f64).collect();
-        let along = |k: f64| -> Vec<f64> { (0..n).map(|j| centroid[j] + k * (simplex[n][j] - centroid[j])).collect() };
-        let xr = along(-1.0);
-        let fr = f(&xr)?;
-        if fr < vals[0] {
-            let xe = along(-2.0);
-            let fe = f(&xe)?;
-            if fe < fr {
-                simplex[n] = xe;
-                vals[n] = fe;
-            } else {
-                simplex[n] = xr;
-                vals[n] = fr;
-            }
-        } else if fr < vals[n - 1] {
-            simplex[n] = xr;
-            vals[n] = fr;
-        } else {
-            let xc = if fr < vals[n] { along(-0.5) } else { along(0.5) };
-            let fc = f(&xc)?;
-            if fc < vals[n].min(fr) {
-                simplex[n] = xc;
-                vals[n] = fc;
-            } else {
-                // Shrink towards the best vertex.
-                for i in 1..=n {
-                    let v: Vec<f64> = (0..n).map(|j| simplex[0][j] + 0.5 * (simplex[i][j] - simplex[0][j])).collect();
-                    vals[i] = f(&v)?;
-                    simplex[i] = v;
-                }
-            }
-        }
-    }
-    let best = (0..=n).min_by(|&a, &b| vals[a].partial_cmp(&vals[b]).unwrap_or(std::cmp::Ordering::Equal)).unwrap_or(0);
-    Ok((simplex[best].clone(), vals[best]))
-}
-
-fn simplex_size(s: &[Vec<f64>]) -> f64 {
-    s[1..].iter().map(|v| v.iter().zip(&s[0]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)).fold(0.0, f64::max)
-}
-
-/// The best rational approximation of `x` with denominator at most `max_den` (continued
-/// fraction convergents); `None` for non-finite or huge values.
-pub fn round_rational(x: f64, max_den: i64) -> Option<Rat> {
-    if !x.is_finite() || x.abs() > 1e12 {
-        return None;
-    }
-    let (mut h0, mut h1, mut k0, mut k1) = (0i64, 1i64, 1i64, 0i64);
-    let mut r = x;
-    let mut best = Rat::from_i64(x.round() as i64);
-    for _ in 0..40 {
-        let a = r.floor();
-        if a.abs() > 1e12 {
-            break;
-        }
-        let a = a as i64;
-        let h2 = a.checked_mul(h1).and_then(|v| v.checked_add(h0))?;
-        let k2 = a.checked_mul(k1).and_then(|v| v.checked_add(k0))?;
-        if k2 > max_den {
-            break;
-        }
-        best = Rat::frac(h2, k2);
-        (h0, h1, k0, k1) = (h1, h2, k1, k2);
-        let frac = r - a as f64;
-        if frac.abs() < 1e-12 {
-            break;
-        }
-        r = 1.0 / frac;
-    }
-    Some(best)
-}
 
 /// Starting points: zero, and the straight line pushed sideways both ways (the mid-time
 /// displacement perpendicular to the motion, of a few sizes), and along each parameter.
@@ -587,7 +393,7 @@ fn optimise(
 }
 
 /// Certify the parameters `z` of `fam` exactly; the feasible outcome's data if it passes.
-fn certify(p: &Problem, fam: &Family, mode: &Mode, z: &[Rat], budget: &Budget) -> Result<Option<(Rat, String, Option<MinDuration>, Vec<UPoly>)>> {
+pub(crate) fn certify(p: &Problem, fam: &Family, mode: &Mode, z: &[Rat], budget: &Budget) -> Result<Option<(Rat, String, Option<MinDuration>, Vec<UPoly>)>> {
     budget.spend("curved certification", 1)?;
     let k = p.integrators;
     let positions = fam.positions(k, z);
@@ -749,14 +555,10 @@ pub fn decide(p: &Problem, from: &State, to: &State, mode: Mode, budget: &Budget
             }
         }
     }
-    // Step 4: the infeasible side, where the family does not depend on a free duration.
+    // Step 4: the infeasible side. A free duration the family depends on is one more unknown
+    // of the refinement ([`super::freeduration`]).
     if mode == Mode::DurationSearch {
-        let reason = format!(
-            "unknown: the family's shape depends on its free duration; {} rounded candidate(s) over {} durations were certified exactly and none passed; the refinement over times needs a fixed duration or a scalable segment; this is not a proof of infeasibility",
-            report.candidates,
-            families.len()
-        );
-        return Ok(Outcome::Unknown { reason, report });
+        return super::freeduration::refine(p, from, to, &cl, report, budget);
     }
     let (fam, _) = &families[0];
     refine(p, fam, &cl, &mode, report, budget)
@@ -857,7 +659,7 @@ fn refine(p: &Problem, fam: &Family, cl: &Clearance, mode: &Mode, mut report: Cu
 }
 
 /// A rational inside the isolating interval of `r` (r itself when rational).
-fn simple_rational(r: &Real) -> Rat {
+pub(crate) fn simple_rational(r: &Real) -> Rat {
     match r.as_rat() {
         Some(q) => q.clone(),
         None => {
@@ -871,7 +673,7 @@ fn simple_rational(r: &Real) -> Rat {
 /// a fine f64 grid, rounded to the simplest rational (increasing denominators) at which the
 /// violation holds exactly. Deep counterexamples make the refinement converge in few rounds
 /// (the first violating instant of a witness that grazes the last time set would only creep).
-fn deepest_violation(p: &Problem, cl: &Clearance, positions: &[UPoly], t_end: &Rat, budget: &Budget) -> Result<Option<Rat>> {
+pub(crate) fn deepest_violation(p: &Problem, cl: &Clearance, positions: &[UPoly], t_end: &Rat, budget: &Budget) -> Result<Option<Rat>> {
     const FINE: usize = 512;
     budget.spend("curved refinement", FINE as u64)?;
     let pos: Vec<Vec<f64>> = positions.iter().map(to_f64s).collect();
@@ -908,7 +710,7 @@ fn deepest_violation(p: &Problem, cl: &Clearance, positions: &[UPoly], t_end: &R
 /// A rational time inside the first cell of `[0, T]` where the path is not free (inside an
 /// obstacle or outside the workspace); `None` when there is none or the cell is an irrational
 /// point.
-fn first_violation(p: &Problem, positions: &[UPoly], t_end: &Rat, budget: &Budget) -> Result<Option<Rat>> {
+pub(crate) fn first_violation(p: &Problem, positions: &[UPoly], t_end: &Rat, budget: &Budget) -> Result<Option<Rat>> {
     let t = Var::new("t");
     let iv = Interval::closed(Real::from_rat(Rat::zero()), Real::from_rat(t_end.clone()));
     let mut free = Vec::new();
@@ -934,7 +736,7 @@ fn first_violation(p: &Problem, positions: &[UPoly], t_end: &Rat, budget: &Budge
 }
 
 /// The region with the position variables replaced by polynomials.
-fn substitute(region: &Formula, vars: &[Var], xs: &[MPoly]) -> Formula {
+pub(crate) fn substitute(region: &Formula, vars: &[Var], xs: &[MPoly]) -> Formula {
     region.map_atoms(&mut |a: &Atom| {
         let mut q = a.poly.clone();
         for (v, x) in vars.iter().zip(xs) {
@@ -946,7 +748,7 @@ fn substitute(region: &Formula, vars: &[Var], xs: &[MPoly]) -> Formula {
     })
 }
 
-fn fmt_times(ts: &[Rat]) -> String {
+pub(crate) fn fmt_times(ts: &[Rat]) -> String {
     ts.iter().map(|t| t.to_string()).collect::<Vec<_>>().join(", ")
 }
 
@@ -957,7 +759,7 @@ pub(crate) fn apply(out: &mut SegmentPlan, outcome: Outcome, grid: usize, scalab
         Outcome::Feasible { duration, duration_choice, min_duration, position, report } => {
             out.verdict = Verdict::Feasible;
             out.reason = format!(
-                "a certified curved trajectory was found after {grid} simple choice(s) failed: {} rounded candidate(s) of the numerical clearance search certified exactly, witness input coefficients {}; parameter_set lists the boundary conditions only",
+                "a certified curved trajectory was found after {grid} simple choice(s) failed: {} rounded candidate(s) of the numerical clearance search certified exactly, witness input coefficients {}; parameter_set lists the boundary conditions only; the exact feasible set of the family, when it has one or two parameters, is parameter_region",
                 report.candidates,
                 report.witness.as_ref().map(|w| fmt_witness(w)).unwrap_or_default()
             );

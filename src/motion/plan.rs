@@ -68,6 +68,9 @@ pub struct SegmentPlan {
     pub duration_independent: bool,
     /// What the curved-family decision reached (when it ran), see [`super::curved`].
     pub curved: Option<super::curved::CurvedReport>,
+    /// The exact feasible-parameter set of a family of one or two parameters
+    /// ([`super::region`]), when the segment has one.
+    pub parameter_region: Option<super::region::ParameterRegion>,
 }
 
 fn fmt_point(p: &[Rat]) -> String {
@@ -122,8 +125,74 @@ pub fn path_failure(p: &Problem, positions: &[UPoly], t_end: &Rat, budget: &Budg
     Ok(best)
 }
 
-/// Plan one segment.
+/// Plan one segment: its decision, then the exact parameter region of its family (when it has
+/// one or two parameters), with the planned member as the witness. A segment chosen by
+/// `family_parameters` is planned with that member only.
+///
+/// # Errors
+/// Budget errors naming the stage; [`crate::Error::Invalid`] naming `family_parameters[i]` when
+/// the chosen values do not fit the segment's family.
 pub fn plan_segment(p: &Problem, index: usize, from: &State, to: &State, budget: &Budget) -> Result<SegmentPlan> {
+    if let Some((entry, choice)) = p.family_parameters.iter().enumerate().find(|(_, c)| c.segment == index) {
+        return plan_chosen(p, index, entry, &choice.values, from, to, budget);
+    }
+    let mut out = decide_segment(p, index, from, to, budget)?;
+    let planned = match (&out.verdict, &out.position, &out.duration) {
+        (Verdict::Feasible, Some(pos), Some(t)) => Some((pos.as_slice(), t)),
+        _ => None,
+    };
+    out.parameter_region = super::region::region(p, index, from, to, planned, budget)?;
+    Ok(out)
+}
+
+fn empty_plan(p: &Problem, index: usize, from: &State, to: &State) -> SegmentPlan {
+    SegmentPlan {
+        index,
+        verdict: Verdict::Unknown,
+        reason: String::new(),
+        method: String::new(),
+        duration: None,
+        duration_choice: None,
+        min_duration: None,
+        position: None,
+        parameter_set: sg::boundary_formula(p, from, to).to_string(),
+        parameter_set_exact: false,
+        failure: None,
+        duration_independent: false,
+        curved: None,
+        parameter_region: None,
+    }
+}
+
+/// The segment planned with the family member chosen by `family_parameters[entry]`.
+fn plan_chosen(p: &Problem, index: usize, entry: usize, values: &[Rat], from: &State, to: &State, budget: &Budget) -> Result<SegmentPlan> {
+    use super::region::{chosen_member, Chosen};
+    let mut out = empty_plan(p, index, from, to);
+    out.method = "the family member chosen by family_parameters, certified by the exact one-variable decision".into();
+    match chosen_member(p, index, entry, values, from, to, budget)? {
+        Chosen::Feasible(t, how, md, pos) => {
+            out.verdict = Verdict::Feasible;
+            out.reason = "the chosen family member avoids every obstacle and stays in the workspace for all times, within the bounds (certified exactly)".into();
+            out.duration = Some(t);
+            out.duration_choice = Some(how);
+            out.min_duration = md;
+            out.position = Some(pos);
+        }
+        Chosen::Fails(reason, failure) => {
+            out.verdict = Verdict::Infeasible;
+            out.reason = reason;
+            out.failure = failure;
+        }
+    }
+    let mut region = super::region::region(p, index, from, to, None, budget)?;
+    if let Some(r) = region.as_mut() {
+        r.set_witness(values.to_vec());
+    }
+    out.parameter_region = region;
+    Ok(out)
+}
+
+fn decide_segment(p: &Problem, index: usize, from: &State, to: &State, budget: &Budget) -> Result<SegmentPlan> {
     let fixed = p.durations[index].clone();
     let boundary = sg::boundary_formula(p, from, to);
     let mut out = SegmentPlan {
@@ -140,6 +209,7 @@ pub fn plan_segment(p: &Problem, index: usize, from: &State, to: &State, budget:
         failure: None,
         duration_independent: false,
         curved: None,
+        parameter_region: None,
     };
     if sg::is_scalable(from, to) {
         return plan_scalable(p, from, to, fixed, boundary, out, budget);
@@ -338,7 +408,7 @@ fn plan_scalable(
             out.reason = "the straight path between the waypoints avoids every obstacle and stays in the workspace; every duration at or above the minimal one keeps the bounds".into();
         } else {
             out.parameter_set = boundary.to_string();
-            out.reason = format!("a certified trajectory was found with free coefficients {}; the exact parameter set of this family needs quantifier elimination (not yet available), so parameter_set lists the boundary conditions only", fmt_combo(&combo));
+            out.reason = format!("a certified trajectory was found with free coefficients {}; parameter_set lists the boundary conditions only; the exact feasible set of the family, when it has one or two parameters, is parameter_region", fmt_combo(&combo));
         }
         out.min_duration = Some(md);
         return Ok(out);
@@ -493,14 +563,107 @@ fn trajectory_of<'a>(plans: impl Iterator<Item = &'a SegmentPlan>) -> Option<Tra
 }
 
 /// Plan the whole problem: every segment, then the verdict and its certificate.
+///
+/// With `"continuity"` and waypoint derivatives left out, those are shared unknowns of their two
+/// segments: the planner proposes values (first all zero, which keeps rest-to-rest segments on
+/// the paper's fast path; then the central differences `(x_{i+1} - x_{i-1}) / 2` for velocities,
+/// exact rationals), plans each segment with them (certified exactly as always), and `verify`
+/// checks the continuity exactly. A segment that fails with the proposed values proves nothing
+/// about the coupled family: it is `infeasible` only when the segment alone, with its shared
+/// velocities free, is refuted over a finite time set (two integrators), else `unknown`.
 pub fn plan(p: &Problem, budget: &Budget) -> Result<PlanOutput> {
-    let states = p.states();
+    let given: Vec<State> = p.states().into_iter().cloned().collect();
+    let mut plans = plan_states(p, &given, budget)?;
+    if p.coupled() && plans.iter().any(|s| s.verdict != Verdict::Feasible) {
+        let proposed = central_differences(p, &given);
+        let second = plan_states(p, &proposed, budget)?;
+        if second.iter().all(|s| s.verdict == Verdict::Feasible) {
+            plans = second;
+        }
+    }
+    if p.coupled() {
+        for s in plans.iter_mut() {
+            let shared = (1..p.integrators).any(|j| p.shares(s.index, j) || p.shares(s.index + 1, j));
+            let chosen = p.family_parameters.iter().any(|c| c.segment == s.index);
+            if s.verdict == Verdict::Infeasible && shared && !chosen {
+                // A certificate for the coupled problem: this segment alone, its shared
+                // waypoint velocities free (the neighbours' constraints dropped), refuted over
+                // a finite time set.
+                let tried = match coupled_certificate(p, &given, s.index, budget)? {
+                    Ok(cert) => {
+                        *s = cert;
+                        continue;
+                    }
+                    Err(why) => why,
+                };
+                s.verdict = Verdict::Unknown;
+                s.reason = format!(
+                    "unknown: with the proposed values of the waypoint {} shared under continuity \"{}\" (zero, then central differences) this segment {}; other shared values may work; the relaxation with the shared velocities free {}; this is not a proof of infeasibility",
+                    if p.continuity.shared_orders() >= 2 { "velocities and accelerations" } else { "velocities" },
+                    p.continuity.as_str(),
+                    s.reason,
+                    tried
+                );
+                s.duration_independent = false;
+            }
+        }
+    }
+    report(p, plans, true, budget)
+}
+
+/// Segment `i` of a coupled problem proved infeasible with its shared waypoint velocities free
+/// ([`super::freeduration::refine_with`]), as its plan; else what the attempt reached.
+fn coupled_certificate(p: &Problem, given: &[State], i: usize, budget: &Budget) -> Result<std::result::Result<SegmentPlan, String>> {
+    use super::curved::{Clearance, CurvedReport, Outcome};
+    use super::freeduration::{refine_with, Freedom};
+    if p.integrators != 2 {
+        return Ok(Err(format!("is built for chains of two integrators only (not yet for {})", p.integrators)));
+    }
+    let (from, to) = (&given[i], &given[i + 1]);
+    let Some(cl) = Clearance::new(p, from, to, true) else { return Ok(Err("was not tried (a region has quantifiers)".into())) };
+    let freedom = Freedom { free_from: p.shares(i, 1), free_to: p.shares(i + 1, 1), fixed_t: p.durations[i].clone() };
+    let report = CurvedReport { times_are_fractions: true, ..CurvedReport::default() };
+    match refine_with(p, from, to, &cl, report, freedom, budget)? {
+        Outcome::Infeasible { reason, report } => {
+            let mut out = empty_plan(p, i, from, to);
+            out.verdict = Verdict::Infeasible;
+            out.method = "counterexample-guided refinement over times with the shared waypoint velocities and the duration as unknowns (a relaxation of the coupled problem)".into();
+            out.reason = format!("{reason}; this segment alone (its neighbours' constraints dropped) is a relaxation of the coupled problem, so no choice of the shared velocities helps");
+            out.parameter_set = "false".into();
+            out.parameter_set_exact = true;
+            out.failure = Some(Failure { constraint: "curved family".into(), message: out.reason.clone(), time: None, position: None });
+            out.curved = Some(report);
+            Ok(Ok(out))
+        }
+        Outcome::Unknown { report, .. } | Outcome::Feasible { report, .. } => Ok(Err(format!(
+            "was not refuted ({} round(s), |S| = {}: {{{}}})",
+            report.rounds,
+            report.times.len(),
+            report.times.iter().map(|t| t.to_string()).collect::<Vec<_>>().join(", ")
+        ))),
+    }
+}
+
+fn plan_states(p: &Problem, states: &[State], budget: &Budget) -> Result<Vec<SegmentPlan>> {
     let mut plans = Vec::with_capacity(p.segment_count());
     for i in 0..p.segment_count() {
         budget.spend("planning", 1)?;
-        plans.push(plan_segment(p, i, states[i], states[i + 1], budget)?);
+        plans.push(plan_segment(p, i, &states[i], &states[i + 1], budget)?);
     }
-    report(p, plans, true, budget)
+    Ok(plans)
+}
+
+/// The states with each shared waypoint velocity set to the central difference
+/// `(x_{i+1} - x_{i-1}) / 2` and each shared higher derivative to 0 (exact).
+fn central_differences(p: &Problem, given: &[State]) -> Vec<State> {
+    let mut out = given.to_vec();
+    let half = Rat::frac(1, 2);
+    for i in 1..p.segment_count() {
+        if p.shares(i, 1) {
+            out[i].derivs[1] = (0..p.dimension).map(|a| &(&given[i + 1].derivs[0][a] - &given[i - 1].derivs[0][a]) * &half).collect();
+        }
+    }
+    out
 }
 
 /// The plan output for the segment plans of `p` (`plans[i]` of segment `i`, in order). With
