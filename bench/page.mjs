@@ -3,6 +3,7 @@
 // Serves the repository root from a local static server (the page at the sub-path /www/) and
 // prints, with the targets of issue 4:
 //   load      navigation start -> solver ready (Solve enabled), fresh browser context each run   (< 1 s)
+//   startup   inside the worker: fetch, compile and instantiate the wasm module (init()), same runs
 //   first     navigation start -> first verdict and plot of the worked example
 //   solve     Solve pressed -> verdict, path and plots drawn, 3-segment worked example           (< 100 ms)
 //   live      verdict updates per second while a waypoint is dragged, 10 waypoints, 10 obstacles (>= 30 /s);
@@ -45,19 +46,21 @@ const browser = await chromium.launch({
 const out = {};
 try {
   // 1. Load to interactive, fresh context (empty cache) each run.
-  const loads = [], firsts = [];
+  const loads = [], firsts = [], starts = [];
   for (let r = 0; r < RUNS; r++) {
     const ctx = await browser.newContext({ viewport: { width: 1280, height: 900 } });
     const page = await ctx.newPage();
     await page.goto(`${base}index.html`);
     await page.waitForFunction(() => document.body.dataset.readyMs && Number(document.body.dataset.solveSeq ?? 0) > 0, null, { timeout: 30000 });
     loads.push(Number(await page.getAttribute('body', 'data-ready-ms')));
+    starts.push(Number(await page.getAttribute('body', 'data-wasm-start-ms')));
     firsts.push(await page.evaluate(() => performance.getEntriesByType('navigation')[0] && performance.now()));
     const firstVerdict = await page.evaluate(() => Number(document.body.dataset.firstVerdictMs ?? NaN));
     if (Number.isFinite(firstVerdict)) firsts[firsts.length - 1] = firstVerdict;
     await ctx.close();
   }
   out.load_ms = median(loads);
+  out.wasm_startup_ms = median(starts);
   out.first_verdict_ms = median(firsts);
 
   const ctx = await browser.newContext({ viewport: { width: 1280, height: 900 } });
@@ -175,6 +178,7 @@ const f1 = (x) => (Number.isFinite(x) ? x.toFixed(1) : String(x));
 const mb = (b) => `${(b / 1e6).toFixed(2)} MB`;
 console.log(`page speed (headless Chromium, localhost, medians of ${RUNS} runs)`);
 console.log(`  load to interactive (solver ready)      ${f1(out.load_ms)} ms      target < 1000 ms   ${out.load_ms < 1000 ? 'ok' : 'MISSED'}`);
+console.log(`  wasm start-up (fetch, compile, instantiate in the worker) ${f1(out.wasm_startup_ms)} ms`);
 console.log(`  load to first verdict + plot            ${f1(out.first_verdict_ms)} ms`);
 console.log(`  solve to plot, 3-segment worked example ${f1(out.solve_to_plot_ms)} ms      target < 100 ms    ${out.solve_to_plot_ms < 100 ? 'ok' : 'MISSED'}`);
 console.log(`  live re-solve while dragging, 10 + 10   ${f1(out.live_updates_per_s)} updates/s (${out.drag_events_per_s} pointer moves/s)   target >= 30   ${out.live_updates_per_s >= 30 ? 'ok' : 'MISSED'}`);

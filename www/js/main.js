@@ -127,6 +127,8 @@ page.client = new SolverClient({
     if (state === 'ready') {
       status.textContent = `ready · qeplan ${detail.version}`;
       if (!document.body.dataset.readyMs) document.body.dataset.readyMs = String(Math.round(performance.now()));
+      // The worker's own time to fetch, compile and instantiate the module (bench/page.mjs).
+      if (!document.body.dataset.wasmStartMs && Number.isFinite(detail.ms)) document.body.dataset.wasmStartMs = String(Math.round(detail.ms));
       document.body.dataset.ready = '1';
     } else if (state === 'loading') {
       status.textContent = 'loading the solver…';
