@@ -175,7 +175,7 @@ fn qe_order(formula: &str, order: &[&str]) -> Result<api::QeReply, api::ApiError
 fn method_names_cad_in_its_hint() {
     let e = api::qe(&QeRequest { formula: "ex x: x > 0".into(), method: Some("qepcad".into()), ..QeRequest::default() }).unwrap_err();
     assert_eq!(e.field.as_deref(), Some("method"));
-    assert_eq!(e.hint.as_deref(), Some("use auto, vs or cad"));
+    assert_eq!(e.hint.as_deref(), Some("use auto, vs or cad (or ef: the exists-forall decision alone)"));
 }
 
 #[test]
