@@ -4,9 +4,11 @@
 // - an infeasible family's time set is in words and marked on the plots;
 // - the family settings explain themselves; `continuity` is sent only when set;
 // - the parameter region panel against the hand-built fixture (tests/js/fixtures/), served
-//   through a worker that adds it to the real solver's reply (the planner does not send it yet);
-// - the same panel with the real solver: Figure 1, input degree 2, free a(0). This one FAILS
-//   until the planner's `parameter_region` and `family_parameters` are merged.
+//   through a worker that adds it to the real solver's reply;
+// - the same panel with the real solver: Figure 1, input degree 2, free a(0), whose two-parameter
+//   set the planner does not compute within its budget yet (formula null): the labelled
+//   approximation is shaded, and the clicks are decided by the solver; and a one-parameter
+//   family (1-D overshoot) whose exact set the planner does compute, shaded exactly.
 import { readFileSync } from 'node:fs';
 import { encodeFragment } from '../../www/js/state.js';
 
@@ -187,7 +189,7 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
   });
 
   // The panel's checks, with the fixture worker (now) or the real solver (after the merge).
-  async function panelCheck(label) {
+  async function panelCheck(label, exact = true) {
     await loadExample('curved-figure1-degree2-free');
     await settle();
     const v = await verdict();
@@ -199,7 +201,8 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     expect(await page.isDisabled('#family-reset'), '"back to the planner\'s choice" is enabled with nothing chosen');
     const shaded = Number(await page.getAttribute('#family-canvas', 'data-shaded'));
     expect(shaded > 0, 'nothing shaded');
-    expect(await page.getAttribute('#family-canvas', 'data-approx') === '0', 'only the approximation is shaded: the exact set was not computed');
+    if (exact) expect(await page.getAttribute('#family-canvas', 'data-approx') === '0', 'only the approximation is shaded: the exact set was not computed');
+    else expect(await page.getAttribute('#family-canvas', 'data-approx') === '1', 'the region has no formula, yet the shading is not marked as the approximation');
     const axes = await page.textContent('#family-axes');
     expect(/^p adds p·\(.*\) to the input of x/.test(axes) && /q adds q·\(.*\) to the input of y/.test(axes), `axes ${axes}`);
     await shot(`curved-03-region-${label}`, page, false);
@@ -313,7 +316,25 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     }
   });
 
-  await check('parameter region panel with the real solver: Figure 1, input degree 2, free a(0) (fails until the planner\'s parameter_region and family_parameters are merged)', async () => {
-    await panelCheck('solver');
+  await check('parameter region panel with the real solver: Figure 1, input degree 2, free a(0) (its set is not computed yet: the labelled approximation, clicks decided by the solver)', async () => {
+    await panelCheck('solver', false);
+  });
+
+  await check('parameter region panel with the real solver, exact: the 1-D overshoot family (one parameter, drawn as a line)', async () => {
+    const v = await loadExample('curved-1d-overshoot-region');
+    await settle();
+    expect(v.word === 'feasible', `verdict ${v.word}`);
+    await page.waitForSelector('#family-box:not([hidden])', { timeout: 5000 });
+    expect(await page.getAttribute('#family-canvas', 'data-approx') === '0', 'the one-parameter set is not shaded exactly');
+    expect(Number(await page.getAttribute('#family-canvas', 'data-shaded')) > 0, 'nothing shaded');
+    await shot('curved-09-region-1d-solver', page, false);
+    const at = await page.evaluate(() => window.qeplanPage.familyPixel());
+    expect(at, 'no witness mark');
+    const n = await seq();
+    await page.mouse.click(at[0], at[1]);
+    await afterSolve(n);
+    await settle();
+    const w = await verdict();
+    expect(w.word === 'feasible', `the member at the witness: ${w.word} ${w.reason.slice(0, 200)}`);
   });
 }
