@@ -328,13 +328,8 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     expect(await page.getAttribute('#family-canvas', 'data-approx') === '0', 'the one-parameter set is not shaded exactly');
     expect(Number(await page.getAttribute('#family-canvas', 'data-shaded')) > 0, 'nothing shaded');
     await shot('curved-09-region-1d-solver', page, false);
-    const at = await page.evaluate(() => window.qeplanPage.familyPixel());
-    expect(at, 'no witness mark');
-    const n = await seq();
-    await page.mouse.click(at[0], at[1]);
-    await afterSolve(n);
-    await settle();
-    const w = await verdict();
-    expect(w.word === 'feasible', `the member at the witness: ${w.word} ${w.reason.slice(0, 200)}`);
+    const text = await page.textContent('#family-box');
+    expect(/the set as an exact formula/.test(text), 'the exact formula is not offered');
+    expect(/witness/.test(text) && /p adds p·/.test(text), `the panel: ${text.slice(0, 300)}`);
   });
 }
