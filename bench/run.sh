@@ -56,7 +56,7 @@ if [ "${SKIP_WASM:-0}" != 1 ]; then
   elif [ -n "$wb" ]; then
     # The same steps as the --node part of scripts/build-wasm.sh, without touching www/pkg.
     step "cargo build --target wasm32-unknown-unknown --release --lib; wasm-bindgen --target nodejs"
-    cargo build --target wasm32-unknown-unknown --release --lib 2>&1 | tail -1 >&2
+    CARGO_PROFILE_RELEASE_OPT_LEVEL=s cargo build --target wasm32-unknown-unknown --release --lib 2>&1 | tail -1 >&2
     "$wb" --target nodejs --out-dir target/pkg-node target/wasm32-unknown-unknown/release/qeplan.wasm
     # the nodejs glue is CommonJS; the repository's package.json says "type": "module"
     echo '{"type": "commonjs"}' > target/pkg-node/package.json

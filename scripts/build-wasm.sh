@@ -19,7 +19,13 @@ t0=$SECONDS
 step() { printf '==> [%4ss] %s\n' "$((SECONDS - t0))" "$*"; }
 size() { wc -c <"$1" | tr -d ' '; }
 
-step "cargo build --target wasm32-unknown-unknown --release --lib"
+# The module is built for size (opt-level "s"): the page's budget is 700 KB gzipped, and at
+# opt-level 3 it was 802 KB (613 KB at "s"), for 10-25 % more time per call (measured on CAD and
+# curved plans; still within 3x of native). The native release profile keeps opt-level 3; the
+# wasm target's artifacts live apart, so this does not rebuild native code. scripts/test.sh's
+# wasm-node suite and the bench scripts set the same, so they share this build.
+export CARGO_PROFILE_RELEASE_OPT_LEVEL=s
+step "cargo build --target wasm32-unknown-unknown --release --lib (opt-level s)"
 cargo build --target wasm32-unknown-unknown --release --lib
 raw=target/wasm32-unknown-unknown/release/qeplan.wasm
 

@@ -61,7 +61,7 @@ suite num 1200 cargo test --features num --lib --test num_conv
 # Release, not dev: the dev profile's debug info makes a ~30 MB test module that takes minutes to
 # build on 2 cores. The release build takes about a minute and is the very build of qeplan.wasm
 # that scripts/build-wasm.sh uses below (Cargo.toml aligns the features so that they match).
-suite wasm-node 1200 cargo test --target wasm32-unknown-unknown --release --test wasm_node
+suite wasm-node 1200 env CARGO_PROFILE_RELEASE_OPT_LEVEL=s cargo test --target wasm32-unknown-unknown --release --test wasm_node
 suite js 120 node --test tests/js/
 if suite wasm-build 1200 bash scripts/build-wasm.sh; then
   suite e2e 200 node tests/e2e/smoke.mjs

@@ -44,7 +44,7 @@ elif [ "${SKIP_WASM:-0}" != 1 ]; then
     scripts/build-wasm.sh --node >&2
   elif [ -n "$wb" ]; then
     step "cargo build --target wasm32-unknown-unknown --release --lib; wasm-bindgen --target nodejs"
-    cargo build --target wasm32-unknown-unknown --release --lib 2>&1 | tail -1 >&2
+    CARGO_PROFILE_RELEASE_OPT_LEVEL=s cargo build --target wasm32-unknown-unknown --release --lib 2>&1 | tail -1 >&2
     "$wb" --target nodejs --out-dir target/pkg-node target/wasm32-unknown-unknown/release/qeplan.wasm
     echo '{"type": "commonjs"}' > target/pkg-node/package.json
     if [ -x node_modules/.bin/wasm-opt ]; then
