@@ -263,7 +263,7 @@ fn qe_bad_method_and_needs_cad() {
     let e = error_of(qeplan::wasm::qe, json!({ "formula": "ex x: x > 0", "method": "qepcad" }));
     assert_eq!(e["code"], json!("invalid_input"), "{e}");
     assert_eq!(e["field"], json!("method"), "{e}");
-    assert_eq!(e["hint"], json!("use auto, vs or cad"), "{e}");
+    assert_eq!(e["hint"], json!("use auto, vs or cad (or ef: the exists-forall decision alone)"), "{e}");
     let e = error_of(qeplan::wasm::qe, json!({ "formula": "ex x: x > 0", "answer": "yes" }));
     assert_eq!(e["code"], json!("invalid_input"), "{e}");
     // Before CAD lands this needs CAD; with the engine `auto` answers it.
