@@ -37,7 +37,7 @@
 
 use super::linear::Affine;
 use super::numeric::{deriv_f, eval_f, nelder_mead, to_f64s, FFormula};
-pub use super::numeric::round_rational;
+pub use crate::qe::numeric::round_rational;
 use super::model::{Problem, State};
 use super::plan::{bounds_hold_t, path_failure, Failure, SegmentPlan, Verdict};
 use super::segment::{self as sg, MinDuration};

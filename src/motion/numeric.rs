@@ -1,10 +1,9 @@
 //! The floating-point side of the curved search ([`super::curved`]): f64 copies of polynomials
-//! and region formulas (an approximate signed distance), Nelder–Mead, and rounding to simple
-//! rationals. Nothing here decides anything: its numbers only propose candidates that exact
+//! and region formulas (an approximate signed distance); Nelder–Mead and rounding to simple
+//! rationals come from [`crate::qe::numeric`]. Nothing here decides anything: its numbers only propose candidates that exact
 //! arithmetic then certifies.
 
-use crate::arith::{Rat, Rel};
-use crate::error::Result;
+use crate::arith::Rel;
 use crate::logic::Formula;
 use crate::poly::{MPoly, UPoly, Var};
 
@@ -112,96 +111,6 @@ impl FFormula {
     }
 }
 
-
-/// Nelder–Mead minimisation of `f` from `x0` with initial step `step`; charges the budget.
-pub(crate) fn nelder_mead(f: &mut dyn FnMut(&[f64]) -> Result<f64>, x0: &[f64], step: f64, iters: usize) -> Result<(Vec<f64>, f64)> {
-    let n = x0.len();
-    let mut simplex: Vec<Vec<f64>> = vec![x0.to_vec()];
-    for i in 0..n {
-        let mut v = x0.to_vec();
-        v[i] += step;
-        simplex.push(v);
-    }
-    let mut vals: Vec<f64> = Vec::with_capacity(n + 1);
-    for v in &simplex {
-        vals.push(f(v)?);
-    }
-    for _ in 0..iters {
-        let mut idx: Vec<usize> = (0..=n).collect();
-        idx.sort_by(|&a, &b| vals[a].partial_cmp(&vals[b]).unwrap_or(std::cmp::Ordering::Equal));
-        simplex = idx.iter().map(|&i| simplex[i].clone()).collect();
-        vals = idx.iter().map(|&i| vals[i]).collect();
-        if (vals[n] - vals[0]).abs() < 1e-12 && simplex_size(&simplex) < 1e-9 {
-            break;
-        }
-        let centroid: Vec<f64> = (0..n).map(|j| simplex[..n].iter().map(|v| v[j]).sum::<f64>() / n as f64).collect();
-        let along = |k: f64| -> Vec<f64> { (0..n).map(|j| centroid[j] + k * (simplex[n][j] - centroid[j])).collect() };
-        let xr = along(-1.0);
-        let fr = f(&xr)?;
-        if fr < vals[0] {
-            let xe = along(-2.0);
-            let fe = f(&xe)?;
-            if fe < fr {
-                simplex[n] = xe;
-                vals[n] = fe;
-            } else {
-                simplex[n] = xr;
-                vals[n] = fr;
-            }
-        } else if fr < vals[n - 1] {
-            simplex[n] = xr;
-            vals[n] = fr;
-        } else {
-            let xc = if fr < vals[n] { along(-0.5) } else { along(0.5) };
-            let fc = f(&xc)?;
-            if fc < vals[n].min(fr) {
-                simplex[n] = xc;
-                vals[n] = fc;
-            } else {
-                // Shrink towards the best vertex.
-                for i in 1..=n {
-                    let v: Vec<f64> = (0..n).map(|j| simplex[0][j] + 0.5 * (simplex[i][j] - simplex[0][j])).collect();
-                    vals[i] = f(&v)?;
-                    simplex[i] = v;
-                }
-            }
-        }
-    }
-    let best = (0..=n).min_by(|&a, &b| vals[a].partial_cmp(&vals[b]).unwrap_or(std::cmp::Ordering::Equal)).unwrap_or(0);
-    Ok((simplex[best].clone(), vals[best]))
-}
-
-pub(crate) fn simplex_size(s: &[Vec<f64>]) -> f64 {
-    s[1..].iter().map(|v| v.iter().zip(&s[0]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)).fold(0.0, f64::max)
-}
-
-/// The best rational approximation of `x` with denominator at most `max_den` (continued
-/// fraction convergents); `None` for non-finite or huge values.
-pub fn round_rational(x: f64, max_den: i64) -> Option<Rat> {
-    if !x.is_finite() || x.abs() > 1e12 {
-        return None;
-    }
-    let (mut h0, mut h1, mut k0, mut k1) = (0i64, 1i64, 1i64, 0i64);
-    let mut r = x;
-    let mut best = Rat::from_i64(x.round() as i64);
-    for _ in 0..40 {
-        let a = r.floor();
-        if a.abs() > 1e12 {
-            break;
-        }
-        let a = a as i64;
-        let h2 = a.checked_mul(h1).and_then(|v| v.checked_add(h0))?;
-        let k2 = a.checked_mul(k1).and_then(|v| v.checked_add(k0))?;
-        if k2 > max_den {
-            break;
-        }
-        best = Rat::frac(h2, k2);
-        (h0, h1, k0, k1) = (h1, h2, k1, k2);
-        let frac = r - a as f64;
-        if frac.abs() < 1e-12 {
-            break;
-        }
-        r = 1.0 / frac;
-    }
-    Some(best)
-}
+// Nelder–Mead (and `round_rational`, re-exported by curved.rs) are the QE layer's: the
+// exists-forall decision uses the same, one layer down.
+pub(crate) use crate::qe::numeric::nelder_mead;
