@@ -210,7 +210,17 @@ impl Real {
     pub fn roots_of(p: &UPoly, budget: &Budget) -> Result<Vec<(Real, u32)>, BudgetExceeded> {
         assert!(!p.is_zero(), "invariant: Real::roots_of needs a non-zero polynomial");
         let (_, z) = p.to_primitive_z_budgeted("polynomial gcd", budget)?;
-        let iso = isolate_z(&z, budget)?;
+        Real::roots_of_z(&z, budget)
+    }
+
+    /// [`Real::roots_of`] for a non-zero integer polynomial (a caller holding the primitive
+    /// form already skips the conversion).
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] from the isolation.
+    pub fn roots_of_z(z: &ZPoly, budget: &Budget) -> Result<Vec<(Real, u32)>, BudgetExceeded> {
+        assert!(!z.is_zero(), "invariant: Real::roots_of_z needs a non-zero polynomial");
+        let iso = isolate_z(z, budget)?;
         let mut out = Vec::with_capacity(iso.roots.len());
         for r in iso.roots {
             let (f, m) = &iso.factors[r.factor];

@@ -80,34 +80,43 @@ impl Real {
             return Ok(c.sign());
         }
         let (c, pz) = p.to_primitive_z_budgeted(STAGE, budget)?;
-        let cs = c.sign();
+        Ok(c.sign() * self.sign_of_z_budgeted(&pz, budget)?)
+    }
+
+    /// The sign of a non-constant primitive integer polynomial `pz` at `self` (the work of
+    /// [`Real::sign_of_budgeted`] after its conversion to the primitive form, for callers that
+    /// keep that form across many points).
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in stage `"algebraic number"` or `"polynomial gcd"`.
+    pub fn sign_of_z_budgeted(&self, pz: &ZPoly, budget: &Budget) -> Result<Sign, BudgetExceeded> {
         if let Some(r) = self.as_rat() {
-            charge_eval(&pz, r, STAGE, budget)?;
-            return Ok(cs * sign_at(&pz, r));
+            charge_eval(pz, r, STAGE, budget)?;
+            return Ok(sign_at(pz, r));
         }
         let mut rounds = 0u32;
         loop {
             if let Some(r) = self.as_rat() {
-                charge_eval(&pz, r, STAGE, budget)?;
-                return Ok(cs * sign_at(&pz, r));
+                charge_eval(pz, r, STAGE, budget)?;
+                return Ok(sign_at(pz, r));
             }
             let (lo, hi) = self.enclosure();
             // Step 0: an interval evaluation that excludes 0.
-            if let Some(s) = sign_by_enclosure(&pz, &lo, &hi, budget)? {
-                return Ok(cs * s);
+            if let Some(s) = sign_by_enclosure(pz, &lo, &hi, budget)? {
+                return Ok(s);
             }
             // Step 1: no root of p on the interval (the transform charged by bit sizes).
-            if descartes_in(&pz, &lo, &hi, STAGE, budget)? == 0 {
+            if descartes_in(pz, &lo, &hi, STAGE, budget)? == 0 {
                 let m = split_point(&lo, &hi);
-                charge_eval(&pz, &m, STAGE, budget)?;
-                let s = sign_at(&pz, &m);
+                charge_eval(pz, &m, STAGE, budget)?;
+                let s = sign_at(pz, &m);
                 debug_assert!(s != Sign::Zero);
-                return Ok(cs * s);
+                return Ok(s);
             }
             // Step 2 (once): a common factor with the defining polynomial.
             if rounds == 0 {
                 let q = self.defining_poly().expect("irrational numbers have a defining polynomial");
-                let g = q.gcd_budgeted(&pz, budget)?;
+                let g = q.gcd_budgeted(pz, budget)?;
                 if g.degree().unwrap_or(0) > 0 {
                     charge_eval(&g, &lo, STAGE, budget)?;
                     charge_eval(&g, &hi, STAGE, budget)?;

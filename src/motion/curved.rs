@@ -714,11 +714,12 @@ pub(crate) fn first_violation(p: &Problem, positions: &[UPoly], t_end: &Rat, bud
     let t = Var::new("t");
     let iv = Interval::closed(Real::from_rat(Rat::zero()), Real::from_rat(t_end.clone()));
     let mut free = Vec::new();
+    let mut shared = super::verify::Along::new(&p.variables, positions, t, budget)?;
     for ob in &p.obstacles {
-        free.push(Formula::Not(Box::new(super::verify::along(&ob.formula, &p.variables, positions, t, budget)?)));
+        free.push(Formula::Not(Box::new(shared.region(&ob.formula, budget)?)));
     }
     if let Some(w) = &p.workspace {
-        free.push(super::verify::along(&w.formula, &p.variables, positions, t, budget)?);
+        free.push(shared.region(&w.formula, budget)?);
     }
     let mut best: Option<Rat> = None;
     for phi in free {

@@ -10,7 +10,7 @@
 use super::model::{Problem, State};
 use super::segment::{self as sg, MinDuration};
 use super::trajectory::{Segment, Trajectory};
-use super::verify::{self, along, position_at};
+use super::verify::{self, position_at, Along};
 use crate::algebraic::Real;
 use crate::arith::{Interval, Rat};
 use crate::budget::Budget;
@@ -95,8 +95,9 @@ pub fn path_failure(p: &Problem, positions: &[UPoly], t_end: &Rat, budget: &Budg
         }
         Ok::<(), crate::budget::BudgetExceeded>(())
     };
+    let mut shared = Along::new(&p.variables, positions, t, budget)?;
     if let Some(w) = &p.workspace {
-        let phi = along(&w.formula, &p.variables, positions, t, budget)?;
+        let phi = shared.region(&w.formula, budget)?;
         let d = decide_interval(Quantifier::Forall, t, &phi, &iv, budget)?;
         if !d.holds {
             let first = d.cell.and_then(|c| c.infimum()).unwrap_or_else(|| Real::from_rat(Rat::zero()));
@@ -110,7 +111,7 @@ pub fn path_failure(p: &Problem, positions: &[UPoly], t_end: &Rat, budget: &Budg
     }
     for (i, ob) in p.obstacles.iter().enumerate() {
         budget.spend("obstacle check", 1)?;
-        let phi = Formula::Not(Box::new(along(&ob.formula, &p.variables, positions, t, budget)?));
+        let phi = Formula::Not(Box::new(shared.region(&ob.formula, budget)?));
         let d = decide_interval(Quantifier::Forall, t, &phi, &iv, budget)?;
         if !d.holds {
             let first = d.cell.and_then(|c| c.infimum()).unwrap_or_else(|| Real::from_rat(Rat::zero()));

@@ -13,7 +13,7 @@ use crate::arith::{Bound, Interval, Rat, Rel};
 use crate::budget::Budget;
 use crate::error::{Error, Result};
 use crate::logic::{Atom, Formula};
-use crate::poly::{MPoly, UPoly, Var};
+use crate::poly::{Composer, MPoly, UPoly, Var};
 use crate::qe::driver::{enclose, value_at};
 use crate::qe::{decide_interval, Decision, Quantifier};
 use serde::Serialize;
@@ -101,23 +101,61 @@ fn closed_0_t(t: &Rat) -> Interval<Real> {
 /// # Errors
 /// [`Error::Budget`].
 pub fn along(region: &Formula, vars: &[Var], position: &[UPoly], t: Var, budget: &Budget) -> Result<Formula> {
-    let subs: Vec<MPoly> = position.iter().map(|p| MPoly::from_upoly(p, t)).collect();
-    let mut failed = None;
-    let f = region.map_atoms(&mut |a: &Atom| {
-        if failed.is_some() {
-            return Formula::Atom(a.clone());
-        }
-        match a.poly.subst_all_budgeted(vars.iter().copied().zip(&subs), "substitution", budget) {
-            Ok(p) => Formula::Atom(Atom { poly: p, rel: a.rel }),
-            Err(e) => {
-                failed = Some(e);
-                Formula::Atom(a.clone())
+    Along::new(vars, position, t, budget)?.region(region, budget)
+}
+
+/// Regions along one trajectory piece: [`along`] for many regions with the same position
+/// polynomials, sharing the powers of the positions ([`Composer`]).
+pub struct Along<'a> {
+    vars: &'a [Var],
+    position: &'a [UPoly],
+    t: Var,
+    composer: Composer,
+}
+
+impl<'a> Along<'a> {
+    /// # Errors
+    /// [`Error::Budget`].
+    pub fn new(vars: &'a [Var], position: &'a [UPoly], t: Var, budget: &Budget) -> Result<Along<'a>> {
+        let subs: Vec<(Var, &UPoly)> = vars.iter().copied().zip(position).collect();
+        Ok(Along { vars, position, t, composer: Composer::new(&subs, "substitution", budget)? })
+    }
+
+    /// The region's formula with the position variables replaced by the positions in `t`.
+    ///
+    /// # Errors
+    /// [`Error::Budget`].
+    pub fn region(&mut self, region: &Formula, budget: &Budget) -> Result<Formula> {
+        let t = self.t;
+        let mut subs: Option<Vec<MPoly>> = None;
+        let mut failed = None;
+        let f = region.map_atoms(&mut |a: &Atom| {
+            if failed.is_some() {
+                return Formula::Atom(a.clone());
             }
+            // Atoms in the position variables alone (every obstacle and workspace of a problem):
+            // composed in dense integer arithmetic; anything else by the general substitution.
+            match self.composer.compose(&a.poly, "substitution", budget) {
+                Ok(Some(u)) => return Formula::Atom(Atom { poly: MPoly::from_upoly(&u, t), rel: a.rel }),
+                Ok(None) => {}
+                Err(e) => {
+                    failed = Some(e);
+                    return Formula::Atom(a.clone());
+                }
+            }
+            let subs = subs.get_or_insert_with(|| self.position.iter().map(|p| MPoly::from_upoly(p, t)).collect());
+            match a.poly.subst_all_budgeted(self.vars.iter().copied().zip(subs.iter()), "substitution", budget) {
+                Ok(p) => Formula::Atom(Atom { poly: p, rel: a.rel }),
+                Err(e) => {
+                    failed = Some(e);
+                    Formula::Atom(a.clone())
+                }
+            }
+        });
+        match failed {
+            Some(e) => Err(e.into()),
+            None => Ok(f),
         }
-    });
-    match failed {
-        Some(e) => Err(e.into()),
-        None => Ok(f),
     }
 }
 
@@ -182,25 +220,82 @@ fn prerefine(r: &Real, budget: &Budget) -> Result<()> {
     Ok(())
 }
 
-/// The extreme (max if `max`) of `p` on `[0, t]`: where it is reached and the value, both
-/// exact; candidates (the ends and the critical points inside) are compared as exact reals.
+/// The points of `[0, t]` where an extreme of `p` on it can be: both ends, then the critical
+/// points strictly inside in increasing order. When Descartes' rule proves `p'` root-free on
+/// `(0, t)` (the common case of an obstacle far from a segment) no root is isolated at all.
 ///
 /// # Errors
 /// [`Error::Budget`].
-pub fn extreme(p: &UPoly, t: &Rat, max: bool, budget: &Budget) -> Result<(Real, Real)> {
-    use std::cmp::Ordering;
+pub fn extreme_points(p: &UPoly, t: &Rat, budget: &Budget) -> Result<Vec<Real>> {
     let mut cands: Vec<Real> = vec![Real::from_rat(Rat::zero()), Real::from_rat(t.clone())];
     let dp = p.derivative();
-    if !dp.is_zero() {
+    if !dp.is_zero() && t.is_positive() && !crate::roots::no_root_between(&dp, &Rat::zero(), t, budget)? {
         for (r, _) in Real::roots_of(&dp, budget)? {
             if r.cmp_rat_budgeted(&Rat::zero(), budget)?.is_gt() && r.cmp_rat_budgeted(t, budget)?.is_lt() {
                 cands.push(r);
             }
         }
     }
-    let mut best: Option<(Real, Real)> = None;
+    Ok(cands)
+}
+
+/// A candidate for an extreme: `p(at)` lies in `[lo, hi]` (`lo == hi` is the exact value).
+pub struct Candidate<'a> {
+    pub p: &'a UPoly,
+    pub at: Real,
+    lo: Rat,
+    hi: Rat,
+}
+
+impl<'a> Candidate<'a> {
+    /// The candidate `p(at)` with a rational enclosure of its value: exact at a rational point;
+    /// at an algebraic point, the point refined to a width of `2^-24 (1 + |scale|)` (charged) and
+    /// `p` enclosed over its interval by a Taylor expansion (charged as two Taylor shifts).
+    ///
+    /// # Errors
+    /// [`Error::Budget`].
+    pub fn new(p: &'a UPoly, at: Real, scale: &Rat, budget: &Budget) -> Result<Candidate<'a>> {
+        if let Some(q) = at.as_rat() {
+            let v = value_at(p, &at, budget)?;
+            let v = v.as_rat().cloned().unwrap_or_else(|| p.eval(q));
+            return Ok(Candidate { p, at, lo: v.clone(), hi: v });
+        }
+        let width = (Rat::one() + scale.abs()) / Rat::from_i64(1 << 24);
+        at.refine_budgeted(&width, budget)?;
+        let (a, b) = at.enclosure();
+        budget.charge_words("verification", 2 * p.shift_words(if a.bit_len() > b.bit_len() { &a } else { &b }))?;
+        let (lo, hi) = enclose(p, &a, &b);
+        Ok(Candidate { p, at, lo, hi })
+    }
+}
+
+/// The first candidate where the largest (`max`) or smallest value is reached, and that value,
+/// exact. Candidates whose enclosure lies strictly beyond another's are certainly not it and
+/// get no exact value; the others are evaluated exactly ([`value_at`]: a resultant at an
+/// algebraic point) and compared as exact reals in order, so the answer is the one the exact
+/// comparison of every candidate would give.
+///
+/// # Errors
+/// [`Error::Budget`].
+///
+/// # Panics
+/// If `cands` is empty.
+pub fn pick_extreme<'a>(cands: Vec<Candidate<'a>>, max: bool, budget: &Budget) -> Result<(Candidate<'a>, Real)> {
+    use std::cmp::Ordering;
+    assert!(!cands.is_empty(), "invariant: pick_extreme needs a candidate");
+    // A value every extreme reaches: the best lower (upper) end for a max (min).
+    let reached = cands.iter().map(|c| if max { &c.lo } else { &c.hi }).fold(None::<&Rat>, |acc, v| match acc {
+        Some(a) if (max && a >= v) || (!max && a <= v) => Some(a),
+        _ => Some(v),
+    }).expect("non-empty").clone();
+    let mut best: Option<(Candidate<'a>, Real)> = None;
     for c in cands {
-        let v = value_at(p, &c, budget)?;
+        let hopeless = if max { c.hi < reached } else { c.lo > reached };
+        if hopeless {
+            continue;
+        }
+        budget.spend("verification", 1)?;
+        let v = if c.lo == c.hi { Real::from_rat(c.lo.clone()) } else { value_at(c.p, &c.at, budget)? };
         let better = match &best {
             None => true,
             Some((_, bv)) => v.cmp_budgeted(bv, budget)? == if max { Ordering::Greater } else { Ordering::Less },
@@ -209,7 +304,22 @@ pub fn extreme(p: &UPoly, t: &Rat, max: bool, budget: &Budget) -> Result<(Real, 
             best = Some((c, v));
         }
     }
-    Ok(best.expect("two candidates at least"))
+    Ok(best.expect("the candidate reaching `reached` is never hopeless"))
+}
+
+/// The extreme (max if `max`) of `p` on `[0, t]`: where it is reached and the value, both
+/// exact; candidates (the ends and the critical points inside) are compared as exact reals
+/// ([`pick_extreme`]).
+///
+/// # Errors
+/// [`Error::Budget`].
+pub fn extreme(p: &UPoly, t: &Rat, max: bool, budget: &Budget) -> Result<(Real, Real)> {
+    let mut cands = Vec::new();
+    for at in extreme_points(p, t, budget)? {
+        cands.push(Candidate::new(p, at, t, budget)?);
+    }
+    let (c, v) = pick_extreme(cands, max, budget)?;
+    Ok((c.at, v))
 }
 
 struct Ctx<'a> {
@@ -289,9 +399,9 @@ pub fn verify(problem: &Problem, traj: &Trajectory, budget: &Budget) -> Result<R
     let states = problem.states();
     let mut patterns = Vec::with_capacity(n);
     let mut start_time = Rat::zero();
-    let mut nearest: Vec<Option<Approach>> = vec![None; problem.obstacles.len()];
-    // The exact value of each nearest approach, and whether larger is nearer.
-    let mut nearest_value: Vec<Option<(Real, bool)>> = vec![None; problem.obstacles.len()];
+    // Per obstacle, the polynomial along each segment (single-atom regions only), for the
+    // nearest approach, decided once over all segments at the end.
+    let mut along_polys: Vec<Vec<(usize, UPoly)>> = vec![Vec::new(); problem.obstacles.len()];
     for (i, seg) in traj.segments.iter().enumerate() {
         budget.spend("verification", 1)?;
         let zero = Rat::zero();
@@ -405,31 +515,23 @@ pub fn verify(problem: &Problem, traj: &Trajectory, budget: &Budget) -> Result<R
             }
         }
         // Step 4: the workspace and the obstacles, for every time.
+        let mut shared = Along::new(&problem.variables, &seg.position, t, budget)?;
         if let Some(w) = &problem.workspace {
-            let phi = along(&w.formula, &problem.variables, &seg.position, t, budget)?;
+            let phi = shared.region(&w.formula, budget)?;
             let src = w.source.clone();
             cx.forall(i, seg, &start_time, &phi, "workspace".into(), &|first: &Real| {
                 format!("segment {i}: leaves the workspace ({src}) at t = {first} (~{})", first.to_decimal(6))
             }, None)?;
         }
         for (oi, ob) in problem.obstacles.iter().enumerate() {
-            let inside = along(&ob.formula, &problem.variables, &seg.position, t, budget)?;
+            let inside = shared.region(&ob.formula, budget)?;
             let phi = Formula::Not(Box::new(inside));
             let (name, src) = (ob.name.clone(), ob.source.clone());
             cx.forall(i, seg, &start_time, &phi, format!("obstacles[{oi}] \"{}\"", ob.name), &|first: &Real| {
                 format!("segment {i}: first contact with obstacle \"{name}\" ({src}) at t = {first} (~{})", first.to_decimal(6))
             }, None)?;
-            if let Some((a, v)) = approach(ob, &problem.variables, seg, i, budget)? {
-                // The nearest approach over all segments: compared as exact reals (the max for
-                // `p >= 0`-style regions, see `approach`).
-                let replace = match &nearest_value[oi] {
-                    None => true,
-                    Some((b, max)) => v.cmp_budgeted(b, budget)? == if *max { std::cmp::Ordering::Greater } else { std::cmp::Ordering::Less },
-                };
-                if replace {
-                    nearest[oi] = Some(a);
-                    nearest_value[oi] = Some((v, matches!(ob.formula, Formula::Atom(ref at) if matches!(at.rel, Rel::Ge | Rel::Gt))));
-                }
+            if let Some(u) = along_single_atom(ob, &phi, budget)? {
+                along_polys[oi].push((i, u));
             }
         }
         // Step 5: the velocity sign pattern.
@@ -448,12 +550,18 @@ pub fn verify(problem: &Problem, traj: &Trajectory, budget: &Budget) -> Result<R
         start_time += &seg.duration;
     }
     let _ = &cx.problem;
+    let mut nearest = Vec::new();
+    for (ob, polys) in problem.obstacles.iter().zip(&along_polys) {
+        if let Some(a) = approach(ob, &traj.segments, polys, budget)? {
+            nearest.push(a);
+        }
+    }
     Ok(Report {
         ok: cx.violations.is_empty(),
         violations: cx.violations,
         checks: cx.checks,
         patterns,
-        nearest_approach: nearest.into_iter().flatten().collect(),
+        nearest_approach: nearest,
         method: "exact: one-variable decisions by real root isolation and exact sign evaluation".into(),
     })
 }
@@ -466,19 +574,38 @@ fn show(v: &Real) -> String {
     }
 }
 
-/// The minimum of a single-atom region's polynomial along one segment.
-fn approach(ob: &Region, vars: &[Var], seg: &Segment, i: usize, budget: &Budget) -> Result<Option<(Approach, Real)>> {
+/// A single-atom region's polynomial along one segment, in the segment's time, from the
+/// check's formula `not (p(position(t)) rel 0)` (`None` for other regions).
+fn along_single_atom(ob: &Region, not_inside: &Formula, budget: &Budget) -> Result<Option<UPoly>> {
+    let (Formula::Atom(_), Formula::Not(inside)) = (&ob.formula, not_inside) else { return Ok(None) };
+    let Formula::Atom(along_atom) = inside.as_ref() else { return Ok(None) };
+    Ok(along_atom.poly.to_upoly_budgeted(time_var(), "verification", budget)?)
+}
+
+/// The nearest approach of a single-atom obstacle over all segments: the smallest value of its
+/// polynomial along the trajectory (the largest for `p >= 0`-style regions, where the robot
+/// stays at `p < 0`), exact, at the first segment and time it is reached. Every segment's
+/// candidates (ends and critical points) are pooled and [`pick_extreme`] evaluates exactly only
+/// those whose enclosure can still be the extreme, so the far segments cost an enclosure each.
+fn approach(ob: &Region, segs: &[Segment], polys: &[(usize, UPoly)], budget: &Budget) -> Result<Option<Approach>> {
     let Formula::Atom(a) = &ob.formula else { return Ok(None) };
-    let t = time_var();
-    let Formula::Atom(along_atom) = along(&ob.formula, vars, &seg.position, t, budget)? else { return Ok(None) };
-    let Some(u) = along_atom.poly.to_upoly_budgeted(t, "verification", budget)? else { return Ok(None) };
-    // For `p >= 0`-style regions the robot stays where p < 0: the interesting extreme is the max.
+    if polys.is_empty() {
+        return Ok(None);
+    }
     let max = matches!(a.rel, Rel::Ge | Rel::Gt);
-    let (time, value) = extreme(&u, &seg.duration, max, budget)?;
-    prerefine(&time, budget)?;
+    let mut cands = Vec::new();
+    for (i, u) in polys {
+        let duration = &segs[*i].duration;
+        for at in extreme_points(u, duration, budget)? {
+            cands.push(Candidate::new(u, at, duration, budget)?);
+        }
+    }
+    // The segment is the one whose polynomial the chosen candidate borrows.
+    let (best, value) = pick_extreme(cands, max, budget)?;
+    let i = polys.iter().find(|(_, u)| std::ptr::eq(u, best.p)).map(|(i, _)| *i).expect("the candidate's polynomial is one of polys");
+    prerefine(&best.at, budget)?;
     prerefine(&value, budget)?;
-    let approach = Approach { obstacle: ob.name.clone(), polynomial: a.poly.to_string(), segment: i, time: ExactValue::of(&time), value: ExactValue::of(&value) };
-    Ok(Some((approach, value)))
+    Ok(Some(Approach { obstacle: ob.name.clone(), polynomial: a.poly.to_string(), segment: i, time: ExactValue::of(&best.at), value: ExactValue::of(&value) }))
 }
 
 /// The velocity sign pattern of one segment: per axis `+` (v >= 0 throughout), `-` (v <= 0),

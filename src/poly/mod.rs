@@ -10,7 +10,7 @@ mod upoly;
 mod var;
 mod zpoly;
 
-pub use mpoly::{MPoly, Monomial, PowBounds};
+pub use mpoly::{Composer, MPoly, Monomial, PowBounds};
 pub use linalg::{bareiss_det, div_exact};
 pub use print::format_univariate;
 pub use upoly::UPoly;

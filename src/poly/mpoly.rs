@@ -420,6 +420,32 @@ impl MPoly {
         }
         Ok(acc)
     }
+    /// `self` with every variable replaced by a univariate polynomial (in one common variable),
+    /// as a univariate polynomial: `None` when a variable of `self` has no replacement.
+    ///
+    /// Dense univariate arithmetic throughout: the powers of each replacement are built once
+    /// and shared by the terms, and each term is a product of cached powers scaled by its
+    /// coefficient. This is the planner's "obstacle along a segment" composition, several
+    /// times cheaper than [`MPoly::subst_all_budgeted`]'s sparse multivariate products. Every
+    /// product and sum is charged before it is computed ([`UPoly::mul_budgeted`],
+    /// [`UPoly::add_budgeted`]).
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in `stage` (also for a degree too large).
+    ///
+    /// ```
+    /// use qeplan::poly::{MPoly, UPoly, Var};
+    /// use qeplan::Budget;
+    /// let (vx, vy) = (Var::new("x"), Var::new("y"));
+    /// let (x, y) = (MPoly::var(vx), MPoly::var(vy));
+    /// let p = &(&x * &x) + &y; // x^2 + y
+    /// let (xt, yt) = (UPoly::from_i64s(&[1, 1]), UPoly::from_i64s(&[0, 0, 2])); // 1 + t, 2 t^2
+    /// let u = p.compose_univariate_budgeted(&[(vx, &xt), (vy, &yt)], "test", &Budget::unlimited()).unwrap().unwrap();
+    /// assert_eq!(u, UPoly::from_i64s(&[1, 2, 3])); // (1 + t)^2 + 2 t^2
+    /// ```
+    pub fn compose_univariate_budgeted(&self, subs: &[(Var, &UPoly)], stage: &'static str, budget: &Budget) -> Result<Option<UPoly>, BudgetExceeded> {
+        Composer::new(subs, stage, budget)?.compose(self, stage, budget)
+    }
     /// [`MPoly::subst_budgeted`] for several variables in turn (those that occur).
     ///
     /// # Errors
@@ -674,5 +700,87 @@ impl fmt::Display for MPoly {
 impl fmt::Debug for MPoly {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "MPoly({})", self)
+    }
+}
+
+/// Composition of many polynomials with the same univariate replacements (see
+/// [`MPoly::compose_univariate_budgeted`]): each replacement is held as `s_k Z_k` (a rational
+/// scale and a primitive integer polynomial) and its powers are built once and shared by every
+/// polynomial composed, as the planner's obstacles along one segment share the segment's
+/// position polynomials.
+#[derive(Debug, Clone)]
+pub struct Composer {
+    vars: Vec<Var>,
+    prims: Vec<(Rat, crate::poly::ZPoly)>,
+    powers: Vec<Vec<crate::poly::ZPoly>>,
+}
+
+impl Composer {
+    /// The replacements `vars[k] -> subs[k]`, converted to their primitive forms (charged).
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in `stage`.
+    pub fn new(subs: &[(Var, &UPoly)], stage: &'static str, budget: &Budget) -> Result<Composer, BudgetExceeded> {
+        let mut prims = Vec::with_capacity(subs.len());
+        for (_, u) in subs {
+            prims.push(u.to_primitive_z_budgeted(stage, budget)?);
+        }
+        let one = crate::poly::ZPoly::from_i64s(&[1]);
+        Ok(Composer { vars: subs.iter().map(|(v, _)| *v).collect(), prims, powers: vec![vec![one]; subs.len()] })
+    }
+
+    /// `p` with the replacements substituted, as a univariate polynomial; `None` when a
+    /// variable of `p` has no replacement. Every product and sum is charged before it is
+    /// computed.
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in `stage` (also for a degree too large).
+    pub fn compose(&mut self, p: &MPoly, stage: &'static str, budget: &Budget) -> Result<Option<UPoly>, BudgetExceeded> {
+        use crate::arith::Int;
+        use crate::poly::ZPoly;
+        let one = ZPoly::from_i64s(&[1]);
+        // The terms as (rational scalar, integer polynomial).
+        let mut parts: Vec<(Rat, ZPoly)> = Vec::with_capacity(p.len());
+        for (m, c) in p.terms() {
+            let mut scalar = c.clone();
+            let mut z: Option<ZPoly> = None;
+            for &(v, e) in m.pairs() {
+                let Some(k) = self.vars.iter().position(|w| *w == v) else { return Ok(None) };
+                budget.degree(stage, u128::from(e) * self.prims[k].1.degree().unwrap_or(0) as u128)?;
+                while self.powers[k].len() <= e as usize {
+                    let next = self.powers[k].last().expect("power 0 is present").mul_budgeted(&self.prims[k].1, stage, budget)?;
+                    self.powers[k].push(next);
+                }
+                let pw = &self.powers[k][e as usize];
+                z = Some(match z {
+                    None => pw.clone(),
+                    Some(z) => z.mul_budgeted(pw, stage, budget)?,
+                });
+                let sb = (self.prims[k].0.bit_len() as u64).saturating_mul(u64::from(e));
+                budget.charge_words(stage, 4 * cost::mul(scalar.bit_len() as u64, sb) + 4 * cost::mul(sb, sb))?;
+                scalar = &scalar * &self.prims[k].0.pow_u(e);
+            }
+            parts.push((scalar, z.unwrap_or_else(|| one.clone())));
+        }
+        // Sum over the common denominator of the scalars.
+        let mut den = Int::one();
+        for (r, _) in &parts {
+            budget.charge_words(stage, 3 * cost::mul(den.bit_len() as u64, r.denom().bit_len() as u64))?;
+            den = den.lcm(&r.denom());
+        }
+        let len = parts.iter().map(|(_, z)| z.coeffs().len()).max().unwrap_or(0);
+        let mut acc: Vec<Int> = vec![Int::zero(); len];
+        for (r, z) in &parts {
+            let k = (r.numer() * den.clone()).div_exact(&r.denom());
+            let (kb, zb) = (k.bit_len() as u64, z.max_bits() as u64);
+            budget.alloc(stage, z.coeffs().len() as u128 * u128::from(cost::limbs(kb + zb + 64)))?;
+            budget.charge_words(stage, z.coeffs().len() as u128 * (cost::mul(kb, zb) + u128::from(cost::limbs(kb + zb + 64))))?;
+            for (a, b) in acc.iter_mut().zip(z.coeffs()) {
+                *a += &(&k * b);
+            }
+        }
+        let db = den.bit_len() as u64;
+        budget.charge_words(stage, len as u128 * 3 * cost::mul(db, db.saturating_add(64)))?;
+        Ok(Some(UPoly::new(acc.into_iter().map(|a| Rat::new(a, den.clone())).collect())))
     }
 }

@@ -13,11 +13,12 @@
 //! in any decision.
 
 use crate::algebraic::Real;
-use crate::arith::{Bound, Interval, Rat};
+use crate::arith::{Bound, Interval, Rat, Sign};
 use crate::budget::Budget;
 use crate::error::{Error, Result};
 use crate::logic::{Atom, Formula};
-use crate::poly::{UPoly, Var};
+use crate::poly::{UPoly, Var, ZPoly};
+use std::collections::HashMap;
 
 /// Which quantifier is being decided.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -91,20 +92,37 @@ pub fn decide_interval(
             None,
         ));
     }
-    // Step 1: the atoms' polynomials as univariate polynomials in t.
-    let mut polys: Vec<UPoly> = Vec::new();
+    // Step 1: the atoms' polynomials as univariate polynomials in t, each distinct one
+    // converted once to its primitive integer form (kept for every sign evaluation below).
+    let mut prepared: Vec<Prepared> = Vec::new();
+    let mut of_atom: HashMap<*const Atom, AtomSign> = HashMap::new();
     for atom in phi.atoms() {
         let u = univariate(atom, t, budget)?;
-        if u.degree().unwrap_or(0) > 0 && !polys.contains(&u) {
-            polys.push(u);
-        }
+        let entry = match u.as_constant() {
+            Some(c) => AtomSign::Constant(c.sign()),
+            None => AtomSign::Poly(match prepared.iter().position(|p| p.u == u) {
+                Some(k) => k,
+                None => {
+                    prepared.push(Prepared::new(u, budget)?);
+                    prepared.len() - 1
+                }
+            }),
+        };
+        of_atom.insert(atom as *const Atom, entry);
     }
     // Step 2: the decomposition of iv into sign-invariant cells.
-    let cells = decompose(&polys, iv, budget)?;
+    let cells = decompose_prepared(&prepared, iv, budget)?;
     // Step 3: test one sample per cell, in increasing order.
     for cell in cells {
         budget.spend("sign evaluation", 1)?;
-        let value = eval_at(phi, t, &cell, budget)?;
+        let point = cell.sample();
+        let value = phi.eval_with(&mut |atom: &Atom| {
+            let sign = match of_atom.get(&(atom as *const Atom)).expect("every atom was prepared") {
+                AtomSign::Constant(s) => *s,
+                AtomSign::Poly(k) => prepared[*k].scale * point.sign_of_z_budgeted(&prepared[*k].z, budget)?,
+            };
+            Ok::<bool, Error>(atom.rel.holds(sign))
+        })?;
         match (q, value) {
             (Quantifier::Exists, true) => {
                 return Ok(Decision { holds: true, point: Some(cell.sample()), cell: Some(cell) })
@@ -116,6 +134,27 @@ pub fn decide_interval(
         }
     }
     Ok(Decision { holds: q == Quantifier::Forall, point: None, cell: None })
+}
+
+/// A non-constant atom polynomial of the one-variable decision: `u = scale * z` with `z`
+/// primitive over the integers (`scale` as a sign: only signs are needed).
+struct Prepared {
+    u: UPoly,
+    scale: Sign,
+    z: ZPoly,
+}
+
+impl Prepared {
+    fn new(u: UPoly, budget: &Budget) -> Result<Prepared> {
+        let (c, z) = u.to_primitive_z_budgeted("polynomial gcd", budget)?;
+        Ok(Prepared { u, scale: c.sign(), z })
+    }
+}
+
+/// How an atom's sign is found: a constant, or the prepared polynomial at that index.
+enum AtomSign {
+    Constant(Sign),
+    Poly(usize),
 }
 
 fn univariate(atom: &Atom, t: Var, budget: &Budget) -> Result<UPoly> {
@@ -134,13 +173,34 @@ fn univariate(atom: &Atom, t: Var, budget: &Budget) -> Result<UPoly> {
 
 /// The sign-invariant cells of `iv` for `polys`, in increasing order.
 pub fn decompose(polys: &[UPoly], iv: &Interval<Real>, budget: &Budget) -> Result<Vec<Cell>> {
+    let mut prepared = Vec::with_capacity(polys.len());
+    for p in polys.iter().filter(|p| p.degree().unwrap_or(0) > 0) {
+        prepared.push(Prepared::new(p.clone(), budget)?);
+    }
+    decompose_prepared(&prepared, iv, budget)
+}
+
+fn decompose_prepared(polys: &[Prepared], iv: &Interval<Real>, budget: &Budget) -> Result<Vec<Cell>> {
     if Real::interval_is_empty(iv, budget)? {
         return Ok(Vec::new());
     }
+    // Rational ends: a polynomial Descartes proves root-free inside (lo, hi) contributes no
+    // cell boundary, and its isolation (square-free decomposition, every real root, rational
+    // root searches) is skipped. The typical obstacle along a segment is far from the segment
+    // at most times, so this is the common case of the planner's checks.
+    let rational_ends = match (iv.lo.value().and_then(Real::as_rat), iv.hi.value().and_then(Real::as_rat)) {
+        (Some(a), Some(b)) if a < b => Some((a.clone(), b.clone())),
+        _ => None,
+    };
     // All roots of all polynomials, sorted and without repeats (budgeted comparisons).
     let mut roots: Vec<Real> = Vec::new();
     for p in polys {
-        for (r, _) in Real::roots_of(p, budget)? {
+        if let Some((a, b)) = &rational_ends {
+            if crate::roots::no_root_between_z(&p.z, a, b, budget)? {
+                continue;
+            }
+        }
+        for (r, _) in Real::roots_of_z(&p.z, budget)? {
             roots.push(r);
         }
     }
@@ -203,15 +263,6 @@ fn gap(lo: Option<Real>, hi: Option<Real>, budget: &Budget) -> Result<Cell> {
         (None, None) => Rat::zero(),
     };
     Ok(Cell::Gap { lo, hi, sample })
-}
-
-/// Truth value of the quantifier-free `phi` on `cell`.
-fn eval_at(phi: &Formula, t: Var, cell: &Cell, budget: &Budget) -> Result<bool> {
-    let point = cell.sample();
-    phi.eval_with(&mut |atom: &Atom| {
-        let u = univariate(atom, t, budget)?;
-        Ok(atom.rel.holds(point.sign_of_budgeted(&u, budget)?))
-    })
 }
 
 /// The answer for a closed formula.

@@ -339,6 +339,51 @@ pub fn isolate_in(p: &UPoly, lo: &Rat, hi: &Rat, budget: &Budget) -> Result<Vec<
     Ok(out)
 }
 
+/// Whether Descartes' rule of signs proves that the non-zero `p` has no real root in the open
+/// interval `(lo, hi)`, `lo < hi`: `true` is a proof, `false` means "perhaps" (one root, or
+/// several, or a complex pair near the interval). Roots at `lo` or `hi` themselves do not count.
+///
+/// One Taylor shift of the primitive integer polynomial onto `(0, 1)` and one sign-variation
+/// count, charged by size first (stage "root isolation"); no square-free decomposition, so a
+/// caller that only needs the roots inside an interval can skip the whole isolation when this
+/// is `true` (the one-variable decision does, for every atom far from the interval).
+///
+/// # Errors
+/// [`BudgetExceeded`].
+///
+/// # Panics
+/// If `p` is zero or `lo >= hi`.
+///
+/// ```
+/// use qeplan::poly::UPoly;
+/// use qeplan::arith::Rat;
+/// use qeplan::Budget;
+/// let p = UPoly::from_i64s(&[-2, 0, 1]); // x^2 - 2
+/// let b = Budget::unlimited();
+/// assert!(qeplan::roots::no_root_between(&p, &Rat::from_i64(-1), &Rat::from_i64(1), &b).unwrap());
+/// assert!(!qeplan::roots::no_root_between(&p, &Rat::from_i64(1), &Rat::from_i64(2), &b).unwrap());
+/// // A root at an end is not inside.
+/// let q = UPoly::from_i64s(&[-1, 1]); // x - 1
+/// assert!(qeplan::roots::no_root_between(&q, &Rat::from_i64(0), &Rat::from_i64(1), &b).unwrap());
+/// ```
+pub fn no_root_between(p: &UPoly, lo: &Rat, hi: &Rat, budget: &Budget) -> Result<bool, BudgetExceeded> {
+    assert!(!p.is_zero() && lo < hi, "invariant: no_root_between needs a non-zero polynomial and lo < hi");
+    let (_, z) = p.to_primitive_z_budgeted("polynomial gcd", budget)?;
+    no_root_between_z(&z, lo, hi, budget)
+}
+
+/// [`no_root_between`] for an integer polynomial.
+///
+/// # Errors
+/// [`BudgetExceeded`].
+///
+/// # Panics
+/// If `p` is zero or `lo >= hi`.
+pub fn no_root_between_z(p: &ZPoly, lo: &Rat, hi: &Rat, budget: &Budget) -> Result<bool, BudgetExceeded> {
+    assert!(!p.is_zero() && lo < hi, "invariant: no_root_between_z needs a non-zero polynomial and lo < hi");
+    Ok(descartes::descartes_in(p, lo, hi, STAGE, budget)? == 0)
+}
+
 /// The real roots of an integer polynomial with multiplicities; see [`isolate`].
 ///
 /// # Errors
