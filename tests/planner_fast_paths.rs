@@ -199,3 +199,39 @@ fn descartes_skip_keeps_end_contacts() {
         }
     }
 }
+
+#[test]
+fn bernstein_enclosures_contain_the_exact_range() {
+    use qeplan::roots::bernstein::{range_enclosure, sign_on};
+    let mut g = Gen::new("bernstein_enclosures_contain_the_exact_range", 0xbe25_7e1);
+    let b = unlimited();
+    for _ in 0..cases(400) {
+        let p = g.upoly(9);
+        let (x, y) = (g.rat(), g.rat());
+        let (lo, hi) = if x <= y { (x, y) } else { (y, x) };
+        let Some(r) = range_enclosure(&p, &lo, &hi) else { continue };
+        let (rlo, rhi) = (qeplan::arith::rat_of(r.lo), qeplan::arith::rat_of(r.hi));
+        // Every exact value at the ends, at 16 points between and at the critical points.
+        let mut pts: Vec<Rat> = (0..=16).map(|k| &lo + &((&hi - &lo) * Rat::frac(k, 16))).collect();
+        if lo < hi && !p.derivative().is_zero() {
+            for (c, _) in Real::roots_of(&p.derivative(), &b).unwrap() {
+                if c.cmp_rat(&lo).is_gt() && c.cmp_rat(&hi).is_lt() {
+                    let (a, _) = c.enclosure();
+                    if a > lo && a < hi {
+                        pts.push(a);
+                    }
+                }
+            }
+        }
+        for t in &pts {
+            let v = p.eval(t);
+            assert!(rlo <= v && v <= rhi, "p = {p} on [{lo}, {hi}]: p({t}) = {v} outside [{}, {}]", r.lo, r.hi);
+        }
+        // A certified sign means no root on the closed interval.
+        if let Some(s) = sign_on(&p, &lo, &hi) {
+            assert!(!p.is_zero());
+            let touching = Real::roots_of(&p, &b).unwrap().into_iter().any(|(z, _)| !z.cmp_rat(&lo).is_lt() && !z.cmp_rat(&hi).is_gt());
+            assert!(!touching, "p = {p} has a root on [{lo}, {hi}] but sign_on says {s:?}");
+        }
+    }
+}

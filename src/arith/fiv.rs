@@ -28,7 +28,7 @@ fn next_down(x: f64) -> f64 {
 }
 
 /// The exact rational value of a finite `f64`.
-fn rat_of(x: f64) -> Rat {
+pub fn rat_of(x: f64) -> Rat {
     let bits = x.to_bits();
     let neg = bits >> 63 == 1;
     let exp = ((bits >> 52) & 0x7ff) as i64;
@@ -42,15 +42,44 @@ fn rat_of(x: f64) -> Rat {
     }
 }
 
+/// `f <= n / d` for a finite `f` and `d > 0`, exactly, in integers: with `f = m 2^e`,
+/// `m 2^e d <= n` (no rational is normalised, so no gcd is taken).
+fn f64_le_frac(f: f64, n: &Int, d: &Int) -> bool {
+    let bits = f.to_bits();
+    let neg = bits >> 63 == 1;
+    let exp = ((bits >> 52) & 0x7ff) as i64;
+    let frac = bits & ((1u64 << 52) - 1);
+    let (m, e) = if exp == 0 { (frac, -1074) } else { (frac | (1u64 << 52), exp - 1075) };
+    let mut lhs = &Int::from(m) * d;
+    if neg {
+        lhs = -lhs;
+    }
+    if e >= 0 {
+        lhs.shl(e as usize) <= *n
+    } else {
+        lhs <= n.shl((-e) as usize)
+    }
+}
+
 /// The largest `f64` found at most `x` (within a few units of it), or `None` when `x` is out
 /// of `f64`'s range.
 pub fn rat_down(x: &Rat) -> Option<f64> {
+    let (n, d) = (x.numer(), x.denom());
+    // Numerator and denominator exact in f64: IEEE division rounds the quotient to nearest, so
+    // one step down is below x (no library rounding is trusted, no exact check needed).
+    if let (Some(a), Some(b)) = (n.to_i64(), d.to_i64()) {
+        const EXACT: i64 = 1 << 53;
+        if a.unsigned_abs() <= EXACT as u64 && b <= EXACT {
+            let q = a as f64 / b as f64;
+            return Some(if b == 1 { q } else { next_down(q) });
+        }
+    }
     let mut f = x.to_f64_approx();
     for _ in 0..4 {
         if !f.is_finite() {
             return None;
         }
-        if rat_of(f) <= *x {
+        if f64_le_frac(f, &n, &d) {
             return Some(f);
         }
         f = next_down(f);
@@ -107,6 +136,21 @@ impl std::ops::Mul for FIv {
 }
 
 impl FIv {
+    /// An enclosure of `a / b` for integers exactly representable (`a, b < 2^53`, `b > 0`):
+    /// the quotient rounded to nearest, one unit outward each way.
+    pub fn ratio(a: u64, b: u64) -> FIv {
+        debug_assert!(a < 1 << 53 && b < 1 << 53 && b > 0);
+        let q = a as f64 / b as f64;
+        if a % b == 0 {
+            FIv::exact(q)
+        } else {
+            FIv { lo: next_down(q), hi: next_up(q) }
+        }
+    }
+    /// Whether both ends are finite numbers.
+    pub fn is_finite(self) -> bool {
+        self.lo.is_finite() && self.hi.is_finite()
+    }
     /// `self^e` by repeated multiplication (an even power of an interval around 0 starts at 0).
     pub fn pow(self, e: u32) -> FIv {
         let mut acc = FIv::exact(1.0);
@@ -152,6 +196,13 @@ mod tests {
             let hi = rat_up(&x).expect("in range");
             assert!(rat_of(lo) <= x && x <= rat_of(hi), "{x}: [{lo}, {hi}]");
             assert!(hi - lo <= 4.0 * f64::EPSILON * x.to_f64_approx().abs().max(f64::MIN_POSITIVE));
+        }
+        // The integer comparison against the rational one.
+        for (n, d) in [(1, 3), (-1, 3), (0, 5), (-7, 1), (1, 1 << 50), (3, 1 << 62)] {
+            let x = Rat::frac(n, d);
+            for f in [x.to_f64_approx(), next_up(x.to_f64_approx()), next_down(x.to_f64_approx()), 0.0, -0.0, f64::from_bits(1)] {
+                assert_eq!(f64_le_frac(f, &x.numer(), &x.denom()), rat_of(f) <= x, "{f} <= {x}");
+            }
         }
         // Out of range: none.
         let huge = Rat::from_int(Int::from(2u32).pow(2000));

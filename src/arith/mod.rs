@@ -15,7 +15,7 @@ mod rset;
 mod num_conv;
 
 pub use dyadic::Dyadic;
-pub use fiv::{rat_down, rat_up, FIv};
+pub use fiv::{rat_down, rat_of, rat_up, FIv};
 pub use int::Int;
 pub use interval::{Bound, Interval};
 pub use rat::{Rat, RatParseError};

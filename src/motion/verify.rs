@@ -229,7 +229,7 @@ fn prerefine(r: &Real, budget: &Budget) -> Result<()> {
 pub fn extreme_points(p: &UPoly, t: &Rat, budget: &Budget) -> Result<Vec<Real>> {
     let mut cands: Vec<Real> = vec![Real::from_rat(Rat::zero()), Real::from_rat(t.clone())];
     let dp = p.derivative();
-    if !dp.is_zero() && t.is_positive() && !crate::roots::no_root_between(&dp, &Rat::zero(), t, budget)? {
+    if !dp.is_zero() && t.is_positive() && !derivative_keeps_sign(&dp, t, budget)? && !crate::roots::no_root_between(&dp, &Rat::zero(), t, budget)? {
         for (r, _) in Real::roots_of(&dp, budget)? {
             if r.cmp_rat_budgeted(&Rat::zero(), budget)?.is_gt() && r.cmp_rat_budgeted(t, budget)?.is_lt() {
                 cands.push(r);
@@ -237,6 +237,14 @@ pub fn extreme_points(p: &UPoly, t: &Rat, budget: &Budget) -> Result<Vec<Real>> 
         }
     }
     Ok(cands)
+}
+
+/// Whether `dp` has a sign certified on all of `[0, t]` by its Bernstein enclosure (about
+/// `n^2` interval operations, charged), so `p` is monotone there.
+fn derivative_keeps_sign(dp: &UPoly, t: &Rat, budget: &Budget) -> Result<bool> {
+    let n = dp.coeffs().len() as u128;
+    budget.charge_words("verification", 4 * n * n)?;
+    Ok(crate::roots::bernstein::sign_on(dp, &Rat::zero(), t).is_some())
 }
 
 /// A candidate for an extreme: `p(at)` lies in `[lo, hi]` (`lo == hi` is the exact value).
@@ -593,8 +601,34 @@ fn approach(ob: &Region, segs: &[Segment], polys: &[(usize, UPoly)], budget: &Bu
         return Ok(None);
     }
     let max = matches!(a.rel, Rel::Ge | Rel::Gt);
-    let mut cands = Vec::new();
+    // Certified f64 bounds first: each segment's range (Bernstein enclosure) and a value the
+    // extreme surely reaches (its polynomial at t = 0, or an enclosure's far end at t = T).
+    // A segment whose whole range lies strictly beyond that value cannot hold the extreme and
+    // gets no exact work; on a long trajectory that is most of them.
+    let mut ranges: Vec<Option<crate::arith::FIv>> = Vec::with_capacity(polys.len());
+    let mut reached: Option<f64> = None;
     for (i, u) in polys {
+        let duration = &segs[*i].duration;
+        let n = u.coeffs().len() as u128;
+        budget.charge_words("verification", 8 * n * n)?;
+        ranges.push(crate::roots::bernstein::range_enclosure(u, &Rat::zero(), duration));
+        let at0 = u.coeffs().first().cloned().unwrap_or_else(Rat::zero);
+        let end0 = if max { crate::arith::rat_down(&at0) } else { crate::arith::rat_up(&at0) };
+        let end1 = crate::arith::FIv::of_rat(duration).map(|tt| horner_fiv(u, tt)).filter(|v| v.is_finite()).map(|v| if max { v.lo } else { v.hi });
+        for v in [end0, end1].into_iter().flatten() {
+            reached = Some(match reached {
+                None => v,
+                Some(r) => if max { r.max(v) } else { r.min(v) },
+            });
+        }
+    }
+    let mut cands = Vec::new();
+    for ((i, u), range) in polys.iter().zip(&ranges) {
+        if let (Some(r), Some(v)) = (range, reached) {
+            if (max && r.hi < v) || (!max && r.lo > v) {
+                continue;
+            }
+        }
         let duration = &segs[*i].duration;
         for at in extreme_points(u, duration, budget)? {
             cands.push(Candidate::new(u, at, duration, budget)?);
@@ -606,6 +640,17 @@ fn approach(ob: &Region, segs: &[Segment], polys: &[(usize, UPoly)], budget: &Bu
     prerefine(&best.at, budget)?;
     prerefine(&value, budget)?;
     Ok(Some(Approach { obstacle: ob.name.clone(), polynomial: a.poly.to_string(), segment: i, time: ExactValue::of(&best.at), value: ExactValue::of(&value) }))
+}
+
+/// An enclosure of `p(x)` for `x` in the interval `x`, by Horner's rule in [`crate::arith::FIv`].
+fn horner_fiv(p: &UPoly, x: crate::arith::FIv) -> crate::arith::FIv {
+    use crate::arith::FIv;
+    let mut acc = FIv::exact(0.0);
+    for c in p.coeffs().iter().rev() {
+        let Some(ci) = FIv::of_rat(c) else { return FIv { lo: f64::NAN, hi: f64::NAN } };
+        acc = acc * x + ci;
+    }
+    acc
 }
 
 /// The velocity sign pattern of one segment: per axis `+` (v >= 0 throughout), `-` (v <= 0),

@@ -96,6 +96,7 @@ pub fn decide_interval(
     // converted once to its primitive integer form (kept for every sign evaluation below).
     let mut prepared: Vec<Prepared> = Vec::new();
     let mut of_atom: HashMap<*const Atom, AtomSign> = HashMap::new();
+    let ends = rational_ends(iv);
     for atom in phi.atoms() {
         let u = univariate(atom, t, budget)?;
         let entry = match u.as_constant() {
@@ -103,7 +104,7 @@ pub fn decide_interval(
             None => AtomSign::Poly(match prepared.iter().position(|p| p.u == u) {
                 Some(k) => k,
                 None => {
-                    prepared.push(Prepared::new(u, budget)?);
+                    prepared.push(Prepared::new(u, ends.as_ref(), budget)?);
                     prepared.len() - 1
                 }
             }),
@@ -119,7 +120,10 @@ pub fn decide_interval(
         let value = phi.eval_with(&mut |atom: &Atom| {
             let sign = match of_atom.get(&(atom as *const Atom)).expect("every atom was prepared") {
                 AtomSign::Constant(s) => *s,
-                AtomSign::Poly(k) => prepared[*k].scale * point.sign_of_z_budgeted(&prepared[*k].z, budget)?,
+                AtomSign::Poly(k) => match &prepared[*k].form {
+                    Form::SignOnInterval(s) => *s,
+                    Form::Primitive(scale, z) => *scale * point.sign_of_z_budgeted(z, budget)?,
+                },
             };
             Ok::<bool, Error>(atom.rel.holds(sign))
         })?;
@@ -136,18 +140,42 @@ pub fn decide_interval(
     Ok(Decision { holds: q == Quantifier::Forall, point: None, cell: None })
 }
 
-/// A non-constant atom polynomial of the one-variable decision: `u = scale * z` with `z`
-/// primitive over the integers (`scale` as a sign: only signs are needed).
+/// A non-constant atom polynomial of the one-variable decision.
 struct Prepared {
     u: UPoly,
-    scale: Sign,
-    z: ZPoly,
+    form: Form,
+}
+
+enum Form {
+    /// `u` has this sign at every point of the closed interval between the rational ends
+    /// (certified by [`crate::roots::bernstein::sign_on`]): no root inside, no evaluation.
+    SignOnInterval(Sign),
+    /// `u = scale * z` with `z` primitive over the integers (`scale` as a sign: only signs are
+    /// needed).
+    Primitive(Sign, ZPoly),
 }
 
 impl Prepared {
-    fn new(u: UPoly, budget: &Budget) -> Result<Prepared> {
+    /// `ends`: the interval's ends when both are rational and `lo < hi`.
+    fn new(u: UPoly, ends: Option<&(Rat, Rat)>, budget: &Budget) -> Result<Prepared> {
+        if let Some((a, b)) = ends {
+            // About n^2 interval operations, charged as words.
+            let n = u.coeffs().len() as u128;
+            budget.charge_words("root isolation", 4 * n * n)?;
+            if let Some(s) = crate::roots::bernstein::sign_on(&u, a, b) {
+                return Ok(Prepared { u, form: Form::SignOnInterval(s) });
+            }
+        }
         let (c, z) = u.to_primitive_z_budgeted("polynomial gcd", budget)?;
-        Ok(Prepared { u, scale: c.sign(), z })
+        Ok(Prepared { u, form: Form::Primitive(c.sign(), z) })
+    }
+}
+
+/// Both ends of `iv` when they are rational and `lo < hi`.
+fn rational_ends(iv: &Interval<Real>) -> Option<(Rat, Rat)> {
+    match (iv.lo.value().and_then(Real::as_rat), iv.hi.value().and_then(Real::as_rat)) {
+        (Some(a), Some(b)) if a < b => Some((a.clone(), b.clone())),
+        _ => None,
     }
 }
 
@@ -174,8 +202,9 @@ fn univariate(atom: &Atom, t: Var, budget: &Budget) -> Result<UPoly> {
 /// The sign-invariant cells of `iv` for `polys`, in increasing order.
 pub fn decompose(polys: &[UPoly], iv: &Interval<Real>, budget: &Budget) -> Result<Vec<Cell>> {
     let mut prepared = Vec::with_capacity(polys.len());
+    let ends = rational_ends(iv);
     for p in polys.iter().filter(|p| p.degree().unwrap_or(0) > 0) {
-        prepared.push(Prepared::new(p.clone(), budget)?);
+        prepared.push(Prepared::new(p.clone(), ends.as_ref(), budget)?);
     }
     decompose_prepared(&prepared, iv, budget)
 }
@@ -188,19 +217,20 @@ fn decompose_prepared(polys: &[Prepared], iv: &Interval<Real>, budget: &Budget) 
     // cell boundary, and its isolation (square-free decomposition, every real root, rational
     // root searches) is skipped. The typical obstacle along a segment is far from the segment
     // at most times, so this is the common case of the planner's checks.
-    let rational_ends = match (iv.lo.value().and_then(Real::as_rat), iv.hi.value().and_then(Real::as_rat)) {
-        (Some(a), Some(b)) if a < b => Some((a.clone(), b.clone())),
-        _ => None,
-    };
+    let ends = rational_ends(iv);
     // All roots of all polynomials, sorted and without repeats (budgeted comparisons).
     let mut roots: Vec<Real> = Vec::new();
     for p in polys {
-        if let Some((a, b)) = &rational_ends {
-            if crate::roots::no_root_between_z(&p.z, a, b, budget)? {
+        let z = match &p.form {
+            Form::SignOnInterval(_) => continue,
+            Form::Primitive(_, z) => z,
+        };
+        if let Some((a, b)) = &ends {
+            if crate::roots::no_root_between_z(z, a, b, budget)? {
                 continue;
             }
         }
-        for (r, _) in Real::roots_of_z(&p.z, budget)? {
+        for (r, _) in Real::roots_of_z(z, budget)? {
             roots.push(r);
         }
     }

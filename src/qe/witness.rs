@@ -405,6 +405,18 @@ pub fn value_at(p: &UPoly, c: &Real, budget: &Budget) -> Result<Real> {
         return Ok(Real::from_rat(p.eval(q)));
     }
     let q = UPoly::from(c.defining_poly().expect("invariant: irrational reals have a defining polynomial"));
+    // p(c) = (p mod q)(c) since q(c) = 0: a smaller resultant, and a constant remainder is the
+    // value itself.
+    let reduced;
+    let p = if p.degree() >= q.degree() {
+        reduced = p.div_rem_budgeted(&q, "verification", budget)?.1;
+        if let Some(v) = reduced.as_constant() {
+            return Ok(Real::from_rat(v));
+        }
+        &reduced
+    } else {
+        p
+    };
     let (t, y) = (Var::new("t_of_value"), Var::new("value_of_p"));
     let diff = &MPoly::var(y) - &MPoly::from_upoly(p, t);
     let res = MPoly::from_upoly(&q, t).resultant_budgeted(&diff, t, budget)?;

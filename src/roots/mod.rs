@@ -26,6 +26,7 @@
 //! a linear or rational quadratic factor, and every rational root found by step 3 has
 //! `lo == hi`.
 
+pub mod bernstein;
 pub mod bounds;
 pub(crate) mod descartes;
 mod fixed;
