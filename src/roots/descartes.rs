@@ -223,6 +223,18 @@ fn remove_two_content(g: &mut [Int]) {
     }
 }
 
+/// The depth below which the bisection hands a node with two or more sign variations to the
+/// continued fractions of [`super::cf`]: `2 log2(n) + 12` levels under the root bound's scale.
+///
+/// Bisection is the faster method while the roots are about as far apart as `n` roots spread
+/// over the bound's interval (a depth of about `log2(n)` plus a few levels for roots that come
+/// in pairs near an end), since its node polynomials are fixed-width and it needs no bound; a
+/// node still unresolved this deep is most likely a cluster, where bisection would descend one
+/// level per bit of the roots' separation and continued fractions jump with a lower bound.
+pub(crate) fn cf_depth(n: usize) -> i64 {
+    2 * i64::from(usize::BITS - n.leading_zeros()) + 12
+}
+
 struct Node {
     g: Fx,
     c: Int,
@@ -252,6 +264,7 @@ pub(crate) fn isolate_positive(p: &ZPoly, budget: &Budget, out: &mut Vec<Piece>)
     drop(g0);
     let mut scratch = Fx::empty();
     let mut pool: Vec<Fx> = Vec::new();
+    let deep = cf_depth(p.coeffs().len());
     // Step 2: depth-first bisection.
     while let Some(Node { g, c, depth }) = stack.pop() {
         // The Descartes test is a Taylor shift by one: n^2 / 2 additions of numbers of the
@@ -260,6 +273,15 @@ pub(crate) fn isolate_positive(p: &ZPoly, budget: &Budget, out: &mut Vec<Piece>)
         let bits = g.bits();
         budget.charge_words(STAGE, shift_words(n, bits, 1))?;
         match g.descartes_01(&mut scratch) {
+            2 if depth >= deep => {
+                // Still unresolved deep in the tree: continued fractions from here (the node's
+                // roots in (0, 1) are those of (y + 1)^n g(1 / (y + 1)) in (0, inf)).
+                let h = super::cf::invert_shift(&g.to_ints(), budget)?;
+                let to_caller = |x: Rat| (Rat::from_int(c.clone()) + x).mul_pow2(k - depth);
+                super::cf::isolate_cf(h, &to_caller, budget, out)?;
+                pool.push(g);
+                continue;
+            }
             0 => {
                 pool.push(g);
                 continue;

@@ -395,6 +395,11 @@ impl Fx {
         self.drop_first();
     }
 
+    /// The coefficients as general integers.
+    pub(crate) fn to_ints(&self) -> Vec<Int> {
+        (0..self.len).map(|i| fx_to_int(self.coef(i))).collect()
+    }
+
     /// An empty vector, to be filled by the `*_into` operations (buffers reused).
     pub(crate) fn empty() -> Fx {
         Fx { w: 1, len: 0, d: Vec::new() }
@@ -513,25 +518,12 @@ pub(crate) fn horner_floor_fixed(cf: &Fx, m: &Int, e: usize) -> Option<Int> {
     Some(fx_to_int(&acc))
 }
 
-/// A two's complement number back to an integer.
+/// A two's complement number back to an integer (one conversion from its bytes, instead of a
+/// shift and an addition per limb).
 pub(crate) fn fx_to_int(c: &[u64]) -> Int {
-    let neg = (c[c.len() - 1] as i64) < 0;
-    let mut mag = c.to_vec();
-    if neg {
-        let mut carry = true;
-        for l in mag.iter_mut() {
-            let (s, cc) = (!*l).overflowing_add(u64::from(carry));
-            *l = s;
-            carry = cc;
-        }
+    let mut bytes = Vec::with_capacity(8 * c.len());
+    for l in c {
+        bytes.extend_from_slice(&l.to_le_bytes());
     }
-    let mut v = Int::zero();
-    for &l in mag.iter().rev() {
-        v = v.shl(64) + Int::from(l);
-    }
-    if neg {
-        -v
-    } else {
-        v
-    }
+    Int(dashu_int::IBig::from_le_bytes(&bytes))
 }

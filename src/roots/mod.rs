@@ -27,6 +27,7 @@
 //! `lo == hi`.
 
 pub mod bounds;
+mod cf;
 pub(crate) mod descartes;
 mod fixed;
 pub(crate) mod refine;
@@ -154,7 +155,13 @@ fn roots_of_square_free(f: &ZPoly, budget: &Budget) -> Result<Vec<RootKind>, Bud
         match p {
             Piece::Exact(r) => out.push(RootKind::Exact(r)),
             Piece::Open(a, b) => {
-                let br = Bracket::new(f, a, b, STAGE, budget)?;
+                let mut br = Bracket::new(f, a, b, STAGE, budget)?;
+                // Continued fractions give rational ends: dyadic ones keep refinement on its
+                // fast path (and the promise of `isolate`).
+                if let Some(r) = br.make_dyadic(f, STAGE, budget)? {
+                    out.push(RootKind::Exact(r));
+                    continue;
+                }
                 // Search on a copy: its cuts are not dyadic, and the dyadic bracket is kept.
                 if search {
                     if let Some(r) = rational_root_in(f, &mut br.clone(), budget)? {

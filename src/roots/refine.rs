@@ -497,6 +497,40 @@ impl Bracket {
         }
         Ok(None)
     }
+    /// Make both ends dyadic by cuts at dyadic points (ends from continued fractions are not):
+    /// for a non-dyadic `lo`, cut at a dyadic point in `(lo, lo + w / 2^j]` for `j = 1, 2, 4, ...`
+    /// (the width `w` shrinking with each cut that keeps the root left of the point) until the
+    /// point lies left of the root, and then likewise for `hi`. A root `eps` right of `lo` costs
+    /// about `log2 log2 (w / eps)` evaluations instead of the `log2 (w / eps)` of bisection.
+    /// `Some(x)` when a cut point is the root.
+    pub(crate) fn make_dyadic(&mut self, p: &ZPoly, stage: &'static str, budget: &Budget) -> Result<Option<Rat>, BudgetExceeded> {
+        // Both loops end: each cut shrinks the gap to the root's side doubly exponentially, and
+        // a point beyond the root (or on it) ends the loop; every cut is charged.
+        let mut j: i64 = 1;
+        while !self.lo.is_dyadic() {
+            let gap = self.width().mul_pow2(-j - 1);
+            let k = 1 - gap.floor_log2_abs().expect("non-empty interval");
+            let m = Rat::from_int((&self.lo + &gap).mul_pow2(k).ceil()).mul_pow2(-k);
+            debug_assert!(self.lo < m && m < self.hi);
+            if let Some(r) = self.cut(p, m, stage, budget)? {
+                return Ok(Some(r));
+            }
+            j = j.saturating_mul(2).min(1 << 30);
+        }
+        let mut j: i64 = 1;
+        while !self.hi.is_dyadic() {
+            let gap = self.width().mul_pow2(-j - 1);
+            let k = 1 - gap.floor_log2_abs().expect("non-empty interval");
+            let m = Rat::from_int((&self.hi - &gap).mul_pow2(k).floor()).mul_pow2(-k);
+            debug_assert!(self.lo < m && m < self.hi);
+            if let Some(r) = self.cut(p, m, stage, budget)? {
+                return Ok(Some(r));
+            }
+            j = j.saturating_mul(2).min(1 << 30);
+        }
+        Ok(None)
+    }
+
     /// One bisection step.
     pub(crate) fn bisect(&mut self, p: &ZPoly, stage: &'static str, budget: &Budget) -> Result<Option<Rat>, BudgetExceeded> {
         let m = split_point(&self.lo, &self.hi);

@@ -1,0 +1,300 @@
+//! Continued-fraction isolation (Vincent–Akritas–Strzeboński) for clustered roots.
+//!
+//! A node is a polynomial `h(y)` with a Möbius map `x = (a y + b) / (c y + d)` (`a, b, c, d >= 0`,
+//! `ad != bc`) taking `(0, inf)` onto an interval of the caller's coordinate `x`, such that the
+//! roots of `h` in `(0, inf)` are the images of the caller's roots in that interval. Descartes'
+//! rule on `h` itself bounds the positive roots (exact for 0 and 1). Otherwise:
+//! 1. a lower bound `2^t <= ` every positive root of `h` ([`lmq_log2`] of the reversed
+//!    polynomial); while `t >= 0`, `h(y) -> h(2^t (y + 1))` (a scaling, then a Taylor shift by
+//!    one; all roots stay positive);
+//! 2. split at 1: `h(y + 1)` holds the roots in `(1, inf)`, `(y + 1)^n h(1 / (y + 1))` those in
+//!    `(0, 1)`; a root at 1 is recorded exactly and divided out of both.
+//!
+//! Step 1 is what bisection lacks: a pair of roots `eps` apart costs bisection about
+//! `log2(1 / eps)` levels, each a Taylor shift of growing coefficients, while the lower bound
+//! jumps to the pair's neighbourhood in a few shifts (Akritas & Strzeboński, "A comparative
+//! study of two real root isolation methods", 2005; the LMQ bound: Akritas, Strzeboński &
+//! Vigklas, "Improving the performance of the continued fractions method using new bounds of
+//! positive roots", 2008).
+//!
+//! The bisection of [`super::descartes`] hands a node over to [`isolate_cf`] when it is still
+//! unresolved deep in the tree (see [`super::descartes::cf_depth`]); the interval ends of the
+//! continued fractions are rationals, made dyadic by the caller.
+
+use crate::arith::{Int, Rat, Sign};
+use crate::budget::{cost, Budget, BudgetExceeded};
+
+use super::descartes::{shift_words, Piece, STAGE};
+use super::fixed::Fx;
+
+/// `ceil(a / b)` for `b > 0`.
+fn ceil_div(a: i64, b: i64) -> i64 {
+    -((-a).div_euclid(b))
+}
+
+/// The local-max-quadratic bound (LMQ) on the positive roots, as a power of two, from bit
+/// lengths alone.
+///
+/// Given coefficients (lowest first) with a non-zero last one. Returns `Some(u)` such that every
+/// positive root is `< 2^u`, or `None` when there is no coefficient of sign opposite to the
+/// leading one (no positive root, by Descartes' rule).
+///
+/// Each coefficient `a_i` of the wrong sign is paired with a coefficient `a_j`, `j > i`, of the
+/// leading sign, of which it uses the share `a_j / 2^(t_j)` (`t_j = 1, 2, ...` each time `a_j`
+/// is picked, so the shares sum to less than `a_j`): for `x >= 2^u` each share dominates its
+/// `|a_i| x^i`, so the polynomial is positive. With `2^(b - 1) <= |a| < 2^b` the exponent
+/// `ceil((t_j + b_i - b_j + 1) / (j - i))` overestimates `log2 (2^(t_j) |a_i| / a_j)^(1/(j-i))`,
+/// and the pick is the least such exponent.
+pub(crate) fn lmq_log2(c: &[Int]) -> Option<i64> {
+    let n = c.len().checked_sub(1)?;
+    let s = c[n].sign();
+    if s == Sign::Zero {
+        return None;
+    }
+    let bl: Vec<i64> = c.iter().map(|x| x.bit_len() as i64).collect();
+    let pos: Vec<usize> = (0..=n).filter(|&j| c[j].sign() == s).collect();
+    let mut t = vec![1i64; pos.len()];
+    let mut best: Option<i64> = None;
+    for i in (0..n).rev() {
+        if c[i].is_zero() || c[i].sign() == s {
+            continue;
+        }
+        let start = pos.partition_point(|&j| j <= i);
+        let mut pick: Option<(i64, usize)> = None;
+        for (k, &j) in pos.iter().enumerate().skip(start) {
+            let e = ceil_div(t[k] + bl[i] - bl[j] + 1, (j - i) as i64);
+            if pick.is_none_or(|(m, _)| e < m) {
+                pick = Some((e, k));
+            }
+        }
+        // a_n has the leading sign and n > i, so there is a pick.
+        let (e, k) = pick.expect("invariant: the leading coefficient is a candidate");
+        t[k] += 1;
+        best = Some(best.map_or(e, |b| b.max(e)));
+    }
+    best
+}
+
+/// Sign variations, stopping at `cap`.
+fn variations(h: &[Int], cap: u32) -> u32 {
+    let mut last = Sign::Zero;
+    let mut v = 0;
+    for x in h {
+        let s = x.sign();
+        if s == Sign::Zero {
+            continue;
+        }
+        if last != Sign::Zero && s != last {
+            v += 1;
+            if v >= cap {
+                return v;
+            }
+        }
+        last = s;
+    }
+    v
+}
+
+fn max_bits(h: &[Int]) -> u64 {
+    h.iter().map(Int::bit_len).max().unwrap_or(0) as u64
+}
+
+/// Divide out the largest power of two common to all coefficients.
+fn remove_two_content(h: &mut [Int]) {
+    let tz = h.iter().filter_map(Int::trailing_zeros).min().unwrap_or(0);
+    if tz > 0 {
+        for x in h.iter_mut() {
+            *x = x.shr_floor(tz);
+        }
+    }
+}
+
+/// `h(y) -> h(y + 2^t)` in place, charged first: coefficient `i` times `2^(t i)`, a Taylor shift
+/// by one in fixed width ([`Fx`]), coefficient `i` divided by `2^(t i)` (exact, since
+/// `h(y + 2^t)` has integer coefficients).
+fn shift_pow2(h: &mut Vec<Int>, t: u64, budget: &Budget) -> Result<(), BudgetExceeded> {
+    let n = h.len() as u64;
+    let grown = max_bits(h).saturating_add(n.saturating_mul(t));
+    budget.alloc(STAGE, 2 * u128::from(n) * u128::from(cost::limbs(grown.saturating_add(n))))?;
+    budget.charge_words(STAGE, shift_words(n, grown, 1) + 4 * u128::from(n) * u128::from(cost::limbs(grown.saturating_add(n))))?;
+    let t = t as usize;
+    if t > 0 {
+        for (i, x) in h.iter_mut().enumerate() {
+            *x = x.shl(t * i);
+        }
+    }
+    let mut fx = Fx::from_ints(h, n);
+    fx.taylor_shift_one();
+    *h = fx.to_ints();
+    if t > 0 {
+        for (i, x) in h.iter_mut().enumerate() {
+            *x = x.shr_floor(t * i);
+        }
+    }
+    remove_two_content(h);
+    Ok(())
+}
+
+/// `(y + 1)^n h(1 / (y + 1))`, charged first.
+pub(crate) fn invert_shift(h: &[Int], budget: &Budget) -> Result<Vec<Int>, BudgetExceeded> {
+    let mut r: Vec<Int> = h.iter().rev().cloned().collect();
+    shift_pow2(&mut r, 0, budget)?;
+    Ok(r)
+}
+
+/// A Möbius map `y -> (a y + b) / (c y + d)`.
+#[derive(Clone, Debug)]
+struct Mobius {
+    a: Int,
+    b: Int,
+    c: Int,
+    d: Int,
+}
+
+impl Mobius {
+    /// The image of 0.
+    fn at_zero(&self) -> Rat {
+        Rat::new(self.b.clone(), self.d.clone())
+    }
+    /// The image of infinity (`c > 0` throughout: every map starts bounded).
+    fn at_inf(&self) -> Rat {
+        Rat::new(self.a.clone(), self.c.clone())
+    }
+}
+
+/// The roots of `h` in `(0, inf)`, where `x = 1 / (1 + y)` (so these are the roots in `(0, 1)`
+/// of the caller's `g` when `h = (y + 1)^n g(1 / (y + 1))`), isolated by continued fractions and
+/// appended to `out` through `to_caller` (`x` in `(0, 1)` to the caller's coordinate, increasing).
+///
+/// Given `h` square-free with `h(0) != 0` and a non-zero leading coefficient. Intervals are open
+/// with rational ends that are not roots; a root met at a split point is exact.
+///
+/// # Errors
+/// [`BudgetExceeded`] in stage `"root isolation"`: every shift is charged by its size first.
+pub(crate) fn isolate_cf(h: Vec<Int>, to_caller: &dyn Fn(Rat) -> Rat, budget: &Budget, out: &mut Vec<Piece>) -> Result<(), BudgetExceeded> {
+    let m0 = Mobius { a: Int::zero(), b: Int::one(), c: Int::one(), d: Int::one() };
+    let mut stack = vec![(h, m0)];
+    while let Some((mut h, mut m)) = stack.pop() {
+        if h.len() <= 1 {
+            continue;
+        }
+        // Descartes on (0, inf) directly (a count of 0 or 1 is exact).
+        budget.charge_words(STAGE, h.len() as u128)?;
+        match variations(&h, 2) {
+            0 => continue,
+            1 => {
+                let (p, q) = (to_caller(m.at_zero()), to_caller(m.at_inf()));
+                out.push(if p < q { Piece::Open(p, q) } else { Piece::Open(q, p) });
+                continue;
+            }
+            _ => {}
+        }
+        // Step 1: shift by the lower bound on the positive roots, when it is at least 1.
+        let rev: Vec<Int> = h.iter().rev().cloned().collect();
+        budget.charge_words(STAGE, (h.len() as u128).pow(2) / 4 + h.len() as u128)?;
+        if let Some(u) = lmq_log2(&rev) {
+            if u <= 0 {
+                // Every positive root is >= 2^t >= 1: scale by 2^t (so the roots are >= 1),
+                // then shift by one. Scaling rather than shifting by 2^t: a bound that is off by
+                // a factor would otherwise take one huge shift per factor it is off by, while the
+                // scaled roots are small numbers that unit steps resolve.
+                let t = (-u) as usize;
+                if t > 0 {
+                    let n = h.len() as u64;
+                    let grown = max_bits(&h).saturating_add(n.saturating_mul(t as u64));
+                    budget.alloc(STAGE, u128::from(n) * u128::from(cost::limbs(grown)))?;
+                    budget.charge_words(STAGE, 2 * u128::from(n) * u128::from(cost::limbs(grown)))?;
+                    for (i, x) in h.iter_mut().enumerate() {
+                        *x = x.shl(t * i);
+                    }
+                    remove_two_content(&mut h);
+                    m.a = m.a.shl(t);
+                    m.c = m.c.shl(t);
+                }
+                shift_pow2(&mut h, 0, budget)?;
+                m.b += &m.a;
+                m.d += &m.c;
+                if h[0].is_zero() {
+                    out.push(Piece::Exact(to_caller(m.at_zero())));
+                    h.remove(0);
+                }
+                // The bound again on the shifted polynomial (its variations may have dropped).
+                stack.push((h, m));
+                continue;
+            }
+        }
+        // Step 2: split at 1.
+        let mut right = h.clone();
+        shift_pow2(&mut right, 0, budget)?;
+        let mut left = invert_shift(&h, budget)?;
+        let mr = Mobius { a: m.a.clone(), b: &m.a + &m.b, c: m.c.clone(), d: &m.c + &m.d };
+        let ml = Mobius { a: m.b.clone(), b: &m.a + &m.b, c: m.d.clone(), d: &m.c + &m.d };
+        if right[0].is_zero() {
+            // h(1) = 0: the root is the image of 1; y divides both children.
+            out.push(Piece::Exact(to_caller(mr.at_zero())));
+            right.remove(0);
+            debug_assert!(left[0].is_zero());
+            left.remove(0);
+        }
+        stack.push((left, ml));
+        stack.push((right, mr));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ints(c: &[i64]) -> Vec<Int> {
+        c.iter().map(|&x| Int::from(x)).collect()
+    }
+
+    /// The LMQ bound is a bound: no positive root at or beyond 2^u (checked on polynomials with
+    /// known roots), and it is tight within a small factor on a sparse polynomial.
+    #[test]
+    fn lmq_bounds_positive_roots() {
+        // (x - 3)(x - 5)(x + 7) = x^3 - x^2 - 41x + 105
+        let u = lmq_log2(&ints(&[105, -41, -1, 1])).unwrap();
+        assert!(u >= 3, "{u}");
+        // x^2 - 2: root 1.41
+        assert!(lmq_log2(&ints(&[-2, 0, 1])).unwrap() >= 1);
+        assert_eq!(lmq_log2(&ints(&[2, 0, 1])), None);
+        // (x - 1000)(x - 1)
+        assert!(lmq_log2(&ints(&[1000, -1001, 1])).unwrap() >= 10);
+        // x^1000 - 3 x^617 + 5 x^123 - 7 x + 2: largest positive root ~1.003
+        let mut c = vec![Int::zero(); 1001];
+        c[1000] = Int::one();
+        c[617] = Int::from(-3);
+        c[123] = Int::from(5);
+        c[1] = Int::from(-7);
+        c[0] = Int::from(2);
+        assert_eq!(lmq_log2(&c), Some(1));
+    }
+
+    /// Fixed width back to integers, across limb boundaries and signs.
+    #[test]
+    fn fixed_round_trip() {
+        let mut v = Vec::new();
+        for k in [0usize, 1, 62, 63, 64, 65, 127, 128, 200] {
+            for d in [-1i64, 0, 1] {
+                let x = Int::one().shl(k) + Int::from(d);
+                v.push(x.clone());
+                v.push(-x);
+            }
+        }
+        assert_eq!(Fx::from_ints(&v, 5).to_ints(), v);
+    }
+
+    #[test]
+    fn shift_pow2_matches_naive() {
+        let mut h = ints(&[3, -5, 0, 7, -1]);
+        shift_pow2(&mut h, 3, &Budget::unlimited()).unwrap();
+        // h(y + 8) by direct expansion
+        let mut want = ints(&[3, -5, 0, 7, -1]);
+        super::super::descartes::taylor_shift(&mut want, &Int::from(8));
+        let tz = want.iter().filter_map(Int::trailing_zeros).min().unwrap_or(0);
+        let want: Vec<Int> = want.iter().map(|x| x.shr_floor(tz)).collect();
+        assert_eq!(h, want);
+    }
+}
