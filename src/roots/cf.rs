@@ -63,7 +63,7 @@ pub(crate) fn lmq_log2(c: &[Int]) -> Option<i64> {
         let mut pick: Option<(i64, usize)> = None;
         for (k, &j) in pos.iter().enumerate().skip(start) {
             let e = ceil_div(t[k] + bl[i] - bl[j] + 1, (j - i) as i64);
-            if pick.is_none_or(|(m, _)| e < m) {
+            if pick.map_or(true, |(m, _)| e < m) {
                 pick = Some((e, k));
             }
         }

@@ -253,6 +253,11 @@ struct Node {
 pub(crate) fn isolate_positive(p: &ZPoly, budget: &Budget, out: &mut Vec<Piece>) -> Result<(), BudgetExceeded> {
     debug_assert!(p.coeffs().first().is_some_and(|c| !c.is_zero()));
     let Some(k) = super::bounds::positive_root_bound_log2(p) else { return Ok(()) };
+    // The LMQ bound is usually tighter (a factor of 2 to 2^4 on the bench's Chebyshev and sparse
+    // inputs), and every level it saves is one of the costliest: the top nodes' coefficients
+    // carry n bits per level of the scale. Charged as the n^2 / 4 pairs it compares.
+    budget.charge_words(STAGE, (p.coeffs().len() as u128).pow(2) / 4)?;
+    let k = super::cf::lmq_log2(p.coeffs()).map_or(k, |u| u.min(k));
     // Step 1: map (0, 2^k) onto (0, 1) (shifts of n coefficients by up to n |k| bits).
     let n0 = p.coeffs().len() as u64;
     let grown = (p.max_bits() as u64).saturating_add(n0.saturating_mul(k.unsigned_abs()));

@@ -223,7 +223,12 @@ impl Fx {
             4 => run!(4),
             5 => run!(5),
             6 => run!(6),
+            7 => run!(7),
             8 => run!(8),
+            9 => run!(9),
+            10 => run!(10),
+            11 => run!(11),
+            12 => run!(12),
             _ => {
                 for i in 0..n.saturating_sub(1) {
                     pass_dyn(&mut self.d, w, i, n - 1);
@@ -275,7 +280,12 @@ impl Fx {
             4 => run!(4),
             5 => run!(5),
             6 => run!(6),
+            7 => run!(7),
             8 => run!(8),
+            9 => run!(9),
+            10 => run!(10),
+            11 => run!(11),
+            12 => run!(12),
             _ => {
                 for i in 0..n {
                     if i + 1 < n {

@@ -33,7 +33,7 @@ mod fixed;
 pub(crate) mod refine;
 pub mod sturm;
 
-use crate::arith::Rat;
+use crate::arith::{Int, Rat};
 use crate::budget::{Budget, BudgetExceeded};
 use crate::poly::{UPoly, ZPoly};
 use std::fmt;
@@ -141,9 +141,18 @@ fn roots_of_square_free(f: &ZPoly, budget: &Budget) -> Result<Vec<RootKind>, Bud
     } else {
         f.clone()
     };
-    isolate_positive(&g, budget, &mut pieces)?;
-    let mut neg = Vec::new();
-    isolate_positive(&g.negate_var(), budget, &mut neg)?;
+    let mut pos = Vec::new();
+    isolate_positive(&g, budget, &mut pos)?;
+    // An even g (all T_2k, and x T_(2k+1) after x is divided out) has g(-x) = g(x): its negative
+    // roots are its positive ones mirrored, and the second isolation is skipped.
+    let neg = if g.coeffs().iter().skip(1).step_by(2).all(Int::is_zero) {
+        pos.clone()
+    } else {
+        let mut neg = Vec::new();
+        isolate_positive(&g.negate_var(), budget, &mut neg)?;
+        neg
+    };
+    pieces.extend(pos);
     pieces.extend(neg.into_iter().map(|p| match p {
         Piece::Exact(r) => Piece::Exact(-r),
         Piece::Open(a, b) => Piece::Open(-b, -a),
