@@ -26,6 +26,8 @@ use crate::budget::{cost, Budget, BudgetExceeded};
 
 use super::descartes::{shift_words, Piece, STAGE};
 use super::fixed::Fx;
+#[cfg(test)]
+use super::descartes::CF_DEPTH;
 
 /// `ceil(a / b)` for `b > 0`.
 fn ceil_div(a: i64, b: i64) -> i64 {
@@ -270,6 +272,108 @@ mod tests {
         c[1] = Int::from(-7);
         c[0] = Int::from(2);
         assert_eq!(lmq_log2(&c), Some(1));
+    }
+
+    fn up(c: &[i64]) -> crate::poly::UPoly {
+        crate::poly::UPoly::from_i64s(c)
+    }
+
+    /// The isolation invariant, with every count from a Sturm sequence: as many intervals as
+    /// distinct real roots, sorted and disjoint, one root in each, no end a root, exact roots
+    /// roots, open ends dyadic.
+    fn check_against_sturm(p: &crate::poly::UPoly, ctx: &str) {
+        use crate::arith::Interval;
+        let r = crate::roots::isolate(p, &Budget::unlimited()).unwrap();
+        let s = crate::roots::sturm::Sturm::new(p);
+        assert_eq!(r.len(), s.count_real(), "{ctx}: number of roots");
+        for (i, iv) in r.iter().enumerate() {
+            if i > 0 {
+                let touch_ok = !r[i - 1].is_exact() && !iv.is_exact();
+                assert!(r[i - 1].hi < iv.lo || (touch_ok && r[i - 1].hi == iv.lo), "{ctx}: order {} {}", r[i - 1], iv);
+            }
+            if let Some(x) = iv.exact() {
+                assert!(p.eval(x).is_zero(), "{ctx}: exact {x}");
+                continue;
+            }
+            assert!(iv.lo.is_dyadic() && iv.hi.is_dyadic(), "{ctx}: dyadic ends {iv}");
+            assert!(!p.eval(&iv.lo).is_zero() && !p.eval(&iv.hi).is_zero(), "{ctx}: ends {iv}");
+            assert_eq!(s.count_distinct_in(&Interval::open(iv.lo.clone(), iv.hi.clone())), 1, "{ctx}: one root in {iv}");
+        }
+    }
+
+    /// Continued fractions from the root node on (the depth override 0), and at the default
+    /// depth, on the families of the bench: clusters (Mignotte, twins, close quadratics), many
+    /// roots (Chebyshev, Wilkinson), sparse high degree, huge and tiny coefficients, roots at
+    /// dyadic and non-dyadic rationals; every count checked by Sturm.
+    #[test]
+    fn continued_fractions_match_sturm() {
+        use crate::arith::Rat;
+        use crate::poly::UPoly;
+        let mignotte = |n: usize, a: i64, k: i64| {
+            let lin = up(&[-1, a]);
+            &UPoly::monomial(Rat::one(), n) - &lin.pow(2).scale(&Rat::from_i64(k))
+        };
+        let cheb = |n: usize| {
+            let (mut a, mut b) = (UPoly::one(), up(&[0, 1]));
+            for _ in 1..n {
+                let c = &(&up(&[0, 2]) * &b) - &a;
+                a = b;
+                b = c;
+            }
+            b
+        };
+        let mut ps: Vec<(String, UPoly)> = vec![
+            ("mignotte 30 1000".into(), mignotte(30, 1000, 2)),
+            ("mignotte 20 100".into(), mignotte(20, 100, 2)),
+            ("mignotte twin".into(), &mignotte(16, 100, 2) * &mignotte(16, 100, 3)),
+            ("mignotte prod".into(), &mignotte(12, 100, 2) * &mignotte(14, 1000, 2)),
+            ("T25".into(), cheb(25)),
+            ("T40".into(), cheb(40)),
+            ("W20".into(), (1..=20).fold(UPoly::one(), |acc, k| &acc * &up(&[-k, 1]))),
+            ("non-dyadic".into(), &(&up(&[-1, 3]) * &up(&[-2, 5])) * &(&up(&[-7, 0, 1]) * &up(&[1, -1000, 0, 3]))),
+            ("dyadic".into(), &(&up(&[-1, 4]) * &up(&[3, 8])) * &up(&[-3, 0, 0, 1])),
+            ("huge".into(), &up(&[-1, 0, 1]) * &UPoly::new(vec![Rat::from_int(-Int::one().shl(300)), Rat::zero(), Rat::one()])),
+            ("tiny".into(), &up(&[-2, 0, 1]) * &UPoly::new(vec![-Rat::one().mul_pow2(-400), Rat::zero(), Rat::one()])),
+        ];
+        let mut c = vec![0i64; 201];
+        c[200] = 1;
+        c[117] = -3;
+        c[31] = 5;
+        c[1] = -7;
+        c[0] = 2;
+        ps.push(("sparse 200".into(), up(&c)));
+        for k in [10i64, 60, 150] {
+            let eps = Rat::one().mul_pow2(-k);
+            let q = |d: Rat, b: i64| UPoly::new(vec![-(Rat::from_i64(7) + d), Rat::from_i64(b), Rat::one()]);
+            ps.push((format!("close quadratics {k}"), &(&q(Rat::zero(), 0) * &q(eps.clone(), 0)) * &q(-eps, 1)));
+        }
+        for (name, p) in &ps {
+            for depth in [Some(0), Some(3), None] {
+                CF_DEPTH.with(|d| d.set(depth));
+                check_against_sturm(p, &format!("{name} (cf depth {depth:?})"));
+            }
+        }
+        CF_DEPTH.with(|d| d.set(None));
+    }
+
+    /// Every continued-fraction step is charged first: budgets from tiny to ample end in an
+    /// answer or in `BudgetExceeded` for isolation, never past the limit.
+    #[test]
+    fn continued_fractions_respect_budgets() {
+        use crate::arith::Rat;
+        use crate::poly::UPoly;
+        let m = |n: usize, k: i64| &UPoly::monomial(Rat::one(), n) - &up(&[-1, 100]).pow(2).scale(&Rat::from_i64(k));
+        let p = &m(16, 2) * &m(16, 3);
+        CF_DEPTH.with(|d| d.set(Some(0)));
+        for steps in [1u64, 100, 10_000, 100_000, 1_000_000, 10_000_000, 100_000_000] {
+            let b = Budget::new(steps);
+            match crate::roots::isolate(&p, &b) {
+                Ok(r) => assert_eq!(r.len(), 8),
+                Err(e) => assert!(e.stage == STAGE || e.stage == "polynomial gcd", "{e}"),
+            }
+            assert!(b.spent() <= steps);
+        }
+        CF_DEPTH.with(|d| d.set(None));
     }
 
     /// Fixed width back to integers, across limb boundaries and signs.

@@ -232,7 +232,17 @@ fn remove_two_content(g: &mut [Int]) {
 /// node still unresolved this deep is most likely a cluster, where bisection would descend one
 /// level per bit of the roots' separation and continued fractions jump with a lower bound.
 pub(crate) fn cf_depth(n: usize) -> i64 {
+    #[cfg(test)]
+    if let Some(d) = CF_DEPTH.with(std::cell::Cell::get) {
+        return d;
+    }
     2 * i64::from(usize::BITS - n.leading_zeros()) + 12
+}
+
+#[cfg(test)]
+thread_local! {
+    /// A test override of [`cf_depth`] (0: continued fractions from the root node on).
+    pub(crate) static CF_DEPTH: std::cell::Cell<Option<i64>> = const { std::cell::Cell::new(None) };
 }
 
 struct Node {

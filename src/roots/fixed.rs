@@ -452,26 +452,17 @@ pub(crate) fn horner_floor_fixed(cf: &Fx, m: &Int, e: usize) -> Option<Int> {
     let w = cf.w;
     let n = cf.len.checked_sub(1)?;
     let mut acc = cf.coef(n).to_vec();
-    let mut a = vec![0u64; w];
-    let mut prod = vec![0u64; w + kl + 1];
+    // The signed product acc * m in two's complement over w + kl limbs, then floor division by
+    // 2^e as an arithmetic shift (floor is exactly what a two's complement shift gives).
+    let pl = w + kl;
+    let mut prod = vec![0u64; pl + 1];
     let (q, r) = (e / 64, (e % 64) as u32);
     for i in (0..n).rev() {
-        // |acc| and its sign
-        let neg = (acc[w - 1] as i64) < 0;
-        a.copy_from_slice(&acc);
-        if neg {
-            let mut carry = true;
-            for l in a.iter_mut() {
-                let (s, c) = (!*l).overflowing_add(u64::from(carry));
-                *l = s;
-                carry = c;
-            }
-        }
-        // prod = |acc| |m|
         for l in prod.iter_mut() {
             *l = 0;
         }
-        for (j, &x) in a.iter().enumerate() {
+        // acc's bit pattern as an unsigned number times |m| ...
+        for (j, &x) in acc.iter().enumerate() {
             if x == 0 {
                 continue;
             }
@@ -481,47 +472,46 @@ pub(crate) fn horner_floor_fixed(cf: &Fx, m: &Int, e: usize) -> Option<Int> {
                 prod[j + t] = cur as u64;
                 carry = cur >> 64;
             }
-            let mut t = j + kl;
-            while carry != 0 && t < prod.len() {
-                let cur = u128::from(prod[t]) + carry;
-                prod[t] = cur as u64;
-                carry = cur >> 64;
-                t += 1;
+            prod[j + kl] = carry as u64;
+        }
+        // ... minus |m| 2^(64 w) when acc is negative (its pattern is acc + 2^(64 w)); the
+        // product then fits pl limbs as a signed number.
+        if (acc[w - 1] as i64) < 0 {
+            let mut borrow = false;
+            for t in 0..kl {
+                let (d1, b1) = prod[w + t].overflowing_sub(mag[t]);
+                let (d2, b2) = d1.overflowing_sub(u64::from(borrow));
+                prod[w + t] = d2;
+                borrow = b1 | b2;
             }
         }
-        // The quotient by 2^e must fit in w limbs with room for the addition (else the caller's
-        // width assumption failed: give up, the general path decides).
-        let top = prod.iter().rposition(|&x| x != 0).map_or(0, |i| i as u64 * 64 + u64::from(64 - prod[i].leading_zeros()));
-        if top.saturating_sub(e as u64) + 3 > 64 * w as u64 {
-            return None;
-        }
-        let res_neg = (neg != m_neg) && prod.iter().any(|&x| x != 0);
-        // truncated quotient by 2^e, and whether bits were dropped
-        let dropped = prod[..q.min(prod.len())].iter().any(|&x| x != 0) || (r > 0 && q < prod.len() && prod[q] & ((1u64 << r) - 1) != 0);
-        for (j, l) in acc.iter_mut().enumerate() {
-            let lo = prod.get(j + q).copied().unwrap_or(0) >> r;
-            let hi = if r > 0 { prod.get(j + q + 1).copied().unwrap_or(0) << (64 - r) } else { 0 };
-            *l = lo | hi;
-        }
-        if res_neg {
-            // floor(-P / 2^e) = -(trunc(P / 2^e) + dropped)
-            if dropped {
-                let mut carry = true;
-                for l in acc.iter_mut() {
-                    let (s, c) = l.overflowing_add(u64::from(carry));
-                    *l = s;
-                    carry = c;
-                    if !carry {
-                        break;
-                    }
-                }
-            }
+        prod[pl] = if (prod[pl - 1] as i64) < 0 { u64::MAX } else { 0 };
+        if m_neg {
             let mut carry = true;
-            for l in acc.iter_mut() {
-                let (s, c) = (!*l).overflowing_add(u64::from(carry));
-                *l = s;
+            for l in prod.iter_mut() {
+                let (v, c) = (!*l).overflowing_add(u64::from(carry));
+                *l = v;
                 carry = c;
             }
+        }
+        let ext = if (prod[pl] as i64) < 0 { u64::MAX } else { 0 };
+        let get = |j: usize| if j < prod.len() { prod[j] } else { ext };
+        // The quotient must fit w limbs with two bits of room for the addition (else the
+        // caller's width assumption failed: give up, the general path decides).
+        for j in w..pl + 1 {
+            let lo = get(j + q) >> r;
+            let hi = if r > 0 { get(j + q + 1) << (64 - r) } else { 0 };
+            if lo | hi != ext {
+                return None;
+            }
+        }
+        for (j, l) in acc.iter_mut().enumerate() {
+            let lo = get(j + q) >> r;
+            let hi = if r > 0 { get(j + q + 1) << (64 - r) } else { 0 };
+            *l = lo | hi;
+        }
+        if ((acc[w - 1] as i64) >> 61) != ext as i64 {
+            return None;
         }
         add_dyn(&mut acc, cf.coef(i));
     }
