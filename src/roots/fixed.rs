@@ -151,7 +151,15 @@ impl Fx {
     /// coefficient lies in `[-2^(bits - 1), 2^(bits - 1))`.
     pub(crate) fn bits(&self) -> u64 {
         let w = self.w;
-        let mut top = vec![0u64; w];
+        // On the stack for the usual widths (this runs several times per bisection node).
+        let mut small = [0u64; 16];
+        let mut big = Vec::new();
+        let top: &mut [u64] = if w <= small.len() {
+            &mut small[..w]
+        } else {
+            big.resize(w, 0);
+            &mut big
+        };
         for i in 0..self.len {
             let c = self.coef(i);
             let neg = (c[w - 1] as i64) < 0;

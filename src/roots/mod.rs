@@ -5,11 +5,16 @@
 //! 1. clear denominators and take Yun's square-free decomposition over Z
 //!    ([`ZPoly::square_free_decomposition`]); each factor carries one multiplicity;
 //! 2. for each factor: linear factors and quadratics with a square discriminant give exact
-//!    roots; `x` is divided out (root 0); positive and negative roots are isolated separately by
-//!    VCA bisection (module `descartes`) after scaling a power-of-two root bound
-//!    ([`bounds::positive_root_bound_log2`]) to 1, so every endpoint is dyadic; the node
-//!    polynomials are kept in fixed-width two's complement (module `fixed`), so a Taylor shift
-//!    is carry loops over a few machine words, with no allocation per addition;
+//!    roots; `x` is divided out (root 0); positive and negative roots are isolated separately
+//!    (an even polynomial's negative roots are its positive ones mirrored) by VCA bisection
+//!    (module `descartes`) after scaling a power-of-two root bound (the smaller of
+//!    [`bounds::positive_root_bound_log2`] and the LMQ bound) to 1; the node polynomials are
+//!    kept in fixed-width two's complement (module `fixed`), so a Taylor shift is carry loops
+//!    over a few machine words, with no allocation per addition; a node still unresolved
+//!    `2 log2(n) + 12` levels down (most likely a cluster) goes to continued fractions (module
+//!    `cf`: Vincent–Akritas–Strzeboński with the LMQ lower bound), whose rational interval
+//!    ends are then cut to dyadic ones (`Bracket::make_dyadic` in module `refine`), so every endpoint
+//!    is dyadic;
 //! 3. rational roots are made exact: a root at a bisection midpoint is caught by the
 //!    bisection itself; otherwise, unless a small prime proves the factor has no rational root,
 //!    each interval is searched on the lattice `Z / lc` (rational root theorem);
