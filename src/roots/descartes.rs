@@ -223,6 +223,28 @@ fn remove_two_content(g: &mut [Int]) {
     }
 }
 
+/// The depth below which the bisection hands a node with two or more sign variations to the
+/// continued fractions of [`super::cf`]: `2 log2(n) + 12` levels under the root bound's scale.
+///
+/// Bisection is the faster method while the roots are about as far apart as `n` roots spread
+/// over the bound's interval (a depth of about `log2(n)` plus a few levels for roots that come
+/// in pairs near an end), since its node polynomials are fixed-width and it needs no bound; a
+/// node still unresolved this deep is most likely a cluster, where bisection would descend one
+/// level per bit of the roots' separation and continued fractions jump with a lower bound.
+pub(crate) fn cf_depth(n: usize) -> i64 {
+    #[cfg(test)]
+    if let Some(d) = CF_DEPTH.with(std::cell::Cell::get) {
+        return d;
+    }
+    2 * i64::from(usize::BITS - n.leading_zeros()) + 12
+}
+
+#[cfg(test)]
+thread_local! {
+    /// A test override of [`cf_depth`] (0: continued fractions from the root node on).
+    pub(crate) static CF_DEPTH: std::cell::Cell<Option<i64>> = const { std::cell::Cell::new(None) };
+}
+
 struct Node {
     g: Fx,
     c: Int,
@@ -241,6 +263,11 @@ struct Node {
 pub(crate) fn isolate_positive(p: &ZPoly, budget: &Budget, out: &mut Vec<Piece>) -> Result<(), BudgetExceeded> {
     debug_assert!(p.coeffs().first().is_some_and(|c| !c.is_zero()));
     let Some(k) = super::bounds::positive_root_bound_log2(p) else { return Ok(()) };
+    // The LMQ bound is usually tighter (a factor of 2 to 2^4 on the bench's Chebyshev and sparse
+    // inputs), and every level it saves is one of the costliest: the top nodes' coefficients
+    // carry n bits per level of the scale. Charged as the n^2 / 4 pairs it compares.
+    budget.charge_words(STAGE, (p.coeffs().len() as u128).pow(2) / 4)?;
+    let k = super::cf::lmq_log2(p.coeffs()).map_or(k, |u| u.min(k));
     // Step 1: map (0, 2^k) onto (0, 1) (shifts of n coefficients by up to n |k| bits).
     let n0 = p.coeffs().len() as u64;
     let grown = (p.max_bits() as u64).saturating_add(n0.saturating_mul(k.unsigned_abs()));
@@ -252,6 +279,7 @@ pub(crate) fn isolate_positive(p: &ZPoly, budget: &Budget, out: &mut Vec<Piece>)
     drop(g0);
     let mut scratch = Fx::empty();
     let mut pool: Vec<Fx> = Vec::new();
+    let deep = cf_depth(p.coeffs().len());
     // Step 2: depth-first bisection.
     while let Some(Node { g, c, depth }) = stack.pop() {
         // The Descartes test is a Taylor shift by one: n^2 / 2 additions of numbers of the
@@ -260,6 +288,15 @@ pub(crate) fn isolate_positive(p: &ZPoly, budget: &Budget, out: &mut Vec<Piece>)
         let bits = g.bits();
         budget.charge_words(STAGE, shift_words(n, bits, 1))?;
         match g.descartes_01(&mut scratch) {
+            2 if depth >= deep => {
+                // Still unresolved deep in the tree: continued fractions from here (the node's
+                // roots in (0, 1) are those of (y + 1)^n g(1 / (y + 1)) in (0, inf)).
+                let h = super::cf::invert_shift(&g.to_ints(), budget)?;
+                let to_caller = |x: Rat| (Rat::from_int(c.clone()) + x).mul_pow2(k - depth);
+                super::cf::isolate_cf(h, &to_caller, budget, out)?;
+                pool.push(g);
+                continue;
+            }
             0 => {
                 pool.push(g);
                 continue;

@@ -5,11 +5,16 @@
 //! 1. clear denominators and take Yun's square-free decomposition over Z
 //!    ([`ZPoly::square_free_decomposition`]); each factor carries one multiplicity;
 //! 2. for each factor: linear factors and quadratics with a square discriminant give exact
-//!    roots; `x` is divided out (root 0); positive and negative roots are isolated separately by
-//!    VCA bisection (module `descartes`) after scaling a power-of-two root bound
-//!    ([`bounds::positive_root_bound_log2`]) to 1, so every endpoint is dyadic; the node
-//!    polynomials are kept in fixed-width two's complement (module `fixed`), so a Taylor shift
-//!    is carry loops over a few machine words, with no allocation per addition;
+//!    roots; `x` is divided out (root 0); positive and negative roots are isolated separately
+//!    (an even polynomial's negative roots are its positive ones mirrored) by VCA bisection
+//!    (module `descartes`) after scaling a power-of-two root bound (the smaller of
+//!    [`bounds::positive_root_bound_log2`] and the LMQ bound) to 1; the node polynomials are
+//!    kept in fixed-width two's complement (module `fixed`), so a Taylor shift is carry loops
+//!    over a few machine words, with no allocation per addition; a node still unresolved
+//!    `2 log2(n) + 12` levels down (most likely a cluster) goes to continued fractions (module
+//!    `cf`: Vincent–Akritas–Strzeboński with the LMQ lower bound), whose rational interval
+//!    ends are then cut to dyadic ones (`Bracket::make_dyadic` in module `refine`), so every endpoint
+//!    is dyadic;
 //! 3. rational roots are made exact: a root at a bisection midpoint is caught by the
 //!    bisection itself; otherwise, unless a small prime proves the factor has no rational root,
 //!    each interval is searched on the lattice `Z / lc` (rational root theorem);
@@ -28,12 +33,13 @@
 
 pub mod bernstein;
 pub mod bounds;
+mod cf;
 pub(crate) mod descartes;
 mod fixed;
 pub(crate) mod refine;
 pub mod sturm;
 
-use crate::arith::Rat;
+use crate::arith::{Int, Rat};
 use crate::budget::{Budget, BudgetExceeded};
 use crate::poly::{UPoly, ZPoly};
 use std::fmt;
@@ -141,9 +147,18 @@ fn roots_of_square_free(f: &ZPoly, budget: &Budget) -> Result<Vec<RootKind>, Bud
     } else {
         f.clone()
     };
-    isolate_positive(&g, budget, &mut pieces)?;
-    let mut neg = Vec::new();
-    isolate_positive(&g.negate_var(), budget, &mut neg)?;
+    let mut pos = Vec::new();
+    isolate_positive(&g, budget, &mut pos)?;
+    // An even g (all T_2k, and x T_(2k+1) after x is divided out) has g(-x) = g(x): its negative
+    // roots are its positive ones mirrored, and the second isolation is skipped.
+    let neg = if g.coeffs().iter().skip(1).step_by(2).all(Int::is_zero) {
+        pos.clone()
+    } else {
+        let mut neg = Vec::new();
+        isolate_positive(&g.negate_var(), budget, &mut neg)?;
+        neg
+    };
+    pieces.extend(pos);
     pieces.extend(neg.into_iter().map(|p| match p {
         Piece::Exact(r) => Piece::Exact(-r),
         Piece::Open(a, b) => Piece::Open(-b, -a),
@@ -155,7 +170,13 @@ fn roots_of_square_free(f: &ZPoly, budget: &Budget) -> Result<Vec<RootKind>, Bud
         match p {
             Piece::Exact(r) => out.push(RootKind::Exact(r)),
             Piece::Open(a, b) => {
-                let br = Bracket::new(f, a, b, STAGE, budget)?;
+                let mut br = Bracket::new(f, a, b, STAGE, budget)?;
+                // Continued fractions give rational ends: dyadic ones keep refinement on its
+                // fast path (and the promise of `isolate`).
+                if let Some(r) = br.make_dyadic(f, STAGE, budget)? {
+                    out.push(RootKind::Exact(r));
+                    continue;
+                }
                 // Search on a copy: its cuts are not dyadic, and the dyadic bracket is kept.
                 if search {
                     if let Some(r) = rational_root_in(f, &mut br.clone(), budget)? {
