@@ -358,3 +358,21 @@ fn printing_nested_members_is_charged() {
     let printed = out.to_string().len() as u64;
     assert!(b.spent() >= depth as u64 * printed / 12, "{} steps for {printed} characters at depth {depth}", b.spent());
 }
+
+/// Square-free decompositions are kept between calls (virtual substitution simplifies the same
+/// atoms again and again), charged as when they were computed: a second call on the same
+/// formula, in this thread, gives the same result for the same steps, and a budget one step
+/// short still runs out, so where a budget runs out does not depend on earlier calls.
+#[test]
+fn kept_decompositions_cost_what_they_cost_the_first_time() {
+    let g = f("(x - y)^2*(x + y + 1) > 0 and (x^2 - y)^3*(x - 2*y) <= 0 or (a*x - y)^2*(a + y) = 0");
+    let first = Budget::unlimited();
+    let r1 = simplify(&g, &first).unwrap();
+    let second = Budget::unlimited();
+    let r2 = simplify(&g, &second).unwrap();
+    assert_eq!(r1, r2);
+    assert_eq!(first.spent(), second.spent());
+    assert!(matches!(simplify(&g, &Budget::new(second.spent() - 1)), Err(Error::Budget(_))));
+    // The decomposition was used: the squared factors are split off.
+    assert!(r1.to_string().contains("x - y <> 0"), "{r1}");
+}

@@ -37,6 +37,19 @@ pub(super) const STAGE: &str = "simplification";
 /// used.
 const SQFREE_STEPS: u64 = 200_000;
 
+/// The most square-free decompositions kept between calls (the cache is emptied when full).
+const MAX_KEPT_DECOMPOSITIONS: usize = 8192;
+
+std::thread_local! {
+    /// Square-free decompositions already computed (`None`: not found within [`SQFREE_STEPS`]),
+    /// with the steps they took, by polynomial. Virtual substitution simplifies each disjunct again after simplifying the
+    /// whole formula, and the final answer once more, so the same atoms come back many times;
+    /// a decomposition is a function of the polynomial alone (variables are interned for the
+    /// process), so one computed under the full local budget serves every later call.
+    static DECOMPOSITIONS: std::cell::RefCell<std::collections::HashMap<MPoly, (Option<Vec<(MPoly, u32)>>, u64)>> =
+        std::cell::RefCell::new(std::collections::HashMap::new());
+}
+
 /// One atom in normal form: `true`, `false`, an atom `q rel 0` with `q` primitive, integer,
 /// sign-normalised (see [`MPoly::canonical_associate`]), or a small conjunction / disjunction of
 /// such atoms from factor parity (`x^2*y > 0` is `y > 0 and x <> 0`).
@@ -103,13 +116,34 @@ pub fn normalize_atom(a: &Atom, budget: &Budget) -> Result<Formula> {
     // Square-free decomposition of the rest, under a local budget.
     let mut factors: Vec<(MPoly, u32)> = Vec::new();
     if q.as_constant().is_none() {
-        let local = Budget::new(SQFREE_STEPS.min(budget.remaining()));
         let dec = if q.total_degree() >= 2 && q.len() >= 2 && q.len() <= 64 && q.total_degree() <= 16 {
-            sqfree_decomposition(&q, &local)
+            // A decomposition under the full local budget depends on `q` alone, so it may be
+            // kept; one cut short by the caller's remaining budget may not.
+            let pure = budget.remaining() >= SQFREE_STEPS;
+            let hit = if pure { DECOMPOSITIONS.with(|c| c.borrow().get(&q).cloned()) } else { None };
+            if let Some((dec, spent)) = hit {
+                // Charged as when it was computed, so that steps (and where a budget runs out)
+                // do not depend on what an earlier call left in the cache.
+                budget.spend(STAGE, spent)?;
+                dec
+            } else {
+                let local = Budget::new(SQFREE_STEPS.min(budget.remaining()));
+                let dec = sqfree_decomposition(&q, &local);
+                budget.spend(STAGE, local.spent())?;
+                if pure {
+                    DECOMPOSITIONS.with(|c| {
+                        let mut c = c.borrow_mut();
+                        if c.len() >= MAX_KEPT_DECOMPOSITIONS {
+                            c.clear();
+                        }
+                        c.insert(q.clone(), (dec.clone(), local.spent()));
+                    });
+                }
+                dec
+            }
         } else {
             None
         };
-        budget.spend(STAGE, local.spent())?;
         factors = dec.unwrap_or_else(|| vec![(q.clone(), 1)]);
     }
     for (&v, &e) in &content {
