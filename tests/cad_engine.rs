@@ -240,3 +240,30 @@ fn repeated_factors_are_split_off_and_square_free_ones_kept() {
     let t = &p("(y - 3)*x^2 + x + z") * &p("(y - 3)*x^2 + x + z");
     assert_eq!(t.square_free_part_of_primitive_budgeted(v, &b).unwrap(), p("(y - 3)*x^2 + x + z").canonical_associate());
 }
+
+/// The parametric collision problem (cad.qe): in the order CAD's greedy choice finds
+/// (vy, vx, y, t, x) McCallum's set is not well-oriented (a factor's coefficients in t all
+/// vanish on the line vx = 1, y = 0), and Hong's projection took 42M steps there; another order
+/// whose factors cannot be nullified answers with McCallum's projection in a fraction of that.
+/// The answer agrees with virtual substitution's at random points.
+#[test]
+fn a_likely_not_well_oriented_order_gives_way_to_a_safe_one() {
+    let s = "ex t, x, y: t > 0 and -1 <= x - vx*t <= 1 and -9 <= y - vy*t <= -7 and (x - t)^2 + y^2 <= 1";
+    let budget = Budget::new(2_000_000_000);
+    let opts = QeOptions { method: Method::Cad, ..QeOptions::default() };
+    let out = eliminate(&f(s), &opts, &budget).unwrap_or_else(|e| panic!("{s}: {e}"));
+    assert!(out.method.contains("McCallum") && !out.method.contains("Hong"), "{}", out.method);
+    assert!(budget.spent() < 20_000_000, "{} steps", budget.spent());
+    let vs = QeOptions { method: Method::Vs, ..QeOptions::default() };
+    let want = eliminate(&f(s), &vs, &Budget::unlimited()).unwrap().result;
+    let mut state = 11u64;
+    let mut next = || {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((state >> 33) % 41) as i64 - 20
+    };
+    for _ in 0..300 {
+        let vals: HashMap<Var, Rat> = [("vx", next()), ("vy", next())].iter().map(|&(v, n)| (Var::new(v), Rat::frac(n, 4))).collect();
+        let got = out.result.eval(&|v| vals.get(&v).cloned()).unwrap();
+        assert_eq!(got, want.eval(&|v| vals.get(&v).cloned()).unwrap(), "at {vals:?}: CAD {} vs VS {want}", out.result);
+    }
+}

@@ -144,12 +144,17 @@ pub fn run(prep: &Prepared, order: &[Var], budget: &Budget) -> Result<Run> {
 /// [`run`], finding the projection's polynomial operations in `memo` when the order choice
 /// already did them.
 pub fn run_with(prep: &Prepared, order: &[Var], budget: &Budget, memo: &projection::Memo) -> Result<Run> {
+    Ok(run_mode(prep, order, budget, memo, false, true)?.expect("invariant: with the fallback every run ends in a result or an error"))
+}
+
+/// [`run_with`], starting with Hong's projection if `hong`; when McCallum's set turns out not
+/// well-oriented, Hong's projection follows if `fallback`, else `Ok(None)`.
+fn run_mode(prep: &Prepared, order: &[Var], budget: &Budget, memo: &projection::Memo, mut hong: bool, fallback: bool) -> Result<Option<Run>> {
     let n = order.len();
     let free = prep.free.len();
     let quants: Vec<Quantifier> = prep.blocks.iter().flat_map(|(q, vs)| vs.iter().map(move |_| *q)).collect();
     let mut polys = matrix_polys(&prep.matrix);
     let eq = if n > free { order::equational_constraint(&prep.matrix, order[n - 1], quants[quants.len() - 1]) } else { None };
-    let mut hong = false;
     let mut round = 0;
     loop {
         let proj = if hong { projection::project_hong(&polys, order, budget) } else { projection::project_with(&polys, order, eq.as_ref(), 1, budget, memo) };
@@ -167,6 +172,7 @@ pub fn run_with(prep: &Prepared, order: &[Var], budget: &Budget, memo: &projecti
         };
         if free == 0 {
             let d = match lifter.decide(&root) {
+                Err(_) if lifter.not_well_oriented && !fallback => return Ok(None),
                 Err(_) if lifter.not_well_oriented => {
                     hong = true;
                     continue;
@@ -186,10 +192,11 @@ pub fn run_with(prep: &Prepared, order: &[Var], budget: &Budget, memo: &projecti
                 }
                 _ => None,
             };
-            return Ok(Run { result: Formula::constant(d.truth), point, stats: stats(&lifter) });
+            return Ok(Some(Run { result: Formula::constant(d.truth), point, stats: stats(&lifter) }));
         }
         let mut cells = Vec::new();
         match lifter.free_cells(&root, &mut cells) {
+            Err(_) if lifter.not_well_oriented && !fallback => return Ok(None),
             Err(_) if lifter.not_well_oriented => {
                 hong = true;
                 continue;
@@ -201,7 +208,7 @@ pub fn run_with(prep: &Prepared, order: &[Var], budget: &Budget, memo: &projecti
         match built {
             solution::Built::Formula(f) => {
                 let result = super::simplify::simplify(&f, budget)?;
-                return Ok(Run { result, point: None, stats: stats(&lifter) });
+                return Ok(Some(Run { result, point: None, stats: stats(&lifter) }));
             }
             solution::Built::Conflict { level } => {
                 if round == SOLUTION_ROUNDS {
@@ -342,6 +349,53 @@ fn operator_name(p: &projection::Projection) -> String {
     }
 }
 
+/// The run in the order CAD chose. If that order's McCallum projection has factors that might
+/// be nullified over a cell of positive dimension ([`order::nullification_risks`]; McCallum's
+/// set is then likely not well-oriented, and Hong's projection, complete but far larger, would
+/// follow), first McCallum's projection in another order whose factors show no such risk
+/// ([`order::well_oriented_alternative`]), in half of what is left; then, as for a given
+/// order, McCallum's projection in the chosen order with Hong's as its fallback.
+fn chosen_run(prep: &Prepared, order: &[Var], budget: &Budget, memo: &projection::Memo) -> Result<Run> {
+    let n = order.len();
+    let free = prep.free.len();
+    let quants: Vec<Quantifier> = prep.blocks.iter().flat_map(|(q, vs)| vs.iter().map(move |_| *q)).collect();
+    let eq = if n > free { order::equational_constraint(&prep.matrix, order[n - 1], quants[quants.len() - 1]) } else { None };
+    // The chosen order's projection (the run below finds its work in the memo).
+    let polys = matrix_polys(&prep.matrix);
+    let probe = Budget::new(budget.remaining() / 4);
+    let risky = projection::project_with(&polys, order, eq.as_ref(), 1, &probe, memo);
+    budget.spend("CAD variable order", probe.spent().max(1))?;
+    if let Ok(p) = risky {
+        let risks = order::nullification_risks(&p);
+        if risks > 0 {
+            // What the chosen order's projection costs on its own is what each alternative's
+            // may cost: an order whose projection takes more is unlikely to be the better one
+            // (in some orders a gcd or resultant swells and the projection explodes).
+            let fresh = Budget::new(budget.remaining() / 4);
+            let _ = projection::project_with(&polys, order, eq.as_ref(), 1, &fresh, &projection::Memo::default());
+            budget.spend("CAD variable order", fresh.spent().max(1))?;
+            let half = Budget::new(budget.remaining() / 2);
+            let cap = fresh.spent().max(50_000);
+            let tried = match order::well_oriented_alternative(prep, order, cap, &half, memo) {
+                Ok(Some(alt)) => run_mode(prep, &alt, &half, memo, false, false),
+                Ok(None) => Ok(None),
+                Err(e) => Err(e),
+            };
+            budget.spend("CAD variable order", half.spent().max(1))?;
+            match tried {
+                Ok(Some(run)) => return Ok(run),
+                Ok(None) => {}
+                // Out of its half (or a case the lifting does not handle in that order): the
+                // chosen order gets the rest.
+                Err(Error::Budget(b)) if !b.is_size_limit() => {}
+                Err(Error::Unsupported { .. }) => {}
+                Err(e) => return Err(e),
+            }
+        }
+    }
+    run_with(prep, order, budget, memo)
+}
+
 /// Eliminate the quantifiers of `f` by CAD.
 ///
 /// # Errors
@@ -367,7 +421,10 @@ pub fn eliminate(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOut
         Some(o) => order::check(&prep, o)?,
         None => order::choose_with(&prep, budget, &memo)?,
     };
-    let mut run = run_with(&prep, &order, budget, &memo)?;
+    let mut run = match &opts.order {
+        Some(_) => run_with(&prep, &order, budget, &memo)?,
+        None => chosen_run(&prep, &order, budget, &memo)?,
+    };
     let names: Vec<&str> = run.stats.order.iter().map(|v| v.name()).collect();
     let cells: u64 = run.stats.cells.iter().sum();
     let mut method = format!(

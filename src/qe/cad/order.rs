@@ -221,3 +221,67 @@ pub fn choose_with(prep: &Prepared, budget: &Budget, memo: &projection::Memo) ->
         (None, _) => Ok(written),
     }
 }
+
+/// The most candidate orders [`well_oriented_alternative`] projects.
+pub const MAX_ALTERNATIVES: usize = 24;
+
+/// Factors of `p` that might be nullified (vanish identically) over a cell of positive
+/// dimension, which makes McCallum's projection inapplicable: a factor at a level with at
+/// least three variables below whose coefficients in its main variable are all non-constant
+/// (a non-zero constant coefficient never vanishes; with at most two variables below, a
+/// primitive factor's coefficients have finitely many common zeros). Only a heuristic for
+/// choosing orders: the lifting still checks every cell.
+pub fn nullification_risks(p: &projection::Projection) -> usize {
+    p.levels
+        .iter()
+        .enumerate()
+        .skip(3)
+        .map(|(k, fs)| {
+            let v = p.order[k];
+            fs.iter().filter(|f| f.coeffs_in(v).iter().all(|c| c.is_zero() || c.as_constant().is_none())).count()
+        })
+        .sum()
+}
+
+/// Instead of `failed`, whose McCallum projection is likely not well-oriented: the order, among
+/// all those the quantifier blocks allow (at most [`MAX_ALTERNATIVES`]; `None` beyond), whose
+/// projection shows no factor that might be nullified ([`nullification_risks`]), the smallest
+/// sotd (then fewest factors) first. `None` when no other order passes. Each projection may
+/// use `cap` steps (shared polynomial work is found in `memo`).
+///
+/// # Errors
+/// [`Error::Budget`] only when the budget itself runs out (an order whose projection does not
+/// fit its share is passed over).
+pub fn well_oriented_alternative(prep: &Prepared, failed: &[Var], cap: u64, budget: &Budget, memo: &projection::Memo) -> Result<Option<Vec<Var>>> {
+    let gs = groups(prep);
+    let count: usize = gs.iter().map(|g| (1..=g.len()).fold(1usize, |a, b| a.saturating_mul(b))).fold(1usize, |a, b| a.saturating_mul(b));
+    if count <= 1 || count > MAX_ALTERNATIVES {
+        return Ok(None);
+    }
+    let quants: Vec<Quantifier> = prep.blocks.iter().flat_map(|(q, vs)| vs.iter().map(move |_| *q)).collect();
+    let polys = super::matrix_polys(&prep.matrix);
+    let free = prep.free.len();
+    // Projections in some orders explode (a gcd or resultant swells): each candidate may
+    // spend `cap`, and one that does not fit is passed over.
+    let share = cap.min(budget.remaining() / count as u64).max(1);
+    let mut best: Option<((u64, usize), Vec<Var>)> = None;
+    for o in candidates(prep) {
+        if o == failed {
+            continue;
+        }
+        let n = o.len();
+        let eq = if n > free { equational_constraint(&prep.matrix, o[n - 1], quants[quants.len() - 1]) } else { None };
+        let child = Budget::new(share.min(budget.remaining()));
+        let r = projection::project_with(&polys, &o, eq.as_ref(), 1, &child, memo);
+        budget.spend("CAD variable order", child.spent().max(1))?;
+        let Ok(p) = r else { continue };
+        if nullification_risks(&p) > 0 {
+            continue;
+        }
+        let sc = (p.sotd(), p.levels.iter().map(Vec::len).sum::<usize>());
+        if best.as_ref().is_none_or(|(s, _)| sc < *s) {
+            best = Some((sc, o));
+        }
+    }
+    Ok(best.map(|b| b.1))
+}
