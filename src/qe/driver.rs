@@ -410,8 +410,10 @@ pub(super) fn simplify(f: &Formula, budget: &Budget) -> Result<Formula> {
 }
 
 /// A disjunct with the variables still to eliminate and the values found so far.
-/// The flag: a square system was split off as degenerate above (solve equation by equation).
-type Item = (Formula, Vec<Var>, Vec<(Var, TestValue)>, bool);
+/// The first flag: a square system was split off as degenerate above (solve equation by
+/// equation); the second: the formula is a disjunct of one just simplified (simplifying it
+/// again on its own would only repeat that work).
+type Item = (Formula, Vec<Var>, Vec<(Var, TestValue)>, bool, bool);
 
 /// Values of eliminated variables, in order of elimination.
 pub(super) type Values = Vec<(Var, TestValue)>;
@@ -475,11 +477,11 @@ impl Driver<'_> {
     /// variables in order of elimination (when `track`).
     pub(super) fn exists(&mut self, vars: &[Var], phi: &Formula, track: bool) -> Result<Vec<(Formula, Values)>> {
         let budget = self.budget;
-        let mut work: Vec<Item> = vec![(phi.clone(), vars.to_vec(), Vec::new(), false)];
+        let mut work: Vec<Item> = vec![(phi.clone(), vars.to_vec(), Vec::new(), false, false)];
         let mut out = Vec::new();
-        while let Some((phi, rem, mut vals, no_system)) = work.pop() {
+        while let Some((phi, rem, mut vals, no_system, simplified)) = work.pop() {
             budget.spend("quantifier elimination", 1)?;
-            let phi = simplify(&phi, budget)?;
+            let phi = if simplified { phi } else { simplify(&phi, budget)? };
             if phi == Formula::False {
                 continue;
             }
@@ -495,7 +497,7 @@ impl Driver<'_> {
             }
             if let Formula::Or(ds) = &phi {
                 for d in ds.iter().rev() {
-                    work.push((d.clone(), present.clone(), vals.clone(), no_system));
+                    work.push((d.clone(), present.clone(), vals.clone(), no_system, true));
                 }
                 continue;
             }
@@ -536,9 +538,9 @@ impl Driver<'_> {
                         solved_vals.extend(step.values.iter().map(|(x, t)| (*x, TestValue::Term(t.clone()))));
                     }
                     if let Some(dg) = step.degenerate {
-                        work.push((dg, present.clone(), vals, true));
+                        work.push((dg, present.clone(), vals, true, false));
                     }
-                    work.push((step.solved, rest, solved_vals, no_system));
+                    work.push((step.solved, rest, solved_vals, no_system, false));
                     continue;
                 }
             }
@@ -558,9 +560,9 @@ impl Driver<'_> {
                     solved_vals.push((eq.var, TestValue::Term(step.value.clone())));
                 }
                 if let Some(dg) = step.degenerate {
-                    work.push((dg, present.clone(), vals, no_system));
+                    work.push((dg, present.clone(), vals, no_system, false));
                 }
-                work.push((step.solved, rest, solved_vals, no_system));
+                work.push((step.solved, rest, solved_vals, no_system, false));
                 continue;
             }
             // Virtual substitution on the variable of least degree (degree reduction may
@@ -653,7 +655,7 @@ impl Driver<'_> {
                 if let (true, Some(tv)) = (track, tv) {
                     v2.push((x, tv));
                 }
-                work.push((psi, rest.clone(), v2, no_system));
+                work.push((psi, rest.clone(), v2, no_system, false));
             }
         }
         Ok(out)
