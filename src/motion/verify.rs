@@ -240,10 +240,10 @@ pub fn extreme_points(p: &UPoly, t: &Rat, budget: &Budget) -> Result<Vec<Real>> 
 }
 
 /// Whether `dp` has a sign certified on all of `[0, t]` by its Bernstein enclosure (about
-/// `n^2` interval operations, charged), so `p` is monotone there.
+/// `n^2` interval operations, charged by [`crate::roots::bernstein::range_enclosure_words`]), so
+/// `p` is monotone there.
 fn derivative_keeps_sign(dp: &UPoly, t: &Rat, budget: &Budget) -> Result<bool> {
-    let n = dp.coeffs().len() as u128;
-    budget.charge_words("verification", 4 * n * n)?;
+    budget.charge_words("verification", crate::roots::bernstein::range_enclosure_words(dp, &Rat::zero(), t))?;
     Ok(crate::roots::bernstein::sign_on(dp, &Rat::zero(), t).is_some())
 }
 
@@ -263,9 +263,8 @@ impl<'a> Candidate<'a> {
     /// # Errors
     /// [`Error::Budget`].
     pub fn new(p: &'a UPoly, at: Real, scale: &Rat, budget: &Budget) -> Result<Candidate<'a>> {
-        if let Some(q) = at.as_rat() {
-            let v = value_at(p, &at, budget)?;
-            let v = v.as_rat().cloned().unwrap_or_else(|| p.eval(q));
+        if at.as_rat().is_some() {
+            let v = value_at(p, &at, budget)?.as_rat().cloned().expect("invariant: p at a rational is rational");
             return Ok(Candidate { p, at, lo: v.clone(), hi: v });
         }
         let width = (Rat::one() + scale.abs()) / Rat::from_i64(1 << 24);
@@ -609,12 +608,12 @@ fn approach(ob: &Region, segs: &[Segment], polys: &[(usize, UPoly)], budget: &Bu
     let mut reached: Option<f64> = None;
     for (i, u) in polys {
         let duration = &segs[*i].duration;
-        let n = u.coeffs().len() as u128;
-        budget.charge_words("verification", 8 * n * n)?;
+        // The range and the value at T: two enclosures.
+        budget.charge_words("verification", 2 * crate::roots::bernstein::range_enclosure_words(u, &Rat::zero(), duration))?;
         ranges.push(crate::roots::bernstein::range_enclosure(u, &Rat::zero(), duration));
         let at0 = u.coeffs().first().cloned().unwrap_or_else(Rat::zero);
         let end0 = if max { crate::arith::rat_down(&at0) } else { crate::arith::rat_up(&at0) };
-        let end1 = crate::arith::FIv::of_rat(duration).map(|tt| horner_fiv(u, tt)).filter(|v| v.is_finite()).map(|v| if max { v.lo } else { v.hi });
+        let end1 = crate::arith::FIv::of_rat(duration).map(|tt| crate::roots::bernstein::value_enclosure(u, tt)).filter(|v| v.is_finite()).map(|v| if max { v.lo } else { v.hi });
         for v in [end0, end1].into_iter().flatten() {
             reached = Some(match reached {
                 None => v,
@@ -640,17 +639,6 @@ fn approach(ob: &Region, segs: &[Segment], polys: &[(usize, UPoly)], budget: &Bu
     prerefine(&best.at, budget)?;
     prerefine(&value, budget)?;
     Ok(Some(Approach { obstacle: ob.name.clone(), polynomial: a.poly.to_string(), segment: i, time: ExactValue::of(&best.at), value: ExactValue::of(&value) }))
-}
-
-/// An enclosure of `p(x)` for `x` in the interval `x`, by Horner's rule in [`crate::arith::FIv`].
-fn horner_fiv(p: &UPoly, x: crate::arith::FIv) -> crate::arith::FIv {
-    use crate::arith::FIv;
-    let mut acc = FIv::exact(0.0);
-    for c in p.coeffs().iter().rev() {
-        let Some(ci) = FIv::of_rat(c) else { return FIv { lo: f64::NAN, hi: f64::NAN } };
-        acc = acc * x + ci;
-    }
-    acc
 }
 
 /// The velocity sign pattern of one segment: per axis `+` (v >= 0 throughout), `-` (v <= 0),

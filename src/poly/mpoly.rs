@@ -779,8 +779,9 @@ impl Composer {
                 *a += &(&k * b);
             }
         }
-        let db = den.bit_len() as u64;
-        budget.charge_words(stage, len as u128 * 3 * cost::mul(db, db.saturating_add(64)))?;
+        // The normalisation of each coefficient over den: a gcd of numbers of the larger size.
+        let nb = acc.iter().map(|a| a.bit_len() as u64).max().unwrap_or(0).max(den.bit_len() as u64);
+        budget.charge_words(stage, len as u128 * 3 * cost::mul(nb, nb))?;
         Ok(Some(UPoly::new(acc.into_iter().map(|a| Rat::new(a, den.clone())).collect())))
     }
 }

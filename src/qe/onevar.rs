@@ -159,9 +159,7 @@ impl Prepared {
     /// `ends`: the interval's ends when both are rational and `lo < hi`.
     fn new(u: UPoly, ends: Option<&(Rat, Rat)>, budget: &Budget) -> Result<Prepared> {
         if let Some((a, b)) = ends {
-            // About n^2 interval operations, charged as words.
-            let n = u.coeffs().len() as u128;
-            budget.charge_words("root isolation", 4 * n * n)?;
+            budget.charge_words("root isolation", crate::roots::bernstein::range_enclosure_words(&u, a, b))?;
             if let Some(s) = crate::roots::bernstein::sign_on(&u, a, b) {
                 return Ok(Prepared { u, form: Form::SignOnInterval(s) });
             }

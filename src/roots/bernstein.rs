@@ -79,6 +79,26 @@ pub fn range_enclosure(p: &UPoly, lo: &Rat, hi: &Rat) -> Option<FIv> {
     Some(FIv { lo: min, hi: max })
 }
 
+/// Word operations of [`range_enclosure`] (or [`value_enclosure`]) on `p`, for the budget:
+/// about `n^2` interval operations, and the exact check of each rational entering (an integer
+/// product and a shift of up to 1074 bits per coefficient and end).
+pub fn range_enclosure_words(p: &UPoly, lo: &Rat, hi: &Rat) -> u128 {
+    let n = p.coeffs().len() as u128;
+    let bits = p.max_bits().max(lo.bit_len() as u64).max(hi.bit_len() as u64);
+    4 * n * n + 8 * (n + 2) * (u128::from(crate::budget::cost::limbs(bits)) + 20)
+}
+
+/// An enclosure of `p(x)` for every `x` in the interval `x`, by Horner's rule in [`FIv`]
+/// (not finite when a coefficient is out of `f64`'s range or the evaluation overflows).
+pub fn value_enclosure(p: &UPoly, x: FIv) -> FIv {
+    let mut acc = FIv::exact(0.0);
+    for c in p.coeffs().iter().rev() {
+        let Some(ci) = FIv::of_rat(c) else { return FIv { lo: f64::NAN, hi: f64::NAN } };
+        acc = acc * x + ci;
+    }
+    acc
+}
+
 /// The sign of `p` at every point of the closed `[lo, hi]`, when the enclosure certifies one
 /// (never `Sign::Zero`: a polynomial vanishing on the interval gets `None`).
 pub fn sign_on(p: &UPoly, lo: &Rat, hi: &Rat) -> Option<Sign> {

@@ -33,7 +33,7 @@ pub fn cauchy_bound(p: &ZPoly) -> Rat {
 }
 
 /// `ceil(a / b)` for `b > 0`.
-fn ceil_div(a: i64, b: i64) -> i64 {
+pub(crate) fn ceil_div(a: i64, b: i64) -> i64 {
     -((-a).div_euclid(b))
 }
 

@@ -24,15 +24,11 @@
 use crate::arith::{Int, Rat, Sign};
 use crate::budget::{cost, Budget, BudgetExceeded};
 
-use super::descartes::{shift_words, Piece, STAGE};
+use super::bounds::ceil_div;
+use super::descartes::{shift_words, variations_capped, Piece, STAGE};
 use super::fixed::Fx;
 #[cfg(test)]
 use super::descartes::CF_DEPTH;
-
-/// `ceil(a / b)` for `b > 0`.
-fn ceil_div(a: i64, b: i64) -> i64 {
-    -((-a).div_euclid(b))
-}
 
 /// The local-max-quadratic bound (LMQ) on the positive roots, as a power of two, from bit
 /// lengths alone.
@@ -75,26 +71,6 @@ pub(crate) fn lmq_log2(c: &[Int]) -> Option<i64> {
         best = Some(best.map_or(e, |b| b.max(e)));
     }
     best
-}
-
-/// Sign variations, stopping at `cap`.
-fn variations(h: &[Int], cap: u32) -> u32 {
-    let mut last = Sign::Zero;
-    let mut v = 0;
-    for x in h {
-        let s = x.sign();
-        if s == Sign::Zero {
-            continue;
-        }
-        if last != Sign::Zero && s != last {
-            v += 1;
-            if v >= cap {
-                return v;
-            }
-        }
-        last = s;
-    }
-    v
 }
 
 fn max_bits(h: &[Int]) -> u64 {
@@ -182,7 +158,7 @@ pub(crate) fn isolate_cf(h: Vec<Int>, to_caller: &dyn Fn(Rat) -> Rat, budget: &B
         }
         // Descartes on (0, inf) directly (a count of 0 or 1 is exact).
         budget.charge_words(STAGE, h.len() as u128)?;
-        match variations(&h, 2) {
+        match variations_capped(&h, 2) {
             0 => continue,
             1 => {
                 let (p, q) = (to_caller(m.at_zero()), to_caller(m.at_inf()));

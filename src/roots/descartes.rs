@@ -19,9 +19,7 @@
 //! * a root at a midpoint is recognised as a zero constant term of the right child, recorded
 //!   exactly, and divided out of both children (so no node polynomial vanishes at 0 or 1).
 
-use crate::arith::{Int, Rat};
-#[cfg(test)]
-use crate::arith::Sign;
+use crate::arith::{Int, Rat, Sign};
 use crate::budget::{cost, Budget, BudgetExceeded};
 use crate::poly::ZPoly;
 
@@ -63,8 +61,8 @@ fn first_sign(a: &[Int]) -> Sign {
     a.iter().map(Int::sign).find(|s| *s != Sign::Zero).unwrap_or(Sign::Zero)
 }
 
-#[cfg(test)]
-fn variations_capped(a: &[Int], cap: u32) -> u32 {
+/// Sign variations of `a` (zeros skipped), stopping at `cap`.
+pub(crate) fn variations_capped(a: &[Int], cap: u32) -> u32 {
     let mut last = Sign::Zero;
     let mut v = 0;
     for c in a {
