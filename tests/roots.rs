@@ -457,3 +457,36 @@ fn random_degree_200_64_bit_vs_sturm() {
         }
     }
 }
+
+/// `api::roots` refines each root against its own square-free factor and takes the decimals
+/// from the isolating interval when both ends round alike; the independent path builds the
+/// algebraic number from the whole square-free part and rounds that. They must print the same
+/// digits (and the same intervals as `isolate`), also for repeated factors, rational roots
+/// found by the lattice search, and roots whose digits end on a rounding boundary (x = 1/8 at
+/// 2 digits: 0.13; 5x - 1 at 1 digit).
+#[test]
+fn prop_api_digits_match_algebraic_numbers() {
+    use qeplan::algebraic::Real;
+    use qeplan::api::{roots, RootsRequest};
+    let mut g = Gen::new("prop_api_digits_match_algebraic_numbers", 23);
+    let mut polys: Vec<UPoly> = vec![up(&[-1, 8]), up(&[-1, 5]), prod(&[up(&[-1, 8]), up(&[-2, 0, 1]), up(&[-2, 0, 1])]), up(&[-3, 0, 0, 0, 0, 0, 0, 0, 0, 0, 4])];
+    for _ in 0..cases(200) {
+        let p = &g.upoly(8) * &g.upoly(4);
+        if !p.is_zero() {
+            polys.push(p);
+        }
+    }
+    for (case, p) in polys.iter().enumerate() {
+        let digits = [1u32, 2, 5, 20][case % 4];
+        let text = p.to_string();
+        let reply = roots(&RootsRequest { poly: text.clone(), digits: Some(digits), budget: None }).expect("a univariate polynomial");
+        let want = iso(p);
+        assert_eq!(reply.roots.len(), want.len(), "case {case}: {text}");
+        let sq = p.to_primitive_z().1.square_free_part();
+        for (got, iv) in reply.roots.iter().zip(&want) {
+            assert_eq!(got.interval, [iv.lo.to_string(), iv.hi.to_string()], "case {case}: {text}");
+            let real = if iv.is_exact() { Real::from_rat(iv.lo.clone()) } else { Real::from_root(&sq, iv.lo.clone(), iv.hi.clone()) };
+            assert_eq!(got.approx, real.to_decimal(digits as usize), "case {case}: {text} at {} digits", digits);
+        }
+    }
+}

@@ -447,22 +447,30 @@ pub fn roots(req: &RootsRequest) -> Result<RootsReply, ApiError> {
         None => crate::poly::UPoly::constant(p.constant_term()),
     };
     let err = |e: crate::BudgetExceeded| ApiError::from_error(&Error::Budget(e), None);
-    let isolated = roots::isolate(&u, &budget).map_err(err)?;
-    let sqfree = u
-        .to_primitive_z_budgeted("polynomial gcd", &budget)
-        .and_then(|(_, z)| z.square_free_part_budgeted(&budget))
-        .map_err(err)?;
+    // Each root is refined against its own square-free factor.
+    let (factors, isolated) = roots::isolate_with_factors(&u, &budget).map_err(err)?;
     let width = Rat::new(crate::arith::Int::one(), crate::arith::Int::from(10u32).pow(digits + 2));
     let mut out = Vec::with_capacity(isolated.len());
-    for r in &isolated {
+    for (r, k) in &isolated {
+        let sqfree = &factors[*k];
         let approx = if r.lo == r.hi {
             r.lo.to_decimal(digits as usize)
         } else {
-            let fine = roots::refine(&sqfree, r, &width, &budget).map_err(err)?;
+            let fine = roots::refine(sqfree, r, &width, &budget).map_err(err)?;
             if fine.lo == fine.hi {
                 fine.lo.to_decimal(digits as usize)
             } else {
-                Real::from_root_budgeted(&sqfree, fine.lo.clone(), fine.hi.clone(), &budget).map_err(err)?.to_decimal_budgeted(digits as usize, &budget).map_err(err)?
+                // Rounding is monotone: when both ends of the isolating interval round alike,
+                // so does the root between them. Otherwise the algebraic number refines on.
+                budget
+                    .charge_words("root isolation", 4 * crate::budget::cost::mul(fine.lo.bit_len() as u64 + fine.hi.bit_len() as u64, 4 * u64::from(digits)))
+                    .map_err(err)?;
+                let (a, b) = (fine.lo.to_decimal(digits as usize), fine.hi.to_decimal(digits as usize));
+                if a == b {
+                    a
+                } else {
+                    Real::from_root_budgeted(sqfree, fine.lo.clone(), fine.hi.clone(), &budget).map_err(err)?.to_decimal_budgeted(digits as usize, &budget).map_err(err)?
+                }
             }
         };
         out.push(RootInfo { interval: [r.lo.to_string(), r.hi.to_string()], multiplicity: r.multiplicity, approx });

@@ -39,9 +39,66 @@ fn pow_mod(mut a: u64, mut e: u64, p: u64) -> u64 {
     r
 }
 
+/// The inverse of `a` modulo the prime `p` (`a` not divisible by `p`), by the extended
+/// Euclidean algorithm (about `log p` word divisions instead of Fermat's `2 log p` products).
 fn inv_mod(a: u64, p: u64) -> u64 {
     debug_assert!(a % p != 0);
-    pow_mod(a, p - 2, p)
+    let (mut r0, mut r1) = (p as i64, (a % p) as i64);
+    let (mut t0, mut t1) = (0i64, 1i64);
+    while r1 != 0 {
+        let q = r0 / r1;
+        (r0, r1) = (r1, r0 - q * r1);
+        (t0, t1) = (t1, t0 - q * t1);
+    }
+    debug_assert_eq!(r0, 1, "invariant: p is prime and does not divide a");
+    t0.rem_euclid(p as i64) as u64
+}
+
+/// The Mersenne prime `2^31 - 1`, the first prime [`primes`] yields: the modular gcd of
+/// coprime inputs (the usual case) runs modulo it alone, with reductions by shifts and adds.
+const M31: u64 = (1 << 31) - 1;
+
+/// Reduction modulo a word prime: by `%` in general, by shifts and adds for [`M31`].
+trait Modulus: Copy {
+    fn p(self) -> u64;
+    /// `x mod p` for `x < 2^62`.
+    fn red(self, x: u64) -> u64;
+    fn mul(self, a: u64, b: u64) -> u64 {
+        self.red(a * b)
+    }
+}
+
+#[derive(Clone, Copy)]
+struct Mersenne31;
+
+impl Modulus for Mersenne31 {
+    fn p(self) -> u64 {
+        M31
+    }
+    #[inline]
+    fn red(self, x: u64) -> u64 {
+        // 2^31 = 1 (mod M31): fold the high bits down twice, then one conditional subtraction.
+        let r = (x & M31) + (x >> 31);
+        let r = (r & M31) + (r >> 31);
+        if r >= M31 {
+            r - M31
+        } else {
+            r
+        }
+    }
+}
+
+#[derive(Clone, Copy)]
+struct AnyPrime(u64);
+
+impl Modulus for AnyPrime {
+    fn p(self) -> u64 {
+        self.0
+    }
+    #[inline]
+    fn red(self, x: u64) -> u64 {
+        x % self.0
+    }
 }
 
 /// Deterministic Miller–Rabin for `n < 2^32` (bases 2, 7, 61 suffice below 4.7e9).
@@ -77,9 +134,23 @@ fn is_prime_u32(n: u64) -> bool {
 }
 
 /// Primes below 2^31, descending (deterministic, so results and costs are reproducible).
+/// The first 64 are found once per process and kept (a gcd of coprime inputs needs one, and
+/// Miller–Rabin for it cost about as much as a small gcd itself).
 pub(crate) fn primes() -> impl Iterator<Item = u64> {
-    let mut n: u64 = (1 << 31) - 1;
-    std::iter::from_fn(move || {
+    static FIRST: std::sync::OnceLock<Vec<u64>> = std::sync::OnceLock::new();
+    let first = FIRST.get_or_init(|| {
+        let mut v = Vec::with_capacity(64);
+        let mut n: u64 = M31;
+        while v.len() < 64 {
+            if is_prime_u32(n) {
+                v.push(n);
+            }
+            n -= 2;
+        }
+        v
+    });
+    let mut n: u64 = first.last().copied().unwrap_or(M31 + 2) - 2;
+    first.iter().copied().chain(std::iter::from_fn(move || {
         while n > 2 {
             let c = n;
             n -= 2;
@@ -88,7 +159,7 @@ pub(crate) fn primes() -> impl Iterator<Item = u64> {
             }
         }
         None
-    })
+    }))
 }
 
 fn reduce(c: &[Int], p: u64) -> Vec<u64> {
@@ -100,17 +171,19 @@ fn reduce(c: &[Int], p: u64) -> Vec<u64> {
 }
 
 /// `a mod b` in place over F_p (`b` non-zero, trimmed).
-fn rem_mod_in_place(a: &mut Vec<u64>, b: &[u64], p: u64) {
+fn rem_mod_in_place<M: Modulus>(a: &mut Vec<u64>, b: &[u64], m: M) {
+    let p = m.p();
     let db = b.len() - 1;
     let inv = inv_mod(b[db], p);
     while a.len() > db {
         let k = a.len() - 1;
-        let f = mul_mod(a[k], inv, p);
+        let f = m.mul(a[k], inv);
         if f != 0 {
             for j in 0..db {
-                let t = mul_mod(f, b[j], p);
+                let t = m.mul(f, b[j]);
                 let x = &mut a[k - db + j];
-                *x = (*x + p - t) % p;
+                let v = *x + p - t;
+                *x = if v >= p { v - p } else { v };
             }
         }
         a.pop();
@@ -121,18 +194,27 @@ fn rem_mod_in_place(a: &mut Vec<u64>, b: &[u64], p: u64) {
 }
 
 /// The monic gcd over F_p of trimmed vectors.
-fn gcd_mod(mut a: Vec<u64>, mut b: Vec<u64>, p: u64) -> Vec<u64> {
+fn gcd_mod_in<M: Modulus>(mut a: Vec<u64>, mut b: Vec<u64>, m: M) -> Vec<u64> {
     while !b.is_empty() {
-        rem_mod_in_place(&mut a, &b, p);
+        rem_mod_in_place(&mut a, &b, m);
         std::mem::swap(&mut a, &mut b);
     }
     if let Some(&l) = a.last() {
-        let inv = inv_mod(l, p);
+        let inv = inv_mod(l, m.p());
         for x in a.iter_mut() {
-            *x = mul_mod(*x, inv, p);
+            *x = m.mul(*x, inv);
         }
     }
     a
+}
+
+/// The monic gcd over F_p of trimmed vectors (the Mersenne prime's reduction when `p` is it).
+fn gcd_mod(a: Vec<u64>, b: Vec<u64>, p: u64) -> Vec<u64> {
+    if p == M31 {
+        gcd_mod_in(a, b, Mersenne31)
+    } else {
+        gcd_mod_in(a, b, AnyPrime(p))
+    }
 }
 
 /// Values in `[0, m)` to the symmetric range `(-m/2, m/2]`.
@@ -759,6 +841,42 @@ fn reconstruct(h: &MPoly, xi: &Int, v: Var) -> MPoly {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The Mersenne reduction equals `%` on the whole input range it is used on (products of
+    /// two residues, below 2^62), the extended-Euclid inverse is an inverse, and the cached
+    /// primes are the ones the search finds.
+    #[test]
+    fn word_arithmetic_modulo_primes() {
+        let mut state = 99u64;
+        let mut next = move || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state
+        };
+        let edges = [0, 1, M31 - 1, M31, M31 + 1, (M31 - 1) * (M31 - 1), (1 << 62) - 1, 1 << 61, 2 * M31, M31 * M31 - 1];
+        for x in edges.into_iter().chain((0..20000).map(|_| next() >> 2)) {
+            assert_eq!(Mersenne31.red(x), x % M31, "{x}");
+        }
+        for p in primes().take(70) {
+            assert!(is_prime_u32(p) && p < 1 << 31);
+            for a in [1, 2, p - 1, next() % (p - 1) + 1] {
+                assert_eq!(a * inv_mod(a, p) % p, 1, "{a} mod {p}");
+                assert_eq!(Mersenne31.mul(a, inv_mod(a, M31)), 1, "{a} mod M31");
+            }
+        }
+        let listed: Vec<u64> = primes().take(70).collect();
+        let searched: Vec<u64> = (3..=M31).rev().step_by(2).filter(|&n| is_prime_u32(n)).take(70).collect();
+        assert_eq!(listed, searched);
+        // The specialised and the general remainder sequences give the same gcd.
+        let mut a: Vec<u64> = (0..30).map(|_| next() % M31).collect();
+        let mut b: Vec<u64> = (0..20).map(|_| next() % M31).collect();
+        while a.last() == Some(&0) {
+            a.pop();
+        }
+        while b.last() == Some(&0) {
+            b.pop();
+        }
+        assert_eq!(gcd_mod_in(a.clone(), b.clone(), Mersenne31), gcd_mod_in(a, b, AnyPrime(M31)));
+    }
 
     /// The heuristic path (with its certificate) and the PRS fallback agree.
     #[test]

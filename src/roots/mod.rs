@@ -164,7 +164,16 @@ fn roots_of_square_free(f: &ZPoly, budget: &Budget) -> Result<Vec<RootKind>, Bud
         Piece::Open(a, b) => Piece::Open(-b, -a),
     }));
     // Step 3: exact rational roots that were not bisection midpoints.
-    let search = pieces.iter().any(|p| matches!(p, Piece::Open(..))) && may_have_rational_root(f, budget)?;
+    // A rational root of the primitive f is k / d with d dividing lc(f). When every open piece
+    // holds at most two points k / lc(f) (an integer polynomial's brackets of width below 1, say),
+    // the search below costs at most two evaluations a piece, less than the modular filter.
+    let open: Vec<(&Rat, &Rat)> = pieces.iter().filter_map(|p| if let Piece::Open(a, b) = p { Some((a, b)) } else { None }).collect();
+    let search = !open.is_empty() && {
+        let lc = Rat::from_int(f.lc().abs());
+        budget.charge_words(STAGE, 4 * open.len() as u128 * u128::from(crate::budget::cost::limbs(f.lc().bit_len() as u64 + 64)))?;
+        let few = open.iter().all(|(a, b)| (*b * &lc).ceil() - (*a * &lc).floor() <= Int::from(3u32));
+        few || may_have_rational_root(f, budget)?
+    };
     let mut out = Vec::with_capacity(pieces.len());
     for p in pieces {
         match p {
@@ -309,6 +318,18 @@ pub fn isolate(p: &UPoly, budget: &Budget) -> Result<Vec<RootInterval>, BudgetEx
     let (_, z) = p.to_primitive_z_budgeted("polynomial gcd", budget)?;
     let iso = isolate_z(&z, budget)?;
     Ok(iso.roots.iter().map(|r| to_interval(r, &iso.factors)).collect())
+}
+
+/// [`isolate`], each root with the index of the square-free factor of `p` it is a root of: the
+/// factors (primitive, positive leading coefficient, pairwise coprime) come first. A root is
+/// refined against its own factor, of lower degree than `p`'s square-free part and with no
+/// second gcd to compute it.
+pub(crate) fn isolate_with_factors(p: &UPoly, budget: &Budget) -> Result<(Vec<ZPoly>, Vec<(RootInterval, usize)>), BudgetExceeded> {
+    assert!(!p.is_zero(), "invariant: isolate needs a non-zero polynomial");
+    let (_, z) = p.to_primitive_z_budgeted("polynomial gcd", budget)?;
+    let iso = isolate_z(&z, budget)?;
+    let roots = iso.roots.iter().map(|r| (to_interval(r, &iso.factors), r.factor)).collect();
+    Ok((iso.factors.into_iter().map(|(f, _)| f).collect(), roots))
 }
 
 /// The real roots of `p` in the closed interval `[lo, hi]`, in increasing order.
