@@ -222,10 +222,12 @@ impl Real {
         assert!(!z.is_zero(), "invariant: Real::roots_of_z needs a non-zero polynomial");
         let iso = isolate_z(z, budget)?;
         let mut out = Vec::with_capacity(iso.roots.len());
-        for r in iso.roots {
+        for mut r in iso.roots {
             let (f, m) = &iso.factors[r.factor];
+            r.kind.bracket(f, budget)?;
             let x = match r.kind {
                 RootKind::Exact(x) => Real::from_rat(x),
+                RootKind::Between(..) => unreachable!("invariant: a bracket was just made"),
                 // Isolation already searched for rational roots: build directly.
                 RootKind::Open(br) => {
                     let root = Root { poly: f.clone(), exact: OnceCell::new(), bracket: RefCell::new(br) };

@@ -100,6 +100,25 @@ impl fmt::Display for RootInterval {
 pub(crate) enum RootKind {
     Exact(Rat),
     Open(Bracket),
+    /// Exactly one root in the open interval between two dyadic ends that are not roots; the
+    /// sign just right of `lo` (an exact evaluation) is taken only when a caller needs a
+    /// [`Bracket`] ([`RootKind::bracket`]): isolation alone, refinement by QIR and printing do not.
+    Between(Rat, Rat),
+}
+
+impl RootKind {
+    /// The bracket of an open root (computing its sign for [`RootKind::Between`]); `None` for
+    /// an exact one.
+    pub(crate) fn bracket(&mut self, f: &ZPoly, budget: &Budget) -> Result<Option<&mut Bracket>, BudgetExceeded> {
+        if let RootKind::Between(a, b) = self {
+            let br = Bracket::new(f, std::mem::take(a), std::mem::take(b), STAGE, budget)?;
+            *self = RootKind::Open(br);
+        }
+        Ok(match self {
+            RootKind::Open(br) => Some(br),
+            _ => None,
+        })
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -164,20 +183,23 @@ fn roots_of_square_free(f: &ZPoly, budget: &Budget) -> Result<Vec<RootKind>, Bud
         Piece::Open(a, b) => Piece::Open(-b, -a),
     }));
     // Step 3: exact rational roots that were not bisection midpoints.
-    // A rational root of the primitive f is k / d with d dividing lc(f). When every open piece
-    // holds at most two points k / lc(f) (an integer polynomial's brackets of width below 1, say),
-    // the search below costs at most two evaluations a piece, less than the modular filter.
-    let open: Vec<(&Rat, &Rat)> = pieces.iter().filter_map(|p| if let Piece::Open(a, b) = p { Some((a, b)) } else { None }).collect();
-    let search = !open.is_empty() && {
-        let lc = Rat::from_int(f.lc().abs());
-        budget.charge_words(STAGE, 4 * open.len() as u128 * u128::from(crate::budget::cost::limbs(f.lc().bit_len() as u64 + 64)))?;
-        let few = open.iter().all(|(a, b)| (*b * &lc).ceil() - (*a * &lc).floor() <= Int::from(3u32));
-        few || may_have_rational_root(f, budget)?
-    };
+    // A rational root of the primitive f is k / d with d dividing lc(f), so an open piece holding
+    // no point k / lc(f) has none. When every piece holds at most two (an integer polynomial's
+    // brackets of width below 1, say), the search below costs at most two evaluations a piece,
+    // less than the modular filter.
+    let lc = Rat::from_int(f.lc().abs());
+    let n_open = pieces.iter().filter(|p| matches!(p, Piece::Open(..))).count();
+    budget.charge_words(STAGE, 4 * n_open as u128 * u128::from(crate::budget::cost::limbs(f.lc().bit_len() as u64 + 64)))?;
+    let lattice = |a: &Rat, b: &Rat| (b * &lc).ceil() - (a * &lc).floor() - Int::one();
+    let counts: Vec<Int> = pieces.iter().filter_map(|p| if let Piece::Open(a, b) = p { Some(lattice(a, b)) } else { None }).collect();
+    let any_lattice = counts.iter().any(|c| c.is_positive());
+    let few = counts.iter().all(|c| c <= &Int::from(2u32));
+    let search = any_lattice && (few || may_have_rational_root(f, budget)?);
     let mut out = Vec::with_capacity(pieces.len());
     for p in pieces {
         match p {
             Piece::Exact(r) => out.push(RootKind::Exact(r)),
+            Piece::Open(a, b) if a.is_dyadic() && b.is_dyadic() && (!search || !lattice(&a, &b).is_positive()) => out.push(RootKind::Between(a, b)),
             Piece::Open(a, b) => {
                 let mut br = Bracket::new(f, a, b, STAGE, budget)?;
                 // Continued fractions give rational ends: dyadic ones keep refinement on its
@@ -204,6 +226,7 @@ fn lower(k: &RootKind) -> &Rat {
     match k {
         RootKind::Exact(r) => r,
         RootKind::Open(b) => &b.lo,
+        RootKind::Between(lo, _) => lo,
     }
 }
 
@@ -214,14 +237,22 @@ fn clash(a: &RootKind, b: &RootKind) -> bool {
             debug_assert!(x != y, "invariant: distinct factors have distinct roots");
             false
         }
-        (RootKind::Exact(x), RootKind::Open(br)) => x >= &br.lo,
-        (RootKind::Open(br), RootKind::Exact(y)) => &br.hi >= y,
-        (RootKind::Open(p), RootKind::Open(q)) => p.hi > q.lo,
+        (RootKind::Exact(x), o) => x >= lower(o),
+        (o, RootKind::Exact(y)) => upper(o) >= y,
+        (p, q) => upper(p) > lower(q),
+    }
+}
+
+fn upper(k: &RootKind) -> &Rat {
+    match k {
+        RootKind::Exact(r) => r,
+        RootKind::Open(b) => &b.hi,
+        RootKind::Between(_, hi) => hi,
     }
 }
 
 fn bisect_root(r: &mut FoundRoot, factors: &[(ZPoly, u32)], budget: &Budget) -> Result<(), BudgetExceeded> {
-    if let RootKind::Open(br) = &mut r.kind {
+    if let Some(br) = r.kind.bracket(&factors[r.factor].0, budget)? {
         if let Some(x) = br.bisect(&factors[r.factor].0, STAGE, budget)? {
             r.kind = RootKind::Exact(x);
         }
@@ -231,7 +262,7 @@ fn bisect_root(r: &mut FoundRoot, factors: &[(ZPoly, u32)], budget: &Budget) -> 
 
 /// Sort and separate roots of different factors (or touching an exact root of the same one).
 fn merge(mut roots: Vec<FoundRoot>, factors: &[(ZPoly, u32)], budget: &Budget) -> Result<Vec<FoundRoot>, BudgetExceeded> {
-    let key = |r: &FoundRoot| (lower(&r.kind).clone(), matches!(r.kind, RootKind::Open(_)));
+    let key = |r: &FoundRoot| (lower(&r.kind).clone(), !matches!(r.kind, RootKind::Exact(_)));
     loop {
         // The sort: n log n comparisons (and n copies) of the lower ends, by their limbs.
         let n = roots.len() as u128;
@@ -279,6 +310,7 @@ fn to_interval(r: &FoundRoot, factors: &[(ZPoly, u32)]) -> RootInterval {
     match &r.kind {
         RootKind::Exact(x) => RootInterval { lo: x.clone(), hi: x.clone(), multiplicity },
         RootKind::Open(b) => RootInterval { lo: b.lo.clone(), hi: b.hi.clone(), multiplicity },
+        RootKind::Between(lo, hi) => RootInterval { lo: lo.clone(), hi: hi.clone(), multiplicity },
     }
 }
 
@@ -356,7 +388,8 @@ pub fn isolate_in(p: &UPoly, lo: &Rat, hi: &Rat, budget: &Budget) -> Result<Vec<
         // Decide where the root lies relative to lo and hi (one exact sign each at most).
         let keep = match &mut r.kind {
             RootKind::Exact(x) => lo <= &*x && &*x <= hi,
-            RootKind::Open(b) => {
+            kind => {
+                let b = kind.bracket(f, budget)?.expect("invariant: not exact");
                 let vs_lo = b.locate(f, lo, STAGE, budget)?;
                 if vs_lo == std::cmp::Ordering::Equal {
                     r.kind = RootKind::Exact(lo.clone());
