@@ -128,8 +128,10 @@ impl std::ops::Mul for FIv {
         if c.iter().any(|x| x.is_nan()) {
             return FIv { lo: f64::NAN, hi: f64::NAN };
         }
-        let lo = c.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = c.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        // No NaN is left, so plain comparisons are min and max (`f64::min` / `max` carry NaN
+        // rules that wasm32 pays for with a libm call each).
+        let lo = c.iter().copied().fold(f64::INFINITY, |a, b| if b < a { b } else { a });
+        let hi = c.iter().copied().fold(f64::NEG_INFINITY, |a, b| if b > a { b } else { a });
         // Always widened, zeros too: a product that underflowed to 0 may be a tiny nonzero.
         FIv { lo: next_down(lo), hi: next_up(hi) }
     }
@@ -146,6 +148,15 @@ impl FIv {
         } else {
             FIv { lo: next_down(q), hi: next_up(q) }
         }
+    }
+    /// `self * k` for an `f64` `k >= 1` that is exact (an integer below `2^53`, say): two
+    /// products rounded outward instead of four; `k = 1` is exact.
+    pub fn scale_exact(self, k: f64) -> FIv {
+        debug_assert!(k >= 1.0);
+        if k == 1.0 {
+            return self;
+        }
+        FIv { lo: next_down(self.lo * k), hi: next_up(self.hi * k) }
     }
     /// Whether both ends are finite numbers.
     pub fn is_finite(self) -> bool {

@@ -62,12 +62,19 @@ pub fn range_enclosure(p: &UPoly, lo: &Rat, hi: &Rat) -> Option<FIv> {
     for j in 1..=n {
         cn[j] = cn[j - 1] * (n - j + 1) as u64 / j as u64;
     }
+    // a_j / C(n, j) once each; then b_i = sum_j C(i, j) (a_j / C(n, j)), the integers C(i, j)
+    // exact in f64, so each term is one scaling rounded outward.
+    for (aj, &c) in a.iter_mut().zip(&cn) {
+        if c != 1 {
+            *aj = *aj * FIv::ratio(1, c);
+        }
+    }
     let (mut min, mut max) = (f64::INFINITY, f64::NEG_INFINITY);
     for i in 0..=n {
         let mut b = FIv::exact(0.0);
         let mut cij = 1u64; // C(i, j)
         for (j, aj) in a.iter().enumerate().take(i + 1) {
-            b = b + FIv::ratio(cij, cn[j]) * *aj;
+            b = b + aj.scale_exact(cij as f64);
             cij = cij * (i - j) as u64 / (j + 1) as u64;
         }
         if !b.is_finite() {
