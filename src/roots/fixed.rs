@@ -432,6 +432,53 @@ impl Fx {
     }
 }
 
+/// The full product of two words. wasm32 has no 64 x 64 -> 128 multiply, and the `u128`
+/// product there is a call to the general 128 x 128 routine (`__multi3`, 5% of Chebyshev T60's
+/// refinement in wasm): four 32 x 32 -> 64 products inline instead.
+#[inline(always)]
+fn mul_wide(x: u64, y: u64) -> u128 {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        u128::from(x) * u128::from(y)
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        mul_wide_split(x, y)
+    }
+}
+
+/// [`mul_wide`] from four 32 x 32 -> 64 products (no partial sum overflows: each is below 2^64).
+#[inline(always)]
+#[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+fn mul_wide_split(x: u64, y: u64) -> u128 {
+    const LO: u64 = 0xffff_ffff;
+    let (x0, x1, y0, y1) = (x & LO, x >> 32, y & LO, y >> 32);
+    let (p00, p01, p10, p11) = (x0 * y0, x0 * y1, x1 * y0, x1 * y1);
+    let mid = (p00 >> 32) + (p01 & LO) + (p10 & LO);
+    let lo = (p00 & LO) | (mid << 32);
+    let hi = p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32);
+    (u128::from(hi) << 64) | u128::from(lo)
+}
+
+#[cfg(test)]
+mod wide_tests {
+    /// The wasm32 product equals the native one, on the extremes and pseudo-random words.
+    #[test]
+    fn split_product_is_the_full_product() {
+        let mut s = 7u64;
+        let mut words = vec![0, 1, u64::MAX, u64::MAX - 1, 1 << 63, (1 << 32) - 1, 1 << 32, 0xffff_ffff_0000_0000];
+        for _ in 0..2000 {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            words.push(s);
+        }
+        for &x in &words {
+            for &y in words.iter().take(60) {
+                assert_eq!(super::mul_wide_split(x, y), u128::from(x) * u128::from(y), "{x} * {y}");
+            }
+        }
+    }
+}
+
 /// Horner's rule in fixed point on machine words: for `x = m / 2^e` and `cf` the coefficients of
 /// `p` times `2^f` (all in one width with room for `(n + 1) max |c_i| 2^f max(1, |x|)^n`), the
 /// value `v` of [`super::refine::horner_floor`] (every product rounded down), the same integer
@@ -476,7 +523,7 @@ pub(crate) fn horner_floor_fixed(cf: &Fx, m: &Int, e: usize) -> Option<Int> {
             }
             let mut carry = 0u128;
             for (t, &y) in mag.iter().enumerate() {
-                let cur = u128::from(prod[j + t]) + u128::from(x) * u128::from(y) + carry;
+                let cur = u128::from(prod[j + t]) + mul_wide(x, y) + carry;
                 prod[j + t] = cur as u64;
                 carry = cur >> 64;
             }
