@@ -362,19 +362,26 @@ fn the_cli_verify_re_checks_a_curved_plan_written_by_the_cli_plan() {
 }
 
 /// Regression (e2e): an `unknown` from the duration search said why, but not that it is no proof
-/// of infeasibility, as every other `unknown` does (the page relies on it).
+/// of infeasibility, as every other `unknown` does (the page relies on it). The scene is in fact
+/// infeasible: at rest at both ends of the y axis (a(0) = 0, degree 2) the boundary equations
+/// force `y = 0` for every duration, and the line `y = 0` touches the closed disk at `(1, 0)`;
+/// no finite time set shows it (the contact moves with the duration), the whole-segment
+/// sentence does. With a budget too small for that sentence the answer is the `unknown`.
 #[test]
 fn an_unknown_from_the_duration_search_says_it_is_not_a_proof() {
     let scene = serde_json::json!({ "version": 1, "dimension": 2, "integrators": 2, "input_degree": 2,
         "start": { "position": ["0", "0"], "velocity": ["1", "0"] }, "goal": { "position": ["2", "0"] },
         "acceleration_bounds": [["-1/10", "1/10"], ["-1/10", "1/10"]],
         "obstacles": [{ "name": "d", "region": "(x-1)^2+(y-1/2)^2<=1/4" }] });
-    let out = plan(scene);
-    if out["feasible"].is_null() {
-        let reason = out["reason"].as_str().unwrap();
-        assert!(reason.contains("not a proof of infeasibility"), "{reason}");
-    }
-    assert_ne!(out["feasible"], serde_json::json!(false), "{}", out["reason"]);
+    let out = plan(scene.clone());
+    assert_eq!(out["feasible"], false, "{}", out["reason"]);
+    assert!(out["segments"][0]["curved"]["whole_segment"]["sentence"].is_string(), "{}", out["segments"][0]["curved"]);
+    let r = verify_certificate(&scene, json!({"segment": 0, "kind": "whole_segment"})).unwrap();
+    assert_eq!(r["ok"], true, "{r}");
+    let small = serde_json::to_value(api::plan(&PlanRequest { problem: scene, budget: Some(2_000_000) }).unwrap()).unwrap();
+    assert!(small["feasible"].is_null(), "{}", small["reason"]);
+    let reason = small["reason"].as_str().unwrap();
+    assert!(reason.contains("not a proof of infeasibility") && reason.contains("ran out of its share"), "{reason}");
 }
 
 /// The corridor with a goal velocity `(1, 1)` and `a(0) = 0`: the family depends on its free
@@ -433,18 +440,98 @@ fn a_free_duration_family_is_proved_infeasible_for_every_duration() {
     }
 }
 
+/// Figure 1 with `a(0) = 0` arriving with velocity `(0, -4)`, any duration: every duration
+/// meets the disk, at a fraction that tends to 0 as `T` grows, so no finite set of fractions is a
+/// certificate. Solved here by hand in the unscaled coordinates (`a0 = b0 = 0`): `a1 = 72/T^3`,
+/// `a2 = -108/T^4`, `b1 = (24 T + 72)/T^3`, `b2 = -(48 T + 108)/T^4`, so at `t = s T`
+/// `x = 1 + 12 s^3 - 9 s^4` and `y = x + 4 T s^3 (1 - s)`.
+fn figure1_goal_velocity_by_hand(t: &Rat) -> [Rat; 4] {
+    let q = |n: i64| Rat::from_i64(n);
+    let (t3, t4) = (t.pow_u(3), t.pow_u(4));
+    let div = |a: Rat, b: &Rat| &a * &b.recip().unwrap();
+    [div(q(72), &t3), div(q(-108), &t4), div(&(&q(24) * t) + &q(72), &t3), div(-(&(&q(48) * t) + &q(108)), &t4)]
+}
+
 #[test]
-fn a_free_duration_escaping_every_finite_time_set_stays_unknown_and_says_why() {
-    // Figure 1 with a(0) = 0 arriving with velocity (0, -4): y(s) = x(s) + 4 T s^3 (1 - s) on
-    // the straight profile x; every duration meets the disk, at a fraction that tends to 0 as
-    // T grows, so no finite set of fractions is a certificate.
-    let mut p = scene("curved-figure1-degree2-free");
-    p["initial_acceleration"] = json!("zero");
-    p["goal"]["velocity"] = json!(["0", "-4"]);
-    let out = plan(p);
-    assert!(out["feasible"].is_null(), "{}", out["reason"]);
-    let reason = out["segments"][0]["reason"].as_str().unwrap();
-    assert!(reason.contains("not a proof of infeasibility") && reason.contains("durations"), "{reason}");
+fn a_free_duration_escaping_every_finite_time_set_is_decided_on_the_whole_segment() {
+    let p = scene("curved-figure1-goal-velocity-infeasible");
+    let out = plan(p.clone());
+    assert_eq!(out["feasible"], false, "{}", out["reason"]);
+    let seg = &out["segments"][0];
+    assert_eq!(seg["decision"], "infeasible");
+    let reason = seg["reason"].as_str().unwrap();
+    assert!(reason.contains("whatever its duration") && reason.contains("whole-segment sentence") && reason.contains("no finite time set proves it"), "{reason}");
+    let whole = &seg["curved"]["whole_segment"];
+    let sentence = whole["sentence"].as_str().expect("the whole-segment certificate");
+    assert!(whole["method"].as_str().unwrap().contains("cylindrical algebraic decomposition"), "{whole}");
+    assert!(sentence.starts_with("ex T: T > 0 and all s: "), "{sentence}");
+    // The hand solution meets the unscaled boundary equations and gives the positions above
+    // (exact rational evaluation at a few durations and fractions).
+    for t in ["1/3", "1", "7/2", "40"].map(|x| Rat::parse(x).unwrap()) {
+        let [a1, a2, b1, b2] = figure1_goal_velocity_by_hand(&t);
+        let pos = |c1: &Rat, c2: &Rat, tt: &Rat| eval(&[Rat::one(), Rat::zero(), Rat::zero(), c1 * &Rat::frac(1, 6), c2 * &Rat::frac(1, 12)], tt);
+        let vel = |c1: &Rat, c2: &Rat, tt: &Rat| eval(&[Rat::zero(), Rat::zero(), c1 * &Rat::frac(1, 2), c2 * &Rat::frac(1, 3)], tt);
+        assert_eq!((pos(&a1, &a2, &t), vel(&a1, &a2, &t)), (Rat::from_i64(4), Rat::zero()));
+        assert_eq!((pos(&b1, &b2, &t), vel(&b1, &b2, &t)), (Rat::from_i64(4), Rat::from_i64(-4)));
+        for s in ["1/5", "1/2", "9/10"].map(|x| Rat::parse(x).unwrap()) {
+            let x = eval(&[Rat::one(), Rat::zero(), Rat::zero(), Rat::from_i64(12), Rat::from_i64(-9)], &s);
+            let y = &x + &(&(&Rat::from_i64(4) * &t) * &(&s.pow_u(3) * &(&Rat::one() - &s)));
+            let ts = &s * &t;
+            assert_eq!((pos(&a1, &a2, &ts), pos(&b1, &b2, &ts)), (x, y));
+        }
+    }
+    let x = "(1 + 12*s^3 - 9*s^4)";
+    let y = format!("({x} + 4*T*s^3*(1 - s))");
+    let hand = format!("({x} - 2)^2 + ({y} - 2)^2 > 1 and {x} >= 0 and {y} >= 0");
+    // The planner's body agrees with the hand-written one at every duration and fraction (z3) ...
+    let body = sentence.split_once("all s: ").unwrap().1;
+    let agree = format!("T > 0 and s >= 0 and s <= 1 and not (({body}) <==> ({hand}))");
+    if z3_available() {
+        assert_eq!(z3_check(&parse(&agree)), "unsat", "{agree}");
+    } else {
+        eprintln!("SKIP z3 part: z3 is not installed (scripts/setup.sh installs it)");
+    }
+    // ... and qeplan's CAD decides the hand-written sentence false.
+    let cad = api::qe(&api::QeRequest { formula: format!("ex T: T > 0 and all s: (s < 0 or s > 1 or ({hand}))"), method: Some("cad".into()), ..Default::default() }).unwrap();
+    assert_eq!(cad.result, "false", "{}", cad.method);
+    // verify rebuilds the sentence from the problem and decides it again.
+    let cert = json!({"segment": 0, "kind": "whole_segment", "sentence": sentence, "method": whole["method"]});
+    let r = verify_certificate(&p, cert).unwrap_or_else(|e| panic!("{e:?}"));
+    assert_eq!(r["ok"], true, "{r}");
+    assert!(r["method"].as_str().unwrap().contains("rebuilt from the problem independently of the planner's search"), "{r}");
+    // Without the sentence it is rebuilt all the same.
+    let r = verify_certificate(&p, json!({"segment": 0, "kind": "whole_segment"})).unwrap();
+    assert_eq!(r["ok"], true, "{r}");
+}
+
+#[test]
+fn a_tampered_whole_segment_certificate_is_rejected() {
+    let p = scene("curved-figure1-goal-velocity-infeasible");
+    let out = plan(p.clone());
+    let whole = &out["segments"][0]["curved"]["whole_segment"];
+    let sentence = whole["sentence"].as_str().unwrap();
+    // A sentence that is not the problem's (the disk shrunk in the text): reported, not decided.
+    let tampered = sentence.replacen(" + 1 <= 0", " + 3/4 <= 0", 1);
+    assert_ne!(tampered, sentence, "{sentence}");
+    let r = verify_certificate(&p, json!({"segment": 0, "kind": "whole_segment", "sentence": tampered, "method": whole["method"]})).unwrap();
+    assert_eq!(r["ok"], false, "{r}");
+    assert!(r["violations"][0]["message"].as_str().unwrap().contains("not the whole-segment sentence of this problem"), "{r}");
+    // The certificate against a problem it does not hold for (a smaller disk the family clears):
+    // the rebuilt sentence is true, so it is no certificate.
+    let mut small = p.clone();
+    small["obstacles"][0]["region"] = json!("(x-2)^2 + (y-2)^2 <= 1/100");
+    let r = verify_certificate(&small, json!({"segment": 0, "kind": "whole_segment"})).unwrap();
+    assert_eq!(r["ok"], false, "{r}");
+    assert!(r["violations"][0]["message"].as_str().unwrap().contains("not a certificate"), "{r}");
+    // Malformed: the field is named.
+    for (cert, field) in [
+        (json!({"segment": 0, "kind": "whole"}), "infeasibility_certificate.kind"),
+        (json!({"segment": 0, "kind": "whole_segment", "sentence": 3}), "infeasibility_certificate.sentence"),
+        (json!({"segment": 0, "kind": "whole_segment", "times": ["1/2"]}), "infeasibility_certificate.times"),
+    ] {
+        let e = verify_certificate(&p, cert.clone()).err().unwrap_or_else(|| panic!("{cert} should be refused"));
+        assert_eq!(e.field.as_deref(), Some(field), "{cert}: {e:?}");
+    }
 }
 
 fn verify_certificate(problem: &Value, cert: Value) -> Result<Value, api::ApiError> {

@@ -761,7 +761,8 @@ pub fn verify(req: &VerifyRequest) -> Result<VerifyReply, ApiError> {
     let v = problem_value(&req.problem)?;
     let p = load_problem(&v, &budget)?;
     if let Some(c) = v.get("infeasibility_certificate") {
-        // A time set S of plan's curved refinement, re-checked by its own relaxation.
+        // A time set S of plan's curved refinement, re-checked by its own relaxation, or the
+        // whole-segment sentence, rebuilt from the problem and decided again.
         let e = |e: Error| ApiError::from_error(&e, None);
         if v.get("trajectory").is_some() {
             return Err(e(Error::invalid("infeasibility_certificate", "is given with a trajectory").with_hint("verify checks one of them: remove the trajectory or the certificate")));
@@ -772,7 +773,7 @@ pub fn verify(req: &VerifyRequest) -> Result<VerifyReply, ApiError> {
         return Ok(VerifyReply { report, steps: budget.spent() });
     }
     let traj_v = v.get("trajectory").ok_or_else(|| {
-        ApiError::from_error(&Error::invalid("trajectory", "is missing").with_hint("add the trajectory to check, in the shape of plan's output: {\"segments\": [...]}, or an infeasibility_certificate {\"segment\": i, \"times\": [...], \"times_are\": ...} from plan's segments[i].curved"), None)
+        ApiError::from_error(&Error::invalid("trajectory", "is missing").with_hint("add the trajectory to check, in the shape of plan's output: {\"segments\": [...]}, or an infeasibility_certificate from plan's segments[i].curved: {\"segment\": i, \"times\": [...], \"times_are\": ...}, or {\"segment\": i, \"kind\": \"whole_segment\", \"sentence\": ..., \"method\": ...}"), None)
     })?;
     let traj = crate::motion::Trajectory::from_json(traj_v, "trajectory", p.dimension).map_err(|e| ApiError::from_error(&e, None))?;
     let report = crate::motion::verify::verify(&p, &traj, &budget).map_err(|e| ApiError::from_error(&e, None))?;

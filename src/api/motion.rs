@@ -129,6 +129,17 @@ pub struct CurvedReply {
     pub times_are: &'static str,
     pub refinement_rounds: usize,
     pub refinement_method: Option<String>,
+    /// The whole-segment certificate (`null` unless it decided the segment): the sentence over
+    /// every time of the segment decided false, and the method. `verify` re-checks it as
+    /// `{"segment": i, "kind": "whole_segment", "sentence": ..., "method": ...}`.
+    pub whole_segment: Option<WholeSegmentReply>,
+}
+
+/// The whole-segment certificate of a curved segment ([`crate::motion::wholesegment`]).
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct WholeSegmentReply {
+    pub sentence: String,
+    pub method: String,
 }
 
 impl CurvedReply {
@@ -140,6 +151,7 @@ impl CurvedReply {
             times_are: if r.times_are_fractions { "fractions s = t/T of the segment" } else { "local time t in [0, T]" },
             refinement_rounds: r.rounds,
             refinement_method: r.refinement_method.clone(),
+            whole_segment: r.whole_segment.as_ref().map(|w| WholeSegmentReply { sentence: w.sentence.clone(), method: w.method.clone() }),
         }
     }
 }

@@ -20,6 +20,11 @@
 //! The sentence is decided by the QE engine ([`crate::qe::eliminate`]); false means the
 //! certificate holds (every member of the family, for every duration covered, meets an obstacle
 //! or leaves the workspace at one of the times).
+//!
+//! The second kind, `"kind": "whole_segment"`, has no time set: plan decided the sentence over
+//! every time of the segment ([`super::wholesegment`]) when no finite set closed. `verify`
+//! rebuilds that sentence from the problem itself and decides it again (method `auto`: CAD is its
+//! complete fallback); the certificate's `sentence`, when given, must be the rebuilt one.
 
 use super::dynamics;
 use super::model::Problem;
@@ -44,16 +49,55 @@ pub struct TimeSetCertificate {
     pub fractions: bool,
 }
 
-/// Read `{"segment": i, "times": [...], "times_are": "..."}` (the field `field`).
+/// The whole-segment certificate ([`super::wholesegment`]): no time set, the sentence over every
+/// time of the segment, as plan's `segments[i].curved.whole_segment` reports it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WholeSegmentCertificate {
+    pub segment: usize,
+    /// The sentence as plan printed it; when given it must be the one `verify` builds.
+    pub sentence: Option<String>,
+    /// The method plan named (reported back, never trusted).
+    pub method: Option<String>,
+}
+
+/// An infeasibility certificate of either kind.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Certificate {
+    TimeSet(TimeSetCertificate),
+    WholeSegment(WholeSegmentCertificate),
+}
+
+/// Read `{"segment": i, "times": [...], "times_are": "..."}` or `{"segment": i, "kind":
+/// "whole_segment", "sentence": "...", "method": "..."}` (the field `field`).
 ///
 /// # Errors
 /// [`Error::Invalid`] naming the field.
-pub fn parse(v: &serde_json::Value, field: &str, p: &Problem) -> Result<TimeSetCertificate> {
+pub fn parse(v: &serde_json::Value, field: &str, p: &Problem) -> Result<Certificate> {
     use super::json::{self, Obj};
     let mut o = Obj::new(v, field)?;
     let sf = o.field("segment");
     let segment = json::natural(o.req("segment")?, &sf, 0, p.segment_count() as u64 - 1)
         .map_err(|e| e.with_hint(format!("the problem has {} segment(s), numbered from 0", p.segment_count())))? as usize;
+    let kf = o.field("kind");
+    let whole = match o.get("kind") {
+        None => false,
+        Some(serde_json::Value::String(k)) if k == "time_set" => false,
+        Some(serde_json::Value::String(k)) if k == "whole_segment" => true,
+        Some(other) => {
+            return Err(Error::invalid(kf, format!("{} is not allowed", json::show(other)))
+                .with_hint("use \"time_set\" (the default: times and times_are) or \"whole_segment\" (plan's curved.whole_segment: sentence and method)"))
+        }
+    };
+    if whole {
+        let text = |o: &mut Obj, name: &'static str| -> Result<Option<String>> {
+            let f = o.field(name);
+            o.get(name).map(|x| json::string(x, &f).map(str::to_string)).transpose()
+        };
+        let sentence = text(&mut o, "sentence")?;
+        let method = text(&mut o, "method")?;
+        o.finish()?;
+        return Ok(Certificate::WholeSegment(WholeSegmentCertificate { segment, sentence, method }));
+    }
     let tf = o.field("times");
     let a = json::array(o.req("times")?, &tf, MAX_CERTIFICATE_TIMES)?;
     if a.is_empty() {
@@ -71,15 +115,102 @@ pub fn parse(v: &serde_json::Value, field: &str, p: &Problem) -> Result<TimeSetC
         }
     };
     o.finish()?;
-    Ok(TimeSetCertificate { segment, times, fractions })
+    Ok(Certificate::TimeSet(TimeSetCertificate { segment, times, fractions }))
 }
 
-/// Re-check `cert` (see the module header); the report says `ok` when the relaxation is false.
+/// Re-check a certificate of either kind ([`check_time_set`], [`check_whole_segment`]).
+///
+/// # Errors
+/// As those.
+pub fn check(p: &Problem, cert: &Certificate, field: &str, budget: &Budget) -> Result<Report> {
+    match cert {
+        Certificate::TimeSet(c) => check_time_set(p, c, field, budget),
+        Certificate::WholeSegment(c) => check_whole_segment(p, c, field, budget),
+    }
+}
+
+/// Re-check a whole-segment certificate: the sentence is rebuilt from the problem
+/// ([`super::wholesegment::build`], not read from the certificate) and decided again by the QE
+/// engine with method `auto` (the exists-forall decision, virtual substitution, CAD as the
+/// complete fallback) under the request's budget; the report is `ok` when it is false. A
+/// sentence given in the certificate that is not the rebuilt one is reported, not decided.
+///
+/// # Errors
+/// [`Error::Invalid`] for a segment whose waypoint states are shared (`continuity`) or whose
+/// boundary equations are not linear in the scaled coordinates; budget errors.
+pub fn check_whole_segment(p: &Problem, cert: &WholeSegmentCertificate, field: &str, budget: &Budget) -> Result<Report> {
+    let i = cert.segment;
+    if (1..p.integrators).any(|j| p.shares(i, j) || p.shares(i + 1, j)) {
+        return Err(Error::invalid(format!("{field}.kind"), format!("segment {i} shares waypoint states (continuity); the whole-segment sentence is built for a segment with given end states"))
+            .with_hint("plan gives time-set certificates for such segments"));
+    }
+    let states = p.states();
+    let ws = super::wholesegment::build(p, states[i], states[i + 1], p.durations[i].as_ref()).map_err(|e| match e {
+        Error::Unsupported { what, .. } => Error::invalid(format!("{field}.kind"), what),
+        other => other,
+    })?;
+    let rebuilt = ws.sentence.to_string();
+    let constraint = format!("infeasibility certificate: segment {i}, the whole-segment sentence");
+    let how = match &ws.role {
+        super::wholesegment::DurationRole::Free => "the duration T an unknown (T > 0), the bounds included".to_string(),
+        super::wholesegment::DurationRole::Fixed(t) => format!("the fixed duration T = {t}, the bounds included"),
+        super::wholesegment::DurationRole::Scaled => "T = 1: rest to rest with a free duration, whose time change carries every duration's family to this one (the bounds left out: a relaxation)".to_string(),
+    };
+    let planner = cert.method.as_ref().map(|m| format!("; plan named the method {m}")).unwrap_or_default();
+    if let Some(given) = &cert.sentence {
+        if given.trim() != rebuilt {
+            return Ok(Report {
+                ok: false,
+                violations: vec![Violation {
+                    segment: i,
+                    constraint: constraint.clone(),
+                    message: format!("segment {i}: the certificate's sentence is not the whole-segment sentence of this problem (rebuilt from the problem: {rebuilt}); it was not decided"),
+                    time: None,
+                    global_time: None,
+                    position: None,
+                    worst: None,
+                }],
+                checks: vec![Check { segment: i, constraint, holds: false }],
+                patterns: Vec::new(),
+                nearest_approach: Vec::new(),
+                method: format!("the whole-segment sentence rebuilt from the problem ({how}) and compared with the certificate's{planner}"),
+            });
+        }
+    }
+    let out = eliminate(&ws.sentence, &QeOptions::default(), budget)?;
+    let holds = out.result == Formula::False;
+    let mut violations = Vec::new();
+    if !holds {
+        violations.push(Violation {
+            segment: i,
+            constraint: constraint.clone(),
+            message: format!("segment {i}: not a certificate: the whole-segment sentence ({how}) is {} (decided by {}): some member of the family avoids every obstacle at all times", out.result, out.method),
+            time: None,
+            global_time: None,
+            position: None,
+            worst: None,
+        });
+    }
+    Ok(Report {
+        ok: holds,
+        violations,
+        checks: vec![Check { segment: i, constraint, holds }],
+        patterns: Vec::new(),
+        nearest_approach: Vec::new(),
+        method: format!(
+            "exact: the whole-segment sentence '{rebuilt}' ({how}; scaled coefficients A_j = c_j T^(j+k), fractions s = t/T), rebuilt from the problem independently of the planner's search and decided by {}: {}{planner}",
+            out.method, out.result
+        ),
+    })
+}
+
+/// Re-check a time-set certificate (see the module header); the report says `ok` when the
+/// relaxation is false.
 ///
 /// # Errors
 /// [`Error::Invalid`] for times outside the segment, local times without a fixed duration, or a
 /// segment whose waypoint states are shared (`continuity`); budget errors.
-pub fn check(p: &Problem, cert: &TimeSetCertificate, field: &str, budget: &Budget) -> Result<Report> {
+pub fn check_time_set(p: &Problem, cert: &TimeSetCertificate, field: &str, budget: &Budget) -> Result<Report> {
     let i = cert.segment;
     // Shared waypoint derivatives (continuity) are unknowns of the relaxation: the segment alone
     // with them free is a relaxation of the coupled problem.

@@ -87,6 +87,17 @@ pub struct CurvedReport {
     pub rounds: usize,
     /// The QE engine's method on the last refinement sentence.
     pub refinement_method: Option<String>,
+    /// When the whole-segment sentence (every time, no finite set) decided the family
+    /// infeasible: that certificate ([`super::wholesegment`]).
+    pub whole_segment: Option<WholeSegmentReport>,
+}
+
+/// The whole-segment certificate: the sentence decided false, and the method that decided it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WholeSegmentReport {
+    /// The sentence in qeplan syntax, as [`super::wholesegment::build`] makes it from the problem.
+    pub sentence: String,
+    pub method: String,
 }
 
 /// The outcome of [`decide`].

@@ -19,7 +19,8 @@
 //!
 //! Budget stage: "curved refinement".
 
-use super::curved::{deepest_violation, first_violation, fmt_times, simple_rational, substitute, Clearance, CurvedReport, Outcome};
+use super::curved::{deepest_violation, first_violation, fmt_times, simple_rational, substitute, Clearance, CurvedReport, Outcome, WholeSegmentReport};
+use super::wholesegment::{self, Decided};
 use super::linear;
 use super::model::{InitialAcceleration, Problem, State};
 use super::plan::{bounds_hold_t, path_failure};
@@ -332,8 +333,8 @@ pub(crate) fn refine_with(p: &Problem, from: &State, to: &State, cl: &Clearance,
     // Witnesses whose durations keep growing while their violations move towards the start
     // escape every finite set of fractions: say so.
     let growing = durations.len() >= 3 && durations.windows(2).filter(|w| w[1] > w[0]).count() * 2 > durations.len();
-    let reason = format!(
-        "unknown: {} rounded candidate(s) were certified exactly and none passed; the refinement with the duration as an unknown reached |S| = {} time(s) ({unit} {}) in {} round(s) without a proof either way (the candidates' durations: {}{}); this is not a proof of infeasibility",
+    let reached = format!(
+        "{} rounded candidate(s) were certified exactly and none passed; the refinement with the duration as an unknown reached |S| = {} time(s) ({unit} {}) in {} round(s) without a proof either way (the candidates' durations: {}{})",
         report.candidates,
         times.len(),
         fmt_times(&times),
@@ -342,5 +343,41 @@ pub(crate) fn refine_with(p: &Problem, from: &State, to: &State, cl: &Clearance,
         if growing { "; they grow while the violations move towards the start, which no finite set of fractions excludes" } else { "" }
     );
     report.times = times;
-    Ok(Outcome::Unknown { reason, report })
+    // The complete fallback: the sentence over every time of the segment, decided by CAD. The
+    // coupled relaxation (shared velocities) keeps its time-set certificates only.
+    if coupled {
+        return Ok(Outcome::Unknown { reason: format!("unknown: {reached}; this is not a proof of infeasibility"), report });
+    }
+    match wholesegment::decide(p, from, to, fixed.as_ref(), budget)? {
+        Decided::Infeasible { sentence, method } => {
+            let names: Vec<String> = p.obstacles.iter().map(|o| format!("\"{}\"", o.name)).collect();
+            let reason = format!(
+                "every path of this family meets {}{}{} at some time of the segment, {}: the whole-segment sentence 'ex {}free coefficients: for every fraction s in [0, 1] the path avoids every obstacle{}{}' is false (decided exactly by {method}; with the scaled coefficients c_j T^(j+2) and s = t/T its degrees stay low); no finite time set proves it ({reached})",
+                if names.len() == 1 { format!("obstacle {}", names[0]) } else { format!("one of the obstacles {}", names.join(", ")) },
+                if p.workspace.is_some() { " or leaves the workspace" } else { "" },
+                if has_bounds { " or breaks a bound" } else { "" },
+                if fixed.is_some() { "at its fixed duration" } else { "whatever its duration" },
+                if fixed.is_some() { "" } else { "duration T > 0 and " },
+                if p.workspace.is_some() { " and stays in the workspace" } else { "" },
+                if has_bounds { " within the bounds" } else { "" },
+            );
+            report.whole_segment = Some(WholeSegmentReport { sentence, method });
+            Ok(Outcome::Infeasible { reason, report })
+        }
+        Decided::Feasible { duration, inputs, positions, method } => {
+            report.witness = Some(inputs);
+            report.candidates += 1;
+            Ok(Outcome::Feasible {
+                duration,
+                duration_choice: format!("the duration of the whole-segment sentence's witness (decided true by {method}), certified exactly"),
+                min_duration: None,
+                position: positions,
+                report,
+            })
+        }
+        Decided::Open(why) => Ok(Outcome::Unknown {
+            reason: format!("unknown: {reached}; the whole-segment sentence (every time of the segment, no finite time set) was not decided: {why}; this is not a proof of infeasibility"),
+            report,
+        }),
+    }
 }

@@ -17,6 +17,7 @@ pub mod segment;
 pub mod trajectory;
 pub mod validate;
 pub mod verify;
+pub mod wholesegment;
 
 pub use model::{Continuity, FamilyChoice, InitialAcceleration, Problem, Region, State};
 pub use trajectory::{Segment, Trajectory};

@@ -177,6 +177,18 @@ test('the certificate in words: the witness of a feasible curved segment, the ti
   assert.deepEqual(placed.map((m) => m.t), [1.5, 1 + 2 / 3, 2, 2.5]);
 });
 
+test('the certificate in words: a family ruled out by the whole-segment sentence (no time set), its times not marked', () => {
+  // The real reply of examples/scenes/curved-figure1-goal-velocity-infeasible.json (segment 0).
+  const whole = {"decision": "infeasible", "reason": "every path of this family meets obstacle \"disk\" or leaves the workspace at some time of the segment, whatever its duration: the whole-segment sentence 'ex duration T > 0 and free coefficients: for every fraction s in [0, 1] the path avoids every obstacle and stays in the workspace' is false (decided exactly by cylindrical algebraic decomposition (order T, s; projection: McCallum; 78 cells); with the scaled coefficients c_j T^(j+2) and s = t/T its degrees stay low); no finite time set proves it (8 rounded candidate(s) were certified exactly and none passed; the refinement with the duration as an unknown reached |S| = 9 time(s) (fractions s = t/T of the segment 27/257, 19/151, 17/129, 12/79, 11/65, 7/33, 5/17, 1/3, 1/2) in 8 round(s) without a proof either way (the candidates' durations: 9, 17, 33, 65, 129, 79, 257, 151; they grow while the violations move towards the start, which no finite set of fractions excludes))", "curved": {"candidates_tried": 8, "witness_input": null, "times": ["27/257", "19/151", "17/129", "12/79", "11/65", "7/33", "5/17", "1/3", "1/2"], "times_are": "fractions s = t/T of the segment", "refinement_rounds": 8, "refinement_method": "one-variable decision (exact real root isolation and sign evaluation)", "whole_segment": {"sentence": "ex T: T > 0 and all s: s < 0 or s - 1 > 0 or not 16*T^2*s^8 - 32*T^2*s^7 + 72*T*s^8 + 16*T^2*s^6 - 168*T*s^7 + 162*s^8 + 96*T*s^6 - 432*s^7 + 288*s^6 + 8*T*s^4 - 8*T*s^3 + 36*s^4 - 48*s^3 + 1 <= 0 and -9*s^4 + 12*s^3 + 1 >= 0 and -4*T*s^4 + 4*T*s^3 - 9*s^4 + 12*s^3 + 1 >= 0", "method": "cylindrical algebraic decomposition (order T, s; projection: McCallum; 78 cells)"}}};
+  const c = curvedCertificate(whole, 0);
+  assert.equal(c.kind, 'whole');
+  assert.match(c.text, /^Segment 1: no path of this family exists, whatever its duration\. Certificate: the sentence over every time of the segment \(no finite time set proves it\), decided exactly by cylindrical algebraic decomposition .*: every path of the family meets obstacle "disk" or leaves the workspace at some time of the segment; \d+ candidates of the numerical search certified exactly before\.$/);
+  assert.equal(c.sentence, whole.curved.whole_segment.sentence);
+  // The refinement's times it reached are no certificate: nothing on the plots.
+  assert.ok(whole.curved.times.length > 0);
+  assert.deepEqual(timeMarks({ segments: [whole] }, trajectoryView([{}])), []);
+});
+
 test('the family settings in words: input, degree, a(0), the free coefficients left, continuity', async () => {
   const { familyExplanation } = await import('../../www/js/settings.js');
   const words = (p) => familyExplanation({ start: { position: ['0', '0'] }, ...p }).join(' ');

@@ -230,6 +230,14 @@ export function curvedCertificate(s, index, axisNames = ['x', 'y', 'z'], chosen 
   if (s.decision === 'feasible' && Array.isArray(c.witness_input)) {
     return { kind: 'witness', times, text: `${seg}: a certified curved path was found (${tried}, then checked exactly for all times). Witness input: ${inputsOf(c.witness_input)}.` };
   }
+  // The whole-segment certificate: the sentence over every time of the segment, decided false
+  // (no finite time set closed); its times are only what the refinement reached, not marked.
+  const whole = c.whole_segment;
+  if (s.decision === 'infeasible' && whole && typeof whole === 'object' && typeof whole.sentence === 'string') {
+    const what = /every path of this family (.*?) at some time of the segment/.exec(String(s.reason ?? ''))?.[1] ?? 'meets an obstacle or leaves the workspace';
+    const any = /whatever its duration/.test(String(s.reason ?? '')) ? ', whatever its duration' : '';
+    return { kind: 'whole', times: [], sentence: whole.sentence, text: `${seg}: no path of this family exists${any}. Certificate: the sentence over every time of the segment (no finite time set proves it), decided exactly${typeof whole.method === 'string' && whole.method ? ` by ${whole.method}` : ''}: every path of the family ${what} at some time of the segment; ${tried} before.` };
+  }
   if (s.decision === 'infeasible' && times.length) {
     // The solver's own words for what the times rule out ("meets obstacle \"disk\" or leaves the workspace").
     const what = /every path of this family (.*?) at some time in/.exec(String(s.reason ?? ''))?.[1] ?? 'meets an obstacle or leaves the workspace';
@@ -250,7 +258,7 @@ export function timeMarks(reply, view, durations = null) {
   (Array.isArray(reply?.segments) ? reply.segments : []).forEach((s, i) => {
     const c = s?.curved;
     // Only a ruled-out family's times are a certificate (a feasible or undecided segment's are not).
-    if (s?.decision !== 'infeasible' || !c || !Array.isArray(c.times) || !c.times.length) return;
+    if (s?.decision !== 'infeasible' || !c || c.whole_segment || !Array.isArray(c.times) || !c.times.length) return;
     const fraction = String(c.times_are ?? '').startsWith('fractions');
     const seg = view?.segments?.[i] ?? null;
     const fixed = Array.isArray(durations) ? parseRat(String(durations[i] ?? '')) : null;

@@ -1,0 +1,300 @@
+//! The whole-segment sentence of a curved family (issue 12): no finite time set, every time of
+//! the segment at once, for the QE engine's complete method (CAD) when the refinement over
+//! finite time sets does not close.
+//!
+//! A free duration whose witnesses escape every finite set of fractions (Figure 1 with
+//! `a(0) = 0` arriving with velocity `(0, -4)`: every duration meets the disk, at a fraction
+//! that tends to 0 as `T` grows) has no time-set certificate. The sentence itself has one
+//! universal variable, the fraction `s = t/T`, and is decided exactly:
+//!
+//! `ex z: T(z) > 0 and all s: (s < 0 or s > 1 or (outside every obstacle, inside the workspace and within the bounds at X(z, s)))`
+//!
+//! **Encoding** (low degrees, as [`super::freeduration`]): the time change `X(s) = x(sT)` turns
+//! the chain into `X^(k)(s) = sum_j A_j s^j` with the scaled coefficients `A_j = c_j T^(j+k)`
+//! and the initial state `X^(m)(0) = T^m x0^(m)`; the end state `X^(m)(1) = T^m x1^(m)` and
+//! `a(0) = 0` (`A_0 = 0`) are then linear in `(A, T)` for chains of at most two integrators (or
+//! any chain at a fixed duration). Their exact solution over Q is an affine set in parameters
+//! `z`, each named after the unknown it stands for (`T`, `A2`, ...), and `X` is affine in `z`,
+//! of degree `r + k` in `s`. The bounds are multiplied out by the positive `T` and `T^2`:
+//! `lo T <= X'(s) <= hi T`, `lo T^2 <= X''(s) <= hi T^2`.
+//!
+//! Three cases, as the time-set certificates ([`super::certificate`]):
+//! - a free duration the shape depends on: `T` one more unknown, the bounds included (the
+//!   sentence is exact: true iff some member of some duration is feasible);
+//! - a fixed duration: `T` that number, the bounds included (exact);
+//! - rest to rest with a free duration: `T = 1` (the time change carries every duration's family
+//!   to this one) and the bounds left out (a long enough duration meets them; a relaxation, so
+//!   false is still a proof).
+//!
+//! The sentence is built here from the problem alone ([`super::dynamics::chain`], the boundary
+//! states, the regions): the planner's search is not involved, and `verify` rebuilds it with this
+//! same construction to re-decide it ([`super::certificate`]).
+
+use super::dynamics;
+use super::linear;
+use super::model::{Problem, State};
+use super::segment as sg;
+use crate::arith::{Rat, Rel};
+use crate::error::{Error, Result};
+use crate::logic::Formula;
+use crate::poly::{MPoly, Var};
+
+/// How the duration enters the sentence.
+#[derive(Debug, Clone, PartialEq)]
+pub enum DurationRole {
+    /// An unknown `T > 0` (a free duration the family's shape depends on).
+    Free,
+    /// The segment's fixed duration.
+    Fixed(Rat),
+    /// `T = 1`, rest to rest with a free duration (the time change).
+    Scaled,
+}
+
+/// The sentence and what it is made of.
+#[derive(Debug, Clone)]
+pub struct WholeSegment {
+    /// The closed sentence (`false` when the boundary equations have no solution).
+    pub sentence: Formula,
+    /// The parameters of the boundary equations' solution, outermost first.
+    pub params: Vec<Var>,
+    pub role: DurationRole,
+    /// The duration as an affine polynomial in the parameters.
+    pub duration: MPoly,
+    /// Per axis, the scaled input coefficients `A_j` as affine polynomials in the parameters.
+    pub scaled_input: Vec<Vec<MPoly>>,
+    /// Whether the bounds are part of the sentence.
+    pub with_bounds: bool,
+}
+
+/// The fraction of the segment, the universal variable.
+pub fn fraction_var() -> Var {
+    Var::new("s")
+}
+
+/// The scaled coefficient `A_j` of an axis (`A`, `B`, `C` for axes 0, 1, 2).
+fn scaled_var(axis: usize, j: usize) -> Var {
+    Var::new(&format!("{}{j}", ["A", "B", "C"][axis.min(2)]))
+}
+
+/// Build the sentence of segment `from -> to` (module header).
+///
+/// Given: the problem, the segment's boundary states, its fixed duration if any.
+/// Returns: the sentence with its parametrisation.
+///
+/// # Errors
+/// [`Error::Unsupported`] when the boundary equations are not linear in the scaled coordinates
+/// (a free duration with three or more integrators and a non-zero boundary acceleration or
+/// higher derivative).
+pub fn build(p: &Problem, from: &State, to: &State, fixed: Option<&Rat>) -> Result<WholeSegment> {
+    let (k, r, dim) = (p.integrators, p.input_degree, p.dimension);
+    let role = match fixed {
+        Some(t) => DurationRole::Fixed(t.clone()),
+        None if sg::is_scalable(from, to) => DurationRole::Scaled,
+        None => DurationRole::Free,
+    };
+    let s = fraction_var();
+    let tv = Var::new("T");
+    // The unknowns, T last (so the elimination below keeps T as a parameter when it can).
+    let mut unknowns: Vec<Var> = (0..dim).flat_map(|a| (0..=r).map(move |j| scaled_var(a, j))).collect();
+    let t_poly = match &role {
+        DurationRole::Free => {
+            unknowns.push(tv);
+            MPoly::var(tv)
+        }
+        DurationRole::Fixed(t) => MPoly::constant(t.clone()),
+        DurationRole::Scaled => MPoly::one(),
+    };
+    let powers: Vec<MPoly> = (0..=k).scan(MPoly::one(), |acc, _| {
+        let cur = acc.clone();
+        *acc = &*acc * &t_poly;
+        Some(cur)
+    }).collect();
+    // Step 1: the chain in the fraction s, per axis, and the boundary equations.
+    let mut equations: Vec<MPoly> = Vec::new();
+    let mut positions: Vec<MPoly> = Vec::with_capacity(dim);
+    let mask = sg::unknown_mask(p);
+    for axis in 0..dim {
+        let c: Vec<MPoly> = (0..=r).map(|j| MPoly::var(scaled_var(axis, j))).collect();
+        let s0: Vec<MPoly> = (0..k).map(|m| powers[m].scale(&from.derivs[m][axis])).collect();
+        let ds = dynamics::chain(k, &c, &s0, s);
+        for m in 0..k {
+            equations.push(&ds[m].subst_rat(s, &Rat::one()) - &powers[m].scale(&to.derivs[m][axis]));
+        }
+        for (j, free) in mask.iter().enumerate() {
+            if !free {
+                equations.push(MPoly::var(scaled_var(axis, j)));
+            }
+        }
+        positions.push(ds[0].clone());
+    }
+    // Step 2: the equations are linear in the unknowns; solve them exactly over Q.
+    let n = unknowns.len();
+    let (mut rows, mut rhs) = (Vec::with_capacity(equations.len()), Vec::with_capacity(equations.len()));
+    for e in &equations {
+        let mut row = vec![Rat::zero(); n];
+        let mut constant = Rat::zero();
+        for (m, c) in e.terms() {
+            match m.pairs() {
+                [] => constant = c.clone(),
+                [(v, 1)] => match unknowns.iter().position(|u| u == v) {
+                    Some(i) => row[i] = c.clone(),
+                    None => return Err(nonlinear()),
+                },
+                _ => return Err(nonlinear()),
+            }
+        }
+        rows.push(row);
+        rhs.push(-constant);
+    }
+    let with_bounds = role != DurationRole::Scaled;
+    let Some(set) = linear::solve(&rows, &rhs, n) else {
+        return Ok(WholeSegment { sentence: Formula::False, params: Vec::new(), role, duration: t_poly, scaled_input: Vec::new(), with_bounds });
+    };
+    // The parameter of each direction is the unknown of its free column: in reduced row echelon
+    // form a direction is non-zero only at its free column and at pivot columns before it.
+    let params: Vec<Var> = set
+        .directions
+        .iter()
+        .map(|d| unknowns[(0..n).rev().find(|&i| !d[i].is_zero()).expect("invariant: a null-space basis vector is not zero")])
+        .collect();
+    let value = |i: usize| -> MPoly {
+        let mut q = MPoly::constant(set.particular[i].clone());
+        for (d, z) in set.directions.iter().zip(&params) {
+            if !d[i].is_zero() {
+                q = &q + &MPoly::var(*z).scale(&d[i]);
+            }
+        }
+        q
+    };
+    let subs: Vec<(Var, MPoly)> = (0..n).map(|i| (unknowns[i], value(i))).filter(|(v, q)| *q != MPoly::var(*v)).collect();
+    let substitute = |q: &MPoly| subs.iter().fold(q.clone(), |acc, (v, val)| if acc.contains_var(*v) { acc.subst(*v, val) } else { acc });
+    let duration = substitute(&t_poly);
+    let positions: Vec<MPoly> = positions.iter().map(&substitute).collect();
+    let scaled_input: Vec<Vec<MPoly>> = (0..dim).map(|a| (0..=r).map(|j| substitute(&MPoly::var(scaled_var(a, j)))).collect()).collect();
+    // Step 3: the body at the fraction s: the regions, and the bounds multiplied out.
+    let mut body = Vec::new();
+    for ob in &p.obstacles {
+        body.push(Formula::Not(Box::new(super::curved::substitute(&ob.formula, &p.variables, &positions))));
+    }
+    if let Some(w) = &p.workspace {
+        body.push(super::curved::substitute(&w.formula, &p.variables, &positions));
+    }
+    if with_bounds {
+        let t2 = &duration * &duration;
+        for (axis, x) in positions.iter().enumerate() {
+            let v = x.derivative(s);
+            let a = v.derivative(s);
+            for (b, g, scale) in [(&p.velocity_bounds[axis], &v, &duration), (&p.acceleration_bounds[axis], &a, &t2)] {
+                let Some((lo, hi)) = b else { continue };
+                body.push(Formula::atom_folded(g - &scale.scale(hi), Rel::Le));
+                body.push(Formula::atom_folded(g - &scale.scale(lo), Rel::Ge));
+            }
+        }
+    }
+    let guarded = Formula::Or(vec![
+        Formula::atom(MPoly::var(s), Rel::Lt),
+        Formula::atom(&MPoly::var(s) - &MPoly::one(), Rel::Gt),
+        Formula::And(body),
+    ]);
+    let mut matrix = Vec::new();
+    if role == DurationRole::Free {
+        matrix.push(Formula::atom_folded(duration.clone(), Rel::Gt));
+    }
+    matrix.push(Formula::forall(vec![s], guarded));
+    let sentence = Formula::exists(params.clone(), Formula::And(matrix).fold_constants());
+    Ok(WholeSegment { sentence, params, role, duration, scaled_input, with_bounds })
+}
+
+fn nonlinear() -> Error {
+    Error::unsupported(
+        "the whole-segment sentence needs boundary equations linear in the scaled coordinates (a free duration with at most two integrators, or a fixed duration)",
+        Some("fix the segment's duration in `durations`".to_string()),
+    )
+}
+
+impl WholeSegment {
+    /// The member at rational parameter values `z`: its duration and its input coefficients
+    /// `c_j = A_j / T^(j+k)` per axis; `None` unless the duration is positive.
+    pub fn member(&self, k: usize, z: &[Rat]) -> Option<(Rat, Vec<Vec<Rat>>)> {
+        let at = |q: &MPoly| q.eval(&|v| self.params.iter().position(|w| *w == v).map(|i| z[i].clone()));
+        let t = match &self.role {
+            DurationRole::Scaled => Rat::one(),
+            _ => at(&self.duration)?,
+        };
+        if !t.is_positive() {
+            return None;
+        }
+        let inputs = self
+            .scaled_input
+            .iter()
+            .map(|axis| axis.iter().enumerate().map(|(j, a)| Some(&at(a)? * &t.pow_u((j + k) as u32).recip()?)).collect::<Option<Vec<Rat>>>())
+            .collect::<Option<Vec<_>>>()?;
+        Some((t, inputs))
+    }
+}
+
+/// Steps the whole-segment decision may use at most (and at most a quarter of what is left).
+pub const WHOLE_STEPS: u64 = 4_000_000;
+
+/// What deciding the whole-segment sentence gave the planner.
+#[derive(Debug, Clone)]
+pub enum Decided {
+    /// False: no member of the family, for any duration covered, avoids every obstacle (and
+    /// stays in the workspace and the bounds) at all times. The sentence and the method.
+    Infeasible { sentence: String, method: String },
+    /// True, with a member certified exactly at its duration.
+    Feasible { duration: Rat, inputs: Vec<Vec<Rat>>, positions: Vec<crate::poly::UPoly>, method: String },
+    /// No verdict (out of its share, or a true sentence whose witness did not certify): why.
+    Open(String),
+}
+
+/// Decide the whole-segment sentence of `from -> to` with the QE engine (CAD, the complete
+/// method) under [`WHOLE_STEPS`] or a quarter of `budget`'s remainder, charged to `budget`
+/// (stage "curved whole segment").
+///
+/// # Errors
+/// Budget errors of the plan's own budget (the share's exhaustion is [`Decided::Open`]).
+pub fn decide(p: &Problem, from: &State, to: &State, fixed: Option<&Rat>, budget: &crate::budget::Budget) -> Result<Decided> {
+    use crate::budget::Budget;
+    use crate::qe::{eliminate, Method, QeOptions};
+    let ws = match build(p, from, to, fixed) {
+        Ok(ws) => ws,
+        Err(Error::Unsupported { what, .. }) => return Ok(Decided::Open(what)),
+        Err(e) => return Err(e),
+    };
+    let text = ws.sentence.to_string();
+    // Charged before it is paid: the share is spent from the plan's budget up front, and what
+    // the decision did not use is not given back (the cooperative budget has no refunds).
+    let share = WHOLE_STEPS.min(budget.remaining() / 4).max(1);
+    let sub = Budget::new(share);
+    let out = eliminate(&ws.sentence, &QeOptions { method: Method::Cad, ..QeOptions::default() }, &sub);
+    budget.spend("curved whole segment", if out.is_err() { share } else { sub.spent().max(1) })?;
+    let out = match out {
+        Ok(o) => o,
+        Err(Error::Budget(b)) => return Ok(Decided::Open(format!("deciding it ran out of its share of {share} steps ({b})"))),
+        Err(Error::Unsupported { what, .. }) => return Ok(Decided::Open(format!("deciding it is not handled yet ({what})"))),
+        Err(e) => return Err(e),
+    };
+    let method = out.method.clone();
+    match out.result {
+        Formula::False => Ok(Decided::Infeasible { sentence: text, method }),
+        Formula::True => {
+            let Some(point) = out.point.filter(|pt| pt.len() == ws.params.len()) else {
+                return Ok(Decided::Open(format!("it is true (decided by {method}), but the decision gave no witness point to certify")));
+            };
+            let z: Vec<Rat> = point.iter().map(|(_, r)| super::curved::simple_rational(r)).collect();
+            let Some((duration, inputs)) = ws.member(p.integrators, &z) else {
+                return Ok(Decided::Open(format!("it is true (decided by {method}), but its witness has no positive duration")));
+            };
+            let positions: Vec<crate::poly::UPoly> = (0..p.dimension)
+                .map(|a| sg::position_from_input(p.integrators, &inputs[a], &from.derivs.iter().map(|d| d[a].clone()).collect::<Vec<_>>()))
+                .collect();
+            let seg = super::trajectory::Segment { duration: duration.clone(), position: positions.clone(), claimed_pattern: None, claimed_velocity: None, claimed_input: None };
+            if super::plan::path_failure(p, &positions, &duration, budget)?.is_some() || !super::plan::bounds_hold_t(p, &seg, budget)? {
+                return Ok(Decided::Open(format!("it is true (decided by {method}), but its witness rounded to rationals did not certify")));
+            }
+            Ok(Decided::Feasible { duration, inputs, positions, method })
+        }
+        other => Ok(Decided::Open(format!("the decision left a formula ({other}) where a truth value was expected"))),
+    }
+}
