@@ -320,16 +320,68 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     await panelCheck('solver', false);
   });
 
-  await check('parameter region panel with the real solver, exact: the 1-D overshoot family (one parameter, drawn as a line)', async () => {
+  await check('parameter region panel with the real solver, exact: the 1-D overshoot family (one parameter, drawn as a line); a click anywhere on the strip, and Enter, re-plan with that member, certified', async () => {
     const v = await loadExample('curved-1d-overshoot-region');
     await settle();
     expect(v.word === 'feasible', `verdict ${v.word}`);
     await page.waitForSelector('#family-box:not([hidden])', { timeout: 5000 });
+    await page.click('#verdict-certificate .family-link button');
     expect(await page.getAttribute('#family-canvas', 'data-approx') === '0', 'the one-parameter set is not shaded exactly');
     expect(Number(await page.getAttribute('#family-canvas', 'data-shaded')) > 0, 'nothing shaded');
     await shot('curved-09-region-1d-solver', page, false);
     const text = await page.textContent('#family-box');
     expect(/the set as an exact formula/.test(text), 'the exact formula is not offered');
     expect(/witness/.test(text) && /p adds p·/.test(text), `the panel: ${text.slice(0, 300)}`);
+    // The problem the worker was last sent (family_parameters is only in the request, never the scene).
+    const sent = () => page.evaluate(() => window.qeplanPage.lastRequestProblem?.() ?? null);
+    const at = await page.evaluate(() => window.qeplanPage.familyPixel());
+    expect(at, 'no witness mark');
+    const strip = await page.evaluate(() => window.qeplanPage.familyStrip());
+    // Where a student clicks on a line: at the mark, and a little above and below the thin
+    // strip (the strip is 28 px of a 110 px canvas; the whole height of the canvas counts).
+    for (const [label, dx, dy] of [['at the witness', 0, 0], ['on the strip', 40, 0], ['above the strip', 40, -(strip.h / 2 + 12)], ['below the strip', -40, strip.h / 2 + 20]]) {
+      const n = await seq();
+      const t = Date.now();
+      await page.mouse.click(at[0] + dx, at[1] + dy);
+      await afterSolve(n);
+      await settle();
+      const choice = await page.evaluate(() => window.qeplanPage.familyChoice());
+      expect(choice && choice.segment === 0 && choice.values.length === 1, `${label}: choice ${JSON.stringify(choice)}`);
+      const req = await sent();
+      expect(JSON.stringify(req?.family_parameters) === JSON.stringify([{ segment: 0, values: choice.values }]), `${label}: the request's family_parameters ${JSON.stringify(req?.family_parameters)}`);
+      const w = await verdict();
+      expect(w.word === 'feasible', `${label}: the member p = ${choice.values[0]}: ${w.word} ${w.reason.slice(0, 200)}`);
+      const status = await page.textContent('#family-status');
+      expect(new RegExp(`^The chosen member p = ${choice.values[0].replace(/[/]/g, '\\/')} gives a certified path`).test(status), `${label}: ${status}`);
+      log(`1-D strip, click ${label} (${dx}, ${dy} px): p = ${choice.values[0]}, certified in ${Date.now() - t} ms`);
+    }
+    // The keyboard: the cursor starts at the chosen member, arrows move it along the line, Enter plans.
+    const before = (await page.evaluate(() => window.qeplanPage.familyChoice())).values[0];
+    await page.focus('#family-canvas');
+    await page.keyboard.press('ArrowLeft');
+    await page.keyboard.press('ArrowLeft');
+    expect(/^p = /.test(await page.textContent('#family-readout')), 'no read-out at the keyboard cursor');
+    const n = await seq();
+    await page.keyboard.press('Enter');
+    await afterSolve(n);
+    await settle();
+    const kb = await page.evaluate(() => window.qeplanPage.familyChoice());
+    expect(kb && kb.values.length === 1 && kb.values[0] !== before, `Enter chose ${JSON.stringify(kb)} (before: ${before})`);
+    expect((await verdict()).word === 'feasible', `the member p = ${kb.values[0]} from the keyboard: ${(await verdict()).word}`);
+    // Far out on the line, past the set's end: the member fails, and the family is not called infeasible.
+    const far = await page.evaluate(() => window.qeplanPage.familyPixel(['500']));
+    const m = await seq();
+    await page.mouse.click(far[0], far[1] - 30);
+    await afterSolve(m);
+    await settle();
+    const farChoice = await page.evaluate(() => window.qeplanPage.familyChoice());
+    const fw = await verdict();
+    expect(fw.word === 'infeasible' && !/every path of this family/.test(fw.reason), `the member p = ${farChoice?.values}: ${fw.word} ${fw.reason.slice(0, 200)}`);
+    await shot('curved-10-region-1d-chosen', page, false);
+    const k = await seq();
+    await page.click('#family-reset');
+    await afterSolve(k);
+    await settle();
+    expect(await page.evaluate(() => window.qeplanPage.familyChoice()) === null, 'the choice is kept after "back"');
   });
 }

@@ -5,7 +5,7 @@
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { choiceWords, curvedCertificate, familyRequest, familySegments, insideBox, memberInput, pixelValues, plotBox, polyText, readRegion, simplestBetween, timeMarks, toPixel, toValues, variableMeaning } from '../../www/js/family.js';
+import { choiceWords, curvedCertificate, familyRequest, familySegments, insideBox, LINE_SLACK, memberInput, pixelValues, plotBox, pointedPixel, polyText, readRegion, simplestBetween, timeMarks, toPixel, toValues, variableMeaning } from '../../www/js/family.js';
 import { compileRegion } from '../../www/js/region.js';
 import { cmp, parseRat, rat, toNumber, toText } from '../../www/js/rational.js';
 import { trajectoryView } from '../../www/js/format.js';
@@ -125,6 +125,19 @@ test('one variable: a strip, the click gives one value', () => {
   assert.equal(choiceWords(region.variables, [rat(4)]), 'p = 4');
   assert.deepEqual(memberInput(region, [rat(4)]), [['4', '-18', '18'], ['0', '0', '0']]);
   assert.equal(variableMeaning(region, 0, ['x']), 'p adds p·(1 - 6 t + 6 t^2) to the input of x');
+  // The strip is 28 px of the 120 px canvas: a click above or below it picks the member under
+  // it (the line's middle), as does one a few pixels past an end; far off the line nothing.
+  for (const py of [0.5, y, box.top - 20, box.top + box.h + 30, 119.5]) {
+    assert.deepEqual(pointedPixel(box, 1, x, py), [x, y], `at height ${py}`);
+    assert.deepEqual(pixelValues(box, region, ...pointedPixel(box, 1, x, py)).map(toText), ['4']);
+  }
+  assert.deepEqual(pointedPixel(box, 1, box.left - LINE_SLACK + 1, 3), [box.left + 0.5, y]);
+  assert.deepEqual(pointedPixel(box, 1, box.left + box.w + 2, y), [box.left + box.w - 0.5, y]);
+  assert.equal(pointedPixel(box, 1, box.left - LINE_SLACK - 1, y), null);
+  // Two variables: the box itself.
+  const plane = plotBox(400, 300, 2);
+  assert.equal(pointedPixel(plane, 2, plane.left + 5, plane.top - 1), null);
+  assert.deepEqual(pointedPixel(plane, 2, plane.left + 5, plane.top + 1), [plane.left + 5, plane.top + 1]);
 });
 
 test('the re-plan request carries family_parameters; the scene is untouched', () => {

@@ -112,6 +112,21 @@ export function toPixel(box, region, v) {
 /** Whether the CSS pixel (px, py) is inside the window's box. */
 export const insideBox = (box, px, py) => px >= box.left && px <= box.left + box.w && py >= box.top && py <= box.top + box.h;
 
+/** CSS pixels beyond the ends of a one-variable line that still pick its end member. */
+export const LINE_SLACK = 6;
+
+/**
+ * The pixel a pointer at (px, py) points at in the window, or null when it is outside. Two
+ * variables: the box itself. One variable: the strip is a thin band across a taller canvas, so
+ * any height counts (a click above or below the band chooses the member under it), and a few
+ * pixels past either end pick that end; the pixel is on the line's middle.
+ */
+export function pointedPixel(box, dims, px, py) {
+  if (dims !== 1) return insideBox(box, px, py) ? [px, py] : null;
+  if (px < box.left - LINE_SLACK || px > box.left + box.w + LINE_SLACK) return null;
+  return [Math.min(Math.max(px, box.left + 0.5), box.left + box.w - 0.5), box.top + box.h / 2];
+}
+
 /** The float parameter values at the CSS pixel (px, py) (drawing and the pointer's read-out). */
 export function toValues(box, region, px, py) {
   const [[a0, a1]] = region.window;

@@ -146,6 +146,7 @@ page.solver = new SolveQueue({
   build(kind) {
     // With the member chosen in the parameter region panel (family_parameters), if any.
     const request = { problem: page.family.requestProblem(page.scene.problem) };
+    page.lastRequestProblem = request.problem; // read by the end-to-end tests
     const budget = page.settings.budget();
     if (budget) request.budget = budget;
     return { op: page.scene.solveOp(kind), request };
@@ -251,6 +252,8 @@ window.qeplanPage = Object.freeze({
   },
   familyPreview: () => (page.ws.preview ? { T: page.ws.preview.T, ok: page.ws.preview.ok, start: [page.ws.preview.pos[0][0], page.ws.preview.pos[1]?.[0] ?? 0] } : null),
   trajectoryAt: (t) => { const v = page.results.result?.view; const s = v ? stateAt(v, t) : null; return s ? { pos: s.pos, total: v.total } : null; },
+  familyStrip: () => page.family.box(),
+  lastRequestProblem: () => (page.lastRequestProblem ? structuredClone(page.lastRequestProblem) : null),
   familyChoice: () => (page.family.choice ? { segment: page.family.choice.segment, values: page.family.choice.values.map(toText) } : null),
   toScreen: (x, y) => { const r = $('workspace').getBoundingClientRect(); const v = page.ws.view; return [r.left + v.width / 2 + (x - v.cx) * v.scale, r.top + v.height / 2 - (y - v.cy) * v.scale]; },
 });

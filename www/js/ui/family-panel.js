@@ -5,7 +5,7 @@
 // Enter at the keyboard cursor) chooses the member at that pixel, as the simplest rationals
 // within it, and re-plans with `family_parameters`: the solver certifies that member exactly or
 // says why it fails. The pure parts are family.js's.
-import { approximateTest, choiceWords, familyRequest, familySegments, insideBox, memberInput, memberPosition, pixelValues, plotBox, toPixel, toValues, variableMeaning } from '../family.js';
+import { approximateTest, choiceWords, familyRequest, familySegments, insideBox, memberInput, memberPosition, pixelValues, plotBox, pointedPixel, toPixel, toValues, variableMeaning } from '../family.js';
 import { compileRegion } from '../region.js';
 import { parseRat, toNumber, toText } from '../rational.js';
 import { studentText } from '../explain.js';
@@ -194,11 +194,13 @@ export class FamilyPanel {
     try { return test(v); } catch { return null; }
   }
 
-  hover(px, py) {
+  hover(x, y) {
     const r = this.current?.region;
     if (!r) return;
     const box = this.box();
-    if (!insideBox(box, px, py)) { this.hoverAt = null; this.readout(null); this.preview(null); this.draw(); return; }
+    const at = pointedPixel(box, r.variables.length, x, y);
+    if (!at) { this.hoverAt = null; this.readout(null); this.preview(null); this.draw(); return; }
+    const [px, py] = at;
     this.hoverAt = [px, py];
     const values = pixelValues(box, r, px, py);
     this.readout(values, toValues(box, r, px, py));
@@ -235,12 +237,14 @@ export class FamilyPanel {
     out.textContent = `${choiceWords(this.current.region.variables, values)}${where} · click or Enter plans with it (the solver decides exactly)`;
   }
 
-  /** Chooses the member at the CSS pixel (px, py) and re-plans with it. */
-  pick(px, py) {
+  /** Chooses the member at the CSS pixel (x, y) (family.js pointedPixel) and re-plans with it. */
+  pick(x, y) {
     const r = this.current?.region;
     if (!r) return;
     const box = this.box();
-    if (!insideBox(box, px, py)) return;
+    const at = pointedPixel(box, r.variables.length, x, y);
+    if (!at) return;
+    const [px, py] = at;
     const values = pixelValues(box, r, px, py);
     this.choice = { segment: this.current.segment, values };
     this.cursor = [px, py];
