@@ -2,13 +2,15 @@
 // browser, the server and the bounded waits):
 // - curved examples draw as curves (degree 6 positions), with the certificate in words;
 // - an infeasible family's time set is in words and marked on the plots;
-// - the family settings explain themselves; `continuity` is sent only when set;
+// - the family settings explain themselves; `continuity` is sent only when set, and planned;
+// - a family no finite time set rules out, proved infeasible by the whole-segment sentence;
 // - the parameter region panel against the hand-built fixture (tests/js/fixtures/), served
 //   through a worker that adds it to the real solver's reply;
 // - the same panel with the real solver: Figure 1, input degree 2, free a(0), whose two-parameter
-//   set the planner does not compute within its budget yet (formula null): the labelled
+//   set the planner leaves null today (its CAD runs out of the plan's share): the labelled
 //   approximation is shaded, and the clicks are decided by the solver; and a one-parameter
-//   family (1-D overshoot) whose exact set the planner does compute, shaded exactly.
+//   family (1-D overshoot) whose exact set the planner computes, shaded exactly, where a click
+//   anywhere over the strip (and Enter) re-plans with that member, certified.
 import { readFileSync } from 'node:fs';
 import { encodeFragment } from '../../www/js/state.js';
 
@@ -110,6 +112,15 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     }
   });
 
+  await check('curved: a family no finite time set rules out is infeasible by the whole-segment sentence, in words, with no time marks', async () => {
+    const v = await loadExample('curved-figure1-goal-velocity-infeasible');
+    expect(v.word === 'infeasible', `verdict ${v.word} ${v.reason.slice(0, 200)}`);
+    const cert = await page.textContent('#verdict-certificate');
+    expect(/Segment 1: no path of this family exists, whatever its duration\. Certificate: the sentence over every time of the segment \(no finite time set proves it\), decided exactly by cylindrical algebraic decomposition/.test(cert), `certificate ${cert}`);
+    expect(await page.getAttribute('#plot', 'data-marks') === '0', `plot marks ${await page.getAttribute('#plot', 'data-marks')}`);
+    await shot('curved-11-whole-segment');
+  });
+
   await check('curved settings: input degree 2, 3, 4 and a(0) zero / free are explained; continuity is sent only when set', async () => {
     await loadExample('curved-figure1-degree2-free');
     await page.evaluate(() => { for (const d of document.querySelectorAll('.panel details')) if (/Settings/.test(d.querySelector('summary').textContent)) d.open = true; });
@@ -131,8 +142,7 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     await page.selectOption('#input-degree', '2');
     await page.selectOption('#initial-acceleration', 'zero');
     expect(/one path per duration \(the straight line when the segment starts and ends at rest\)/.test(await explain()), await explain());
-    // The exported problem has no continuity until it is set; then the solver gets it (and, before
-    // the planner's continuity is merged, refuses it naming the field, which the page marks).
+    // The exported problem has no continuity until it is set; then the solver gets it and plans it.
     const exported = async () => {
       const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#export')]);
       return JSON.parse(readFileSync(await dl.path(), 'utf8'));
@@ -146,10 +156,8 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     expect(/Continuity velocity: a waypoint.s velocity left empty \("free" in the points list\) is an unknown shared/.test(await explain()), await explain());
     const w = await verdict();
     log('continuity velocity:', w.word, '|', w.reason.slice(0, 160));
-    if (w.kind === 'error') {
-      expect(/continuity/.test(w.reason), `an error that does not name continuity: ${w.reason}`);
-      expect(await page.getAttribute('#continuity', 'aria-invalid') === 'true', 'the continuity field is not marked');
-    } else expect(['feasible', 'infeasible', 'unknown'].includes(w.word), w.word);
+    expect(w.kind !== 'error' && ['feasible', 'infeasible', 'unknown'].includes(w.word), `continuity velocity: ${w.word} ${w.reason.slice(0, 200)}`);
+    expect(await page.getAttribute('#continuity', 'aria-invalid') !== 'true', 'the continuity field is marked as refused');
     // A waypoint's velocity left empty is free under continuity velocity: shown so, left out of the file.
     let k = await seq();
     await page.click('#add-point');
@@ -188,7 +196,7 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     expect(await page.isHidden('#points-error'), 'the message stays after a good value');
   });
 
-  // The panel's checks, with the fixture worker (now) or the real solver (after the merge).
+  // The panel's checks, with the fixture worker or the real solver (exact: whether the exact set is shaded).
   async function panelCheck(label, exact = true) {
     await loadExample('curved-figure1-degree2-free');
     await settle();
@@ -316,7 +324,7 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     }
   });
 
-  await check('parameter region panel with the real solver: Figure 1, input degree 2, free a(0) (its set is not computed yet: the labelled approximation, clicks decided by the solver)', async () => {
+  await check('parameter region panel with the real solver: Figure 1, input degree 2, free a(0) (its two-parameter region is null today: the labelled approximation is shaded, clicks decided by the solver)', async () => {
     await panelCheck('solver', false);
   });
 

@@ -6,9 +6,10 @@
 // links (hostile and broken ones too), embedding, the QE console (answers, generic, at values,
 // needs CAD, cancel), the CAD view (a formula and a scene's free space, hover), keyboard editing and focus, settings entries that cannot be used, the
 // verdict on the first screen, the 360 px layout, and curved families (tests/e2e/curved.mjs: the
-// certificates, the time set on the plots, the family settings, the parameter region panel against
-// the hand-built fixture, and with the real solver: that last check fails until the planner's
-// parameter_region computes Figure 1's set).
+// certificates, the time set on the plots, the whole-segment certificate, the family settings with
+// continuity planned, the parameter region panel against the hand-built fixture and with the real
+// solver: Figure 1's two-parameter region, which the planner leaves null today (the labelled
+// approximation is shaded), and the exact one-parameter strip, clicked and certified).
 // Fails on any page error, failed request, HTTP error or console error. Writes screenshots to
 // tests/e2e/artifacts/ (git-ignored). Every wait is bounded.
 import { chromiumPath } from './browser.mjs';
