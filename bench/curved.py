@@ -2,7 +2,7 @@
 """The curved-family benchmark (issue 12): per curved scene the verdict, the native time of
 `qeplan plan` (best of N runs, process start included), the segments, the candidates certified
 exactly by the curved search (summed over segments), the size of the refinement's time set S
-(the largest over segments), and the parameter region of segment 0 (`formula` when the QE
+(the largest over segments; `all` when the whole-segment sentence decided instead), and the parameter region of segment 0 (`formula` when the QE
 engine computed it, `null` when it ran out of its share, `—` when the family has none).
 Writes a Markdown table to stdout.
 
@@ -41,10 +41,11 @@ for path in scenes:
     cs = [s.get("curved") for s in segs if s.get("curved")]
     c = cs[0] if cs else {}
     verdict = {True: "feasible", False: "infeasible", None: "unknown"}[out["feasible"]]
-    cert = "ok" if (out.get("certificate") or {}).get("ok") else ("time set" if c.get("times") and out["feasible"] is False else "—")
-    by = "curved search" if c.get("witness_input") else ("curved refinement" if c and out["feasible"] is False else ("curved: unknown" if c else "existing path"))
+    whole = any(x.get("whole_segment") for x in cs)
+    cert = "ok" if (out.get("certificate") or {}).get("ok") else ("whole segment" if whole and out["feasible"] is False else ("time set" if c.get("times") and out["feasible"] is False else "—"))
+    by = "curved search" if c.get("witness_input") else ("curved whole segment (CAD)" if whole else ("curved refinement" if c and out["feasible"] is False else ("curved: unknown" if c else "existing path")))
     cand = sum(x.get("candidates_tried", 0) for x in cs) if cs else "—"
-    size = max(len(x.get("times", [])) for x in cs) if cs else "—"
+    size = "all" if whole else (max(len(x.get("times", [])) for x in cs) if cs else "—")
     reg = segs[0].get("parameter_region")
     region = "—" if reg is None else ("formula" if reg.get("formula") else "null")
     print(f"| {os.path.basename(path)[:-5]} | {verdict} | {cert} | {best * 1000:.1f} | {best_cpu * 1000:.0f} | {len(segs)} | {cand} | "
