@@ -378,7 +378,7 @@ fn an_unknown_from_the_duration_search_says_it_is_not_a_proof() {
     assert!(out["segments"][0]["curved"]["whole_segment"]["sentence"].is_string(), "{}", out["segments"][0]["curved"]);
     let r = verify_certificate(&scene, json!({"segment": 0, "kind": "whole_segment"})).unwrap();
     assert_eq!(r["ok"], true, "{r}");
-    let small = serde_json::to_value(api::plan(&PlanRequest { problem: scene, budget: Some(2_000_000) }).unwrap()).unwrap();
+    let small = serde_json::to_value(api::plan(&PlanRequest { problem: scene, budget: Some(1_000_000) }).unwrap()).unwrap();
     assert!(small["feasible"].is_null(), "{}", small["reason"]);
     let reason = small["reason"].as_str().unwrap();
     assert!(reason.contains("not a proof of infeasibility") && reason.contains("ran out of its share"), "{reason}");
@@ -460,7 +460,7 @@ fn a_free_duration_escaping_every_finite_time_set_is_decided_on_the_whole_segmen
     let seg = &out["segments"][0];
     assert_eq!(seg["decision"], "infeasible");
     let reason = seg["reason"].as_str().unwrap();
-    assert!(reason.contains("whatever its duration") && reason.contains("whole-segment sentence") && reason.contains("no finite time set proves it"), "{reason}");
+    assert!(reason.contains("whatever its duration") && reason.contains("whole-segment sentence") && reason.contains("before it: ") && reason.contains("without a proof either way"), "{reason}");
     let whole = &seg["curved"]["whole_segment"];
     let sentence = whole["sentence"].as_str().expect("the whole-segment certificate");
     assert!(whole["method"].as_str().unwrap().contains("cylindrical algebraic decomposition"), "{whole}");
@@ -502,6 +502,57 @@ fn a_free_duration_escaping_every_finite_time_set_is_decided_on_the_whole_segmen
     // Without the sentence it is rebuilt all the same.
     let r = verify_certificate(&p, json!({"segment": 0, "kind": "whole_segment"})).unwrap();
     assert_eq!(r["ok"], true, "{r}");
+}
+
+/// Three integrators, input degree 2, arriving with velocity `(0, -4)` (issue 12: free durations
+/// with three integrators answered unknown). The refinement over fractions is built for two
+/// integrators; the whole-segment sentence is linear in the scaled coordinates here (the boundary
+/// accelerations are 0) and CAD decides it. By hand, at the fraction `s`: `x = 1 + 30 s^3 - 45
+/// s^4 + 18 s^5` (at rest at both ends, `x''(0) = x''(1) = 0`) and `y = x + T d(s)` with `d = 16
+/// s^3 - 28 s^4 + 12 s^5`, `d(1) = d''(1) = 0`, `d'(1) = -4` (the scaled velocity `T v`).
+#[test]
+fn a_free_duration_with_three_integrators_is_decided_on_the_whole_segment() {
+    let p = scene("curved-figure1-three-integrators-goal-velocity-infeasible");
+    let x = [1, 0, 0, 30, -45, 18].map(Rat::from_i64);
+    let d = [0, 0, 0, 16, -28, 12].map(Rat::from_i64);
+    let (zero, one) = (Rat::zero(), Rat::one());
+    for (c, end) in [(&x[..], [Rat::from_i64(4), zero.clone(), zero.clone()]), (&d[..], [zero.clone(), Rat::from_i64(-4), zero.clone()])] {
+        let (c1, c2) = (deriv(c), deriv(&deriv(c)));
+        assert_eq!([eval(c, &one), eval(&c1, &one), eval(&c2, &one)], end);
+        assert_eq!([eval(&c1, &zero), eval(&c2, &zero)], [zero.clone(), zero.clone()]);
+    }
+    let out = plan(p.clone());
+    assert_eq!(out["feasible"], false, "{}", out["reason"]);
+    let seg = &out["segments"][0];
+    let reason = seg["reason"].as_str().unwrap();
+    assert!(reason.contains("whatever its duration") && reason.contains("c_j T^(j+3)") && reason.contains("built for chains of two integrators only"), "{reason}");
+    let sentence = seg["curved"]["whole_segment"]["sentence"].as_str().expect("the whole-segment certificate");
+    let body = sentence.split_once("all s: ").unwrap().1;
+    let (xs, ys) = ("(1 + 30*s^3 - 45*s^4 + 18*s^5)", "(1 + 30*s^3 - 45*s^4 + 18*s^5 + T*(16*s^3 - 28*s^4 + 12*s^5))");
+    let hand = format!("({xs} - 2)^2 + ({ys} - 2)^2 > 1 and {xs} >= 0 and {ys} >= 0");
+    let agree = format!("T > 0 and s >= 0 and s <= 1 and not (({body}) <==> ({hand}))");
+    if z3_available() {
+        assert_eq!(z3_check(&parse(&agree)), "unsat", "{agree}");
+    } else {
+        eprintln!("SKIP z3 part: z3 is not installed (scripts/setup.sh installs it)");
+    }
+    let r = verify_certificate(&p, json!({"segment": 0, "kind": "whole_segment", "sentence": sentence})).unwrap_or_else(|e| panic!("{e:?}"));
+    assert_eq!(r["ok"], true, "{r}");
+    // Four integrators with input degree 2: no input joins the two states for any duration (the
+    // boundary equations are inconsistent), which verify re-checks.
+    let mut four = p.clone();
+    four["integrators"] = json!(4);
+    let out = plan(four.clone());
+    assert_eq!(out["feasible"], false, "{}", out["reason"]);
+    assert!(out["segments"][0]["reason"].as_str().unwrap().contains("have no solution: no input of this degree joins the two states for any duration"), "{}", out["reason"]);
+    let r = verify_certificate(&four, json!({"segment": 0, "kind": "whole_segment"})).unwrap();
+    assert_eq!(r["ok"], true, "{r}");
+    // With input degree 3 the family has room: a certified path (found by the duration search).
+    let mut wider = p.clone();
+    wider["input_degree"] = json!(3);
+    let out = plan(wider.clone());
+    assert_eq!(out["feasible"], true, "{}", out["reason"]);
+    assert_eq!(verify_back(&wider, &out)["ok"], true);
 }
 
 #[test]

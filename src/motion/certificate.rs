@@ -23,8 +23,8 @@
 //!
 //! The second kind, `"kind": "whole_segment"`, has no time set: plan decided the sentence over
 //! every time of the segment ([`super::wholesegment`]) when no finite set closed. `verify`
-//! rebuilds that sentence from the problem itself and decides it again (method `auto`: CAD is its
-//! complete fallback); the certificate's `sentence`, when given, must be the rebuilt one.
+//! rebuilds that sentence from the problem itself and decides it again by CAD; the certificate's
+//! `sentence`, when given, must be the rebuilt one.
 
 use super::dynamics;
 use super::model::Problem;
@@ -131,8 +131,9 @@ pub fn check(p: &Problem, cert: &Certificate, field: &str, budget: &Budget) -> R
 
 /// Re-check a whole-segment certificate: the sentence is rebuilt from the problem
 /// ([`super::wholesegment::build`], not read from the certificate) and decided again by the QE
-/// engine with method `auto` (the exists-forall decision, virtual substitution, CAD as the
-/// complete fallback) under the request's budget; the report is `ok` when it is false. A
+/// engine's complete method, CAD, under the request's budget (method `auto` would first spend
+/// half of it on the exists-forall decision and virtual substitution, which the sentence
+/// defeats); the report is `ok` when it is false. A
 /// sentence given in the certificate that is not the rebuilt one is reported, not decided.
 ///
 /// # Errors
@@ -177,7 +178,8 @@ pub fn check_whole_segment(p: &Problem, cert: &WholeSegmentCertificate, field: &
             });
         }
     }
-    let out = eliminate(&ws.sentence, &QeOptions::default(), budget)?;
+    let cad = QeOptions { method: crate::qe::Method::Cad, ..QeOptions::default() };
+    let out = eliminate(&ws.sentence, &cad, budget)?;
     let holds = out.result == Formula::False;
     let mut violations = Vec::new();
     if !holds {

@@ -513,7 +513,9 @@ pub fn decide(p: &Problem, from: &State, to: &State, mode: Mode, budget: &Budget
         // For one duration (or the scaled family, which stands for all) this is a proof; for a
         // duration search it is only the durations tried.
         return Ok(if mode == Mode::DurationSearch {
-            Outcome::Unknown { reason: "unknown: the boundary equations have no solution for any duration tried".into(), report }
+            // Not a proof yet: the refinement with the duration as an unknown (and the
+            // whole-segment sentence) decide whether some other duration has a solution.
+            super::freeduration::refine(p, from, to, &cl, report, budget)?
         } else {
             Outcome::Infeasible { reason: "the boundary equations have no solution for this duration".into(), report }
         });

@@ -221,11 +221,17 @@ pub(crate) fn refine_with(p: &Problem, from: &State, to: &State, cl: &Clearance,
     let fixed = freedom.fixed_t.clone();
     report.times_are_fractions = true;
     if p.integrators != 2 {
-        let reason = format!(
-            "unknown: the family's shape depends on its free duration; {} rounded candidate(s) were certified exactly and none passed; the refinement with the duration as an unknown is built for chains of two integrators only (not yet for {}); this is not a proof of infeasibility",
+        // No refinement over fractions (its equations are built for two integrators); the
+        // whole-segment sentence is linear in the scaled coordinates when the boundary
+        // accelerations (and higher derivatives) are zero.
+        let reached = format!(
+            "the family's shape depends on its free duration; {} rounded candidate(s) were certified exactly and none passed; the refinement over fractions with the duration as an unknown is built for chains of two integrators only (not for {})",
             report.candidates, p.integrators
         );
-        return Ok(Outcome::Unknown { reason, report });
+        if coupled {
+            return Ok(Outcome::Unknown { reason: format!("unknown: {reached}; this is not a proof of infeasibility"), report });
+        }
+        return whole_segment(p, from, to, fixed.as_ref(), &reached, report, budget);
     }
     let Some(joint) = Joint::new(p, from, to, freedom) else {
         let reason = "the boundary equations, with the duration as an unknown, have no solution: no input of this degree joins the two states for any duration".to_string();
@@ -348,11 +354,18 @@ pub(crate) fn refine_with(p: &Problem, from: &State, to: &State, cl: &Clearance,
     if coupled {
         return Ok(Outcome::Unknown { reason: format!("unknown: {reached}; this is not a proof of infeasibility"), report });
     }
-    match wholesegment::decide(p, from, to, fixed.as_ref(), budget)? {
+    whole_segment(p, from, to, fixed.as_ref(), &reached, report, budget)
+}
+
+/// The complete fallback (module [`super::wholesegment`]): the sentence over every time of the
+/// segment, decided by CAD under its share; `reached` says what the refinement reached.
+fn whole_segment(p: &Problem, from: &State, to: &State, fixed: Option<&Rat>, reached: &str, mut report: CurvedReport, budget: &Budget) -> Result<Outcome> {
+    let has_bounds = p.velocity_bounds.iter().chain(&p.acceleration_bounds).any(|b| b.is_some());
+    match wholesegment::decide(p, from, to, fixed, budget)? {
         Decided::Infeasible { sentence, method } => {
             let names: Vec<String> = p.obstacles.iter().map(|o| format!("\"{}\"", o.name)).collect();
             let reason = format!(
-                "every path of this family meets {}{}{} at some time of the segment, {}: the whole-segment sentence 'ex {}free coefficients: for every fraction s in [0, 1] the path avoids every obstacle{}{}' is false (decided exactly by {method}; with the scaled coefficients c_j T^(j+2) and s = t/T its degrees stay low); no finite time set proves it ({reached})",
+                "every path of this family meets {}{}{} at some time of the segment, {}: the whole-segment sentence 'ex {}free coefficients: for every fraction s in [0, 1] the path avoids every obstacle{}{}' is false (decided exactly by {method}; with the scaled coefficients c_j T^(j+{k}) and s = t/T its degrees stay low); before it: {reached}",
                 if names.len() == 1 { format!("obstacle {}", names[0]) } else { format!("one of the obstacles {}", names.join(", ")) },
                 if p.workspace.is_some() { " or leaves the workspace" } else { "" },
                 if has_bounds { " or breaks a bound" } else { "" },
@@ -360,8 +373,18 @@ pub(crate) fn refine_with(p: &Problem, from: &State, to: &State, cl: &Clearance,
                 if fixed.is_some() { "" } else { "duration T > 0 and " },
                 if p.workspace.is_some() { " and stays in the workspace" } else { "" },
                 if has_bounds { " within the bounds" } else { "" },
+                k = p.integrators,
             );
             report.whole_segment = Some(WholeSegmentReport { sentence, method });
+            Ok(Outcome::Infeasible { reason, report })
+        }
+        Decided::NoMember { sentence } => {
+            report.whole_segment = Some(WholeSegmentReport { sentence, method: "exact linear algebra over Q (the boundary equations are inconsistent)".into() });
+            let reason = format!(
+                "the boundary equations, with the duration as an unknown, have no solution: no input of this degree joins the two states {} (they are linear in the scaled coefficients c_j T^(j+{}) and T, and inconsistent); before it: {reached}",
+                if fixed.is_some() { "at its fixed duration" } else { "for any duration" },
+                p.integrators
+            );
             Ok(Outcome::Infeasible { reason, report })
         }
         Decided::Feasible { duration, inputs, positions, method } => {

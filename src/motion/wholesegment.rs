@@ -64,6 +64,9 @@ pub struct WholeSegment {
     pub scaled_input: Vec<Vec<MPoly>>,
     /// Whether the bounds are part of the sentence.
     pub with_bounds: bool,
+    /// Whether the boundary equations have a solution (else the sentence is `false`: no input of
+    /// this degree joins the two states, for any duration covered).
+    pub consistent: bool,
 }
 
 /// The fraction of the segment, the universal variable.
@@ -148,7 +151,7 @@ pub fn build(p: &Problem, from: &State, to: &State, fixed: Option<&Rat>) -> Resu
     }
     let with_bounds = role != DurationRole::Scaled;
     let Some(set) = linear::solve(&rows, &rhs, n) else {
-        return Ok(WholeSegment { sentence: Formula::False, params: Vec::new(), role, duration: t_poly, scaled_input: Vec::new(), with_bounds });
+        return Ok(WholeSegment { sentence: Formula::False, params: Vec::new(), role, duration: t_poly, scaled_input: Vec::new(), with_bounds, consistent: false });
     };
     // The parameter of each direction is the unknown of its free column: in reduced row echelon
     // form a direction is non-zero only at its free column and at pivot columns before it.
@@ -202,7 +205,7 @@ pub fn build(p: &Problem, from: &State, to: &State, fixed: Option<&Rat>) -> Resu
     }
     matrix.push(Formula::forall(vec![s], guarded));
     let sentence = Formula::exists(params.clone(), Formula::And(matrix).fold_constants());
-    Ok(WholeSegment { sentence, params, role, duration, scaled_input, with_bounds })
+    Ok(WholeSegment { sentence, params, role, duration, scaled_input, with_bounds, consistent: true })
 }
 
 fn nonlinear() -> Error {
@@ -233,8 +236,11 @@ impl WholeSegment {
     }
 }
 
-/// Steps the whole-segment decision may use at most (and at most a quarter of what is left).
-pub const WHOLE_STEPS: u64 = 4_000_000;
+/// Steps the whole-segment decision may use at most (and at most a third of what is left). It
+/// is the segment's last attempt; Figure 1 arriving with a velocity needs about 0.6M steps with
+/// two integrators and 11.5M with three (input degree 2: degree 10 in `s`), so the default plan
+/// budget of 50M covers both.
+pub const WHOLE_STEPS: u64 = 16_000_000;
 
 /// What deciding the whole-segment sentence gave the planner.
 #[derive(Debug, Clone)]
@@ -242,6 +248,8 @@ pub enum Decided {
     /// False: no member of the family, for any duration covered, avoids every obstacle (and
     /// stays in the workspace and the bounds) at all times. The sentence and the method.
     Infeasible { sentence: String, method: String },
+    /// The boundary equations have no solution (in the scaled coordinates, for any duration).
+    NoMember { sentence: String },
     /// True, with a member certified exactly at its duration.
     Feasible { duration: Rat, inputs: Vec<Vec<Rat>>, positions: Vec<crate::poly::UPoly>, method: String },
     /// No verdict (out of its share, or a true sentence whose witness did not certify): why.
@@ -249,7 +257,7 @@ pub enum Decided {
 }
 
 /// Decide the whole-segment sentence of `from -> to` with the QE engine (CAD, the complete
-/// method) under [`WHOLE_STEPS`] or a quarter of `budget`'s remainder, charged to `budget`
+/// method) under [`WHOLE_STEPS`] or a third of `budget`'s remainder, charged to `budget`
 /// (stage "curved whole segment").
 ///
 /// # Errors
@@ -263,9 +271,12 @@ pub fn decide(p: &Problem, from: &State, to: &State, fixed: Option<&Rat>, budget
         Err(e) => return Err(e),
     };
     let text = ws.sentence.to_string();
+    if !ws.consistent {
+        return Ok(Decided::NoMember { sentence: text });
+    }
     // Charged before it is paid: the share is spent from the plan's budget up front, and what
     // the decision did not use is not given back (the cooperative budget has no refunds).
-    let share = WHOLE_STEPS.min(budget.remaining() / 4).max(1);
+    let share = WHOLE_STEPS.min(budget.remaining() / 3).max(1);
     let sub = Budget::new(share);
     let out = eliminate(&ws.sentence, &QeOptions { method: Method::Cad, ..QeOptions::default() }, &sub);
     budget.spend("curved whole segment", if out.is_err() { share } else { sub.spent().max(1) })?;

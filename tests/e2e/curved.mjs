@@ -116,7 +116,7 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     const v = await loadExample('curved-figure1-goal-velocity-infeasible');
     expect(v.word === 'infeasible', `verdict ${v.word} ${v.reason.slice(0, 200)}`);
     const cert = await page.textContent('#verdict-certificate');
-    expect(/Segment 1: no path of this family exists, whatever its duration\. Certificate: the sentence over every time of the segment \(no finite time set proves it\), decided exactly by cylindrical algebraic decomposition/.test(cert), `certificate ${cert}`);
+    expect(/Segment 1: no path of this family exists, whatever its duration\. Certificate: the sentence over every time of the segment \(not a finite time set\), decided exactly by cylindrical algebraic decomposition/.test(cert), `certificate ${cert}`);
     expect(await page.getAttribute('#plot', 'data-marks') === '0', `plot marks ${await page.getAttribute('#plot', 'data-marks')}`);
     await shot('curved-11-whole-segment');
   });

@@ -251,7 +251,8 @@ export function curvedCertificate(s, index, axisNames = ['x', 'y', 'z'], chosen 
   if (s.decision === 'infeasible' && whole && typeof whole === 'object' && typeof whole.sentence === 'string') {
     const what = /every path of this family (.*?) at some time of the segment/.exec(String(s.reason ?? ''))?.[1] ?? 'meets an obstacle or leaves the workspace';
     const any = /whatever its duration/.test(String(s.reason ?? '')) ? ', whatever its duration' : '';
-    return { kind: 'whole', times: [], sentence: whole.sentence, text: `${seg}: no path of this family exists${any}. Certificate: the sentence over every time of the segment (no finite time set proves it), decided exactly${typeof whole.method === 'string' && whole.method ? ` by ${whole.method}` : ''}: every path of the family ${what} at some time of the segment; ${tried} before.` };
+    if (whole.sentence === 'false') return { kind: 'whole', times: [], sentence: whole.sentence, text: `${seg}: no path of this family exists: no input of this degree joins the two states for any duration (the boundary equations have no solution, by exact linear algebra); ${tried} before.` };
+    return { kind: 'whole', times: [], sentence: whole.sentence, text: `${seg}: no path of this family exists${any}. Certificate: the sentence over every time of the segment (not a finite time set), decided exactly${typeof whole.method === 'string' && whole.method ? ` by ${whole.method}` : ''}: every path of the family ${what} at some time of the segment; ${tried} before.` };
   }
   if (s.decision === 'infeasible' && times.length) {
     // The solver's own words for what the times rule out ("meets obstacle \"disk\" or leaves the workspace").
