@@ -146,7 +146,7 @@ pub fn check_whole_segment(p: &Problem, cert: &WholeSegmentCertificate, field: &
             .with_hint("plan gives time-set certificates for such segments"));
     }
     let states = p.states();
-    let ws = super::wholesegment::build(p, states[i], states[i + 1], p.durations[i].as_ref()).map_err(|e| match e {
+    let ws = super::wholesegment::build(p, states[i], states[i + 1], p.durations[i].as_ref(), budget).map_err(|e| match e {
         Error::Unsupported { what, .. } => Error::invalid(format!("{field}.kind"), what),
         other => other,
     })?;

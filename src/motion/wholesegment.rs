@@ -35,6 +35,7 @@ use super::linear;
 use super::model::{Problem, State};
 use super::segment as sg;
 use crate::arith::{Rat, Rel};
+use crate::budget::Budget;
 use crate::error::{Error, Result};
 use crate::logic::Formula;
 use crate::poly::{MPoly, Var};
@@ -81,14 +82,16 @@ fn scaled_var(axis: usize, j: usize) -> Var {
 
 /// Build the sentence of segment `from -> to` (module header).
 ///
-/// Given: the problem, the segment's boundary states, its fixed duration if any.
+/// Given: the problem, the segment's boundary states, its fixed duration if any, a budget (the
+/// substitutions of the positions into the regions are charged before they are computed, stage
+/// [`STAGE`]).
 /// Returns: the sentence with its parametrisation.
 ///
 /// # Errors
 /// [`Error::Unsupported`] when the boundary equations are not linear in the scaled coordinates
 /// (a free duration with three or more integrators and a non-zero boundary acceleration or
-/// higher derivative).
-pub fn build(p: &Problem, from: &State, to: &State, fixed: Option<&Rat>) -> Result<WholeSegment> {
+/// higher derivative); budget errors.
+pub fn build(p: &Problem, from: &State, to: &State, fixed: Option<&Rat>, budget: &Budget) -> Result<WholeSegment> {
     let (k, r, dim) = (p.integrators, p.input_degree, p.dimension);
     let role = match fixed {
         Some(t) => DurationRole::Fixed(t.clone()),
@@ -170,17 +173,19 @@ pub fn build(p: &Problem, from: &State, to: &State, fixed: Option<&Rat>) -> Resu
         q
     };
     let subs: Vec<(Var, MPoly)> = (0..n).map(|i| (unknowns[i], value(i))).filter(|(v, q)| *q != MPoly::var(*v)).collect();
-    let substitute = |q: &MPoly| subs.iter().fold(q.clone(), |acc, (v, val)| if acc.contains_var(*v) { acc.subst(*v, val) } else { acc });
-    let duration = substitute(&t_poly);
-    let positions: Vec<MPoly> = positions.iter().map(&substitute).collect();
-    let scaled_input: Vec<Vec<MPoly>> = (0..dim).map(|a| (0..=r).map(|j| substitute(&MPoly::var(scaled_var(a, j)))).collect()).collect();
+    let substitute = |q: &MPoly| -> Result<MPoly> {
+        subs.iter().try_fold(q.clone(), |acc, (v, val)| if acc.contains_var(*v) { Ok(acc.subst_budgeted(*v, val, STAGE, budget)?) } else { Ok(acc) })
+    };
+    let duration = substitute(&t_poly)?;
+    let positions: Vec<MPoly> = positions.iter().map(&substitute).collect::<Result<_>>()?;
+    let scaled_input: Vec<Vec<MPoly>> = (0..dim).map(|a| (0..=r).map(|j| substitute(&MPoly::var(scaled_var(a, j)))).collect::<Result<_>>()).collect::<Result<_>>()?;
     // Step 3: the body at the fraction s: the regions, and the bounds multiplied out.
     let mut body = Vec::new();
     for ob in &p.obstacles {
-        body.push(Formula::Not(Box::new(super::curved::substitute(&ob.formula, &p.variables, &positions))));
+        body.push(Formula::Not(Box::new(region_at(&ob.formula, &p.variables, &positions, budget)?)));
     }
     if let Some(w) = &p.workspace {
-        body.push(super::curved::substitute(&w.formula, &p.variables, &positions));
+        body.push(region_at(&w.formula, &p.variables, &positions, budget)?);
     }
     if with_bounds {
         let t2 = &duration * &duration;
@@ -206,6 +211,37 @@ pub fn build(p: &Problem, from: &State, to: &State, fixed: Option<&Rat>) -> Resu
     matrix.push(Formula::forall(vec![s], guarded));
     let sentence = Formula::exists(params.clone(), Formula::And(matrix).fold_constants());
     Ok(WholeSegment { sentence, params, role, duration, scaled_input, with_bounds, consistent: true })
+}
+
+/// The budget stage of building and deciding the sentence.
+pub const STAGE: &str = "curved whole segment";
+
+/// The region with the position variables replaced by the positions, each substitution charged
+/// before it is computed.
+fn region_at(region: &Formula, vars: &[Var], xs: &[MPoly], budget: &Budget) -> Result<Formula> {
+    let mut failed = None;
+    let out = region.map_atoms(&mut |a| {
+        if failed.is_some() {
+            return Formula::True;
+        }
+        let mut q = a.poly.clone();
+        for (v, x) in vars.iter().zip(xs) {
+            if q.contains_var(*v) {
+                match q.subst_budgeted(*v, x, STAGE, budget) {
+                    Ok(r) => q = r,
+                    Err(e) => {
+                        failed = Some(e);
+                        return Formula::True;
+                    }
+                }
+            }
+        }
+        Formula::Atom(crate::logic::Atom { poly: q, rel: a.rel })
+    });
+    match failed {
+        Some(e) => Err(e.into()),
+        None => Ok(out),
+    }
 }
 
 fn nonlinear() -> Error {
@@ -262,10 +298,9 @@ pub enum Decided {
 ///
 /// # Errors
 /// Budget errors of the plan's own budget (the share's exhaustion is [`Decided::Open`]).
-pub fn decide(p: &Problem, from: &State, to: &State, fixed: Option<&Rat>, budget: &crate::budget::Budget) -> Result<Decided> {
-    use crate::budget::Budget;
+pub fn decide(p: &Problem, from: &State, to: &State, fixed: Option<&Rat>, budget: &Budget) -> Result<Decided> {
     use crate::qe::{eliminate, Method, QeOptions};
-    let ws = match build(p, from, to, fixed) {
+    let ws = match build(p, from, to, fixed, budget) {
         Ok(ws) => ws,
         Err(Error::Unsupported { what, .. }) => return Ok(Decided::Open(what)),
         Err(e) => return Err(e),
@@ -279,7 +314,7 @@ pub fn decide(p: &Problem, from: &State, to: &State, fixed: Option<&Rat>, budget
     let share = WHOLE_STEPS.min(budget.remaining() / 3).max(1);
     let sub = Budget::new(share);
     let out = eliminate(&ws.sentence, &QeOptions { method: Method::Cad, ..QeOptions::default() }, &sub);
-    budget.spend("curved whole segment", if out.is_err() { share } else { sub.spent().max(1) })?;
+    budget.spend(STAGE, if out.is_err() { share } else { sub.spent().max(1) })?;
     let out = match out {
         Ok(o) => o,
         Err(Error::Budget(b)) => return Ok(Decided::Open(format!("deciding it ran out of its share of {share} steps ({b})"))),
