@@ -381,8 +381,12 @@ try {
   });
 
   await check('an unknown verdict is shown as unknown, with the reason', async () => {
+    // Infeasible (y = 0 is forced and touches the closed disk) by the whole-segment sentence,
+    // which a work budget of 1M steps does not cover: then the answer is unknown.
     const scene = { version: 1, dimension: 2, integrators: 2, input_degree: 2, start: { position: ['0', '0'], velocity: ['1', '0'] }, goal: { position: ['2', '0'] },
       acceleration_bounds: [['-1/10', '1/10'], ['-1/10', '1/10']], obstacles: [{ name: 'd', region: '(x-1)^2+(y-1/2)^2<=1/4' }] };
+    await page.evaluate(() => { document.querySelector('#panel-scene .panel details:nth-of-type(3)').open = true; });
+    await page.fill('#budget', '1000000');
     await page.setInputFiles('#import-file', { name: 'moving-start.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(scene)) });
     await page.waitForFunction(() => document.querySelector('#verdict').dataset.verdict === 'unknown', null, { timeout: TIMEOUT });
     const v = await verdict();
@@ -393,7 +397,8 @@ try {
     expect(/goal\.position\[1\]/.test(await page.textContent('#verdict-reason')), 'the error does not name goal.position[1]');
     expect((await page.getAttribute('#points > li:last-child input[data-axis="1"]', 'aria-invalid')) === 'true', 'the goal y input is not marked');
     expect((await page.getAttribute('#points > li:last-child input[data-axis="0"]', 'aria-invalid')) !== 'true', 'the goal x input is marked');
-    expect(v.word === 'unknown' && /not a proof of infeasibility/.test(v.reason), `got ${v.word}: ${v.reason}`);
+    expect(v.word === 'unknown' && /not a proof of infeasibility/.test(v.reason) && /whole-segment sentence .* ran out of its share/.test(v.reason), `got ${v.word}: ${v.reason}`);
+    await page.fill('#budget', '');
   });
 
   await check('a budget overrun is an error and the page keeps working', async () => {
