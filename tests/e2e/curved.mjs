@@ -2,13 +2,15 @@
 // browser, the server and the bounded waits):
 // - curved examples draw as curves (degree 6 positions), with the certificate in words;
 // - an infeasible family's time set is in words and marked on the plots;
-// - the family settings explain themselves; `continuity` is sent only when set;
+// - the family settings explain themselves; `continuity` is sent only when set, and planned;
+// - a family no finite time set rules out, proved infeasible by the whole-segment sentence;
 // - the parameter region panel against the hand-built fixture (tests/js/fixtures/), served
 //   through a worker that adds it to the real solver's reply;
 // - the same panel with the real solver: Figure 1, input degree 2, free a(0), whose two-parameter
-//   set the planner does not compute within its budget yet (formula null): the labelled
+//   set the planner leaves null today (its CAD runs out of the plan's share): the labelled
 //   approximation is shaded, and the clicks are decided by the solver; and a one-parameter
-//   family (1-D overshoot) whose exact set the planner does compute, shaded exactly.
+//   family (1-D overshoot) whose exact set the planner computes, shaded exactly, where a click
+//   anywhere over the strip (and Enter) re-plans with that member, certified.
 import { readFileSync } from 'node:fs';
 import { encodeFragment } from '../../www/js/state.js';
 
@@ -110,6 +112,15 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     }
   });
 
+  await check('curved: a family no finite time set rules out is infeasible by the whole-segment sentence, in words, with no time marks', async () => {
+    const v = await loadExample('curved-figure1-goal-velocity-infeasible');
+    expect(v.word === 'infeasible', `verdict ${v.word} ${v.reason.slice(0, 200)}`);
+    const cert = await page.textContent('#verdict-certificate');
+    expect(/Segment 1: no path of this family exists, whatever its duration\. Certificate: the sentence over every time of the segment \(not a finite time set\), decided exactly by cylindrical algebraic decomposition/.test(cert), `certificate ${cert}`);
+    expect(await page.getAttribute('#plot', 'data-marks') === '0', `plot marks ${await page.getAttribute('#plot', 'data-marks')}`);
+    await shot('curved-11-whole-segment');
+  });
+
   await check('curved settings: input degree 2, 3, 4 and a(0) zero / free are explained; continuity is sent only when set', async () => {
     await loadExample('curved-figure1-degree2-free');
     await page.evaluate(() => { for (const d of document.querySelectorAll('.panel details')) if (/Settings/.test(d.querySelector('summary').textContent)) d.open = true; });
@@ -131,8 +142,7 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     await page.selectOption('#input-degree', '2');
     await page.selectOption('#initial-acceleration', 'zero');
     expect(/one path per duration \(the straight line when the segment starts and ends at rest\)/.test(await explain()), await explain());
-    // The exported problem has no continuity until it is set; then the solver gets it (and, before
-    // the planner's continuity is merged, refuses it naming the field, which the page marks).
+    // The exported problem has no continuity until it is set; then the solver gets it and plans it.
     const exported = async () => {
       const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#export')]);
       return JSON.parse(readFileSync(await dl.path(), 'utf8'));
@@ -146,10 +156,8 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     expect(/Continuity velocity: a waypoint.s velocity left empty \("free" in the points list\) is an unknown shared/.test(await explain()), await explain());
     const w = await verdict();
     log('continuity velocity:', w.word, '|', w.reason.slice(0, 160));
-    if (w.kind === 'error') {
-      expect(/continuity/.test(w.reason), `an error that does not name continuity: ${w.reason}`);
-      expect(await page.getAttribute('#continuity', 'aria-invalid') === 'true', 'the continuity field is not marked');
-    } else expect(['feasible', 'infeasible', 'unknown'].includes(w.word), w.word);
+    expect(w.kind !== 'error' && ['feasible', 'infeasible', 'unknown'].includes(w.word), `continuity velocity: ${w.word} ${w.reason.slice(0, 200)}`);
+    expect(await page.getAttribute('#continuity', 'aria-invalid') !== 'true', 'the continuity field is marked as refused');
     // A waypoint's velocity left empty is free under continuity velocity: shown so, left out of the file.
     let k = await seq();
     await page.click('#add-point');
@@ -188,7 +196,7 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     expect(await page.isHidden('#points-error'), 'the message stays after a good value');
   });
 
-  // The panel's checks, with the fixture worker (now) or the real solver (after the merge).
+  // The panel's checks, with the fixture worker or the real solver (exact: whether the exact set is shaded).
   async function panelCheck(label, exact = true) {
     await loadExample('curved-figure1-degree2-free');
     await settle();
@@ -316,20 +324,72 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     }
   });
 
-  await check('parameter region panel with the real solver: Figure 1, input degree 2, free a(0) (its set is not computed yet: the labelled approximation, clicks decided by the solver)', async () => {
+  await check('parameter region panel with the real solver: Figure 1, input degree 2, free a(0) (its two-parameter region is null today: the labelled approximation is shaded, clicks decided by the solver)', async () => {
     await panelCheck('solver', false);
   });
 
-  await check('parameter region panel with the real solver, exact: the 1-D overshoot family (one parameter, drawn as a line)', async () => {
+  await check('parameter region panel with the real solver, exact: the 1-D overshoot family (one parameter, drawn as a line); a click anywhere on the strip, and Enter, re-plan with that member, certified', async () => {
     const v = await loadExample('curved-1d-overshoot-region');
     await settle();
     expect(v.word === 'feasible', `verdict ${v.word}`);
     await page.waitForSelector('#family-box:not([hidden])', { timeout: 5000 });
+    await page.click('#verdict-certificate .family-link button');
     expect(await page.getAttribute('#family-canvas', 'data-approx') === '0', 'the one-parameter set is not shaded exactly');
     expect(Number(await page.getAttribute('#family-canvas', 'data-shaded')) > 0, 'nothing shaded');
     await shot('curved-09-region-1d-solver', page, false);
     const text = await page.textContent('#family-box');
     expect(/the set as an exact formula/.test(text), 'the exact formula is not offered');
     expect(/witness/.test(text) && /p adds p·/.test(text), `the panel: ${text.slice(0, 300)}`);
+    // The problem the worker was last sent (family_parameters is only in the request, never the scene).
+    const sent = () => page.evaluate(() => window.qeplanPage.lastRequestProblem?.() ?? null);
+    const at = await page.evaluate(() => window.qeplanPage.familyPixel());
+    expect(at, 'no witness mark');
+    const strip = await page.evaluate(() => window.qeplanPage.familyStrip());
+    // Where a student clicks on a line: at the mark, and a little above and below the thin
+    // strip (the strip is 28 px of a 110 px canvas; the whole height of the canvas counts).
+    for (const [label, dx, dy] of [['at the witness', 0, 0], ['on the strip', 40, 0], ['above the strip', 40, -(strip.h / 2 + 12)], ['below the strip', -40, strip.h / 2 + 20]]) {
+      const n = await seq();
+      const t = Date.now();
+      await page.mouse.click(at[0] + dx, at[1] + dy);
+      await afterSolve(n);
+      await settle();
+      const choice = await page.evaluate(() => window.qeplanPage.familyChoice());
+      expect(choice && choice.segment === 0 && choice.values.length === 1, `${label}: choice ${JSON.stringify(choice)}`);
+      const req = await sent();
+      expect(JSON.stringify(req?.family_parameters) === JSON.stringify([{ segment: 0, values: choice.values }]), `${label}: the request's family_parameters ${JSON.stringify(req?.family_parameters)}`);
+      const w = await verdict();
+      expect(w.word === 'feasible', `${label}: the member p = ${choice.values[0]}: ${w.word} ${w.reason.slice(0, 200)}`);
+      const status = await page.textContent('#family-status');
+      expect(new RegExp(`^The chosen member p = ${choice.values[0].replace(/[/]/g, '\\/')} gives a certified path`).test(status), `${label}: ${status}`);
+      log(`1-D strip, click ${label} (${dx}, ${dy} px): p = ${choice.values[0]}, certified in ${Date.now() - t} ms`);
+    }
+    // The keyboard: the cursor starts at the chosen member, arrows move it along the line, Enter plans.
+    const before = (await page.evaluate(() => window.qeplanPage.familyChoice())).values[0];
+    await page.focus('#family-canvas');
+    await page.keyboard.press('ArrowLeft');
+    await page.keyboard.press('ArrowLeft');
+    expect(/^p = /.test(await page.textContent('#family-readout')), 'no read-out at the keyboard cursor');
+    const n = await seq();
+    await page.keyboard.press('Enter');
+    await afterSolve(n);
+    await settle();
+    const kb = await page.evaluate(() => window.qeplanPage.familyChoice());
+    expect(kb && kb.values.length === 1 && kb.values[0] !== before, `Enter chose ${JSON.stringify(kb)} (before: ${before})`);
+    expect((await verdict()).word === 'feasible', `the member p = ${kb.values[0]} from the keyboard: ${(await verdict()).word}`);
+    // Far out on the line, past the set's end: the member fails, and the family is not called infeasible.
+    const far = await page.evaluate(() => window.qeplanPage.familyPixel(['500']));
+    const m = await seq();
+    await page.mouse.click(far[0], far[1] - 30);
+    await afterSolve(m);
+    await settle();
+    const farChoice = await page.evaluate(() => window.qeplanPage.familyChoice());
+    const fw = await verdict();
+    expect(fw.word === 'infeasible' && !/every path of this family/.test(fw.reason), `the member p = ${farChoice?.values}: ${fw.word} ${fw.reason.slice(0, 200)}`);
+    await shot('curved-10-region-1d-chosen', page, false);
+    const k = await seq();
+    await page.click('#family-reset');
+    await afterSolve(k);
+    await settle();
+    expect(await page.evaluate(() => window.qeplanPage.familyChoice()) === null, 'the choice is kept after "back"');
   });
 }

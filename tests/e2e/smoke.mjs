@@ -6,9 +6,10 @@
 // links (hostile and broken ones too), embedding, the QE console (answers, generic, at values,
 // needs CAD, cancel), the CAD view (a formula and a scene's free space, hover), keyboard editing and focus, settings entries that cannot be used, the
 // verdict on the first screen, the 360 px layout, and curved families (tests/e2e/curved.mjs: the
-// certificates, the time set on the plots, the family settings, the parameter region panel against
-// the hand-built fixture, and with the real solver: that last check fails until the planner's
-// parameter_region computes Figure 1's set).
+// certificates, the time set on the plots, the whole-segment certificate, the family settings with
+// continuity planned, the parameter region panel against the hand-built fixture and with the real
+// solver: Figure 1's two-parameter region, which the planner leaves null today (the labelled
+// approximation is shaded), and the exact one-parameter strip, clicked and certified).
 // Fails on any page error, failed request, HTTP error or console error. Writes screenshots to
 // tests/e2e/artifacts/ (git-ignored). Every wait is bounded.
 import { chromiumPath } from './browser.mjs';
@@ -380,8 +381,12 @@ try {
   });
 
   await check('an unknown verdict is shown as unknown, with the reason', async () => {
+    // Infeasible (y = 0 is forced and touches the closed disk) by the whole-segment sentence,
+    // which a work budget of 1M steps does not cover: then the answer is unknown.
     const scene = { version: 1, dimension: 2, integrators: 2, input_degree: 2, start: { position: ['0', '0'], velocity: ['1', '0'] }, goal: { position: ['2', '0'] },
       acceleration_bounds: [['-1/10', '1/10'], ['-1/10', '1/10']], obstacles: [{ name: 'd', region: '(x-1)^2+(y-1/2)^2<=1/4' }] };
+    await page.evaluate(() => { document.querySelector('#panel-scene .panel details:nth-of-type(3)').open = true; });
+    await page.fill('#budget', '1000000');
     await page.setInputFiles('#import-file', { name: 'moving-start.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(scene)) });
     await page.waitForFunction(() => document.querySelector('#verdict').dataset.verdict === 'unknown', null, { timeout: TIMEOUT });
     const v = await verdict();
@@ -392,7 +397,8 @@ try {
     expect(/goal\.position\[1\]/.test(await page.textContent('#verdict-reason')), 'the error does not name goal.position[1]');
     expect((await page.getAttribute('#points > li:last-child input[data-axis="1"]', 'aria-invalid')) === 'true', 'the goal y input is not marked');
     expect((await page.getAttribute('#points > li:last-child input[data-axis="0"]', 'aria-invalid')) !== 'true', 'the goal x input is marked');
-    expect(v.word === 'unknown' && /not a proof of infeasibility/.test(v.reason), `got ${v.word}: ${v.reason}`);
+    expect(v.word === 'unknown' && /not a proof of infeasibility/.test(v.reason) && /whole-segment sentence .* ran out of its share/.test(v.reason), `got ${v.word}: ${v.reason}`);
+    await page.fill('#budget', '');
   });
 
   await check('a budget overrun is an error and the page keeps working', async () => {

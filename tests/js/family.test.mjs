@@ -5,7 +5,7 @@
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { choiceWords, curvedCertificate, familyRequest, familySegments, insideBox, memberInput, pixelValues, plotBox, polyText, readRegion, simplestBetween, timeMarks, toPixel, toValues, variableMeaning } from '../../www/js/family.js';
+import { choiceWords, curvedCertificate, familyRequest, familySegments, insideBox, LINE_SLACK, memberInput, pixelValues, plotBox, pointedPixel, polyText, readRegion, simplestBetween, timeMarks, toPixel, toValues, variableMeaning } from '../../www/js/family.js';
 import { compileRegion } from '../../www/js/region.js';
 import { cmp, parseRat, rat, toNumber, toText } from '../../www/js/rational.js';
 import { trajectoryView } from '../../www/js/format.js';
@@ -125,6 +125,19 @@ test('one variable: a strip, the click gives one value', () => {
   assert.equal(choiceWords(region.variables, [rat(4)]), 'p = 4');
   assert.deepEqual(memberInput(region, [rat(4)]), [['4', '-18', '18'], ['0', '0', '0']]);
   assert.equal(variableMeaning(region, 0, ['x']), 'p adds p·(1 - 6 t + 6 t^2) to the input of x');
+  // The strip is 28 px of the 120 px canvas: a click above or below it picks the member under
+  // it (the line's middle), as does one a few pixels past an end; far off the line nothing.
+  for (const py of [0.5, y, box.top - 20, box.top + box.h + 30, 119.5]) {
+    assert.deepEqual(pointedPixel(box, 1, x, py), [x, y], `at height ${py}`);
+    assert.deepEqual(pixelValues(box, region, ...pointedPixel(box, 1, x, py)).map(toText), ['4']);
+  }
+  assert.deepEqual(pointedPixel(box, 1, box.left - LINE_SLACK + 1, 3), [box.left + 0.5, y]);
+  assert.deepEqual(pointedPixel(box, 1, box.left + box.w + 2, y), [box.left + box.w - 0.5, y]);
+  assert.equal(pointedPixel(box, 1, box.left - LINE_SLACK - 1, y), null);
+  // Two variables: the box itself.
+  const plane = plotBox(400, 300, 2);
+  assert.equal(pointedPixel(plane, 2, plane.left + 5, plane.top - 1), null);
+  assert.deepEqual(pointedPixel(plane, 2, plane.left + 5, plane.top + 1), [plane.left + 5, plane.top + 1]);
 });
 
 test('the re-plan request carries family_parameters; the scene is untouched', () => {
@@ -175,6 +188,21 @@ test('the certificate in words: the witness of a feasible curved segment, the ti
   const placed = timeMarks({ segments: [{ duration: '1', position: [['0', '1']] }, { ...F1.reply.segments[0], decision: 'infeasible', curved: { ...corridor.curved } }] },
     trajectoryView([{ duration: '1', position: [['0', '1']] }, { duration: '2', position: [['1', '1']] }]));
   assert.deepEqual(placed.map((m) => m.t), [1.5, 1 + 2 / 3, 2, 2.5]);
+});
+
+test('the certificate in words: a family ruled out by the whole-segment sentence (no time set), its times not marked', () => {
+  // The real reply of examples/scenes/curved-figure1-goal-velocity-infeasible.json (segment 0).
+  const whole = {"decision": "infeasible", "reason": "every path of this family meets obstacle \"disk\" or leaves the workspace at some time of the segment, whatever its duration: the whole-segment sentence 'ex duration T > 0 and free coefficients: for every fraction s in [0, 1] the path avoids every obstacle and stays in the workspace' is false (decided exactly by cylindrical algebraic decomposition (order T, s; projection: McCallum; 78 cells); with the scaled coefficients c_j T^(j+2) and s = t/T its degrees stay low); before it: 8 rounded candidate(s) were certified exactly and none passed; the refinement with the duration as an unknown reached |S| = 9 time(s) (fractions s = t/T of the segment 27/257, 19/151, 17/129, 12/79, 11/65, 7/33, 5/17, 1/3, 1/2) in 8 round(s) without a proof either way (the candidates' durations: 9, 17, 33, 65, 129, 79, 257, 151; they grow while the violations move towards the start, which no finite set of fractions excludes)", "curved": {"candidates_tried": 8, "witness_input": null, "times": ["27/257", "19/151", "17/129", "12/79", "11/65", "7/33", "5/17", "1/3", "1/2"], "times_are": "fractions s = t/T of the segment", "refinement_rounds": 8, "refinement_method": "one-variable decision (exact real root isolation and sign evaluation)", "whole_segment": {"sentence": "ex T: T > 0 and all s: s < 0 or s - 1 > 0 or not 16*T^2*s^8 - 32*T^2*s^7 + 72*T*s^8 + 16*T^2*s^6 - 168*T*s^7 + 162*s^8 + 96*T*s^6 - 432*s^7 + 288*s^6 + 8*T*s^4 - 8*T*s^3 + 36*s^4 - 48*s^3 + 1 <= 0 and -9*s^4 + 12*s^3 + 1 >= 0 and -4*T*s^4 + 4*T*s^3 - 9*s^4 + 12*s^3 + 1 >= 0", "method": "cylindrical algebraic decomposition (order T, s; projection: McCallum; 78 cells)"}}};
+  const c = curvedCertificate(whole, 0);
+  assert.equal(c.kind, 'whole');
+  assert.match(c.text, /^Segment 1: no path of this family exists, whatever its duration\. Certificate: the sentence over every time of the segment \(not a finite time set\), decided exactly by cylindrical algebraic decomposition .*: every path of the family meets obstacle "disk" or leaves the workspace at some time of the segment; \d+ candidates of the numerical search certified exactly before\.$/);
+  assert.equal(c.sentence, whole.curved.whole_segment.sentence);
+  // The refinement's times it reached are no certificate: nothing on the plots.
+  assert.ok(whole.curved.times.length > 0);
+  assert.deepEqual(timeMarks({ segments: [whole] }, trajectoryView([{}])), []);
+  // No member at all (the boundary equations are inconsistent): said so, not as an obstacle.
+  const none = curvedCertificate({ decision: 'infeasible', reason: 'the boundary equations, with the duration as an unknown, have no solution', curved: { ...whole.curved, candidates_tried: 0, times: [], whole_segment: { sentence: 'false', method: 'exact linear algebra over Q' } } }, 0);
+  assert.equal(none.text, 'Segment 1: no path of this family exists: no input of this degree joins the two states for any duration (the boundary equations have no solution, by exact linear algebra); 0 candidates of the numerical search certified exactly before.');
 });
 
 test('the family settings in words: input, degree, a(0), the free coefficients left, continuity', async () => {

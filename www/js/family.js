@@ -112,6 +112,21 @@ export function toPixel(box, region, v) {
 /** Whether the CSS pixel (px, py) is inside the window's box. */
 export const insideBox = (box, px, py) => px >= box.left && px <= box.left + box.w && py >= box.top && py <= box.top + box.h;
 
+/** CSS pixels beyond the ends of a one-variable line that still pick its end member. */
+export const LINE_SLACK = 6;
+
+/**
+ * The pixel a pointer at (px, py) points at in the window, or null when it is outside. Two
+ * variables: the box itself. One variable: the strip is a thin band across a taller canvas, so
+ * any height counts (a click above or below the band chooses the member under it), and a few
+ * pixels past either end pick that end; the pixel is on the line's middle.
+ */
+export function pointedPixel(box, dims, px, py) {
+  if (dims !== 1) return insideBox(box, px, py) ? [px, py] : null;
+  if (px < box.left - LINE_SLACK || px > box.left + box.w + LINE_SLACK) return null;
+  return [Math.min(Math.max(px, box.left + 0.5), box.left + box.w - 0.5), box.top + box.h / 2];
+}
+
 /** The float parameter values at the CSS pixel (px, py) (drawing and the pointer's read-out). */
 export function toValues(box, region, px, py) {
   const [[a0, a1]] = region.window;
@@ -230,6 +245,15 @@ export function curvedCertificate(s, index, axisNames = ['x', 'y', 'z'], chosen 
   if (s.decision === 'feasible' && Array.isArray(c.witness_input)) {
     return { kind: 'witness', times, text: `${seg}: a certified curved path was found (${tried}, then checked exactly for all times). Witness input: ${inputsOf(c.witness_input)}.` };
   }
+  // The whole-segment certificate: the sentence over every time of the segment, decided false
+  // (no finite time set closed); its times are only what the refinement reached, not marked.
+  const whole = c.whole_segment;
+  if (s.decision === 'infeasible' && whole && typeof whole === 'object' && typeof whole.sentence === 'string') {
+    const what = /every path of this family (.*?) at some time of the segment/.exec(String(s.reason ?? ''))?.[1] ?? 'meets an obstacle or leaves the workspace';
+    const any = /whatever its duration/.test(String(s.reason ?? '')) ? ', whatever its duration' : '';
+    if (whole.sentence === 'false') return { kind: 'whole', times: [], sentence: whole.sentence, text: `${seg}: no path of this family exists: no input of this degree joins the two states for any duration (the boundary equations have no solution, by exact linear algebra); ${tried} before.` };
+    return { kind: 'whole', times: [], sentence: whole.sentence, text: `${seg}: no path of this family exists${any}. Certificate: the sentence over every time of the segment (not a finite time set), decided exactly${typeof whole.method === 'string' && whole.method ? ` by ${whole.method}` : ''}: every path of the family ${what} at some time of the segment; ${tried} before.` };
+  }
   if (s.decision === 'infeasible' && times.length) {
     // The solver's own words for what the times rule out ("meets obstacle \"disk\" or leaves the workspace").
     const what = /every path of this family (.*?) at some time in/.exec(String(s.reason ?? ''))?.[1] ?? 'meets an obstacle or leaves the workspace';
@@ -250,7 +274,7 @@ export function timeMarks(reply, view, durations = null) {
   (Array.isArray(reply?.segments) ? reply.segments : []).forEach((s, i) => {
     const c = s?.curved;
     // Only a ruled-out family's times are a certificate (a feasible or undecided segment's are not).
-    if (s?.decision !== 'infeasible' || !c || !Array.isArray(c.times) || !c.times.length) return;
+    if (s?.decision !== 'infeasible' || !c || c.whole_segment || !Array.isArray(c.times) || !c.times.length) return;
     const fraction = String(c.times_are ?? '').startsWith('fractions');
     const seg = view?.segments?.[i] ?? null;
     const fixed = Array.isArray(durations) ? parseRat(String(durations[i] ?? '')) : null;
