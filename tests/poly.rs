@@ -525,6 +525,63 @@ fn prop_mpoly_resultant_specialises() {
 }
 
 #[test]
+fn prop_zpoly_long_products_agree_with_schoolbook() {
+    // Products of 16 coefficients or more go through Kronecker's substitution; the
+    // coefficient-by-coefficient sum is the oracle (signs, zeros and big coefficients mixed).
+    let mut g = Gen::new("prop_zpoly_long_products_agree_with_schoolbook", 20);
+    for case in 0..cases(60) {
+        let gen = |g: &mut Gen| -> ZPoly {
+            let n = 16 + g.below(40) as usize;
+            let big = g.chance(1, 2);
+            ZPoly::new(
+                (0..n)
+                    .map(|_| match g.below(4) {
+                        0 => Int::zero(),
+                        _ if big => g.int() * Int::from(10).pow(g.below(60) as u32) + g.int(),
+                        _ => g.int(),
+                    })
+                    .collect::<Vec<Int>>()
+                    .into_iter()
+                    .chain(std::iter::once(Int::from(g.range(1, 9) * if g.chance(1, 2) { -1 } else { 1 })))
+                    .collect(),
+            )
+        };
+        let (a, b) = (gen(&mut g), gen(&mut g));
+        let mut want = vec![Int::zero(); a.coeffs().len() + b.coeffs().len() - 1];
+        for (i, x) in a.coeffs().iter().enumerate() {
+            for (j, y) in b.coeffs().iter().enumerate() {
+                want[i + j] += x * y;
+            }
+        }
+        assert_eq!(a.mul(&b), ZPoly::new(want), "case {case}: ({a}) ({b})");
+    }
+}
+
+#[test]
+fn prop_bivariate_dense_path_agrees_with_sparse() {
+    // Bivariate resultants, discriminants and subresultant coefficients run on dense integer
+    // polynomials; with a third variable in the constant term (z = 0 afterwards, leading
+    // coefficients untouched) the same values come from the sparse engine.
+    let mut g = Gen::new("prop_bivariate_dense_path_agrees_with_sparse", 19);
+    let [x, y, z] = vars3();
+    let pz = MPoly::var(z);
+    for case in 0..cases(60) {
+        let p = gen_mpoly(&mut g, &[x, y], 4, 2).scale(&Rat::frac(3, 7));
+        let q = gen_mpoly(&mut g, &[x, y], 3, 2);
+        let (p3, q3) = (&p + &pz, &q + &(&pz * &pz));
+        let at0 = |m: MPoly| m.subst_rat(z, &r(0));
+        if p.degree_in(y) > 0 && q.degree_in(y) > 0 {
+            assert_eq!(p.resultant(&q, y), at0(p3.resultant(&q3, y)), "case {case}: res_y({p}, {q})");
+            let ps: Vec<MPoly> = p3.subresultant_coeffs(&q3, y).into_iter().map(at0).collect();
+            assert_eq!(p.subresultant_coeffs(&q, y), ps, "case {case}: psc");
+        }
+        if p.degree_in(y) > 0 {
+            assert_eq!(p.discriminant(y), at0(p3.discriminant(y)), "case {case}: disc_y({p})");
+        }
+    }
+}
+
+#[test]
 fn prop_mpoly_division() {
     let mut g = Gen::new("prop_mpoly_division", 18);
     let vs = vars3();

@@ -124,6 +124,42 @@ impl Domain for MPoly {
     }
 }
 
+impl Domain for ZPoly {
+    fn zero() -> ZPoly {
+        ZPoly::zero()
+    }
+    fn one() -> ZPoly {
+        ZPoly::new(vec![Int::one()])
+    }
+    fn is_zero(&self) -> bool {
+        ZPoly::is_zero(self)
+    }
+    fn sub(&self, o: &ZPoly) -> ZPoly {
+        let (a, b) = (self.coeffs(), o.coeffs());
+        let n = a.len().max(b.len());
+        let zero = Int::zero();
+        ZPoly::new((0..n).map(|i| a.get(i).unwrap_or(&zero) - b.get(i).unwrap_or(&zero)).collect())
+    }
+    fn mul(&self, o: &ZPoly) -> ZPoly {
+        ZPoly::mul(self, o)
+    }
+    fn neg(&self) -> ZPoly {
+        ZPoly::neg(self)
+    }
+    fn div_exact(&self, o: &ZPoly) -> ZPoly {
+        ZPoly::div_exact(self, o).expect("invariant: exact division in the subresultant sequence")
+    }
+    fn cost_words(&self, o: &ZPoly) -> u128 {
+        // What exact division (schoolbook) costs; products are charged by `mul_b` below.
+        let pairs = (self.coeffs().len() as u128) * (o.coeffs().len() as u128);
+        8 + pairs * (8 + crate::budget::cost::mul(self.max_bits() as u64, o.max_bits() as u64))
+    }
+    fn mul_b(&self, o: &ZPoly, budget: &Budget, stage: &'static str) -> Result<ZPoly, BudgetExceeded> {
+        budget.charge_words(stage, self.mul_cost_words(o))?;
+        Ok(ZPoly::mul(self, o))
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Dense polynomials over a domain: coefficient vectors, lowest degree first, no trailing zero.
 
@@ -469,6 +505,13 @@ impl MPoly {
     /// # Errors
     /// [`BudgetExceeded`] in stage `"resultant"` (or a product with too many terms).
     pub fn resultant_budgeted(&self, o: &MPoly, v: Var, budget: &Budget) -> Result<MPoly, BudgetExceeded> {
+        if let Some(u) = bivariate(&[self, o], v) {
+            let ((lf, f), (lg, g)) = (dense_z(self, v, u, budget)?, dense_z(o, v, u, budget)?);
+            let r = resultant(&f, &g, budget)?;
+            // res is homogeneous of degree deg g in f's coefficients and deg f in g's.
+            let (n, m) = (f.len().saturating_sub(1) as u32, g.len().saturating_sub(1) as u32);
+            return Ok(from_dense_z(&r, u, &(lf.pow(m) * lg.pow(n))));
+        }
         resultant(&self.coeffs_in(v), &o.coeffs_in(v), budget)
     }
     /// The discriminant with respect to `v`: `(-1)^(n(n-1)/2) res_v(p, dp/dv) / lc_v(p)`, where
@@ -481,6 +524,13 @@ impl MPoly {
     /// # Errors
     /// [`BudgetExceeded`] in stage `"resultant"`.
     pub fn discriminant_budgeted(&self, v: Var, budget: &Budget) -> Result<MPoly, BudgetExceeded> {
+        if let Some(u) = bivariate(&[self], v) {
+            let (l, f) = dense_z(self, v, u, budget)?;
+            let d = discriminant(&f, |k| ZPoly::new(vec![Int::from(k)]), budget)?;
+            // disc is homogeneous of degree 2 deg f - 2 in the coefficients.
+            let n = f.len().saturating_sub(1) as u32;
+            return Ok(from_dense_z(&d, u, &l.pow((2 * n).saturating_sub(2))));
+        }
         discriminant(&self.coeffs_in(v), |k| MPoly::constant(Rat::from_i64(k as i64)), budget)
     }
     /// Principal subresultant coefficients in `v`, `[psc_0, ..., psc_k]` with
@@ -493,6 +543,62 @@ impl MPoly {
     /// # Errors
     /// [`BudgetExceeded`] in stage `"resultant"`.
     pub fn subresultant_coeffs_budgeted(&self, o: &MPoly, v: Var, budget: &Budget) -> Result<Vec<MPoly>, BudgetExceeded> {
+        if let Some(u) = bivariate(&[self, o], v) {
+            let ((lf, f), (lg, g)) = (dense_z(self, v, u, budget)?, dense_z(o, v, u, budget)?);
+            let ps = psc(&f, &g, budget)?;
+            // psc_j is homogeneous of degree deg g - j in f's coefficients and deg f - j in g's.
+            let (n, m) = (f.len().saturating_sub(1) as u32, g.len().saturating_sub(1) as u32);
+            return Ok(ps.iter().enumerate().map(|(j, s)| from_dense_z(s, u, &(lf.pow(m - j as u32) * lg.pow(n - j as u32)))).collect());
+        }
         psc(&self.coeffs_in(v), &o.coeffs_in(v), budget)
     }
+}
+
+/// The one variable other than `v` that the polynomials have, if they have exactly one: the
+/// coefficients in `v` are then univariate and the engine runs on dense integer polynomials
+/// ([`ZPoly`]), far cheaper than sparse rational ones (a bivariate discriminant of degree 14 in
+/// each variable: 1.7 s as `MPoly`, see the CAD section of the README).
+fn bivariate(ps: &[&MPoly], v: Var) -> Option<Var> {
+    let mut other = None;
+    for p in ps {
+        for u in p.vars() {
+            if u == v {
+                continue;
+            }
+            match other {
+                None => other = Some(u),
+                Some(w) if w == u => {}
+                Some(_) => return None,
+            }
+        }
+    }
+    other
+}
+
+/// `p`'s coefficients in `v` as integer polynomials in `u` (lowest degree first), after
+/// multiplying `p` by the least common denominator `l` of its coefficients: `(l, coeffs)`.
+fn dense_z(p: &MPoly, v: Var, u: Var, budget: &Budget) -> Result<(Int, Vec<ZPoly>), BudgetExceeded> {
+    let terms = p.len() as u128;
+    let bits = p.max_bits();
+    let dv = p.degree_in(v) as usize;
+    let du = p.degree_in(u) as usize;
+    budget.alloc(STAGE, (dv as u128 + 1) * (du as u128 + 1) * (2 + u128::from(crate::budget::cost::limbs(2 * bits))))?;
+    budget.charge_words(STAGE, terms * (4 + 3 * crate::budget::cost::mul(bits, bits)))?;
+    let mut l = Int::one();
+    for (_, c) in p.terms() {
+        l = l.lcm(&c.denom());
+    }
+    let mut rows = vec![vec![Int::zero(); du + 1]; dv + 1];
+    for (m, c) in p.terms() {
+        let n = (c.numer() * l.clone()).div_exact(&c.denom());
+        rows[m.degree_in(v) as usize][m.degree_in(u) as usize] = n;
+    }
+    let mut out: Vec<ZPoly> = rows.into_iter().map(ZPoly::new).collect();
+    trim(&mut out);
+    Ok((l, out))
+}
+
+/// The polynomial `z(u) / d`.
+fn from_dense_z(z: &ZPoly, u: Var, d: &Int) -> MPoly {
+    MPoly::from_terms(z.coeffs().iter().enumerate().filter(|(_, c)| !c.is_zero()).map(|(k, c)| (Rat::new(c.clone(), d.clone()), super::Monomial::var(u, k as u32))))
 }

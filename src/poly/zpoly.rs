@@ -119,6 +119,9 @@ impl ZPoly {
         if self.is_zero() || o.is_zero() {
             return ZPoly::zero();
         }
+        if self.c.len().min(o.c.len()) >= KRONECKER_MIN_LEN {
+            return self.mul_kronecker(o);
+        }
         let mut c = vec![Int::zero(); self.c.len() + o.c.len() - 1];
         for (i, a) in self.c.iter().enumerate() {
             if a.is_zero() {
@@ -129,6 +132,32 @@ impl ZPoly {
             }
         }
         ZPoly::new(c)
+    }
+    /// Word operations of [`ZPoly::mul`] (see [`crate::budget::cost`]): schoolbook pairs of
+    /// coefficients, or one big product and the packing for Kronecker's substitution.
+    pub fn mul_cost_words(&self, o: &ZPoly) -> u128 {
+        let (n, m) = (self.c.len() as u64, o.c.len() as u64);
+        let (ba, bb) = (self.max_bits() as u64, o.max_bits() as u64);
+        if n.min(m) >= KRONECKER_MIN_LEN as u64 {
+            let k = kronecker_slot(ba as usize, bb as usize, n.min(m) as usize) as u64;
+            let words = u128::from(cost::limbs(k)) * u128::from(n + m);
+            let depth = u128::from(64 - (n + m).leading_zeros());
+            return 8 + cost::mul(n * k, m * k) + 4 * words * depth;
+        }
+        8 + u128::from(n) * u128::from(m) * (8 + cost::mul(ba, bb))
+    }
+    /// Kronecker's substitution: both polynomials evaluated at `2^k` (packed into one integer
+    /// each), one big-integer product (Karatsuba and beyond in the integer crate), the product's
+    /// coefficients read back as balanced digits in base `2^k`. The slot `k` leaves two bits
+    /// above the largest possible coefficient (`min(n, m) 2^(bits a + bits b)`), so every
+    /// digit is exact.
+    fn mul_kronecker(&self, o: &ZPoly) -> ZPoly {
+        let len = self.c.len() + o.c.len() - 1;
+        let k = kronecker_slot(self.max_bits(), o.max_bits(), self.c.len().min(o.c.len()));
+        let prod = &pack(&self.c, k) * &pack(&o.c, k);
+        let mut out = Vec::with_capacity(len);
+        unpack(prod, k, len, &mut out);
+        ZPoly::new(out)
     }
     /// `p(x + 1)`, the Taylor shift by one (additions only).
     pub fn shift_one(&self) -> ZPoly {
@@ -183,6 +212,38 @@ impl ZPoly {
     pub fn max_bits(&self) -> usize {
         self.c.iter().map(|a| a.bit_len()).max().unwrap_or(0)
     }
+}
+
+/// Shorter factors are multiplied coefficient by coefficient.
+const KRONECKER_MIN_LEN: usize = 16;
+
+/// The slot width of Kronecker's substitution: `|coefficient of the product| < 2^(k - 2)`.
+fn kronecker_slot(bits_a: usize, bits_b: usize, min_len: usize) -> usize {
+    bits_a + bits_b + (usize::BITS - min_len.leading_zeros()) as usize + 2
+}
+
+/// `sum c[i] 2^(k i)`, halving (each coefficient is shifted `log len` times, not `len`).
+fn pack(c: &[Int], k: usize) -> Int {
+    if c.len() == 1 {
+        return c[0].clone();
+    }
+    let h = c.len() / 2;
+    pack(&c[..h], k) + pack(&c[h..], k).shl(k * h)
+}
+
+/// The `len` balanced base-`2^k` digits of `x` (each of absolute value below `2^(k - 2)`),
+/// lowest first: the low half's value is below `2^(k h - 1)` in absolute value, so rounding
+/// `x / 2^(k h)` to the nearest integer gives the high half exactly.
+fn unpack(x: Int, k: usize, len: usize, out: &mut Vec<Int>) {
+    if len == 1 {
+        out.push(x);
+        return;
+    }
+    let h = len / 2;
+    let hi = (&x + &Int::one().shl(k * h - 1)).shr_floor(k * h);
+    let lo = x - hi.shl(k * h);
+    unpack(lo, k, h, out);
+    unpack(hi, k, len - h, out);
 }
 
 /// Words of `n` stored integers of at most `bits` bits (the vector and the limbs).

@@ -171,7 +171,17 @@ pub fn choose_with(prep: &Prepared, budget: &Budget, memo: &projection::Memo) ->
     };
     let chosen = if count <= MAX_CANDIDATES {
         let mut best: Option<((u64, usize), Vec<Var>)> = None;
+        let mut seen: Vec<Vec<Var>> = Vec::new();
         for o in candidates(prep) {
+            // An order that a symmetry of the input maps to one already scored has the same
+            // projection up to renaming, so the same score (the monic quartic's roles differ;
+            // Figure 1's p and q are interchangeable: one 2 s projection instead of two).
+            budget.charge_words("CAD variable order", seen.len() as u128 * polys.iter().map(|p| p.len() as u128 * 8).sum::<u128>())?;
+            // (Same top variable, so the same equational constraint, if any.)
+            if seen.iter().any(|s| s.last() == o.last() && is_symmetry(&polys, s, &o)) {
+                continue;
+            }
+            seen.push(o.clone());
             if let Some(sc) = score(&o, 1)? {
                 if best.as_ref().is_none_or(|(s, _)| sc < *s) {
                     best = Some((sc, o));
@@ -220,6 +230,15 @@ pub fn choose_with(prep: &Prepared, budget: &Budget, memo: &projection::Memo) ->
         // (the run then reports the stage that ran out).
         (None, _) => Ok(written),
     }
+}
+
+/// Whether renaming `from[i]` to `to[i]` maps the set of polynomials `polys` onto itself.
+fn is_symmetry(polys: &[MPoly], from: &[Var], to: &[Var]) -> bool {
+    let map = |v: Var| from.iter().position(|&u| u == v).map_or(v, |i| to[i]);
+    polys.iter().all(|p| {
+        let r = p.rename(&map);
+        polys.contains(&r)
+    })
 }
 
 /// The most candidate orders [`well_oriented_alternative`] projects.
