@@ -151,8 +151,7 @@ impl Domain for ZPoly {
     }
     fn cost_words(&self, o: &ZPoly) -> u128 {
         // What exact division (schoolbook) costs; products are charged by `mul_b` below.
-        let pairs = (self.coeffs().len() as u128) * (o.coeffs().len() as u128);
-        8 + pairs * (8 + crate::budget::cost::mul(self.max_bits() as u64, o.max_bits() as u64))
+        self.schoolbook_cost_words(o)
     }
     fn mul_b(&self, o: &ZPoly, budget: &Budget, stage: &'static str) -> Result<ZPoly, BudgetExceeded> {
         budget.charge_words(stage, self.mul_cost_words(o))?;

@@ -119,7 +119,7 @@ impl ZPoly {
         if self.is_zero() || o.is_zero() {
             return ZPoly::zero();
         }
-        if self.c.len().min(o.c.len()) >= KRONECKER_MIN_LEN {
+        if self.kronecker_cost_words(o).is_some_and(|k| k < self.schoolbook_cost_words(o)) {
             return self.mul_kronecker(o);
         }
         let mut c = vec![Int::zero(); self.c.len() + o.c.len() - 1];
@@ -133,18 +133,36 @@ impl ZPoly {
         }
         ZPoly::new(c)
     }
-    /// Word operations of [`ZPoly::mul`] (see [`crate::budget::cost`]): schoolbook pairs of
-    /// coefficients, or one big product and the packing for Kronecker's substitution.
+    /// Word operations of [`ZPoly::mul`] (see [`crate::budget::cost`]): the cheaper of the
+    /// schoolbook product ([`ZPoly::schoolbook_cost_words`]) and Kronecker's substitution (one
+    /// product of the packed integers, and the packing), which is the one `mul` runs.
     pub fn mul_cost_words(&self, o: &ZPoly) -> u128 {
-        let (n, m) = (self.c.len() as u64, o.c.len() as u64);
-        let (ba, bb) = (self.max_bits() as u64, o.max_bits() as u64);
-        if n.min(m) >= KRONECKER_MIN_LEN as u64 {
-            let k = kronecker_slot(ba as usize, bb as usize, n.min(m) as usize) as u64;
-            let words = u128::from(cost::limbs(k)) * u128::from(n + m);
-            let depth = u128::from(64 - (n + m).leading_zeros());
-            return 8 + cost::mul(n * k, m * k) + 4 * words * depth;
+        let school = self.schoolbook_cost_words(o);
+        match self.kronecker_cost_words(o) {
+            Some(k) if k < school => k,
+            _ => school,
         }
-        8 + u128::from(n) * u128::from(m) * (8 + cost::mul(ba, bb))
+    }
+    /// Word operations of the coefficient-by-coefficient product (or exact quotient): every
+    /// pair of non-zero coefficients by its limb counts (products below Karatsuba's size cost
+    /// the product of the limb counts, so the sum over pairs is the product of the sums), and
+    /// a few words per pair for the dispatch.
+    pub fn schoolbook_cost_words(&self, o: &ZPoly) -> u128 {
+        let limbs = |p: &ZPoly| -> (u128, u128) {
+            p.c.iter().filter(|a| !a.is_zero()).fold((0, 0), |(n, l), a| (n + 1, l + u128::from(cost::limbs(a.bit_len() as u64))))
+        };
+        let ((na, la), (nb, lb)) = (limbs(self), limbs(o));
+        8 + 8 * na * nb + la * lb
+    }
+    fn kronecker_cost_words(&self, o: &ZPoly) -> Option<u128> {
+        let (n, m) = (self.c.len() as u64, o.c.len() as u64);
+        if n.min(m) < KRONECKER_MIN_LEN as u64 {
+            return None;
+        }
+        let k = kronecker_slot(self.max_bits(), o.max_bits(), n.min(m) as usize) as u64;
+        let words = u128::from(cost::limbs(k)) * u128::from(n + m);
+        let depth = u128::from(64 - (n + m).leading_zeros());
+        Some(8 + cost::mul(n * k, m * k) + 4 * words * depth)
     }
     /// Kronecker's substitution: both polynomials evaluated at `2^k` (packed into one integer
     /// each), one big-integer product (Karatsuba and beyond in the integer crate), the product's
