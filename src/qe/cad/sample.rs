@@ -423,7 +423,13 @@ pub fn roots_over(p: &MPoly, y: Var, pt: Point<'_>, budget: &Budget) -> Result<R
     }
     let norm = r.to_upoly_budgeted(y, STAGE, budget)?.expect("the norm is univariate in y");
     // How many of the norm's real roots are roots of p(a, y): a Sturm sequence at the point.
-    let count = if deg == 1 { 1 } else { count_real_roots_at(&q, y, &coeffs, deg, pt, budget)? };
+    let count = if deg == 1 {
+        1
+    } else if let Some(c) = count_by_subresultants(&q, y, &alg, deg, pt, budget)? {
+        c
+    } else {
+        count_real_roots_at(&q, y, &coeffs, deg, pt, budget)?
+    };
     if count == 0 {
         return Ok(RootsOver::Roots(Vec::new()));
     }
@@ -469,6 +475,86 @@ fn from_coeffs(cs: &[MPoly], y: Var) -> MPoly {
         out = &out + &(c * &MPoly::var(y).pow(i as u32));
     }
     out
+}
+
+thread_local! {
+    /// Signed subresultant coefficients of `(p, dp/dy)` per `(p, y)`, for
+    /// [`count_by_subresultants`]: a factor's are computed once and signed at every point of
+    /// its stacks. Cleared past [`SRES_MEMO_LEN`] entries.
+    static SRES_MEMO: std::cell::RefCell<std::collections::HashMap<(MPoly, Var), std::rc::Rc<Vec<MPoly>>>> = std::cell::RefCell::new(std::collections::HashMap::new());
+}
+
+const SRES_MEMO_LEN: usize = 64;
+
+/// The signed subresultant coefficients `sr_n, ..., sr_0` of `p` (degree `n` in `y`) and
+/// `dp/dy`, highest first: `sr_n = lc(p)`, `sr_j = (-1)^((n-j)(n-j-1)/2) psc_j(p, p')` below
+/// (the rows of `p'` in the Sylvester–Habicht order).
+fn signed_subresultants(p: &MPoly, y: Var, budget: &Budget) -> Result<std::rc::Rc<Vec<MPoly>>> {
+    let key = (p.clone(), y);
+    if let Some(r) = SRES_MEMO.with(|m| m.borrow().get(&key).cloned()) {
+        budget.spend(STAGE, 1)?;
+        return Ok(r);
+    }
+    let n = p.degree_in(y) as usize;
+    let ps = p.subresultant_coeffs_budgeted(&p.derivative(y), y, budget)?;
+    let mut out = Vec::with_capacity(n + 1);
+    out.push(p.coeffs_in_budgeted(y, STAGE, budget)?.pop().unwrap_or_else(MPoly::zero));
+    for j in (0..n).rev() {
+        let c = ps.get(j).cloned().unwrap_or_else(MPoly::zero);
+        let k = n - j;
+        out.push(if (k * (k - 1) / 2) % 2 == 1 { -&c } else { c });
+    }
+    let out = std::rc::Rc::new(out);
+    SRES_MEMO.with(|m| {
+        let mut m = m.borrow_mut();
+        if m.len() >= SRES_MEMO_LEN {
+            m.clear();
+        }
+        m.insert(key, out.clone());
+    });
+    Ok(out)
+}
+
+/// Generalised permanences minus variations of `s_n, ..., s_0` (`s_n` not zero; Basu,
+/// Pollack, Roy, *Algorithms in Real Algebraic Geometry*, Notation 4.30): over each gap from a
+/// non-zero `s_i` to the next non-zero `s_k`, `(-1)^(d(d-1)/2) sign(s_i s_k)` when `d = i - k`
+/// is odd, nothing when it is even.
+fn pmv(signs: &[Sign]) -> i64 {
+    let nz: Vec<(usize, Sign)> = signs.iter().copied().enumerate().filter(|(_, s)| *s != Sign::Zero).collect();
+    let mut total = 0i64;
+    for w in nz.windows(2) {
+        let d = w[1].0 - w[0].0;
+        if d % 2 == 1 {
+            let same = w[0].1 == w[1].1;
+            let eps = if (d * (d - 1) / 2) % 2 == 0 { 1 } else { -1 };
+            total += if same { eps } else { -eps };
+        }
+    }
+    total
+}
+
+/// The number of distinct real roots of `q(a, y)` from the signs at the point of the signed
+/// subresultant coefficients of `q` and `dq/dy` (the Cauchy index of `q'/q`, BPR Theorem
+/// 4.31), which are polynomials in the other variables computed once per factor; `None`
+/// (use [`count_real_roots_at`]) unless `q` is bivariate in `y` and one algebraic
+/// coordinate whose leading coefficient in `y` does not vanish at the point (degree `deg`).
+fn count_by_subresultants(q: &MPoly, y: Var, alg: &[(Var, &Real)], deg: usize, pt: Point<'_>, budget: &Budget) -> Result<Option<usize>> {
+    if alg.len() != 1 || q.degree_in(y) as usize != deg || q.vars().len() != 2 {
+        return Ok(None);
+    }
+    let sr = signed_subresultants(q, y, budget)?;
+    let mut signs = Vec::with_capacity(sr.len());
+    for c in sr.iter() {
+        signs.push(sign_at(c, pt, budget)?);
+    }
+    if signs[0] == Sign::Zero {
+        return Ok(None);
+    }
+    let c = pmv(&signs);
+    if c < 0 {
+        return Err(Error::invalid("cad", "internal: a negative root count from the signed subresultants"));
+    }
+    Ok(Some(c as usize))
 }
 
 /// `p` with its leading coefficients in `y` that vanish at the point dropped, and the sign of
@@ -727,3 +813,67 @@ pub fn sector_samples(roots: &[Real], budget: &Budget) -> Result<Vec<Rat>> {
     Ok(out)
 }
 
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::poly::parse::parse_poly;
+
+    /// The signed-subresultant count agrees with the Sturm sequence at the point, at
+    /// algebraic points (some on a discriminant, where roots merge) and for factors with
+    /// repeated roots, pseudo-random bivariate polynomials included.
+    #[test]
+    fn subresultant_count_agrees_with_sturm_at_algebraic_points() {
+        let b = Budget::unlimited();
+        let (x, y) = (Var::new("x"), Var::new("y"));
+        let mut points: Vec<Real> = Vec::new();
+        for m in ["x^2 - 2", "x^3 - x - 1", "x^2 - 3", "x^4 - 10*x^2 + 1", "4*x^2 - 27"] {
+            let u = parse_poly(m, &b).unwrap().to_upoly(x).unwrap();
+            points.extend(Real::roots_of(&u, &b).unwrap().into_iter().map(|r| r.0));
+        }
+        let mut polys: Vec<MPoly> = ["y^2 - x", "y^3 - 3*y + x", "(y^2 - 2)*(y - x)^2", "y^4 - x*y^2 + 1", "(y^2 - x^2)*(y^3 + x*y + 1)", "x*y^5 - y^3 + 2*y - x^3"]
+            .iter()
+            .map(|s| parse_poly(s, &b).unwrap())
+            .collect();
+        let mut seed = 12345u64;
+        let mut next = |k: i64| -> i64 {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((seed >> 33) as i64 % (2 * k + 1)) - k
+        };
+        for _ in 0..40 {
+            let mut p = MPoly::zero();
+            let dy = 2 + (next(2).unsigned_abs() as u32);
+            for i in 0..=dy {
+                for j in 0..3u32 {
+                    let c = next(3);
+                    if c != 0 {
+                        p = &p + &MPoly::term(Rat::from_i64(c), crate::poly::Monomial::var(y, i).mul(&crate::poly::Monomial::var(x, j)));
+                    }
+                }
+            }
+            polys.push(p);
+        }
+        let mut compared = 0;
+        for p in &polys {
+            if p.degree_in(y) < 2 || p.vars().len() != 2 {
+                continue;
+            }
+            for a in &points {
+                let vars = [x];
+                let coords = [a.clone()];
+                let pt = Point::new(&vars, &coords);
+                let coeffs = p.coeffs_in(y);
+                let deg = coeffs.len() - 1;
+                if sign_at(&coeffs[deg], pt, &b).unwrap() == Sign::Zero {
+                    continue;
+                }
+                let alg = [(x, a)];
+                let fast = count_by_subresultants(p, y, &alg, deg, pt, &b).unwrap().expect("applies");
+                let sturm = count_real_roots_at(p, y, &coeffs, deg, pt, &b).unwrap();
+                assert_eq!(fast, sturm, "{p} at x = {a:?}");
+                compared += 1;
+            }
+        }
+        assert!(compared > 200, "only {compared} comparisons");
+    }
+}
