@@ -387,13 +387,17 @@ try {
       acceleration_bounds: [['-1/10', '1/10'], ['-1/10', '1/10']], obstacles: [{ name: 'd', region: '(x-1)^2+(y-1/2)^2<=1/4' }] };
     await page.evaluate(() => { document.querySelector('#panel-scene .panel details:nth-of-type(3)').open = true; });
     await page.fill('#budget', '1000000');
+    // The budget edit re-solves the previous scene live: let that finish first, so its verdict
+    // cannot be taken for this file's.
+    await page.waitForFunction(() => document.querySelector('#status').dataset.busy !== '1', null, { timeout: TIMEOUT });
     await page.setInputFiles('#import-file', { name: 'moving-start.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(scene)) });
     await page.waitForFunction(() => document.querySelector('#verdict').dataset.verdict === 'unknown', null, { timeout: TIMEOUT });
     const v = await verdict();
     // A file whose mistake is in a point: the error names the field and marks that input.
     const bad = { ...scene, goal: { position: ['2', 'abc'] } };
     await page.setInputFiles('#import-file', { name: 'bad-goal.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(bad)) });
-    await page.waitForFunction(() => document.querySelector('#verdict').dataset.verdict === 'error', null, { timeout: TIMEOUT });
+    // Wait for this file's error (a stale verdict of the previous solve may show for a moment).
+    await page.waitForFunction(() => document.querySelector('#verdict').dataset.verdict === 'error' && /goal\.position\[1\]/.test(document.querySelector('#verdict-reason').textContent), null, { timeout: TIMEOUT }).catch(() => {});
     expect(/goal\.position\[1\]/.test(await page.textContent('#verdict-reason')), 'the error does not name goal.position[1]');
     expect((await page.getAttribute('#points > li:last-child input[data-axis="1"]', 'aria-invalid')) === 'true', 'the goal y input is not marked');
     expect((await page.getAttribute('#points > li:last-child input[data-axis="0"]', 'aria-invalid')) !== 'true', 'the goal x input is marked');
@@ -457,8 +461,10 @@ try {
       acceleration_bounds: [['-1', '1'], ['-1', '1']], obstacles: [{ name: 'far disk', region: '(x-100)^2 + (y-5)^2 <= 1' }] };
     await page.setInputFiles('#import-file', { name: 'long.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(long)) });
     await page.waitForFunction(() => document.querySelector('#status').dataset.busy === '1');
-    await page.waitForTimeout(300);
-    expect(!(await page.isDisabled('#cancel')), 'cancel is disabled during a long job');
+    // The 900 waypoints take about 0.4-0.6 s in wasm now (they took several seconds before the
+    // planner's and the gcd's speed-ups): cancel soon after the job has started.
+    await page.waitForTimeout(30);
+    expect(!(await page.isDisabled('#cancel')), 'cancel is disabled during a long job (did it finish within 30 ms?)');
     const t = Date.now();
     await page.click('#cancel');
     await page.waitForFunction(() => document.querySelector('#verdict-word').textContent === 'cancelled');
