@@ -181,29 +181,12 @@ pub fn check_whole_segment(p: &Problem, cert: &WholeSegmentCertificate, field: &
     let cad = QeOptions { method: crate::qe::Method::Cad, ..QeOptions::default() };
     let out = eliminate(&ws.sentence, &cad, budget)?;
     let holds = out.result == Formula::False;
-    let mut violations = Vec::new();
-    if !holds {
-        violations.push(Violation {
-            segment: i,
-            constraint: constraint.clone(),
-            message: format!("segment {i}: not a certificate: the whole-segment sentence ({how}) is {} (decided by {}): some member of the family avoids every obstacle at all times", out.result, out.method),
-            time: None,
-            global_time: None,
-            position: None,
-            worst: None,
-        });
-    }
-    Ok(Report {
-        ok: holds,
-        violations,
-        checks: vec![Check { segment: i, constraint, holds }],
-        patterns: Vec::new(),
-        nearest_approach: Vec::new(),
-        method: format!(
-            "exact: the whole-segment sentence '{rebuilt}' ({how}; scaled coefficients A_j = c_j T^(j+k), fractions s = t/T), rebuilt from the problem independently of the planner's search and decided by {}: {}{planner}",
-            out.method, out.result
-        ),
-    })
+    let message = format!("segment {i}: not a certificate: the whole-segment sentence ({how}) is {} (decided by {}): some member of the family avoids every obstacle at all times", out.result, out.method);
+    let method = format!(
+        "exact: the whole-segment sentence '{rebuilt}' ({how}; scaled coefficients A_j = c_j T^(j+k), fractions s = t/T), rebuilt from the problem independently of the planner's search and decided by {}: {}{planner}",
+        out.method, out.result
+    );
+    Ok(report(i, constraint, holds, message, method))
 }
 
 /// Re-check a time-set certificate (see the module header); the report says `ok` when the
@@ -296,33 +279,27 @@ pub fn check_time_set(p: &Problem, cert: &TimeSetCertificate, field: &str, budge
     let unit = if cert.fractions { "fractions s = t/T" } else { "local times" };
     let times: Vec<String> = cert.times.iter().map(|t| t.to_string()).collect();
     let constraint = format!("infeasibility certificate: segment {i}, {unit} {{{}}}", times.join(", "));
-    let mut violations = Vec::new();
-    if !holds {
-        violations.push(Violation {
-            segment: i,
-            constraint: constraint.clone(),
-            message: format!(
-                "segment {i}: the time set is not a certificate: some member of the family avoids every obstacle and stays in the workspace at each of these times ({how}; the relaxation decided by {} is {})",
-                out.method, out.result
-            ),
-            time: None,
-            global_time: None,
-            position: None,
-            worst: None,
-        });
-    }
-    Ok(Report {
-        ok: holds,
-        violations,
-        checks: vec![Check { segment: i, constraint, holds }],
-        patterns: Vec::new(),
-        nearest_approach: Vec::new(),
-        method: format!(
-            "exact: the finite relaxation 'ex all input coefficients{}{}: the boundary equations and, at each time, outside every obstacle and inside the workspace' ({how}), built from the problem independently of the planner's search and decided by {}: {}",
-            if free_t { " and T" } else { "" },
-            if shared { ", and the waypoint velocities shared under continuity (the segment alone: a relaxation of the coupled problem)" } else { "" },
-            out.method,
-            out.result
-        ),
-    })
+    let message = format!(
+        "segment {i}: the time set is not a certificate: some member of the family avoids every obstacle and stays in the workspace at each of these times ({how}; the relaxation decided by {} is {})",
+        out.method, out.result
+    );
+    let method = format!(
+        "exact: the finite relaxation 'ex all input coefficients{}{}: the boundary equations and, at each time, outside every obstacle and inside the workspace' ({how}), built from the problem independently of the planner's search and decided by {}: {}",
+        if free_t { " and T" } else { "" },
+        if shared { ", and the waypoint velocities shared under continuity (the segment alone: a relaxation of the coupled problem)" } else { "" },
+        out.method,
+        out.result
+    );
+    Ok(report(i, constraint, holds, message, method))
+}
+
+/// The report of one certificate check: `ok` and the single check are `holds`; a failure is one
+/// violation of the segment carrying `message`.
+fn report(i: usize, constraint: String, holds: bool, message: String, method: String) -> Report {
+    let violations = if holds {
+        Vec::new()
+    } else {
+        vec![Violation { segment: i, constraint: constraint.clone(), message, time: None, global_time: None, position: None, worst: None }]
+    };
+    Report { ok: holds, violations, checks: vec![Check { segment: i, constraint, holds }], patterns: Vec::new(), nearest_approach: Vec::new(), method }
 }
