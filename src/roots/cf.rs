@@ -25,7 +25,7 @@ use crate::arith::{Int, Rat, Sign};
 use crate::budget::{cost, Budget, BudgetExceeded};
 
 use super::bounds::ceil_div;
-use super::descartes::{shift_words, variations_capped, Piece, STAGE};
+use super::descartes::{shift_words, Piece, STAGE};
 use super::fixed::Fx;
 #[cfg(test)]
 use super::descartes::CF_DEPTH;
@@ -44,17 +44,37 @@ use super::descartes::CF_DEPTH;
 /// `ceil((t_j + b_i - b_j + 1) / (j - i))` overestimates `log2 (2^(t_j) |a_i| / a_j)^(1/(j-i))`,
 /// and the pick is the least such exponent.
 pub(crate) fn lmq_log2(c: &[Int]) -> Option<i64> {
-    let n = c.len().checked_sub(1)?;
-    let s = c[n].sign();
-    if s == Sign::Zero {
+    let sg: Vec<i8> = c.iter().map(|x| match x.sign() {
+        Sign::Negative => -1,
+        Sign::Zero => 0,
+        Sign::Positive => 1,
+    }).collect();
+    let bl: Vec<i64> = c.iter().map(|x| x.bit_len() as i64).collect();
+    lmq_log2_of(&sg, &bl)
+}
+
+/// [`lmq_log2`] of a fixed-width vector's coefficients, read backwards when `reversed` (the
+/// bound for `y^n h(1 / y)`, whose positive roots are the inverses of `h`'s).
+fn lmq_log2_fx(h: &Fx, reversed: bool) -> Option<i64> {
+    let n = h.len();
+    let at = |i: usize| if reversed { n - 1 - i } else { i };
+    let sg: Vec<i8> = (0..n).map(|i| h.sign(at(i))).collect();
+    let bl: Vec<i64> = (0..n).map(|i| h.coef_bit_len(at(i)) as i64).collect();
+    lmq_log2_of(&sg, &bl)
+}
+
+/// The LMQ bound from the coefficients' signs (-1, 0, 1) and exact bit lengths.
+fn lmq_log2_of(sg: &[i8], bl: &[i64]) -> Option<i64> {
+    let n = sg.len().checked_sub(1)?;
+    let s = sg[n];
+    if s == 0 {
         return None;
     }
-    let bl: Vec<i64> = c.iter().map(|x| x.bit_len() as i64).collect();
-    let pos: Vec<usize> = (0..=n).filter(|&j| c[j].sign() == s).collect();
+    let pos: Vec<usize> = (0..=n).filter(|&j| sg[j] == s).collect();
     let mut t = vec![1i64; pos.len()];
     let mut best: Option<i64> = None;
     for i in (0..n).rev() {
-        if c[i].is_zero() || c[i].sign() == s {
+        if sg[i] == 0 || sg[i] == s {
             continue;
         }
         let start = pos.partition_point(|&j| j <= i);
@@ -73,51 +93,37 @@ pub(crate) fn lmq_log2(c: &[Int]) -> Option<i64> {
     best
 }
 
-fn max_bits(h: &[Int]) -> u64 {
-    h.iter().map(Int::bit_len).max().unwrap_or(0) as u64
-}
-
-/// Divide out the largest power of two common to all coefficients.
-fn remove_two_content(h: &mut [Int]) {
-    let tz = h.iter().filter_map(Int::trailing_zeros).min().unwrap_or(0);
-    if tz > 0 {
-        for x in h.iter_mut() {
-            *x = x.shr_floor(tz);
-        }
-    }
-}
-
-/// `h(y) -> h(y + 2^t)` in place, charged first: coefficient `i` times `2^(t i)`, a Taylor shift
-/// by one in fixed width ([`Fx`]), coefficient `i` divided by `2^(t i)` (exact, since
-/// `h(y + 2^t)` has integer coefficients).
-fn shift_pow2(h: &mut Vec<Int>, t: u64, budget: &Budget) -> Result<(), BudgetExceeded> {
-    let n = h.len() as u64;
-    let grown = max_bits(h).saturating_add(n.saturating_mul(t));
+/// Charge a Taylor shift by one of `h` (at most `grown` bits wide before it) and its copy.
+fn charge_shift(n: u64, grown: u64, budget: &Budget) -> Result<(), BudgetExceeded> {
     budget.alloc(STAGE, 2 * u128::from(n) * u128::from(cost::limbs(grown.saturating_add(n))))?;
-    budget.charge_words(STAGE, shift_words(n, grown, 1) + 4 * u128::from(n) * u128::from(cost::limbs(grown.saturating_add(n))))?;
-    let t = t as usize;
-    if t > 0 {
-        for (i, x) in h.iter_mut().enumerate() {
-            *x = x.shl(t * i);
-        }
-    }
-    let mut fx = Fx::from_ints(h, n);
-    fx.taylor_shift_one();
-    *h = fx.to_ints();
-    if t > 0 {
-        for (i, x) in h.iter_mut().enumerate() {
-            *x = x.shr_floor(t * i);
-        }
-    }
-    remove_two_content(h);
+    budget.charge_words(STAGE, shift_words(n, grown, 1) + 4 * u128::from(n) * u128::from(cost::limbs(grown.saturating_add(n))))
+}
+
+/// `h(y + 1)` into `out` (buffers reused), charged first, with powers of two divided out.
+fn shifted_one_into(h: &Fx, out: &mut Fx, budget: &Budget) -> Result<(), BudgetExceeded> {
+    let n = h.len() as u64;
+    charge_shift(n, h.bits(), budget)?;
+    h.copy_with_room(n, out);
+    out.taylor_shift_one();
+    out.remove_two_content();
     Ok(())
 }
 
-/// `(y + 1)^n h(1 / (y + 1))`, charged first.
-pub(crate) fn invert_shift(h: &[Int], budget: &Budget) -> Result<Vec<Int>, BudgetExceeded> {
-    let mut r: Vec<Int> = h.iter().rev().cloned().collect();
-    shift_pow2(&mut r, 0, budget)?;
-    Ok(r)
+/// `(y + 1)^n h(1 / (y + 1))` into `out`, charged first, with powers of two divided out.
+fn invert_shift_into(h: &Fx, out: &mut Fx, budget: &Budget) -> Result<(), BudgetExceeded> {
+    let n = h.len() as u64;
+    charge_shift(n, h.bits(), budget)?;
+    h.reversed_with_room(n, out);
+    out.taylor_shift_one();
+    out.remove_two_content();
+    Ok(())
+}
+
+/// `(y + 1)^n h(1 / (y + 1))`, charged first: the node a bisection hands over.
+pub(crate) fn invert_shift(h: &Fx, budget: &Budget) -> Result<Fx, BudgetExceeded> {
+    let mut out = Fx::empty();
+    invert_shift_into(h, &mut out, budget)?;
+    Ok(out)
 }
 
 /// A Möbius map `y -> (a y + b) / (c y + d)`.
@@ -149,70 +155,82 @@ impl Mobius {
 ///
 /// # Errors
 /// [`BudgetExceeded`] in stage `"root isolation"`: every shift is charged by its size first.
-pub(crate) fn isolate_cf(h: Vec<Int>, to_caller: &dyn Fn(Rat) -> Rat, budget: &Budget, out: &mut Vec<Piece>) -> Result<(), BudgetExceeded> {
+pub(crate) fn isolate_cf(h: Fx, to_caller: &dyn Fn(Rat) -> Rat, budget: &Budget, out: &mut Vec<Piece>) -> Result<(), BudgetExceeded> {
     let m0 = Mobius { a: Int::zero(), b: Int::one(), c: Int::one(), d: Int::one() };
     let mut stack = vec![(h, m0)];
-    while let Some((mut h, mut m)) = stack.pop() {
+    // Coefficient buffers of finished nodes, reused (a node's shifts allocate nothing then).
+    let mut pool: Vec<Fx> = Vec::new();
+    while let Some((h, mut m)) = stack.pop() {
         if h.len() <= 1 {
+            pool.push(h);
             continue;
         }
         // Descartes on (0, inf) directly (a count of 0 or 1 is exact).
         budget.charge_words(STAGE, h.len() as u128)?;
-        match variations_capped(&h, 2) {
-            0 => continue,
+        match h.variations_capped(2) {
+            0 => {
+                pool.push(h);
+                continue;
+            }
             1 => {
                 let (p, q) = (to_caller(m.at_zero()), to_caller(m.at_inf()));
                 out.push(if p < q { Piece::Open(p, q) } else { Piece::Open(q, p) });
+                pool.push(h);
                 continue;
             }
             _ => {}
         }
         // Step 1: shift by the lower bound on the positive roots, when it is at least 1.
-        let rev: Vec<Int> = h.iter().rev().cloned().collect();
-        budget.charge_words(STAGE, (h.len() as u128).pow(2) / 4 + h.len() as u128)?;
-        if let Some(u) = lmq_log2(&rev) {
+        budget.charge_words(STAGE, (h.len() as u128).pow(2) / 4 + 2 * h.len() as u128)?;
+        if let Some(u) = lmq_log2_fx(&h, true) {
             if u <= 0 {
                 // Every positive root is >= 2^t >= 1: scale by 2^t (so the roots are >= 1),
                 // then shift by one. Scaling rather than shifting by 2^t: a bound that is off by
                 // a factor would otherwise take one huge shift per factor it is off by, while the
                 // scaled roots are small numbers that unit steps resolve.
                 let t = (-u) as usize;
-                if t > 0 {
+                let mut g = pool.pop().unwrap_or_else(Fx::empty);
+                let h = if t > 0 {
                     let n = h.len() as u64;
-                    let grown = max_bits(&h).saturating_add(n.saturating_mul(t as u64));
+                    let grown = h.bits().saturating_add(n.saturating_mul(t as u64));
                     budget.alloc(STAGE, u128::from(n) * u128::from(cost::limbs(grown)))?;
                     budget.charge_words(STAGE, 2 * u128::from(n) * u128::from(cost::limbs(grown)))?;
-                    for (i, x) in h.iter_mut().enumerate() {
-                        *x = x.shl(t * i);
-                    }
-                    remove_two_content(&mut h);
+                    h.scaled_by_pow2_into(t, 0, &mut g);
+                    g.remove_two_content();
+                    pool.push(h);
                     m.a = m.a.shl(t);
                     m.c = m.c.shl(t);
-                }
-                shift_pow2(&mut h, 0, budget)?;
+                    std::mem::replace(&mut g, pool.pop().unwrap_or_else(Fx::empty))
+                } else {
+                    h
+                };
+                shifted_one_into(&h, &mut g, budget)?;
+                pool.push(h);
                 m.b += &m.a;
                 m.d += &m.c;
-                if h[0].is_zero() {
+                if g.is_zero_at(0) {
                     out.push(Piece::Exact(to_caller(m.at_zero())));
-                    h.remove(0);
+                    g.drop_first();
                 }
                 // The bound again on the shifted polynomial (its variations may have dropped).
-                stack.push((h, m));
+                stack.push((g, m));
                 continue;
             }
         }
         // Step 2: split at 1.
-        let mut right = h.clone();
-        shift_pow2(&mut right, 0, budget)?;
-        let mut left = invert_shift(&h, budget)?;
+        let mut right = pool.pop().unwrap_or_else(Fx::empty);
+        shifted_one_into(&h, &mut right, budget)?;
+        let mut left = pool.pop().unwrap_or_else(Fx::empty);
+        invert_shift_into(&h, &mut left, budget)?;
+        pool.push(h);
         let mr = Mobius { a: m.a.clone(), b: &m.a + &m.b, c: m.c.clone(), d: &m.c + &m.d };
         let ml = Mobius { a: m.b.clone(), b: &m.a + &m.b, c: m.d.clone(), d: &m.c + &m.d };
-        if right[0].is_zero() {
+        if right.is_zero_at(0) {
             // h(1) = 0: the root is the image of 1; y divides both children.
             out.push(Piece::Exact(to_caller(mr.at_zero())));
-            right.remove(0);
-            debug_assert!(left[0].is_zero());
-            left.remove(0);
+            right.drop_first();
+            debug_assert!(left.is_zero_at(0));
+            left.drop_first();
         }
         stack.push((left, ml));
         stack.push((right, mr));
@@ -366,15 +384,54 @@ mod tests {
         assert_eq!(Fx::from_ints(&v, 5).to_ints(), v);
     }
 
+    /// The fixed-width shifts of the continued fractions against the general-integer
+    /// reference: `h(y + 1)`, `(y + 1)^n h(1 / (y + 1))` and `h(2^t y)`, each with powers of two
+    /// divided out, and the exact bit lengths the LMQ bound reads.
     #[test]
-    fn shift_pow2_matches_naive() {
-        let mut h = ints(&[3, -5, 0, 7, -1]);
-        shift_pow2(&mut h, 3, &Budget::unlimited()).unwrap();
-        // h(y + 8) by direct expansion
-        let mut want = ints(&[3, -5, 0, 7, -1]);
-        super::super::descartes::taylor_shift(&mut want, &Int::from(8));
-        let tz = want.iter().filter_map(Int::trailing_zeros).min().unwrap_or(0);
-        let want: Vec<Int> = want.iter().map(|x| x.shr_floor(tz)).collect();
-        assert_eq!(h, want);
+    fn fixed_shifts_match_naive() {
+        let strip = |mut v: Vec<Int>| {
+            let tz = v.iter().filter_map(Int::trailing_zeros).min().unwrap_or(0);
+            for x in v.iter_mut() {
+                *x = x.shr_floor(tz);
+            }
+            v
+        };
+        let cases = [ints(&[3, -5, 0, 7, -1]), ints(&[-8, 0, 0, 4]), ints(&[1 << 40, -(1 << 62), 3, i64::MIN + 1, 5]), ints(&[-1, -2, -4, -8, -1 << 20])];
+        for h in &cases {
+            let fx = Fx::from_ints(h, 0);
+            let mut out = Fx::empty();
+            shifted_one_into(&fx, &mut out, &Budget::unlimited()).unwrap();
+            let mut want = h.clone();
+            super::super::descartes::taylor_shift(&mut want, &Int::one());
+            assert_eq!(out.to_ints(), strip(want), "shift of {h:?}");
+            invert_shift_into(&fx, &mut out, &Budget::unlimited()).unwrap();
+            let mut want: Vec<Int> = h.iter().rev().cloned().collect();
+            super::super::descartes::taylor_shift(&mut want, &Int::one());
+            assert_eq!(out.to_ints(), strip(want), "inverted shift of {h:?}");
+            for t in [1usize, 3, 64, 70] {
+                fx.scaled_by_pow2_into(t, 5, &mut out);
+                let want: Vec<Int> = h.iter().enumerate().map(|(i, x)| x.shl(t * i)).collect();
+                assert_eq!(out.to_ints(), want, "scaling of {h:?} by 2^{t}");
+            }
+            for i in 0..h.len() {
+                assert_eq!(fx.coef_bit_len(i), h[i].bit_len() as u64, "bit length of {}", h[i]);
+            }
+            assert_eq!(lmq_log2_fx(&fx, false), lmq_log2(h));
+            let rev: Vec<Int> = h.iter().rev().cloned().collect();
+            assert_eq!(lmq_log2_fx(&fx, true), lmq_log2(&rev));
+        }
+        // Bit lengths across limb boundaries and at powers of two, both signs.
+        let mut v = Vec::new();
+        for k in [0usize, 1, 2, 62, 63, 64, 65, 127, 128, 129, 200] {
+            for d in [-1i64, 0, 1] {
+                let x = Int::one().shl(k) + Int::from(d);
+                v.push(x.clone());
+                v.push(-x);
+            }
+        }
+        let fx = Fx::from_ints(&v, 3);
+        for (i, x) in v.iter().enumerate() {
+            assert_eq!(fx.coef_bit_len(i), x.bit_len() as u64, "bit length of {x}");
+        }
     }
 }

@@ -19,7 +19,9 @@
 //! * a root at a midpoint is recognised as a zero constant term of the right child, recorded
 //!   exactly, and divided out of both children (so no node polynomial vanishes at 0 or 1).
 
-use crate::arith::{Int, Rat, Sign};
+use crate::arith::{Int, Rat};
+#[cfg(test)]
+use crate::arith::Sign;
 use crate::budget::{cost, Budget, BudgetExceeded};
 use crate::poly::ZPoly;
 
@@ -62,6 +64,7 @@ fn first_sign(a: &[Int]) -> Sign {
 }
 
 /// Sign variations of `a` (zeros skipped), stopping at `cap`.
+#[cfg(test)]
 pub(crate) fn variations_capped(a: &[Int], cap: u32) -> u32 {
     let mut last = Sign::Zero;
     let mut v = 0;
@@ -289,7 +292,7 @@ pub(crate) fn isolate_positive(p: &ZPoly, budget: &Budget, out: &mut Vec<Piece>)
             2 if depth >= deep => {
                 // Still unresolved deep in the tree: continued fractions from here (the node's
                 // roots in (0, 1) are those of (y + 1)^n g(1 / (y + 1)) in (0, inf)).
-                let h = super::cf::invert_shift(&g.to_ints(), budget)?;
+                let h = super::cf::invert_shift(&g, budget)?;
                 let to_caller = |x: Rat| (Rat::from_int(c.clone()) + x).mul_pow2(k - depth);
                 super::cf::isolate_cf(h, &to_caller, budget, out)?;
                 pool.push(g);

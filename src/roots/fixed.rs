@@ -335,14 +335,49 @@ impl Fx {
     /// room for `extra` more bits beyond that, written into `out`.
     pub(crate) fn scaled_left_into(&self, extra: u64, out: &mut Fx) {
         let n = self.len.saturating_sub(1);
-        let w = width_for(self.bits() + n as u64 + extra);
+        self.remapped_into(|i| i, |i| n - i, n as u64, extra, out);
+    }
+
+    /// The exact bit length of `|coefficient i|` (0 for zero), from its two's complement
+    /// limbs: for a negative value `v`, `!v = |v| - 1`, one bit shorter exactly when `|v|` is a
+    /// power of two.
+    pub(crate) fn coef_bit_len(&self, i: usize) -> u64 {
+        let c = self.coef(i);
+        let neg = (c[self.w - 1] as i64) < 0;
+        let mut bl = 0u64;
+        let mut ones_below = true; // whether the magnitude (or !v) is 2^bl - 1 so far
+        for (j, &l) in c.iter().enumerate().rev() {
+            let x = if neg { !l } else { l };
+            if x != 0 {
+                bl = j as u64 * 64 + u64::from(64 - x.leading_zeros());
+                let top_ok = (x.wrapping_add(1) & x) == 0; // x = 2^k - 1 within this limb
+                ones_below = top_ok && c[..j].iter().all(|&y| (if neg { !y } else { y }) == u64::MAX);
+                break;
+            }
+        }
+        if !neg {
+            return bl;
+        }
+        // !v = |v| - 1 has `bl` bits; |v| has one more iff !v = 2^bl - 1.
+        if bl == 0 || ones_below {
+            bl + 1
+        } else {
+            bl
+        }
+    }
+
+    /// Coefficient `src_index(i)` shifted left by `shift(i)` bits, for every `i`, into `out` at
+    /// the width for the widest shifted value plus `extra` bits of room (`max_shift` bounds
+    /// every `shift(i)`).
+    fn remapped_into(&self, src_index: impl Fn(usize) -> usize, shift: impl Fn(usize) -> usize, max_shift: u64, extra: u64, out: &mut Fx) {
+        let w = width_for(self.bits().saturating_add(max_shift).saturating_add(extra));
         out.w = w;
         out.len = self.len;
         out.d.clear();
         out.d.resize(w * self.len, 0);
         for i in 0..self.len {
-            let s = n - i;
-            let c = self.coef(i);
+            let s = shift(i);
+            let c = self.coef(src_index(i));
             let ext = if (c[self.w - 1] as i64) < 0 { u64::MAX } else { 0 };
             let get = |j: isize| -> u64 {
                 if j < 0 {
@@ -362,6 +397,24 @@ impl Fx {
                 *l = hi | lo;
             }
         }
+    }
+
+    /// A copy into `out` at the width for the coefficients plus `extra` bits of room (wider or
+    /// narrower than `self`'s).
+    pub(crate) fn copy_with_room(&self, extra: u64, out: &mut Fx) {
+        self.remapped_into(|i| i, |_| 0, 0, extra, out);
+    }
+
+    /// The reversed coefficients (`y^n a(1 / y)`) into `out`, with `extra` bits of room.
+    pub(crate) fn reversed_with_room(&self, extra: u64, out: &mut Fx) {
+        let n = self.len;
+        self.remapped_into(|i| n - 1 - i, |_| 0, 0, extra, out);
+    }
+
+    /// `a(2^t y)` (coefficient `i` shifted left by `t i`) into `out`, with `extra` bits of room.
+    pub(crate) fn scaled_by_pow2_into(&self, t: usize, extra: u64, out: &mut Fx) {
+        let max = (t as u64).saturating_mul(self.len.saturating_sub(1) as u64);
+        self.remapped_into(|i| i, |i| t * i, max, extra, out);
     }
 
     /// Divide out the largest power of two common to all coefficients.
@@ -414,6 +467,7 @@ impl Fx {
     }
 
     /// The coefficients as general integers.
+    #[cfg(test)]
     pub(crate) fn to_ints(&self) -> Vec<Int> {
         (0..self.len).map(|i| fx_to_int(self.coef(i))).collect()
     }
