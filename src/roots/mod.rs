@@ -39,7 +39,7 @@ mod fixed;
 pub(crate) mod refine;
 pub mod sturm;
 
-use crate::arith::{Int, Rat};
+use crate::arith::{Int, Rat, Sign};
 use crate::budget::{Budget, BudgetExceeded};
 use crate::poly::{UPoly, ZPoly};
 use std::fmt;
@@ -187,19 +187,43 @@ fn roots_of_square_free(f: &ZPoly, budget: &Budget) -> Result<Vec<RootKind>, Bud
     // no point k / lc(f) has none. When every piece holds at most two (an integer polynomial's
     // brackets of width below 1, say), the search below costs at most two evaluations a piece,
     // less than the modular filter.
-    let lc = Rat::from_int(f.lc().abs());
+    let lc = f.lc().abs();
     let n_open = pieces.iter().filter(|p| matches!(p, Piece::Open(..))).count();
     budget.charge_words(STAGE, 4 * n_open as u128 * u128::from(crate::budget::cost::limbs(f.lc().bit_len() as u64 + 64)))?;
-    let lattice = |a: &Rat, b: &Rat| (b * &lc).ceil() - (a * &lc).floor() - Int::one();
-    let counts: Vec<Int> = pieces.iter().filter_map(|p| if let Piece::Open(a, b) = p { Some(lattice(a, b)) } else { None }).collect();
-    let any_lattice = counts.iter().any(|c| c.is_positive());
-    let few = counts.iter().all(|c| c <= &Int::from(2u32));
+    // The points k / lc strictly inside (a, b): k from floor(a lc) + 1 to ceil(b lc) - 1.
+    let span = |a: &Rat, b: &Rat| (floor_times(a, &lc) + Int::one(), -floor_times(&-b, &lc) - Int::one());
+    let spans: Vec<Option<(Int, Int)>> = pieces.iter().map(|p| if let Piece::Open(a, b) = p { Some(span(a, b)) } else { None }).collect();
+    let count = |s: &Option<(Int, Int)>| s.as_ref().map_or(Int::zero(), |(k0, k1)| k1 - k0 + Int::one());
+    let any_lattice = spans.iter().any(|s| count(s).is_positive());
+    let few = spans.iter().all(|s| count(s) <= Int::from(2u32));
     let search = any_lattice && (few || may_have_rational_root(f, budget)?);
     let mut out = Vec::with_capacity(pieces.len());
-    for p in pieces {
+    for (p, sp) in pieces.into_iter().zip(&spans) {
+        let n_lattice = count(sp);
         match p {
             Piece::Exact(r) => out.push(RootKind::Exact(r)),
-            Piece::Open(a, b) if a.is_dyadic() && b.is_dyadic() && (!search || !lattice(&a, &b).is_positive()) => out.push(RootKind::Between(a, b)),
+            Piece::Open(a, b) if a.is_dyadic() && b.is_dyadic() && (!search || !n_lattice.is_positive()) => out.push(RootKind::Between(a, b)),
+            Piece::Open(a, b) if a.is_dyadic() && b.is_dyadic() && n_lattice <= Int::from(2u32) => {
+                // One or two candidates k / lc: test them directly. A bracket (and its sign at
+                // `a`, which may itself be a root found as a bisection midpoint) is only needed
+                // to narrow, and a root that is none of them is irrational, as `Between` says.
+                let (first, last) = sp.clone().expect("an open piece has a span");
+                let mut k = first;
+                let mut exact = None;
+                while k <= last {
+                    let x = Rat::new(k.clone(), lc.clone());
+                    refine::charge_eval(f, &x, STAGE, budget)?;
+                    if refine::sign_at(f, &x) == Sign::Zero {
+                        exact = Some(x);
+                        break;
+                    }
+                    k += Int::one();
+                }
+                out.push(match exact {
+                    Some(x) => RootKind::Exact(x),
+                    None => RootKind::Between(a, b),
+                });
+            }
             Piece::Open(a, b) => {
                 let mut br = Bracket::new(f, a, b, STAGE, budget)?;
                 // Continued fractions give rational ends: dyadic ones keep refinement on its
@@ -220,6 +244,16 @@ fn roots_of_square_free(f: &ZPoly, budget: &Budget) -> Result<Vec<RootKind>, Bud
         }
     }
     Ok(out)
+}
+
+/// `floor(x m)` for an integer `m > 0`: a shift when `x` is dyadic (no gcd of a rational
+/// product).
+fn floor_times(x: &Rat, m: &Int) -> Int {
+    if x.is_dyadic() {
+        let e = x.denom().trailing_zeros().unwrap_or(0);
+        return (x.numer() * m).shr_floor(e);
+    }
+    (x * &Rat::from_int(m.clone())).floor()
 }
 
 fn lower(k: &RootKind) -> &Rat {
