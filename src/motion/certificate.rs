@@ -135,18 +135,18 @@ pub fn check(p: &Problem, cert: &Certificate, field: &str, budget: &Budget) -> R
 /// half of it on the exists-forall decision and virtual substitution, which the sentence
 /// defeats); the report is `ok` when it is false. A
 /// sentence given in the certificate that is not the rebuilt one is reported, not decided.
+/// A segment whose waypoint states are shared (`continuity`) is rebuilt with them as unknowns:
+/// the segment alone, a relaxation of the coupled problem, so false still proves the coupled
+/// problem infeasible.
 ///
 /// # Errors
-/// [`Error::Invalid`] for a segment whose waypoint states are shared (`continuity`) or whose
-/// boundary equations are not linear in the scaled coordinates; budget errors.
+/// [`Error::Invalid`] for a segment whose boundary equations are not linear in the scaled
+/// coordinates; budget errors.
 pub fn check_whole_segment(p: &Problem, cert: &WholeSegmentCertificate, field: &str, budget: &Budget) -> Result<Report> {
     let i = cert.segment;
-    if (1..p.integrators).any(|j| p.shares(i, j) || p.shares(i + 1, j)) {
-        return Err(Error::invalid(format!("{field}.kind"), format!("segment {i} shares waypoint states (continuity); the whole-segment sentence is built for a segment with given end states"))
-            .with_hint("plan gives time-set certificates for such segments"));
-    }
+    let shared = super::wholesegment::Shared::of(p, i);
     let states = p.states();
-    let ws = super::wholesegment::build(p, states[i], states[i + 1], p.durations[i].as_ref(), budget).map_err(|e| match e {
+    let ws = super::wholesegment::build(p, states[i], states[i + 1], p.durations[i].as_ref(), &shared, budget).map_err(|e| match e {
         Error::Unsupported { what, .. } => Error::invalid(format!("{field}.kind"), what),
         other => other,
     })?;
@@ -156,6 +156,11 @@ pub fn check_whole_segment(p: &Problem, cert: &WholeSegmentCertificate, field: &
         super::wholesegment::DurationRole::Free => "the duration T an unknown (T > 0), the bounds included".to_string(),
         super::wholesegment::DurationRole::Fixed(t) => format!("the fixed duration T = {t}, the bounds included"),
         super::wholesegment::DurationRole::Scaled => "T = 1: rest to rest with a free duration, whose time change carries every duration's family to this one (the bounds left out: a relaxation)".to_string(),
+    };
+    let how = if ws.coupled {
+        format!("{how}; the waypoint states shared under continuity are unknowns W_m = T^m x^(m): this segment alone, its neighbours' constraints dropped, a relaxation of the coupled problem")
+    } else {
+        how
     };
     let planner = cert.method.as_ref().map(|m| format!("; plan named the method {m}")).unwrap_or_default();
     if let Some(given) = &cert.sentence {
@@ -178,13 +183,14 @@ pub fn check_whole_segment(p: &Problem, cert: &WholeSegmentCertificate, field: &
             });
         }
     }
-    let cad = QeOptions { method: crate::qe::Method::Cad, ..QeOptions::default() };
-    let out = eliminate(&ws.sentence, &cad, budget)?;
-    let holds = out.result == Formula::False;
-    let message = format!("segment {i}: not a certificate: the whole-segment sentence ({how}) is {} (decided by {}): some member of the family avoids every obstacle at all times", out.result, out.method);
+    // Decided by CAD part by part (`all s` over `and`, `ex` over conjuncts that share no
+    // parameter: an equivalence), the parts rebuilt here from the rebuilt sentence's pieces.
+    let (truth, by, _) = ws.decide_parts(budget)?;
+    let holds = truth == Some(false);
+    let value = match truth { Some(true) => "true", Some(false) => "false", None => "not decided to a truth value" };
+    let message = format!("segment {i}: not a certificate: the whole-segment sentence ({how}) is {value} (decided by {by}): some member of the family avoids every obstacle at all times");
     let method = format!(
-        "exact: the whole-segment sentence '{rebuilt}' ({how}; scaled coefficients A_j = c_j T^(j+k), fractions s = t/T), rebuilt from the problem independently of the planner's search and decided by {}: {}{planner}",
-        out.method, out.result
+        "exact: the whole-segment sentence '{rebuilt}' ({how}; scaled coefficients A_j = c_j T^(j+k), fractions s = t/T), rebuilt from the problem independently of the planner's search and decided by {by}: {value}{planner}"
     );
     Ok(report(i, constraint, holds, message, method))
 }

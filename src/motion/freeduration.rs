@@ -358,21 +358,24 @@ pub(crate) fn refine_with(p: &Problem, from: &State, to: &State, cl: &Clearance,
 }
 
 /// The complete fallback (module [`super::wholesegment`]): the sentence over every time of the
-/// segment, decided by CAD under its share; `reached` says what the refinement reached.
-fn whole_segment(p: &Problem, from: &State, to: &State, fixed: Option<&Rat>, reached: &str, mut report: CurvedReport, budget: &Budget) -> Result<Outcome> {
-    let has_bounds = p.velocity_bounds.iter().chain(&p.acceleration_bounds).any(|b| b.is_some());
-    match wholesegment::decide(p, from, to, fixed, budget)? {
-        Decided::Infeasible { sentence, method } => {
+/// segment, decided by CAD under its share; `reached` says what the refinement reached. Also the
+/// fallback of a fixed duration's and a rest-to-rest family's refinement ([`super::curved`]).
+pub(crate) fn whole_segment(p: &Problem, from: &State, to: &State, fixed: Option<&Rat>, reached: &str, mut report: CurvedReport, budget: &Budget) -> Result<Outcome> {
+    let scaled = fixed.is_none() && sg::is_scalable(from, to);
+    match wholesegment::decide(p, from, to, fixed, &wholesegment::Shared::default(), budget)? {
+        Decided::Infeasible { sentence, method, with_bounds } => {
+            let has_bounds = with_bounds && p.velocity_bounds.iter().chain(&p.acceleration_bounds).any(|b| b.is_some());
             let names: Vec<String> = p.obstacles.iter().map(|o| format!("\"{}\"", o.name)).collect();
             let reason = format!(
-                "every path of this family meets {}{}{} at some time of the segment, {}: the whole-segment sentence 'ex {}free coefficients: for every fraction s in [0, 1] the path avoids every obstacle{}{}' is false (decided exactly by {method}; with the scaled coefficients c_j T^(j+{k}) and s = t/T its degrees stay low); before it: {reached}",
+                "every path of this family meets {}{}{} at some time of the segment, {}: the whole-segment sentence 'ex {}free coefficients: for every fraction s in [0, 1] the path avoids every obstacle{}{}' is false (decided exactly by {method}; with the scaled coefficients c_j T^(j+{k}) and s = t/T its degrees stay low{}); before it: {reached}",
                 if names.len() == 1 { format!("obstacle {}", names[0]) } else { format!("one of the obstacles {}", names.join(", ")) },
                 if p.workspace.is_some() { " or leaves the workspace" } else { "" },
                 if has_bounds { " or breaks a bound" } else { "" },
                 if fixed.is_some() { "at its fixed duration" } else { "whatever its duration" },
-                if fixed.is_some() { "" } else { "duration T > 0 and " },
+                if fixed.is_some() || scaled { "" } else { "duration T > 0 and " },
                 if p.workspace.is_some() { " and stays in the workspace" } else { "" },
                 if has_bounds { " within the bounds" } else { "" },
+                if scaled { "; the segment is rest to rest, so the time change t = T s carries every duration's family to the one at T = 1, and the bounds, which a long enough duration keeps, are left out" } else { "" },
                 k = p.integrators,
             );
             report.whole_segment = Some(WholeSegmentReport { sentence, method });
@@ -381,19 +384,24 @@ fn whole_segment(p: &Problem, from: &State, to: &State, fixed: Option<&Rat>, rea
         Decided::NoMember { sentence } => {
             report.whole_segment = Some(WholeSegmentReport { sentence, method: "exact linear algebra over Q (the boundary equations are inconsistent)".into() });
             let reason = format!(
-                "the boundary equations, with the duration as an unknown, have no solution: no input of this degree joins the two states {} (they are linear in the scaled coefficients c_j T^(j+{}) and T, and inconsistent); before it: {reached}",
+                "the boundary equations{} have no solution: no input of this degree joins the two states {} (they are linear in the scaled coefficients c_j T^(j+{}) and T, and inconsistent); before it: {reached}",
+                if fixed.is_some() || scaled { "" } else { ", with the duration as an unknown," },
                 if fixed.is_some() { "at its fixed duration" } else { "for any duration" },
                 p.integrators
             );
             Ok(Outcome::Infeasible { reason, report })
         }
-        Decided::Feasible { duration, inputs, positions, method } => {
+        Decided::Feasible { duration, inputs, positions, method, min_duration, duration_choice } => {
             report.witness = Some(inputs);
             report.candidates += 1;
             Ok(Outcome::Feasible {
                 duration,
-                duration_choice: format!("the duration of the whole-segment sentence's witness (decided true by {method}), certified exactly"),
-                min_duration: None,
+                duration_choice: match (duration_choice, fixed) {
+                    (_, Some(_)) => format!("fixed by the problem; the path is the whole-segment sentence's witness (decided true by {method}), certified exactly"),
+                    (Some(how), None) => format!("{how}; the path is the whole-segment sentence's witness at T = 1 (decided true by {method}), certified exactly"),
+                    (None, None) => format!("the duration of the whole-segment sentence's witness (decided true by {method}), certified exactly"),
+                },
+                min_duration,
                 position: positions,
                 report,
             })
