@@ -574,11 +574,19 @@ pub fn decide(p: &Problem, from: &State, to: &State, mode: Mode, budget: &Budget
         return super::freeduration::refine(p, from, to, &cl, report, budget);
     }
     let (fam, _) = &families[0];
-    refine(p, fam, &cl, &mode, report, budget)
+    refine(p, from, to, fam, &cl, &mode, report, budget)
 }
 
 /// The counterexample-guided refinement over a finite time set (module header, infeasible side).
-fn refine(p: &Problem, fam: &Family, cl: &Clearance, mode: &Mode, mut report: CurvedReport, budget: &Budget) -> Result<Outcome> {
+/// When it does not close (its sentence out of its share, or 8 rounds without a proof), the
+/// whole-segment sentence decides ([`super::freeduration::whole_segment`]): at the fixed
+/// duration, or at `T = 1` for a rest-to-rest family with a free duration.
+#[allow(clippy::too_many_arguments)]
+fn refine(p: &Problem, from: &State, to: &State, fam: &Family, cl: &Clearance, mode: &Mode, mut report: CurvedReport, budget: &Budget) -> Result<Outcome> {
+    let fixed = match mode {
+        Mode::Fixed(t) => Some(t.clone()),
+        _ => None,
+    };
     let k = p.integrators;
     let n = fam.params();
     let zs: Vec<Var> = (0..n).map(|i| Var::new(&format!("c_{i}"))).collect();
@@ -606,12 +614,12 @@ fn refine(p: &Problem, fam: &Family, cl: &Clearance, mode: &Mode, mut report: Cu
         let out = match out {
             Ok(o) => o,
             Err(Error::Budget(_)) | Err(Error::Unsupported { .. }) => {
-                let why = match out { Err(Error::Budget(_)) => "ran out of its budget", _ => "needs CAD (not available yet)" };
-                let reason = format!(
-                    "unknown: {} rounded candidate(s) were certified exactly and none passed; the refinement's sentence over {} time(s) {} ({} {}); this is not a proof of infeasibility",
+                let why = match out { Err(Error::Budget(b)) => format!("ran out of its share of the budget ({b})"), Err(e) => format!("is not handled yet ({e})"), Ok(_) => unreachable!() };
+                let reached = format!(
+                    "{} rounded candidate(s) were certified exactly and none passed; the refinement's sentence over {} time(s) {} ({} {})",
                     report.candidates, times.len(), why, unit, fmt_times(&times)
                 );
-                return Ok(Outcome::Unknown { reason, report });
+                return super::freeduration::whole_segment(p, from, to, fixed.as_ref(), &reached, report, budget);
             }
             Err(e) => return Err(e),
         };
@@ -659,8 +667,8 @@ fn refine(p: &Problem, fam: &Family, cl: &Clearance, mode: &Mode, mut report: Cu
         times.push(t);
         times.sort();
     }
-    let reason = format!(
-        "unknown: {} rounded candidate(s) were certified exactly and none passed; the refinement reached |S| = {} time(s) ({} {}) in {} round(s) without a proof either way; this is not a proof of infeasibility",
+    let reached = format!(
+        "{} rounded candidate(s) were certified exactly and none passed; the refinement reached |S| = {} time(s) ({} {}) in {} round(s) without a proof either way",
         report.candidates,
         times.len(),
         unit,
@@ -668,7 +676,8 @@ fn refine(p: &Problem, fam: &Family, cl: &Clearance, mode: &Mode, mut report: Cu
         report.rounds
     );
     report.times = times;
-    Ok(Outcome::Unknown { reason, report })
+    // The complete fallback: the sentence over every time of the segment, decided by CAD.
+    super::freeduration::whole_segment(p, from, to, fixed.as_ref(), &reached, report, budget)
 }
 
 /// A rational inside the isolating interval of `r` (r itself when rational).

@@ -586,10 +586,10 @@ pub fn plan(p: &Problem, budget: &Budget) -> Result<PlanOutput> {
         for s in plans.iter_mut() {
             let shared = (1..p.integrators).any(|j| p.shares(s.index, j) || p.shares(s.index + 1, j));
             let chosen = p.family_parameters.iter().any(|c| c.segment == s.index);
-            if s.verdict == Verdict::Infeasible && shared && !chosen {
+            if s.verdict != Verdict::Feasible && shared && !chosen {
                 // A certificate for the coupled problem: this segment alone, its shared
                 // waypoint velocities free (the neighbours' constraints dropped), refuted over
-                // a finite time set.
+                // a finite time set or over the whole segment.
                 let tried = match coupled_certificate(p, &given, s.index, budget)? {
                     Ok(cert) => {
                         *s = cert;
@@ -599,7 +599,7 @@ pub fn plan(p: &Problem, budget: &Budget) -> Result<PlanOutput> {
                 };
                 s.verdict = Verdict::Unknown;
                 s.reason = format!(
-                    "unknown: with the proposed values of the waypoint {} shared under continuity \"{}\" (zero, then central differences) this segment {}; other shared values may work; the relaxation with the shared velocities free {}; this is not a proof of infeasibility",
+                    "unknown: with the proposed values of the waypoint {} shared under continuity \"{}\" (zero, then central differences) this segment was not feasible ({}); other shared values may work; the relaxation (this segment alone, its shared states free): {}; this is not a proof of infeasibility",
                     if p.continuity.shared_orders() >= 2 { "velocities and accelerations" } else { "velocities" },
                     p.continuity.as_str(),
                     s.reason,
@@ -612,36 +612,78 @@ pub fn plan(p: &Problem, budget: &Budget) -> Result<PlanOutput> {
     report(p, plans, true, budget)
 }
 
-/// Segment `i` of a coupled problem proved infeasible with its shared waypoint velocities free
-/// ([`super::freeduration::refine_with`]), as its plan; else what the attempt reached.
+/// Segment `i` of a coupled problem proved infeasible with its shared waypoint states free (the
+/// segment alone, its neighbours' constraints dropped: a relaxation of the coupled problem), as
+/// its plan; else what the attempts reached. First the refinement over fractions
+/// ([`super::freeduration::refine_with`], two integrators), then the whole-segment sentence with
+/// the shared states as unknowns ([`super::wholesegment`], decided by CAD under its share).
+/// Only a false relaxation is a verdict: a true one proves nothing about the coupled problem.
 fn coupled_certificate(p: &Problem, given: &[State], i: usize, budget: &Budget) -> Result<std::result::Result<SegmentPlan, String>> {
-    use super::curved::{Clearance, CurvedReport, Outcome};
+    use super::curved::{Clearance, CurvedReport, Outcome, WholeSegmentReport};
     use super::freeduration::{refine_with, Freedom};
-    if p.integrators != 2 {
-        return Ok(Err(format!("is built for chains of two integrators only (not yet for {})", p.integrators)));
-    }
+    use super::wholesegment::{self as ws, Decided, Shared};
     let (from, to) = (&given[i], &given[i + 1]);
-    let Some(cl) = Clearance::new(p, from, to, true) else { return Ok(Err("was not tried (a region has quantifiers)".into())) };
-    let freedom = Freedom { free_from: p.shares(i, 1), free_to: p.shares(i + 1, 1), fixed_t: p.durations[i].clone() };
-    let report = CurvedReport { times_are_fractions: true, ..CurvedReport::default() };
-    match refine_with(p, from, to, &cl, report, freedom, budget)? {
-        Outcome::Infeasible { reason, report } => {
-            let mut out = empty_plan(p, i, from, to);
-            out.verdict = Verdict::Infeasible;
-            out.method = "counterexample-guided refinement over times with the shared waypoint velocities and the duration as unknowns (a relaxation of the coupled problem)".into();
-            out.reason = format!("{reason}; this segment alone (its neighbours' constraints dropped) is a relaxation of the coupled problem, so no choice of the shared velocities helps");
-            out.parameter_set = "false".into();
-            out.parameter_set_exact = true;
-            out.failure = Some(Failure { constraint: "curved family".into(), message: out.reason.clone(), time: None, position: None });
-            out.curved = Some(report);
-            Ok(Ok(out))
+    let mut report = CurvedReport { times_are_fractions: true, ..CurvedReport::default() };
+    let infeasible = |reason: String, method: &str, report: CurvedReport| {
+        let mut out = empty_plan(p, i, from, to);
+        out.verdict = Verdict::Infeasible;
+        out.method = method.into();
+        out.reason = format!("{reason}; this segment alone (its neighbours' constraints dropped) is a relaxation of the coupled problem, so no choice of the shared waypoint states helps");
+        out.parameter_set = "false".into();
+        out.parameter_set_exact = true;
+        out.failure = Some(Failure { constraint: "curved family".into(), message: out.reason.clone(), time: None, position: None });
+        out.curved = Some(report);
+        out
+    };
+    let tried = if p.integrators != 2 {
+        format!("the refinement over fractions is built for chains of two integrators only (not for {})", p.integrators)
+    } else if let Some(cl) = Clearance::new(p, from, to, true) {
+        let freedom = Freedom { free_from: p.shares(i, 1), free_to: p.shares(i + 1, 1), fixed_t: p.durations[i].clone() };
+        match refine_with(p, from, to, &cl, report.clone(), freedom, budget)? {
+            Outcome::Infeasible { reason, report } => {
+                let method = "counterexample-guided refinement over times with the shared waypoint velocities and the duration as unknowns (a relaxation of the coupled problem)";
+                return Ok(Ok(infeasible(reason, method, report)));
+            }
+            Outcome::Unknown { report: r, .. } | Outcome::Feasible { report: r, .. } => {
+                report = r;
+                format!(
+                    "the refinement over fractions was not refuted ({} round(s), |S| = {}: {{{}}})",
+                    report.rounds,
+                    report.times.len(),
+                    report.times.iter().map(|t| t.to_string()).collect::<Vec<_>>().join(", ")
+                )
+            }
         }
-        Outcome::Unknown { report, .. } | Outcome::Feasible { report, .. } => Ok(Err(format!(
-            "was not refuted ({} round(s), |S| = {}: {{{}}})",
-            report.rounds,
-            report.times.len(),
-            report.times.iter().map(|t| t.to_string()).collect::<Vec<_>>().join(", ")
-        ))),
+    } else {
+        "the refinement over fractions was not tried (a region has quantifiers)".to_string()
+    };
+    // The complete fallback on the relaxation: every time of the segment, the shared states free.
+    let fixed = p.durations[i].as_ref();
+    let whatever = if fixed.is_some() { "at its fixed duration" } else { "whatever its duration" };
+    match ws::decide(p, from, to, fixed, &Shared::of(p, i), budget)? {
+        Decided::Infeasible { sentence, method, with_bounds } => {
+            let names: Vec<String> = p.obstacles.iter().map(|o| format!("\"{}\"", o.name)).collect();
+            let has_bounds = with_bounds && p.velocity_bounds.iter().chain(&p.acceleration_bounds).any(|b| b.is_some());
+            let reason = format!(
+                "every path of this segment meets {}{}{} at some time of the segment, {whatever} and whatever its shared waypoint states: the whole-segment sentence 'ex {}shared waypoint states and free coefficients: for every fraction s in [0, 1] the path avoids every obstacle{}{}' is false (decided exactly by {method}; the shared states enter as W_m = T^m x^(m), so the boundary equations stay linear); before it: {tried}",
+                if names.len() == 1 { format!("obstacle {}", names[0]) } else { format!("one of the obstacles {}", names.join(", ")) },
+                if p.workspace.is_some() { " or leaves the workspace" } else { "" },
+                if has_bounds { " or breaks a bound" } else { "" },
+                if fixed.is_some() { "" } else { "duration T > 0, " },
+                if p.workspace.is_some() { " and stays in the workspace" } else { "" },
+                if has_bounds { " within the bounds" } else { "" },
+            );
+            report.whole_segment = Some(WholeSegmentReport { sentence, method });
+            let method = "the whole-segment sentence with the shared waypoint states as unknowns, decided by CAD (a relaxation of the coupled problem)";
+            Ok(Ok(infeasible(reason, method, report)))
+        }
+        Decided::NoMember { sentence } => {
+            report.whole_segment = Some(WholeSegmentReport { sentence, method: "exact linear algebra over Q (the boundary equations are inconsistent)".into() });
+            let reason = format!("the boundary equations, with the shared waypoint states as unknowns, have no solution: no input of this degree joins the two positions {whatever}; before it: {tried}");
+            Ok(Ok(infeasible(reason, "exact linear algebra on the boundary equations with the shared waypoint states as unknowns (a relaxation of the coupled problem)", report)))
+        }
+        Decided::Feasible { .. } => Ok(Err(format!("{tried}; the whole-segment relaxation is true, which proves nothing about the coupled problem"))),
+        Decided::Open(why) => Ok(Err(format!("{tried}; the whole-segment relaxation (every time of the segment, the shared states free) was not decided: {why}"))),
     }
 }
 
