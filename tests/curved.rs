@@ -634,3 +634,139 @@ fn bad_certificates_are_clear_errors() {
     let e = verify_certificate(&both, json!({"segment": 0, "times": ["1/2"]})).err().unwrap();
     assert!(e.message.contains("trajectory"), "{e:?}");
 }
+
+/// Issue 12's whole-segment fallback where a refinement over finite time sets cannot close: a
+/// wall that every path crosses (a rest-to-rest family, a fixed duration, segments coupled by
+/// velocity continuity) and a closed point every path passes. At any finite set of times some
+/// member of the family is off the wall (its free coefficient pushes it far away there), so no
+/// time set is a certificate; the sentence over every time of the segment is false. Checked
+/// here: the verdict, the segment, `verify` re-deciding the certificate from the problem, a
+/// tampered sentence rejected, and the certificate refused against a problem it does not hold
+/// for (the obstacle moved off the path).
+fn check_whole_segment_verdict(p: &Value, segment: usize) -> Value {
+    let out = plan(p.clone());
+    assert_eq!(out["feasible"], false, "{}", out["reason"]);
+    assert_eq!(out["infeasibility"]["segment"], segment, "{}", out["reason"]);
+    let whole = &out["segments"][segment]["curved"]["whole_segment"];
+    let sentence = whole["sentence"].as_str().unwrap_or_else(|| panic!("a whole-segment certificate: {}", out["segments"][segment]));
+    assert!(whole["method"].as_str().unwrap().contains("cylindrical algebraic decomposition"), "{whole}");
+    let cert = json!({"segment": segment, "kind": "whole_segment", "sentence": sentence, "method": whole["method"]});
+    let r = verify_certificate(p, cert).unwrap_or_else(|e| panic!("{e:?}"));
+    assert_eq!(r["ok"], true, "{r}");
+    assert!(r["method"].as_str().unwrap().contains("independently of the planner's search"), "{r}");
+    // A closed inequality made strict in the text: not the problem's sentence, not decided.
+    let tampered = sentence.replacen("<= 0", "< 0", 1);
+    assert_ne!(tampered, sentence);
+    let r = verify_certificate(p, json!({"segment": segment, "kind": "whole_segment", "sentence": tampered})).unwrap();
+    assert_eq!(r["ok"], false, "{r}");
+    assert!(r["violations"][0]["message"].as_str().unwrap().contains("not the whole-segment sentence of this problem"), "{r}");
+    // The obstacle moved off the path: the rebuilt sentence is true, so no certificate.
+    let mut moved = p.clone();
+    moved["obstacles"][0]["region"] = json!("x >= 10");
+    let r = verify_certificate(&moved, json!({"segment": segment, "kind": "whole_segment"})).unwrap();
+    assert_eq!(r["ok"], false, "{r}");
+    assert!(r["violations"][0]["message"].as_str().unwrap().contains("not a certificate"), "{r}");
+    // The refinement's last time set is no certificate (verify's own relaxation, every input
+    // coefficient unknown): the whole segment was needed.
+    let c = &out["segments"][segment]["curved"];
+    let r = verify_certificate(p, json!({"segment": segment, "times": c["times"], "times_are": c["times_are"]})).unwrap();
+    assert_eq!(r["ok"], false, "{r}");
+    assert!(r["violations"][0]["message"].as_str().unwrap().contains("not a certificate"), "{r}");
+    out
+}
+
+/// The refinement's last time set is no certificate either (z3, independently): the 1-D wall
+/// family `x(s) = 12 s^2 - 8 s^3 + a (s^2 - 2 s^3 + s^4) / 12` (rest to rest from 0 to 4, free
+/// `a(0)`, `T = 1`) is off the wall at every time of `S` for some `a`.
+fn wall_relaxation_is_sat(times: &[Rat]) {
+    if !z3_available() {
+        eprintln!("SKIPPED (z3 not installed): the 1-D wall relaxation");
+        return;
+    }
+    let parts: Vec<String> = times
+        .iter()
+        .map(|s| format!("not (12*({s})^2 - 8*({s})^3 + a*(({s})^2 - 2*({s})^3 + ({s})^4)/12 >= 1 and 12*({s})^2 - 8*({s})^3 + a*(({s})^2 - 2*({s})^3 + ({s})^4)/12 <= 2)"))
+        .collect();
+    assert_eq!(z3_check(&parse(&format!("ex a: {}", parts.join(" and ")))), "sat");
+}
+
+#[test]
+fn a_rest_to_rest_family_whose_time_sets_do_not_close_is_decided_on_the_whole_segment() {
+    let p = scene("curved-wall-rest-to-rest-infeasible");
+    let out = check_whole_segment_verdict(&p, 0);
+    let c = &out["segments"][0]["curved"];
+    assert_eq!(c["times_are"], "fractions s = t/T of the segment", "{c}");
+    let reason = out["reason"].as_str().unwrap();
+    assert!(reason.contains("whatever its duration") && reason.contains("time change"), "{reason}");
+    // The body is the hand-written family's: the sentence names the one parameter A2 = a.
+    let sentence = c["whole_segment"]["sentence"].as_str().unwrap();
+    assert!(sentence.starts_with("ex A2: all s:"), "{sentence}");
+    wall_relaxation_is_sat(&coeffs(&c["times"]));
+}
+
+#[test]
+fn a_fixed_duration_whose_time_sets_do_not_close_is_decided_on_the_whole_segment() {
+    let p = scene("curved-corridor-wall-fixed-duration-infeasible");
+    let out = check_whole_segment_verdict(&p, 0);
+    let c = &out["segments"][0]["curved"];
+    assert_eq!(c["times_are"], "local time t in [0, T]", "{c}");
+    let reason = out["reason"].as_str().unwrap();
+    assert!(reason.contains("at its fixed duration") && reason.contains("within the bounds"), "{reason}");
+    // The wall (in x) and the corridor (in y) share no parameter: two CADs of two variables.
+    assert!(c["whole_segment"]["method"].as_str().unwrap().contains("2 independent parts"), "{c}");
+    // The bounds are in it (multiplied out by T = 2 and T^2 = 4).
+    assert!(c["whole_segment"]["sentence"].as_str().unwrap().contains("- 8 <= 0"), "{c}");
+}
+
+/// Tangency: every path from 0 to 4 passes x = 2, where `(x-2)^2 (x+1)` touches 0 without
+/// changing sign. The closed region `<= 0` (the point 2 and x <= -1) is touched: infeasible, on
+/// the whole segment. The open region `< 0` (only x < -1) is not: the same sentence with it is
+/// true, and CAD's witness, certified exactly, is a plan `verify` accepts.
+#[test]
+fn tangency_a_touched_closed_point_is_a_collision_an_open_region_is_not_on_the_whole_segment() {
+    use qeplan::budget::Budget;
+    use qeplan::motion::model::Problem;
+    use qeplan::motion::wholesegment::{decide, Decided, Shared};
+    let closed = scene("curved-point-touched-closed-infeasible");
+    check_whole_segment_verdict(&closed, 0);
+    let mut open = closed.clone();
+    open["obstacles"][0]["region"] = json!("(x-2)^2*(x+1) < 0");
+    let out = plan(open.clone());
+    assert_eq!(out["feasible"], true, "{}", out["reason"]);
+    assert_eq!(verify_back(&open, &out)["ok"], true);
+    // The whole-segment decision itself on the open region: true, with a certified witness.
+    let budget = Budget::default();
+    let p = Problem::from_json(&open, &budget).unwrap();
+    let states = p.states();
+    let d = decide(&p, states[0], states[1], p.durations[0].as_ref(), &Shared::default(), &budget).unwrap();
+    let Decided::Feasible { duration, positions, method, .. } = d else { panic!("{d:?}") };
+    assert_eq!(duration, Rat::from_i64(2));
+    assert!(method.contains("cylindrical algebraic decomposition"), "{method}");
+    let mut t = open.clone();
+    let pos: Vec<Value> = positions.iter().map(|q| json!(q.coeffs().iter().map(|c| c.to_string()).collect::<Vec<_>>())).collect();
+    t["trajectory"] = json!({"segments": [{"duration": "2", "position": pos}]});
+    let r = serde_json::to_value(api::verify(&VerifyRequest { problem: t, budget: None }).unwrap()).unwrap();
+    assert_eq!(r["ok"], true, "{r}");
+}
+
+/// Velocity continuity: the waypoint's velocity is shared by both segments. Segment 1 crosses
+/// the wall whatever that velocity and its duration; the refinement over fractions of its
+/// relaxation (the segment alone, the shared velocity free) does not close, the whole-segment
+/// sentence with the shared velocity as an unknown `w_start1_0` is false. A false relaxation
+/// proves the coupled problem infeasible; `verify` rebuilds it with the velocity unknown, and
+/// refuses it for segment 0 (its relaxation is true: it proves nothing).
+#[test]
+fn segments_coupled_by_continuity_are_refuted_by_the_whole_segment_relaxation() {
+    let p = scene("curved-continuity-wall-infeasible");
+    let out = check_whole_segment_verdict(&p, 1);
+    let seg = &out["segments"][1];
+    let sentence = seg["curved"]["whole_segment"]["sentence"].as_str().unwrap();
+    assert!(sentence.contains("w_start1_0") && sentence.contains("T > 0"), "{sentence}");
+    let reason = out["reason"].as_str().unwrap();
+    assert!(reason.contains("relaxation of the coupled problem") && reason.contains("whatever its shared waypoint states"), "{reason}");
+    let r = verify_certificate(&p, json!({"segment": 1, "kind": "whole_segment"})).unwrap();
+    assert!(r["method"].as_str().unwrap().contains("a relaxation of the coupled problem"), "{r}");
+    let r = verify_certificate(&p, json!({"segment": 0, "kind": "whole_segment"})).unwrap();
+    assert_eq!(r["ok"], false, "{r}");
+    assert!(r["violations"][0]["message"].as_str().unwrap().contains("not a certificate"), "{r}");
+}
