@@ -769,4 +769,14 @@ fn segments_coupled_by_continuity_are_refuted_by_the_whole_segment_relaxation() 
     let r = verify_certificate(&p, json!({"segment": 0, "kind": "whole_segment"})).unwrap();
     assert_eq!(r["ok"], false, "{r}");
     assert!(r["violations"][0]["message"].as_str().unwrap().contains("not a certificate"), "{r}");
+    // The planner's side of the same: segment 0's relaxation is true, which is no verdict.
+    use qeplan::budget::Budget;
+    use qeplan::motion::wholesegment::{decide, Decided, Shared};
+    let budget = Budget::default();
+    let q = qeplan::motion::model::Problem::from_json(&p, &budget).unwrap();
+    let states = q.states();
+    match decide(&q, states[0], states[1], None, &Shared::of(&q, 0), &budget).unwrap() {
+        Decided::Open(why) => assert!(why.contains("proves nothing about the coupled problem"), "{why}"),
+        other => panic!("a true relaxation must not be a verdict: {other:?}"),
+    }
 }

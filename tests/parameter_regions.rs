@@ -257,16 +257,30 @@ fn ten_waypoints_with_velocity_continuity_are_planned_smoothly_and_verified() {
 }
 
 #[test]
-fn a_coupled_failure_is_unknown_never_infeasible() {
-    // A wall across the whole workspace between two waypoints: no shared velocity helps, but
-    // without a certificate over the shared unknowns the planner must not claim infeasibility.
+fn a_coupled_failure_is_infeasible_only_with_a_certificate() {
+    // A wall across the whole workspace between two waypoints: no shared velocity helps. Until
+    // issue 12's whole-segment relaxation this was `unknown` (no finite time set refutes a wall);
+    // now segment 1 alone with its shared velocity free is refuted over every time of the
+    // segment, and `verify` rebuilds and re-decides that relaxation.
     let p = json!({"version": 1, "dimension": 2, "integrators": 2, "input_degree": 2, "continuity": "velocity",
         "start": {"position": ["0", "0"]}, "waypoints": [{"position": ["1", "0"]}], "goal": {"position": ["3", "0"]},
         "obstacles": [{"name": "wall", "region": "x >= 2 and x <= 21/10"}]});
-    let out = plan(p);
-    assert!(out["feasible"].is_null(), "{}", out["reason"]);
-    assert!(out["reason"].as_str().unwrap().contains("not a proof of infeasibility"), "{}", out["reason"]);
+    let out = plan(p.clone());
+    assert_eq!(out["feasible"], false, "{}", out["reason"]);
+    assert!(out["reason"].as_str().unwrap().contains("relaxation of the coupled problem"), "{}", out["reason"]);
+    assert!(out["segments"][1]["curved"]["whole_segment"]["sentence"].is_string(), "{}", out["segments"][1]);
+    let mut q = p.clone();
+    q["infeasibility_certificate"] = json!({"segment": 1, "kind": "whole_segment"});
+    let r = serde_json::to_value(api::verify(&VerifyRequest { problem: q, budget: None }).unwrap()).unwrap();
+    assert_eq!(r["ok"], true, "{r}");
+    // Without the budget for that sentence the planner must not claim infeasibility.
+    let small = serde_json::to_value(api::plan(&PlanRequest { problem: p, budget: Some(BUDGET_TOO_SMALL) }).unwrap()).unwrap();
+    assert!(small["feasible"].is_null(), "{}", small["reason"]);
+    assert!(small["reason"].as_str().unwrap().contains("not a proof of infeasibility"), "{}", small["reason"]);
 }
+
+/// A plan budget under which the coupled wall's whole-segment relaxation runs out of its share.
+const BUDGET_TOO_SMALL: u64 = 400_000;
 
 #[test]
 fn bad_continuity_inputs_are_clear_errors() {
