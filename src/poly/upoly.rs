@@ -213,14 +213,15 @@ impl UPoly {
             return (Rat::zero(), ZPoly::zero());
         }
         let mut den = Int::one();
-        for a in &self.c {
+        for a in self.c.iter().filter(|a| !a.is_integer()) {
             den = den.lcm(&a.denom());
         }
-        let ints: Vec<Int> = self
-            .c
-            .iter()
-            .map(|a| (a.numer() * den.clone()).div_exact(&a.denom()))
-            .collect();
+        // Integer coefficients (the usual input) need no scaling at all.
+        let ints: Vec<Int> = if den.is_one() {
+            self.c.iter().map(Rat::numer).collect()
+        } else {
+            self.c.iter().map(|a| (a.numer() * den.clone()).div_exact(&a.denom())).collect()
+        };
         let z = ZPoly::new(ints);
         let (cont, prim) = z.content_primitive();
         (Rat::new(cont, den), prim)

@@ -46,7 +46,13 @@ impl ZPoly {
     }
     /// gcd of the coefficients (non-negative).
     pub fn content(&self) -> Int {
-        let mut g = Int::zero();
+        // Start from the shortest non-zero coefficient (often a monic leading one): the gcd is
+        // then small from the first step, and 1 ends the loop at once.
+        let Some(start) = self.c.iter().filter(|a| !a.is_zero()).min_by_key(|a| a.bit_len()) else { return Int::zero() };
+        let mut g = start.abs();
+        if g.is_one() {
+            return g;
+        }
         for a in &self.c {
             g = g.gcd(a);
             if g.is_one() {
@@ -65,8 +71,17 @@ impl ZPoly {
         if self.lc().is_negative() {
             g = -g;
         }
+        if g.is_one() {
+            return (g, self.clone());
+        }
+        if (-&g).is_one() {
+            return (g, self.neg_coeffs());
+        }
         let c = self.c.iter().map(|a| a.div_exact(&g)).collect();
         (g, ZPoly { c })
+    }
+    fn neg_coeffs(&self) -> ZPoly {
+        ZPoly { c: self.c.iter().map(|a| -a).collect() }
     }
     /// The primitive part with positive leading coefficient.
     pub fn primitive(&self) -> ZPoly {

@@ -288,7 +288,7 @@ pub(crate) fn isolate_positive(p: &ZPoly, budget: &Budget, out: &mut Vec<Piece>)
         let n = g.len() as u64;
         let bits = g.bits();
         budget.charge_words(STAGE, shift_words(n, bits, 1))?;
-        match g.descartes_01(&mut scratch) {
+        match g.descartes_01_bits(bits, &mut scratch) {
             2 if depth >= deep => {
                 // Still unresolved deep in the tree: continued fractions from here (the node's
                 // roots in (0, 1) are those of (y + 1)^n g(1 / (y + 1)) in (0, inf)).
@@ -317,7 +317,7 @@ pub(crate) fn isolate_positive(p: &ZPoly, budget: &Budget, out: &mut Vec<Piece>)
         let mut left = pool.pop().unwrap_or_else(Fx::empty);
         // Room for the right child's shift (n - 1 bits) and the partial sums of a division
         // by y - 1 (log2 n bits).
-        g.scaled_left_into(n, &mut left);
+        g.scaled_left_into_bits(bits, n, &mut left);
         left.remove_two_content();
         let mut right = pool.pop().unwrap_or_else(Fx::empty);
         left.copy_into(&mut right);

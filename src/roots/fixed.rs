@@ -197,8 +197,8 @@ impl Fx {
 
     /// The sign of the sum of the coefficients (the value at 1), computed at a width with room
     /// for the sum.
-    pub(crate) fn sign_of_sum(&self) -> i8 {
-        let w = width_for(self.bits() + 64);
+    pub(crate) fn sign_of_sum(&self, bits: u64) -> i8 {
+        let w = width_for(bits + 64);
         let mut acc = vec![0u64; w];
         let mut tmp = vec![0u64; w];
         for i in 0..self.len {
@@ -248,9 +248,9 @@ impl Fx {
     /// Descartes' bound, capped at 2, for the roots in `(0, 1)`: the sign variations of
     /// `(x + 1)^n a(1 / (x + 1))`, computed in `scratch` by a shift whose coefficients become
     /// final one at a time (stopping at two variations).
-    pub(crate) fn transformed_variations(&self, scratch: &mut Fx) -> u32 {
+    pub(crate) fn transformed_variations(&self, bits: u64, scratch: &mut Fx) -> u32 {
         let n = self.len;
-        let w = width_for(self.bits() + n as u64);
+        let w = width_for(bits + n as u64);
         scratch.w = w;
         scratch.len = n;
         scratch.d.clear();
@@ -320,22 +320,33 @@ impl Fx {
     /// [`super::descartes::descartes_01`]: at most one variation of `a` itself is decided by the
     /// signs at 0+ and 1 (no shift).
     pub(crate) fn descartes_01(&self, scratch: &mut Fx) -> u32 {
+        self.descartes_01_bits(self.bits(), scratch)
+    }
+
+    /// [`Fx::descartes_01`] given `bits = self.bits()`.
+    pub(crate) fn descartes_01_bits(&self, bits: u64, scratch: &mut Fx) -> u32 {
         match self.variations_capped(2) {
             0 => 0,
             1 => {
-                let s1 = self.sign_of_sum();
+                let s1 = self.sign_of_sum(bits);
                 let first = (0..self.len).map(|i| self.sign(i)).find(|&s| s != 0).unwrap_or(0);
                 u32::from(s1 != 0 && s1 != first)
             }
-            _ => self.transformed_variations(scratch),
+            _ => self.transformed_variations(bits, scratch),
         }
     }
 
     /// The left child `2^n a(y / 2)` (coefficient `i` shifted left by `n - i`), at a width with
     /// room for `extra` more bits beyond that, written into `out`.
+    #[cfg(test)]
     pub(crate) fn scaled_left_into(&self, extra: u64, out: &mut Fx) {
+        self.scaled_left_into_bits(self.bits(), extra, out);
+    }
+
+    /// [`Fx::scaled_left_into`] given `bits = self.bits()`.
+    pub(crate) fn scaled_left_into_bits(&self, bits: u64, extra: u64, out: &mut Fx) {
         let n = self.len.saturating_sub(1);
-        self.remapped_into(|i| i, |i| n - i, n as u64, extra, out);
+        self.remapped_into_bits(bits, |i| i, |i| n - i, n as u64, extra, out);
     }
 
     /// The exact bit length of `|coefficient i|` (0 for zero), from its two's complement
@@ -370,7 +381,12 @@ impl Fx {
     /// the width for the widest shifted value plus `extra` bits of room (`max_shift` bounds
     /// every `shift(i)`).
     fn remapped_into(&self, src_index: impl Fn(usize) -> usize, shift: impl Fn(usize) -> usize, max_shift: u64, extra: u64, out: &mut Fx) {
-        let w = width_for(self.bits().saturating_add(max_shift).saturating_add(extra));
+        self.remapped_into_bits(self.bits(), src_index, shift, max_shift, extra, out);
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn remapped_into_bits(&self, bits: u64, src_index: impl Fn(usize) -> usize, shift: impl Fn(usize) -> usize, max_shift: u64, extra: u64, out: &mut Fx) {
+        let w = width_for(bits.saturating_add(max_shift).saturating_add(extra));
         out.w = w;
         out.len = self.len;
         out.d.clear();
