@@ -10,8 +10,9 @@
 //!   `api::qe(&QeRequest { formula, budget: Some(u64::MAX), .. })` for a "decide" case;
 //! * `isolate` ("roots" cases only): `roots::isolate(&UPoly, &Budget)` on the parsed polynomial
 //!   (isolating intervals only, the same work as SymPy's `Poly.intervals()`);
-//! * `refine` ("roots" cases only): `roots::isolate`, then `roots::refine` of every irrational
-//!   root to width 10^-22 (the work of PARI/GP's `polrootsreal`, the anchor of issue 13).
+//! * `refine` ("roots" cases only): `roots::isolate_with_factors`, then `roots::refine` of every
+//!   irrational root against its own square-free factor to width 10^-22 (the work of PARI/GP's
+//!   `polrootsreal`, the anchor of issue 13).
 //!
 //! It prints one JSON line per measurement on stdout, a readable line on stderr, and checks every
 //! answer against `expect` in the inputs (W20: exactly the roots [k, k], k = 1..20; decisions:
@@ -211,7 +212,8 @@ fn main() {
     }
 }
 
-/// `roots::isolate` then `roots::refine` of every irrational root to width 10^-22 on the parsed
+/// `roots::isolate_with_factors` then `roots::refine` of every irrational root (against its own
+/// square-free factor) to width 10^-22 on the parsed
 /// polynomial (the work of PARI/GP's `polrootsreal`: certified isolation and refinement, no text
 /// or decimal output): the time and the number of roots.
 fn time_refine(text: &str) -> Option<(Timing, usize)> {
@@ -223,11 +225,11 @@ fn time_refine(text: &str) -> Option<(Timing, usize)> {
     let width = Rat::new(Int::one(), Int::from(10u32).pow(22));
     let run = || -> Option<usize> {
         let b = Budget::unlimited();
-        let iso = qeplan::roots::isolate(&u, &b).ok()?;
-        let (_, z) = u.to_primitive_z_budgeted("polynomial gcd", &b).ok()?;
-        let sq = z.square_free_part_budgeted(&b).ok()?;
-        for r in &iso {
-            black_box(qeplan::roots::refine(&sq, r, &width, &b).ok()?);
+        // Each root refined against its own square-free factor, as the api does (one
+        // square-free decomposition for both steps).
+        let (factors, iso) = qeplan::roots::isolate_with_factors(&u, &b).ok()?;
+        for (r, k) in &iso {
+            black_box(qeplan::roots::refine(&factors[*k], r, &width, &b).ok()?);
         }
         Some(iso.len())
     };

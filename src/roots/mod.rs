@@ -390,7 +390,10 @@ pub fn isolate(p: &UPoly, budget: &Budget) -> Result<Vec<RootInterval>, BudgetEx
 /// factors (primitive, positive leading coefficient, pairwise coprime) come first. A root is
 /// refined against its own factor, of lower degree than `p`'s square-free part and with no
 /// second gcd to compute it.
-pub(crate) fn isolate_with_factors(p: &UPoly, budget: &Budget) -> Result<(Vec<ZPoly>, Vec<(RootInterval, usize)>), BudgetExceeded> {
+///
+/// # Errors
+/// [`BudgetExceeded`] as [`isolate`].
+pub fn isolate_with_factors(p: &UPoly, budget: &Budget) -> Result<(Vec<ZPoly>, Vec<(RootInterval, usize)>), BudgetExceeded> {
     assert!(!p.is_zero(), "invariant: isolate needs a non-zero polynomial");
     let (_, z) = p.to_primitive_z_budgeted("polynomial gcd", budget)?;
     let iso = isolate_z(&z, budget)?;
