@@ -285,7 +285,7 @@ const BUDGET_TOO_SMALL: u64 = 400_000;
 #[test]
 fn bad_continuity_inputs_are_clear_errors() {
     let base = scene("curved-10-waypoints-velocity-continuity");
-    for (c, k, needle) in [(json!("smooth"), 2, "continuity"), (json!(1), 2, "continuity"), (json!("acceleration"), 2, "integrators"), (json!("velocity"), 1, "velocity state")] {
+    for (c, k, needle) in [(json!("smooth"), 2, "continuity"), (json!(1), 2, "continuity"), (json!("acceleration"), 2, "input_degree"), (json!("velocity"), 1, "velocity state")] {
         let mut p = base.clone();
         p["continuity"] = c.clone();
         p["integrators"] = json!(k);

@@ -205,7 +205,9 @@ pub fn check_time_set(p: &Problem, cert: &TimeSetCertificate, field: &str, budge
     let i = cert.segment;
     // Shared waypoint derivatives (continuity) are unknowns of the relaxation: the segment alone
     // with them free is a relaxation of the coupled problem.
-    let shared = (1..p.integrators).any(|j| p.shares(i, j) || p.shares(i + 1, j));
+    // Under acceleration continuity with two integrators the shared waypoint accelerations are
+    // the input's end values, which the relaxation leaves unconstrained.
+    let shared = p.segment_coupled(i);
     let states = p.states();
     let (from, to) = (states[i], states[i + 1]);
     let fixed = p.durations[i].clone();

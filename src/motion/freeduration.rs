@@ -111,6 +111,28 @@ impl Joint {
                 a.push(row);
                 b.push(Rat::zero());
             }
+            // The input's given values at the ends (acceleration continuity, two integrators):
+            // T^2 u(0) = c'_0 and T^2 u(T) = sum_j c'_j; the caller admits only values that keep
+            // these linear (zero, or a fixed duration).
+            for (at_end, state) in [(false, from), (true, to)] {
+                if let Some(u) = state.derivs.get(2) {
+                    let mut row = vec![Rat::zero(); n];
+                    for jj in 0..per_axis {
+                        if at_end || jj == 0 {
+                            row[axis * per_axis + jj] = Rat::one();
+                        }
+                    }
+                    let rhs = match &j.freedom.fixed_t {
+                        Some(t) => &u[axis] * &(t * t),
+                        None => {
+                            debug_assert!(u[axis].is_zero(), "invariant: non-zero input values need a fixed duration here");
+                            Rat::zero()
+                        }
+                    };
+                    a.push(row);
+                    b.push(rhs);
+                }
+            }
         }
         if let Some(t) = &j.freedom.fixed_t {
             let mut row = vec![Rat::zero(); n];
@@ -232,6 +254,15 @@ pub(crate) fn refine_with(p: &Problem, from: &State, to: &State, cl: &Clearance,
             return Ok(Outcome::Unknown { reason: format!("unknown: {reached}; this is not a proof of infeasibility"), report });
         }
         return whole_segment(p, from, to, fixed.as_ref(), &reached, report, budget);
+    }
+    let given_input = |st: &State| st.derivs.get(2).is_some_and(|u| u.iter().any(|x| !x.is_zero()));
+    if fixed.is_none() && (given_input(from) || given_input(to)) {
+        // T^2 u at a given non-zero input value is not linear in (c', T).
+        let reached = format!(
+            "the family's shape depends on its free duration; {} rounded candidate(s) were certified exactly and none passed; the refinement over fractions with the duration as an unknown needs the input's given end values (the shared waypoint accelerations) to be 0, as T^2 u(0) and T^2 u(T) are otherwise not linear in the scaled coefficients and T",
+            report.candidates
+        );
+        return whole_segment(p, from, to, None, &reached, report, budget);
     }
     let Some(joint) = Joint::new(p, from, to, freedom) else {
         let reason = "the boundary equations, with the duration as an unknown, have no solution: no input of this degree joins the two states for any duration".to_string();

@@ -67,7 +67,9 @@ pub enum Continuity {
     /// A waypoint velocity left out is a shared unknown of its two segments.
     Velocity,
     /// A waypoint velocity or acceleration (chains of three or more integrators) left out is a
-    /// shared unknown of its two segments.
+    /// shared unknown of its two segments. With two integrators the acceleration is the input,
+    /// not a state: every waypoint's acceleration is shared, the input's value at the end of one
+    /// segment and at the start of the next ([`Problem::shares_input`]).
     Acceleration,
 }
 
@@ -169,9 +171,22 @@ impl Problem {
     pub fn shares(&self, i: usize, j: usize) -> bool {
         j >= 1 && j <= self.continuity.shared_orders() && i > 0 && i < self.segment_count() && self.left_out.get(i).and_then(|l| l.get(j)).copied().unwrap_or(false)
     }
-    /// Whether any waypoint state is shared (see [`Problem::shares`]).
+    /// Whether the input's value at state `i` (of [`Problem::states`]) is a shared unknown of its
+    /// two segments: `"continuity": "acceleration"` with two integrators, where the acceleration
+    /// is the input (not a state, so a waypoint cannot give it), at every waypoint. Under
+    /// `"initial_acceleration": "zero"` the next segment's input starts at 0, so the shared
+    /// value is 0.
+    pub fn shares_input(&self, i: usize) -> bool {
+        self.integrators == 2 && self.continuity == Continuity::Acceleration && i > 0 && i < self.segment_count()
+    }
+    /// Whether any waypoint state (or input value, [`Problem::shares_input`]) is shared (see
+    /// [`Problem::shares`]).
     pub fn coupled(&self) -> bool {
-        (1..self.segment_count()).any(|i| (1..self.integrators).any(|j| self.shares(i, j)))
+        (1..self.segment_count()).any(|i| self.shares_input(i) || (1..self.integrators).any(|j| self.shares(i, j)))
+    }
+    /// Whether segment `i` has a shared waypoint quantity at either end.
+    pub fn segment_coupled(&self, i: usize) -> bool {
+        [i, i + 1].iter().any(|&e| self.shares_input(e) || (1..self.integrators).any(|j| self.shares(e, j)))
     }
     pub fn segment_count(&self) -> usize {
         self.waypoints.len() + 1
@@ -312,9 +327,27 @@ impl Problem {
             return Err(Error::invalid("continuity", format!("\"{}\" needs a velocity state, but a chain of one integrator has none", continuity.as_str()))
                 .with_hint("use \"integrators\": 2 or more, or \"continuity\": \"position\""));
         }
-        if continuity == Continuity::Acceleration && integrators < 3 {
-            return Err(Error::invalid("continuity", format!("\"acceleration\" continuity with a chain of {integrators} integrators (the acceleration is the input, not a state) is not supported yet"))
-                .with_hint("use \"integrators\": 3 (the acceleration is then a state shared at the waypoints), or \"continuity\": \"velocity\""));
+        if continuity == Continuity::Acceleration && integrators == 2 && !waypoints.is_empty() {
+            // Each segment meets its end position and velocity, and the input's value at each
+            // end that touches a waypoint (the shared acceleration) or the start under
+            // "initial_acceleration": "zero": linearly independent conditions on the r + 1
+            // input coefficients, so r + 1 must reach their number on every segment (with fewer
+            // the proposed shared values cannot be met).
+            let zero = initial_acceleration == InitialAcceleration::Zero;
+            let segments = waypoints.len() + 1;
+            let needed = (0..segments)
+                .map(|i| 2 + usize::from(i > 0 || zero) + usize::from(i + 1 < segments))
+                .max()
+                .unwrap_or(2);
+            if input_degree + 1 < needed {
+                let which = if segments >= 3 {
+                    "a segment between two waypoints meets its end position and velocity and the input's value at both ends (4 conditions per axis)".to_string()
+                } else {
+                    format!("a segment next to the waypoint meets its end position and velocity, the input's value at the waypoint{} ({needed} conditions per axis)", if zero { " and a(0) = 0 at its start (\"initial_acceleration\": \"zero\")" } else { "" })
+                };
+                return Err(Error::invalid("input_degree", format!("{input_degree} is too low for \"continuity\": \"acceleration\" with two integrators: {which}, which needs input_degree >= {}", needed - 1))
+                    .with_hint(format!("use \"input_degree\": {} or more, or \"continuity\": \"velocity\"", needed - 1)));
+            }
         }
         let family_parameters = match o.get("family_parameters") {
             None => Vec::new(),

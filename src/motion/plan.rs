@@ -574,22 +574,24 @@ fn trajectory_of<'a>(plans: impl Iterator<Item = &'a SegmentPlan>) -> Option<Tra
 /// velocities free, is refuted over a finite time set (two integrators), else `unknown`.
 pub fn plan(p: &Problem, budget: &Budget) -> Result<PlanOutput> {
     let given: Vec<State> = p.states().into_iter().cloned().collect();
-    let mut plans = plan_states(p, &given, budget)?;
+    let mut plans = plan_states(p, &with_inputs(p, &given, false), budget)?;
     if p.coupled() && plans.iter().any(|s| s.verdict != Verdict::Feasible) {
-        let proposed = central_differences(p, &given);
-        let second = plan_states(p, &proposed, budget)?;
-        if second.iter().all(|s| s.verdict == Verdict::Feasible) {
-            plans = second;
+        for proposed in proposals(p, &given) {
+            let next = plan_states(p, &proposed, budget)?;
+            if next.iter().all(|s| s.verdict == Verdict::Feasible) {
+                plans = next;
+                break;
+            }
         }
     }
     if p.coupled() {
         for s in plans.iter_mut() {
-            let shared = (1..p.integrators).any(|j| p.shares(s.index, j) || p.shares(s.index + 1, j));
+            let shared = p.segment_coupled(s.index);
             let chosen = p.family_parameters.iter().any(|c| c.segment == s.index);
             if s.verdict != Verdict::Feasible && shared && !chosen {
                 // A certificate for the coupled problem: this segment alone, its shared
-                // waypoint velocities free (the neighbours' constraints dropped), refuted over
-                // a finite time set or over the whole segment.
+                // waypoint velocities (and accelerations) free, the neighbours' constraints
+                // dropped, refuted over a finite time set or over the whole segment.
                 let tried = match coupled_certificate(p, &given, s.index, budget)? {
                     Ok(cert) => {
                         *s = cert;
@@ -599,9 +601,10 @@ pub fn plan(p: &Problem, budget: &Budget) -> Result<PlanOutput> {
                 };
                 s.verdict = Verdict::Unknown;
                 s.reason = format!(
-                    "unknown: with the proposed values of the waypoint {} shared under continuity \"{}\" (zero, then central differences) this segment was not feasible ({}); other shared values may work; the relaxation (this segment alone, its shared states free): {}; this is not a proof of infeasibility",
+                    "unknown: with the proposed values of the waypoint {} shared under continuity \"{}\" ({}) this segment was not feasible ({}); other shared values may work; the relaxation (this segment alone, its shared states free): {}; this is not a proof of infeasibility",
                     if p.continuity.shared_orders() >= 2 { "velocities and accelerations" } else { "velocities" },
                     p.continuity.as_str(),
+                    if second_differences(p, &given).is_some() { "zero, then central differences, then central second differences for the accelerations" } else { "zero, then central differences" },
                     s.reason,
                     tried
                 );
@@ -694,6 +697,61 @@ fn plan_states(p: &Problem, states: &[State], budget: &Budget) -> Result<Vec<Seg
         plans.push(plan_segment(p, i, &states[i], &states[i + 1], budget)?);
     }
     Ok(plans)
+}
+
+/// The states a segment is planned between: under acceleration continuity with two integrators
+/// each waypoint's state gets one more entry, the shared acceleration (the input's value at the
+/// end of one segment and the start of the next, [`Problem::shares_input`]): 0, or with
+/// `second` the central second difference `x_{i+1} - 2 x_i + x_{i-1}` (unit steps, matching the
+/// central-difference velocities; only under a free initial acceleration, as "zero" starts every
+/// segment's input at 0).
+fn with_inputs(p: &Problem, states: &[State], second: bool) -> Vec<State> {
+    let mut out = states.to_vec();
+    for i in 1..p.segment_count() {
+        if p.shares_input(i) {
+            let a = if second && p.initial_acceleration == super::model::InitialAcceleration::Free {
+                second_difference(p, states, i)
+            } else {
+                vec![Rat::zero(); p.dimension]
+            };
+            out[i].derivs.push(a);
+        }
+    }
+    out
+}
+
+fn second_difference(p: &Problem, states: &[State], i: usize) -> Vec<Rat> {
+    let two = Rat::from_i64(2);
+    (0..p.dimension).map(|a| &(&states[i + 1].derivs[0][a] - &(&two * &states[i].derivs[0][a])) + &states[i - 1].derivs[0][a]).collect()
+}
+
+/// The shared values proposed after the first (all zero): central differences for the
+/// velocities (accelerations 0), then, when shared waypoint accelerations may be non-zero (a
+/// free initial acceleration), the same velocities with central second differences for them.
+fn proposals(p: &Problem, given: &[State]) -> Vec<Vec<State>> {
+    let central = central_differences(p, given);
+    let mut out = vec![with_inputs(p, &central, false)];
+    if let Some(second) = second_differences(p, &central) {
+        out.push(second);
+    }
+    out
+}
+
+/// The states of [`proposals`]' last step, when some shared waypoint acceleration may be
+/// non-zero (a free initial acceleration) and the second differences change something.
+fn second_differences(p: &Problem, states: &[State]) -> Option<Vec<State>> {
+    if p.initial_acceleration != super::model::InitialAcceleration::Free {
+        return None;
+    }
+    let mut out = with_inputs(p, states, true);
+    let mut changed = (1..p.segment_count()).any(|i| p.shares_input(i));
+    for i in 1..p.segment_count() {
+        if p.integrators >= 3 && p.shares(i, 2) {
+            out[i].derivs[2] = second_difference(p, states, i);
+            changed = true;
+        }
+    }
+    (changed && out.iter().zip(&with_inputs(p, states, false)).any(|(a, b)| a != b)).then_some(out)
 }
 
 /// The states with each shared waypoint velocity set to the central difference

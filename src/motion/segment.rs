@@ -67,13 +67,28 @@ pub fn unknown_mask(p: &Problem) -> Vec<bool> {
 
 /// Solve the boundary equations of one axis for duration `t`: the affine set of input
 /// coefficient vectors (length r + 1).
+///
+/// `from` and `to` hold the derivatives `0 .. k-1` of the boundary states; an extra entry `k`
+/// (a segment of a two-integrator chain under `"continuity": "acceleration"`, see
+/// [`Problem::shares_input`]) is the input's value at that end: `u(0) = c_0` and
+/// `u(T) = sum_j c_j T^j` join the equations.
 pub fn solve_axis(p: &Problem, from: &[Rat], to: &[Rat], t: &Rat) -> Option<Affine> {
     let (k, r) = (p.integrators, p.input_degree);
     let mut a = Vec::new();
     let mut b = Vec::new();
-    for (i, (coefs, constant)) in dynamics::end_state_rows(k, r, from, t).into_iter().enumerate() {
+    for (i, (coefs, constant)) in dynamics::end_state_rows(k, r, &from[..k], t).into_iter().enumerate() {
         a.push(coefs);
         b.push(&to[i] - &constant);
+    }
+    if let Some(u0) = from.get(k) {
+        let mut row = vec![Rat::zero(); r + 1];
+        row[0] = Rat::one();
+        a.push(row);
+        b.push(u0.clone());
+    }
+    if let Some(u1) = to.get(k) {
+        a.push((0..=r).map(|j| t.pow_u(j as u32)).collect());
+        b.push(u1.clone());
     }
     for (j, free) in unknown_mask(p).iter().enumerate() {
         if !free {
@@ -100,9 +115,11 @@ pub fn nth_derivative(p: &UPoly, j: usize) -> UPoly {
     q
 }
 
-/// The position polynomial (in local time) of one axis for input coefficients `c`.
+/// The position polynomial (in local time) of one axis for input coefficients `c`, from the
+/// initial state `initial` (derivatives `0 .. k-1`; an extra entry, the input's value at the
+/// start, is not part of the state and is ignored).
 pub fn position_from_input(k: usize, c: &[Rat], initial: &[Rat]) -> UPoly {
-    dynamics::integrate(k, &UPoly::new(c.to_vec()), initial).swap_remove(0)
+    dynamics::integrate(k, &UPoly::new(c.to_vec()), &initial[..k]).swap_remove(0)
 }
 
 /// `x0 + P(t / T)`.
@@ -316,6 +333,13 @@ pub fn boundary_formula(p: &Problem, from: &State, to: &State) -> Formula {
         for i in 0..k {
             let eq = &ds[i] - &MPoly::constant(to.derivs[i][axis].clone());
             parts.push(Formula::Atom(Atom { poly: eq, rel: Rel::Eq }));
+        }
+        // The input's values at the ends, where given (acceleration continuity, two integrators).
+        for (end, state) in [(Rat::zero(), from), (Rat::one(), to)] {
+            if let Some(u) = state.derivs.get(k) {
+                let at = if end.is_zero() { ds[k].subst_rat(tv, &end) } else { ds[k].clone() };
+                parts.push(Formula::Atom(Atom { poly: &at - &MPoly::constant(u[axis].clone()), rel: Rel::Eq }));
+            }
         }
         for (j, free) in unknown_mask(p).iter().enumerate() {
             if !free {

@@ -447,6 +447,29 @@ pub fn verify(problem: &Problem, traj: &Trajectory, budget: &Budget) -> Result<R
                 }
             }
         }
+        // Step 1b: acceleration continuity with two integrators: the input (the acceleration)
+        // at this segment's end equals the next segment's at its start, exactly.
+        if problem.shares_input(i + 1) {
+            let got: Vec<Rat> = seg.derivative(k).iter().map(|p| p.eval(&seg.duration)).collect();
+            let want: Vec<Rat> = traj.segments[i + 1].derivative(k).iter().map(|p| p.eval(&zero)).collect();
+            let name = format!("continuity of the acceleration at {}", problem.state_field(i + 1));
+            let ok = got == want;
+            cx.check(i, name.clone(), ok);
+            if !ok {
+                cx.violations.push(Violation {
+                    segment: i,
+                    constraint: name,
+                    message: format!(
+                        "segment {i}: acceleration at t = {} is {}, but continuity with segment {} at {} requires {} (its acceleration at t = 0)",
+                        seg.duration, fmt_vec(&got), i + 1, problem.state_field(i + 1), fmt_vec(&want)
+                    ),
+                    time: Some(ExactValue::rat(&seg.duration)),
+                    global_time: Some(ExactValue::rat(&(&start_time + &seg.duration))),
+                    position: Some(seg.position.iter().map(|p| p.eval(&seg.duration).to_string()).collect()),
+                    worst: None,
+                });
+            }
+        }
         // Step 2: the input class (degree) and the zero initial acceleration.
         let input = seg.derivative(k);
         for (axis, u) in input.iter().enumerate() {

@@ -172,6 +172,14 @@ pub fn build(p: &Problem, from: &State, to: &State, fixed: Option<&Rat>, shared:
             let end = if Shared::at(&shared.to, m) { MPoly::var(shared_var("end", m, axis)) } else { powers[m].scale(&to.derivs[m][axis]) };
             equations.push(&ds[m].subst_rat(s, &Rat::one()) - &end);
         }
+        // The input's given values at the ends (a planned segment under acceleration continuity
+        // with two integrators): X^(k)(0) = T^k u(0), X^(k)(1) = T^k u(1); linear when T is a
+        // number or the value is 0, else refused below as not linear.
+        for (at, state) in [(Rat::zero(), from), (Rat::one(), to)] {
+            if let Some(u) = state.derivs.get(k) {
+                equations.push(&ds[k].subst_rat(s, &at) - &powers[k].scale(&u[axis]));
+            }
+        }
         for (j, free) in mask.iter().enumerate() {
             if !free {
                 equations.push(MPoly::var(scaled_var(axis, j)));
