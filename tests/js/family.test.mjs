@@ -223,7 +223,12 @@ test('the family settings in words: input, degree, a(0), the free coefficients l
   assert.match(words({ integrators: 1, input_degree: 2 }), /input u is its velocity .*a1 = 0.*1 coefficient is left free after the 1 end condition /);
   assert.match(words({ continuity: 'velocity' }), /Continuity velocity: a waypoint's velocity left empty \("free" in the points list\) is an unknown shared by the two segments meeting there/);
   assert.match(words({ continuity: 'velocity', integrators: 1 }), /Continuity velocity needs a velocity state: use 2 or more integrators/);
-  assert.match(words({ continuity: 'acceleration' }), /Continuity acceleration needs the acceleration as a state: use 3 or more integrators \(with 2 the acceleration is the input\)/);
+  assert.match(words({ continuity: 'acceleration' }), /Continuity acceleration with 2 integrators: the acceleration is the input u, so at every waypoint the input where one segment ends equals the input where the next starts .*with initial acceleration zero it is 0/);
+  assert.doesNotMatch(words({ continuity: 'acceleration' }), /use 3 or more integrators/);
+  assert.match(words({ continuity: 'acceleration', waypoints: [{}, {}] }), /needs input degree 3 or more/);
+  assert.doesNotMatch(words({ continuity: 'acceleration', input_degree: 3, waypoints: [{}, {}] }), /needs input degree/);
+  assert.doesNotMatch(words({ continuity: 'acceleration', initial_acceleration: 'free', waypoints: [{}] }), /needs input degree/);
+  assert.match(words({ continuity: 'acceleration', integrators: 1 }), /use 2 or more integrators/);
   assert.match(words({ continuity: 'acceleration', integrators: 3, dimension: 3 }), /velocity or acceleration left empty \("free"\) is an unknown shared/);
   assert.match(words({ continuity: 'position' }), /^.*Continuity position: every waypoint's state/);
 });

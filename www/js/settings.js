@@ -98,7 +98,15 @@ export function familyExplanation(problem) {
   // The solver's continuity (motion::model::Continuity): a waypoint derivative left out is 0, or a shared unknown.
   const c = p.continuity;
   if (c === 'velocity') out.push(k < 2 ? 'Continuity velocity needs a velocity state: use 2 or more integrators.' : 'Continuity velocity: a waypoint\'s velocity left empty ("free" in the points list) is an unknown shared by the two segments meeting there: the planner chooses it, the same on both sides, so the velocity is continuous; a velocity you type is kept.');
-  else if (c === 'acceleration') out.push(k < 3 ? `Continuity acceleration needs the acceleration as a state: use 3 or more integrators (with ${k} the acceleration is ${k === 2 ? 'the input' : 'not a state'}).` : 'Continuity acceleration: a waypoint\'s velocity or acceleration left empty ("free") is an unknown shared by the two segments meeting there (the planner chooses it), so both are continuous; values you type are kept.');
+  else if (c === 'acceleration') {
+    // Two integrators (motion::model::Problem::shares_input): the acceleration is the input, shared at every waypoint.
+    if (k < 2) out.push('Continuity acceleration needs a velocity and an acceleration: use 2 or more integrators (with 1 the input is the velocity).');
+    else if (k === 2) {
+      const n = Array.isArray(p.waypoints) ? p.waypoints.length : 0;
+      const need = n === 0 ? 0 : n >= 2 ? 3 : zero ? 3 : 2;
+      out.push(`Continuity acceleration with 2 integrators: the acceleration is the input u, so at every waypoint the input where one segment ends equals the input where the next starts (an unknown shared by both, the planner chooses it${zero ? '; with initial acceleration zero it is 0' : ''}), and a waypoint's velocity left empty ("free") is shared too.${need > d ? ` This needs input degree ${need} or more (each segment meets its end position and velocity and the input at its waypoint ends): raise the input degree.` : ''}`);
+    } else out.push('Continuity acceleration: a waypoint\'s velocity or acceleration left empty ("free") is an unknown shared by the two segments meeting there (the planner chooses it), so both are continuous; values you type are kept.');
+  }
   else out.push(`Continuity ${c === 'position' ? 'position' : '(default: position)'}: every waypoint's state is the one the points list gives (a velocity left empty is 0, at rest), so each segment is planned on its own.`);
   return out;
 }
