@@ -164,5 +164,9 @@ test('the points list says what its derivative fields mean (boundary velocities)
   assert.equal(pointsHint([]), '');
   assert.match(pointsHint(['v']), /^Under each point: v the velocity the robot has there, per axis \(exact numbers; empty is 0, so a point left empty is passed at rest\)\. A non-zero velocity/);
   assert.match(pointsHint(['v', 'a', 'j']), /v the velocity, a the acceleration, j the jerk the robot has there/);
+  // Acceleration continuity with two integrators: no acceleration field, the input is shared.
+  assert.match(pointsHint(['v'], 'acceleration'), /With 2 integrators the acceleration is the input, not a field here: at every waypoint it is shared/);
+  assert.doesNotMatch(pointsHint(['v', 'a'], 'acceleration'), /With 2 integrators/);
+  assert.doesNotMatch(pointsHint(['v'], 'velocity'), /With 2 integrators/);
   assert.equal(coordinateProblem('goal velocity x', 'fast', '3'), 'goal velocity x: "fast" is not an exact number (write 3, 0.75 or 19/12); the last valid value 3 is used');
 });

@@ -19,7 +19,7 @@ export function pointsHint(shorts, shared = null) {
   if (!shorts.length) return '';
   const words = { v: 'v the velocity', a: 'a the acceleration', j: 'j the jerk' };
   const list = shorts.map((s) => words[s]).join(', ');
-  return `Under each point: ${list} the robot has there, per axis (exact numbers; empty is 0, so a point left empty is passed at rest). A non-zero velocity (drawn as an arrow on the canvas) bends the paths of the segments next to that point: they no longer start or end at rest.${shared ? ` With continuity ${shared}, a waypoint's ${shared === 'velocity' ? 'velocity' : 'velocity or acceleration'} left empty on every axis ("free") is chosen by the planner, the same for both segments meeting there; a value you type (0 too) is kept.` : ''}`;
+  return `Under each point: ${list} the robot has there, per axis (exact numbers; empty is 0, so a point left empty is passed at rest). A non-zero velocity (drawn as an arrow on the canvas) bends the paths of the segments next to that point: they no longer start or end at rest.${shared ? ` With continuity ${shared}, a waypoint's ${shared === 'velocity' ? 'velocity' : 'velocity or acceleration'} left empty on every axis ("free") is chosen by the planner, the same for both segments meeting there; a value you type (0 too) is kept.${shared === 'acceleration' && !shorts.includes('a') ? ' With 2 integrators the acceleration is the input, not a field here: at every waypoint it is shared by the two segments (the planner chooses it).' : ''}` : ''}`;
 }
 
 /** How a region formula reads: 'error', 'closed (solid)', 'open (dashed)' or 'mixed'. */

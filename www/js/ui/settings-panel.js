@@ -102,10 +102,11 @@ export class SettingsPanel {
   /** The family settings in words under the fields (settings.js). */
   explain() {
     $('family-explain').replaceChildren(...familyExplanation(this.page.scene.problem).map((t) => el('li', { text: t })));
-    // What the solver would refuse for this chain (the explanation says why): velocity needs 2 integrators, acceleration 3.
+    // What the solver would refuse for this chain (the explanation says why): velocity and
+    // acceleration need 2 integrators (with 2 the shared acceleration is the input's value).
     const k = this.page.scene.integrators();
     for (const o of $('continuity').options) {
-      const need = { velocity: 2, acceleration: 3 }[o.value] ?? 0;
+      const need = { velocity: 2, acceleration: 2 }[o.value] ?? 0;
       o.disabled = k < need && $('continuity').value !== o.value;
       o.title = k < need ? `needs ${need} or more integrators` : '';
     }
