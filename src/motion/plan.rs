@@ -568,8 +568,11 @@ fn trajectory_of<'a>(plans: impl Iterator<Item = &'a SegmentPlan>) -> Option<Tra
 /// With `"continuity"` and waypoint derivatives left out, those are shared unknowns of their two
 /// segments: the planner proposes values (first all zero, which keeps rest-to-rest segments on
 /// the paper's fast path; then the central differences `(x_{i+1} - x_{i-1}) / 2` for velocities,
-/// exact rationals), plans each segment with them (certified exactly as always), and `verify`
-/// checks the continuity exactly. A segment that fails with the proposed values proves nothing
+/// exact rationals; then, under a free initial acceleration, the central second differences for
+/// the shared accelerations), plans each segment with them (certified exactly as always), and
+/// `verify` checks the continuity exactly. With two integrators the shared acceleration is the
+/// input's value at the waypoint ([`Problem::shares_input`]), given to the segment as one more
+/// entry of its boundary states ([`with_inputs`]). A segment that fails with the proposed values proves nothing
 /// about the coupled family: it is `infeasible` only when the segment alone, with its shared
 /// velocities free, is refuted over a finite time set (two integrators), else `unknown`.
 pub fn plan(p: &Problem, budget: &Budget) -> Result<PlanOutput> {
