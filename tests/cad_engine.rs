@@ -267,3 +267,88 @@ fn a_likely_not_well_oriented_order_gives_way_to_a_safe_one() {
         assert_eq!(got, want.eval(&|v| vals.get(&v).cloned()).unwrap(), "at {vals:?}: CAD {} vs VS {want}", out.result);
     }
 }
+
+/// Certified isolation by enclosures at points with two algebraic coordinates agrees with the
+/// exact roots (norms and Sturm counts): every exact root of every factor lies in exactly one
+/// interval, of that factor, and there are no other intervals; double roots included (the
+/// discriminant vanishing exactly at the point, the first subresultant coefficient not).
+#[test]
+fn enclosed_isolation_agrees_with_the_exact_roots() {
+    use qeplan::qe::cad::sample::{isolate_enclosed, sign_by_intervals, signed_subresultants};
+    let b = Budget::unlimited();
+    let (x, y, z) = (Var::new("x"), Var::new("y"), Var::new("z"));
+    let vars = [x, y];
+    let points = [[sqrt(2), sqrt(3)], [sqrt(5), sqrt(7).neg()], [sqrt(3).neg(), sqrt(11)]];
+    let sets: [&[&str]; 5] = [
+        &["z^2 - x^2 - 2*x*y - y^2", "z - 1", "z"],
+        &["(z - x*y)^2*(z + x)", "z^2 - 13"],
+        &["z^3 - x*z + y", "z - x - y - 1/3"],
+        &["(z - x)^2*(z^2 - y^2 - 1)", "z + 10"],
+        &["x*z^4 - y*z^2 + 1/7", "z^2 - x*y*z - 1"],
+    ];
+    let mut compared = 0;
+    for coords in &points {
+        let at = Point::new(&vars, coords);
+        for set in sets {
+            let fs: Vec<MPoly> = set.iter().map(|s| p(s)).collect();
+            let mut double = Vec::new();
+            let mut usable = true;
+            for f in &fs {
+                let sr = signed_subresultants(f, z, &b).unwrap();
+                let n = sr.len() - 1;
+                match sign_at(&sr[n], at, &b).unwrap() {
+                    Sign::Zero => {
+                        usable &= n >= 2 && matches!(sign_by_intervals(&sr[n - 1], at, 6, &b).unwrap(), Some(Sign::Positive | Sign::Negative));
+                        double.push(true);
+                    }
+                    _ => double.push(false),
+                }
+            }
+            for i in 0..fs.len() {
+                for j in i + 1..fs.len() {
+                    usable &= sign_at(&fs[i].resultant(&fs[j], z), at, &b).unwrap() != Sign::Zero;
+                }
+            }
+            assert!(usable, "{set:?}: the test's sets meet the conditions");
+            let got = isolate_enclosed(&fs, z, at, &double, &b).unwrap().unwrap_or_else(|| panic!("{set:?} at {coords:?}: decided"));
+            let mut exact = 0;
+            for (i, f) in fs.iter().enumerate() {
+                let RootsOver::Roots(rs) = roots_over(f, z, at, &b).unwrap() else { panic!("nullified") };
+                exact += rs.len();
+                for r in rs {
+                    let holding: Vec<&(Rat, Rat, usize)> = got.iter().filter(|(lo, hi, _)| r.cmp_rat(lo).is_gt() && r.cmp_rat(hi).is_lt()).collect();
+                    assert_eq!(holding.len(), 1, "{set:?} at {coords:?}: root {} of factor {i} in {holding:?}", r.to_f64_approx());
+                    assert_eq!(holding[0].2, i, "{set:?}: the interval names the factor");
+                }
+            }
+            assert_eq!(got.len(), exact, "{set:?} at {coords:?}: {got:?}");
+            for w in got.windows(2) {
+                assert!(w[0].1 <= w[1].0, "disjoint and increasing: {got:?}");
+            }
+            compared += 1;
+        }
+    }
+    assert_eq!(compared, 15);
+}
+
+/// A quartic's positivity in two parameters: the top level over points with two algebraic
+/// coordinates goes through the enclosures (250 stacks; before, the Sturm sequences there ran
+/// out of 4*10^8 steps after 192 cells). Every cell whose sample is rational gets the truth
+/// value of its instance's exact decision.
+#[test]
+fn a_decomposition_through_enclosed_stacks_gives_every_rational_cell_its_instances_truth() {
+    let s = "all x: x^4 + a*x^2 + b*x + a*b > 0";
+    let w = Window { x_min: Rat::from_i64(-4), x_max: Rat::from_i64(4), y_min: Rat::from_i64(-4), y_max: Rat::from_i64(4), samples: 2 };
+    let (a, bv) = (Var::new("a"), Var::new("b"));
+    let v = view(&f(s), a, bv, &w, &Budget::new(400_000_000)).unwrap_or_else(|e| panic!("{e}"));
+    let mut checked = 0;
+    for col in &v.columns {
+        for c in &col.cells {
+            let (Some(x), Some(y)) = (col.sample.as_rat(), c.sample.as_rat()) else { continue };
+            let vals: HashMap<Var, Rat> = [(a, x.clone()), (bv, y.clone())].into_iter().collect();
+            assert_eq!(c.truth, instance_truth(s, &vals), "cell ({}, {}) at a = {x}, b = {y}", col.index, c.index);
+            checked += 1;
+        }
+    }
+    assert!(checked > 30, "only {checked} rational cells");
+}

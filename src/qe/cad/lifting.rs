@@ -26,7 +26,7 @@ use crate::poly::Var;
 use crate::qe::Quantifier;
 
 use super::projection::Projection;
-use super::sample::{isolate_at, merge_roots, roots_over, sector_samples, sign_at, sign_nonzero, Point, RootsOver};
+use super::sample::{isolate_at, isolate_enclosed, merge_roots, roots_over, sector_samples, sign_at, sign_by_intervals, sign_nonzero, signed_subresultants, Point, RootsOver};
 
 const STAGE: &str = "CAD lifting";
 
@@ -177,6 +177,10 @@ pub struct Lifter<'a> {
     /// Levels from this one (0-based) up are decided on sectors only ([`sectors_suffice`]):
     /// `n` when every cell is needed.
     pub sectors_from: usize,
+    /// Whether a deciding cell's exact coordinates are wanted (a sentence's witness): a
+    /// top-level section isolated by an interval is then made exact ([`Lifter::exact_top`]),
+    /// which needs a norm; with free variables no path is used, so none is computed.
+    pub want_path: bool,
 }
 
 /// Whether the innermost block's levels may be decided on their full-dimensional cells only
@@ -253,6 +257,9 @@ impl Lifter<'_> {
         }
         let algebraic = cell.coords.iter().filter(|r| r.as_rat().is_none()).count();
         if k == n - 1 && eq.is_none() && algebraic >= 2 {
+            if let Some(out) = self.enclosed_top_stack(cell)? {
+                return Ok(out);
+            }
             return self.top_stack(cell);
         }
         let mut nullified = vec![false; fs.len()];
@@ -332,6 +339,79 @@ impl Lifter<'_> {
         super::report_progress(before, before + n as u64, k + 1);
     }
 
+    /// The sign on `cell` of a polynomial in the levels below the cell's own (`None` when it is
+    /// not a product of projection factors, or a factor's sign is not recorded): the product
+    /// of its factors' recorded signs, exactly.
+    fn sign_by_factors(&self, p: &crate::poly::MPoly, cell: &Cell) -> Result<Option<Sign>> {
+        let (c, factors) = match self.proj.factorize(p, self.budget) {
+            Ok(x) => x,
+            Err(Error::Budget(b)) => return Err(Error::Budget(b)),
+            Err(_) => return Ok(None),
+        };
+        let mut s = c.sign();
+        for (l, i, e) in factors {
+            let Some(t) = cell.signs.get(l).and_then(|v| v[i]) else { return Ok(None) };
+            if t == Sign::Zero {
+                return Ok(Some(Sign::Zero));
+            }
+            if e % 2 == 1 {
+                s = s * t;
+            }
+        }
+        Ok(Some(s))
+    }
+
+    /// The top level's stack over a point with several algebraic coordinates by certified
+    /// enclosures ([`isolate_enclosed`]), when the cell's recorded signs say exactly what the
+    /// enclosures need: every factor's leading coefficient is nonzero there, no two factors
+    /// share a root (their resultant is not 0), and each factor's roots are simple (its
+    /// discriminant is not 0) or it has exactly one multiple root, double (the discriminant
+    /// is 0, the first principal subresultant coefficient certified nonzero by intervals).
+    /// Leading coefficients, discriminants and resultants are products of projection factors
+    /// (McCallum's and Hong's sets contain them), so their signs cost no arithmetic at the
+    /// point. `None` when a condition fails or the enclosures do not decide: the exact path
+    /// ([`Lifter::top_stack`]) follows.
+    fn enclosed_top_stack(&mut self, cell: &Cell) -> Result<Option<Vec<Cell>>> {
+        let k = cell.level();
+        let budget = self.budget;
+        let y = self.proj.order[k];
+        let fs = &self.proj.levels[k];
+        let vars: Vec<Var> = self.proj.order[..k].to_vec();
+        let pt = Point::new(&vars, &cell.coords);
+        let mut double = Vec::with_capacity(fs.len());
+        for f in fs {
+            let sr = signed_subresultants(f, y, budget)?;
+            let n = sr.len() - 1;
+            if !matches!(self.sign_by_factors(&sr[0], cell)?, Some(Sign::Positive | Sign::Negative)) {
+                return Ok(None);
+            }
+            // sr_0 = +-res(f, f'), which is lc(f) times the discriminant.
+            match self.sign_by_factors(&sr[n], cell)? {
+                None => return Ok(None),
+                Some(Sign::Zero) => {
+                    if n < 2 || !matches!(sign_by_intervals(&sr[n - 1], pt, 6, budget)?, Some(Sign::Positive | Sign::Negative)) {
+                        return Ok(None);
+                    }
+                    double.push(true);
+                }
+                Some(_) => double.push(false),
+            }
+        }
+        for i in 0..fs.len() {
+            for j in i + 1..fs.len() {
+                let r = pair_resultant(&fs[i], &fs[j], y, budget)?;
+                if !matches!(self.sign_by_factors(&r, cell)?, Some(Sign::Positive | Sign::Negative)) {
+                    return Ok(None);
+                }
+            }
+        }
+        let Some(found) = isolate_enclosed(fs, y, pt, &double, budget)? else { return Ok(None) };
+        let intervals: Vec<(Rat, Rat)> = found.iter().map(|(a, b, _)| (a.clone(), b.clone())).collect();
+        let zeros: Vec<Vec<usize>> = found.iter().map(|(_, _, i)| vec![*i]).collect();
+        let nullified = vec![false; fs.len()];
+        Ok(Some(self.top_cells(cell, &intervals, &zeros, &nullified)?))
+    }
+
     /// The top level's stack over a point with several algebraic coordinates, without norms:
     /// the distinct roots of the product of the factors are isolated by Sturm counts at the
     /// point ([`isolate_at`]); a factor vanishes in an interval when its signs at the ends
@@ -389,6 +469,25 @@ impl Lifter<'_> {
             }
             zeros.push(z);
         }
+        self.top_cells(cell, &intervals, &zeros, &nullified)
+    }
+
+    /// The cells of a top-level stack over `cell` from its sections' isolating intervals (open,
+    /// rational ends, increasing, disjoint; `zeros[j]` the factors vanishing in interval `j`,
+    /// no factor vanishing at an end or between intervals): sectors get the simplest rational
+    /// between neighbouring intervals, every other sign is taken at a rational point where the
+    /// factor is not 0 (a section's at its interval's left end).
+    fn top_cells(&mut self, cell: &Cell, intervals: &[(Rat, Rat)], zeros: &[Vec<usize>], nullified: &[bool]) -> Result<Vec<Cell>> {
+        let k = cell.level();
+        let budget = self.budget;
+        let y = self.proj.order[k];
+        let fs = &self.proj.levels[k];
+        let vars: Vec<Var> = self.proj.order[..k].to_vec();
+        let pt = Point::new(&vars, &cell.coords);
+        let sign_of = |f: &crate::poly::MPoly, a: &Rat| -> Result<Sign> {
+            let q = f.subst_rat_budgeted(y, a, STAGE, budget)?;
+            sign_nonzero(&q, pt, budget)
+        };
         // Sector samples: the simplest rational between neighbouring intervals.
         let m = intervals.len();
         let mut sectors = Vec::with_capacity(m + 1);
@@ -468,7 +567,7 @@ impl Lifter<'_> {
         for ch in &children {
             let d = self.decide(ch)?;
             if d.truth == want {
-                if ch.top_interval.is_some() && d.path.len() == ch.level() {
+                if self.want_path && ch.top_interval.is_some() && d.path.len() == ch.level() {
                     return Ok(Decided { truth: d.truth, path: self.exact_top(ch)? });
                 }
                 return Ok(d);
@@ -489,4 +588,33 @@ impl Lifter<'_> {
         }
         Ok(())
     }
+}
+
+/// Resultants of pairs of top-level factors per `(f, g, y)`.
+type PairMemo = std::collections::HashMap<(crate::poly::MPoly, crate::poly::MPoly, Var), crate::poly::MPoly>;
+
+thread_local! {
+    /// Resultants of pairs of top-level factors for [`Lifter::enclosed_top_stack`], computed
+    /// once per pair (the projection has them too, but as basis factors only). Cleared past
+    /// [`PAIR_MEMO_LEN`] entries.
+    static PAIR_MEMO: std::cell::RefCell<PairMemo> = std::cell::RefCell::new(PairMemo::new());
+}
+
+const PAIR_MEMO_LEN: usize = 256;
+
+fn pair_resultant(f: &crate::poly::MPoly, g: &crate::poly::MPoly, y: Var, budget: &Budget) -> Result<crate::poly::MPoly> {
+    let key = (f.clone(), g.clone(), y);
+    if let Some(r) = PAIR_MEMO.with(|m| m.borrow().get(&key).cloned()) {
+        budget.spend(STAGE, 1)?;
+        return Ok(r);
+    }
+    let r = f.resultant_budgeted(g, y, budget)?;
+    PAIR_MEMO.with(|m| {
+        let mut m = m.borrow_mut();
+        if m.len() >= PAIR_MEMO_LEN {
+            m.clear();
+        }
+        m.insert(key, r.clone());
+    });
+    Ok(r)
 }

@@ -492,7 +492,7 @@ const SRES_MEMO_LEN: usize = 64;
 /// The signed subresultant coefficients `sr_n, ..., sr_0` of `p` (degree `n` in `y`) and
 /// `dp/dy`, highest first: `sr_n = lc(p)`, `sr_j = (-1)^((n-j)(n-j-1)/2) psc_j(p, p')` below
 /// (the rows of `p'` in the Sylvester–Habicht order).
-fn signed_subresultants(p: &MPoly, y: Var, budget: &Budget) -> Result<std::rc::Rc<Vec<MPoly>>> {
+pub fn signed_subresultants(p: &MPoly, y: Var, budget: &Budget) -> Result<std::rc::Rc<Vec<MPoly>>> {
     let key = (p.clone(), y);
     if let Some(r) = SRES_MEMO.with(|m| m.borrow().get(&key).cloned()) {
         budget.spend(STAGE, 1)?;
@@ -816,6 +816,264 @@ pub fn sector_samples(roots: &[Real], budget: &Budget) -> Result<Vec<Rat>> {
     Ok(out)
 }
 
+
+/// The sign of `p` at the point by interval evaluation alone, refining the enclosures at most
+/// `rounds` times (one algebraic coordinate: the exact univariate sign); `None` when 0 stays
+/// inside (the value may be 0).
+pub fn sign_by_intervals(p: &MPoly, pt: Point<'_>, rounds: u32, budget: &Budget) -> Result<Option<Sign>> {
+    let (q, alg) = substitute_rationals(p, pt, budget)?;
+    if let Some(c) = q.as_constant() {
+        return Ok(Some(c.sign()));
+    }
+    if alg.len() == 1 && q.vars().len() == 1 {
+        let (v, r) = alg[0];
+        let u = q.to_upoly_budgeted(v, STAGE, budget)?.expect("one variable left");
+        return Ok(Some(r.sign_of_budgeted(&u, budget)?));
+    }
+    let quarter = Rat::frac(1, 4);
+    for _ in 0..=rounds {
+        if let Some(s) = eval_box_f64(&q, &alg, budget)?.and_then(FIv::sign) {
+            return Ok(Some(s));
+        }
+        if let Some(s @ (Sign::Positive | Sign::Negative)) = eval_box(&q, &alg, budget)?.sign() {
+            return Ok(Some(s));
+        }
+        refine_all(&alg, &quarter, budget)?;
+    }
+    Ok(None)
+}
+
+/// What interval arithmetic certifies about one factor on a closed interval `[a, b]`.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum On {
+    /// No root in `[a, b]`.
+    Excluded,
+    /// Exactly one root in `(a, b)`, simple, and none at the ends.
+    Simple,
+    /// Convex or concave on `[a, b]` with equal signs at the ends: no root or one double root.
+    Ambiguous,
+    /// Nothing certified at this precision.
+    Unknown,
+}
+
+/// Interval Horner: an enclosure of `sum c_j x^j` over `x`.
+fn horner(cs: &[FIv], x: FIv) -> FIv {
+    let mut acc = FIv::exact(0.0);
+    for c in cs.iter().rev() {
+        acc = acc * x + *c;
+    }
+    acc
+}
+
+/// An enclosure of `sum c_j x^j` over `[a, b]` (`m`, `r`: its midpoint and half-width) in
+/// the centred form: the Taylor coefficients at `m` (synthetic division on intervals) times
+/// `[-r^j, r^j]`, intersected with Horner's enclosure. Both are enclosures, so their
+/// intersection is one; the centred form's overestimation shrinks with `r^2`.
+fn centred(cs: &[FIv], ab: FIv, m: FIv, r: f64) -> FIv {
+    let h = horner(cs, ab);
+    let mut t: Vec<FIv> = cs.to_vec();
+    let n = t.len();
+    for i in 0..n {
+        for j in (i + 1..n).rev() {
+            t[j - 1] = t[j - 1] + t[j] * m;
+        }
+    }
+    let mut acc = t.first().copied().unwrap_or(FIv::exact(0.0));
+    let mut rp = FIv::exact(1.0);
+    let sym = FIv { lo: -r, hi: r };
+    for c in t.iter().skip(1) {
+        rp = rp * sym;
+        let w = rp.lo.abs().max(rp.hi.abs());
+        acc = acc + *c * FIv { lo: -w, hi: w };
+    }
+    if !(acc.lo.is_finite() && acc.hi.is_finite()) {
+        return h;
+    }
+    let (lo, hi) = (acc.lo.max(h.lo), acc.hi.min(h.hi));
+    if lo <= hi {
+        FIv { lo, hi }
+    } else {
+        h
+    }
+}
+
+/// Coefficient enclosures of `k`-th derivative from those of the polynomial (exact integer
+/// scalings, rounded outward).
+fn derivative_boxes(cs: &[FIv], k: usize) -> Vec<FIv> {
+    (k..cs.len())
+        .map(|j| {
+            let m: u64 = ((j + 1 - k)..=j).map(|i| i as u64).product();
+            cs[j].scale_exact(m as f64)
+        })
+        .collect()
+}
+
+/// Most intervals one [`isolate_enclosed`] call examines before it gives up.
+const ENCLOSED_INTERVALS: usize = 20_000;
+/// Rounds of refining the point before [`isolate_enclosed`] gives up.
+const ENCLOSED_ROUNDS: u32 = 12;
+
+/// The distinct real roots of the factors `fs` at the point (every variable but `y` with a
+/// coordinate), isolated by certified interval arithmetic alone (no norm, no Sturm sequence):
+/// disjoint open intervals with rational ends, each holding exactly one root of exactly one
+/// factor (whose index is given) and no root of the others, increasing; every root of every
+/// factor is in one of them. `None` when the enclosures do not certify it within
+/// [`ENCLOSED_ROUNDS`] refinements (the caller falls back to exact methods).
+///
+/// The caller establishes exactly (from the signs of projection factors on the cell): each
+/// leading coefficient is nonzero at the point; no two factors share a root; each factor's roots
+/// are simple, or (`double[i]`) it has exactly one multiple root, of multiplicity 2 (its
+/// discriminant vanishes and its first principal subresultant coefficient does not).
+///
+/// Certificates on `[a, b]` (enclosures of the coefficients at the point, Horner's scheme on
+/// intervals): `0` outside `f([a, b])` excludes roots; `0` outside `f'([a, b])` with opposite
+/// signs at the ends proves one simple root; `0` outside `f''([a, b])` bounds the roots by 2
+/// with multiplicity (opposite end signs: one simple root; equal ones: none or the double root).
+/// A double root is taken where its factor has exactly one such undecided interval left and
+/// every other piece of `[-B, B]` (a root bound) is certified: it must be there.
+pub fn isolate_enclosed(fs: &[MPoly], y: Var, pt: Point<'_>, double: &[bool], budget: &Budget) -> Result<Option<Vec<(Rat, Rat, usize)>>> {
+    let alg: Vec<(Var, &Real)> = pt.vars.iter().copied().zip(pt.coords.iter()).filter(|(_, r)| r.as_rat().is_none()).collect();
+    let mut coeffs: Vec<Vec<MPoly>> = Vec::with_capacity(fs.len());
+    for f in fs {
+        let (q, _) = substitute_rationals(f, pt, budget)?;
+        coeffs.push(q.coeffs_in_budgeted(y, STAGE, budget)?);
+    }
+    let degree: u128 = coeffs.iter().map(|c| c.len() as u128).sum::<u128>() + 1;
+    let pieces = |a: &Rat, b: &Rat| -> Option<(FIv, FIv, FIv, FIv, f64)> {
+        let m = Rat::midpoint(a, b);
+        let r = crate::arith::FIv::of_rat(&(b - &m))?.hi;
+        Some((FIv::of(a, b)?, FIv::of_rat(a)?, FIv::of_rat(b)?, FIv::of_rat(&m)?, r))
+    };
+    let mut todo: Vec<(Rat, Rat, u32)> = Vec::new();
+    let mut roots: Vec<(Rat, Rat, usize)> = Vec::new();
+    let mut examined = 0usize;
+    let sixteenth = Rat::frac(1, 16);
+    let mut started = false;
+    for round in 0..=ENCLOSED_ROUNDS {
+        if round > 0 {
+            refine_all(&alg, &sixteenth, budget)?;
+            refine_all(&alg, &sixteenth, budget)?;
+            refine_all(&alg, &sixteenth, budget)?;
+        }
+        // Coefficient enclosures at this precision.
+        let mut boxes: Vec<[Vec<FIv>; 3]> = Vec::with_capacity(fs.len());
+        let mut ok = true;
+        for cs in &coeffs {
+            let mut b = Vec::with_capacity(cs.len());
+            for c in cs {
+                match eval_box_f64(c, &alg, budget)? {
+                    Some(f) if f.is_finite() => b.push(f),
+                    _ => return Ok(None),
+                }
+            }
+            if b.last().and_then(|l| l.sign()).is_none() {
+                ok = false;
+            }
+            let (d1, d2) = (derivative_boxes(&b, 1), derivative_boxes(&b, 2));
+            boxes.push([b, d1, d2]);
+        }
+        if !ok {
+            continue;
+        }
+        if !started {
+            started = true;
+            // A root bound for every factor: 1 + max |c_j| / |c_d| (Cauchy), from the enclosures.
+            let mut bound = 1.0f64;
+            for [b, _, _] in &boxes {
+                let lc = b[b.len() - 1];
+                let lc_min = lc.lo.abs().min(lc.hi.abs());
+                let top = b[..b.len() - 1].iter().map(|c| c.lo.abs().max(c.hi.abs())).fold(0.0, f64::max);
+                bound = bound.max(top / lc_min * 1.001 + 2.0);
+            }
+            if !bound.is_finite() || bound > 1e15 {
+                return Ok(None);
+            }
+            let big = Rat::from_i64(bound.ceil() as i64);
+            todo = vec![(-&big, big, 0)];
+        }
+        let max_depth = 40 + 6 * round;
+        let mut unresolved: Vec<(Rat, Rat, u32)> = Vec::new();
+        let mut ambiguous: Vec<(Rat, Rat, u32, usize)> = Vec::new();
+        while let Some((a, b, depth)) = todo.pop() {
+            examined += 1;
+            if examined > ENCLOSED_INTERVALS {
+                return Ok(None);
+            }
+            budget.charge_words(STAGE, 8 * degree)?;
+            let Some((ab, fa, fb, fm, r)) = pieces(&a, &b) else { return Ok(None) };
+            let on = |cs: &[FIv]| centred(cs, ab, fm, r);
+            let mut open: Vec<(usize, On)> = Vec::new();
+            for (i, [c, d1, d2]) in boxes.iter().enumerate() {
+                let st = if on(c).sign().is_some() {
+                    On::Excluded
+                } else {
+                    let ends = || (horner(c, fa).sign(), horner(c, fb).sign());
+                    let monotone = on(d1).sign().is_some();
+                    let shaped = monotone || (double[i] && on(d2).sign().is_some());
+                    match (shaped, ends()) {
+                        (true, (Some(sa), Some(sb))) if sa != sb => On::Simple,
+                        (true, (Some(_), Some(_))) if monotone => On::Excluded,
+                        (true, (Some(_), Some(_))) => On::Ambiguous,
+                        _ => On::Unknown,
+                    }
+                };
+                if st != On::Excluded {
+                    open.push((i, st));
+                }
+            }
+            match open.as_slice() {
+                [] => {}
+                [(i, On::Simple)] => roots.push((a, b, *i)),
+                [(i, On::Ambiguous)] => ambiguous.push((a, b, depth, *i)),
+                _ if depth >= max_depth => unresolved.push((a, b, depth)),
+                _ => {
+                    // Split where every undecided factor's value is certified nonzero (not at
+                    // a root, nor lost in the enclosures' width); none of a few dyadic points
+                    // qualifying, the point is refined first.
+                    let w = &b - &a;
+                    let mut split = None;
+                    for (n, d) in [(1, 2), (7, 16), (9, 16), (3, 8), (5, 8)] {
+                        let m = &a + &(&w * &Rat::frac(n, d));
+                        let Some(fm) = FIv::of_rat(&m) else { return Ok(None) };
+                        if open.iter().all(|(i, _)| horner(&boxes[*i][0], fm).sign().is_some()) {
+                            split = Some(m);
+                            break;
+                        }
+                    }
+                    match split {
+                        Some(m) => {
+                            todo.push((m.clone(), b, depth + 1));
+                            todo.push((a, m, depth + 1));
+                        }
+                        None => unresolved.push((a, b, depth)),
+                    }
+                }
+            }
+        }
+        let mut again = unresolved;
+        let count = |i: usize| ambiguous.iter().filter(|t| t.3 == i).count();
+        let doubles: Vec<usize> = (0..fs.len()).filter(|&i| double[i]).collect();
+        if again.is_empty() && doubles.iter().all(|&i| count(i) == 1) {
+            roots.extend(ambiguous.into_iter().map(|(a, b, _, i)| (a, b, i)));
+            roots.sort_by(|x, y| x.0.cmp(&y.0));
+            return Ok(Some(roots));
+        }
+        if again.is_empty() && doubles.iter().any(|&i| count(i) == 0) {
+            return Err(Error::invalid("cad", "internal: a factor's double root was not found by its enclosures"));
+        }
+        for (a, b, depth, i) in &ambiguous {
+            if count(*i) > 1 {
+                let m = Rat::midpoint(a, b);
+                again.push((a.clone(), m.clone(), depth + 1));
+                again.push((m, b.clone(), depth + 1));
+            } else {
+                again.push((a.clone(), b.clone(), *depth));
+            }
+        }
+        todo = again;
+    }
+    Ok(None)
+}
 
 #[cfg(test)]
 mod tests {
