@@ -352,3 +352,242 @@ fn a_decomposition_through_enclosed_stacks_gives_every_rational_cell_its_instanc
     }
     assert!(checked > 30, "only {checked} rational cells");
 }
+
+// ---- The enclosed top level against the exact path ----
+//
+// `lifting::set_exact_only(true)` makes every top-level stack over a point with several
+// algebraic coordinates go through Sturm counts at the point (the reference); otherwise such a
+// stack goes through certified enclosures when the cell's recorded signs allow it. The whole
+// decomposition (every cell of every level, no partial pruning) is built both ways and
+// compared cell by cell.
+
+use qeplan::qe::cad::lifting::{self, Cell, Lifter, Matrix, PathCounts};
+use qeplan::qe::cad::{prepare, projection};
+use qeplan::qe::Quantifier;
+
+/// One cell of a full decomposition: where it is, its recorded signs, the matrix's
+/// three-valued value there, its stack's size and its truth value (levels from the free ones
+/// up: the quantifiers applied to the children's truth values).
+#[derive(Debug)]
+struct Node {
+    index: Vec<usize>,
+    section: Vec<bool>,
+    signs: Vec<Vec<Option<Sign>>>,
+    coords: Vec<Real>,
+    top: Option<(Rat, Rat, usize)>,
+    value: Option<bool>,
+    children: usize,
+    truth: Option<bool>,
+}
+
+/// A lifter for `s` in `order` (McCallum's projection, or Hong's, no equational constraint;
+/// every cell needed, no exact path for witnesses unless `want_path`).
+fn with_lifter<R>(s: &str, order: &[&str], hong: bool, want_path: bool, budget: &Budget, f: impl FnOnce(&mut Lifter<'_>) -> R) -> R {
+    let prep = prepare(&f_(s), budget).unwrap();
+    let order: Vec<Var> = order.iter().map(|v| Var::new(v)).collect();
+    let mut polys: Vec<MPoly> = Vec::new();
+    for a in prep.matrix.atoms() {
+        if !polys.contains(&a.poly) {
+            polys.push(a.poly.clone());
+        }
+    }
+    let proj = if hong { projection::project_hong(&polys, &order, budget) } else { projection::project(&polys, &order, None, budget) };
+    let proj = proj.unwrap_or_else(|e| panic!("{s}: {e}"));
+    let mut atoms = Vec::new();
+    let matrix = Matrix::build(&prep.matrix, &proj, &mut atoms, budget).unwrap();
+    let quants: Vec<Quantifier> = prep.blocks.iter().flat_map(|(q, vs)| vs.iter().map(move |_| *q)).collect();
+    let n = order.len();
+    let free = prep.free.len();
+    let mut lifter = Lifter { proj: &proj, free, quants, matrix, atoms, cells: vec![0; n], budget, not_well_oriented: false, sectors_from: n, want_path };
+    f(&mut lifter)
+}
+
+fn f_(s: &str) -> Formula {
+    f(s)
+}
+
+/// The full decomposition of `s` in `order` (as [`with_lifter`]), every stack built, with
+/// the enclosures allowed or not.
+fn full_tree(s: &str, order: &[&str], hong: bool, exact_only: bool, budget: &Budget) -> (Vec<Node>, PathCounts) {
+    fn walk(l: &mut Lifter<'_>, cell: &Cell, out: &mut Vec<Node>) -> Option<bool> {
+        let (k, n) = (cell.level(), l.proj.order.len());
+        let value = cell.fixed.or_else(|| l.matrix.eval(&l.atoms, cell));
+        let at = out.len();
+        out.push(Node { index: cell.index.clone(), section: cell.section.clone(), signs: cell.signs.clone(), coords: cell.coords.clone(), top: cell.top_interval.clone(), value, children: 0, truth: None });
+        if k == n {
+            assert!(value.is_some(), "a top-level cell {:?} leaves the matrix undetermined", cell.index);
+            out[at].truth = value;
+            return value;
+        }
+        let children = l.stack(cell).unwrap_or_else(|e| panic!("stack over {:?}: {e}", cell.index));
+        out[at].children = children.len();
+        let truths: Vec<Option<bool>> = children.iter().map(|c| walk(l, c, out)).collect();
+        if k < l.free {
+            return None;
+        }
+        let t: Vec<bool> = truths.into_iter().map(|t| t.expect("quantified levels have truth values")).collect();
+        let truth = match l.quants[k - l.free] {
+            Quantifier::Exists => t.iter().any(|&b| b),
+            Quantifier::Forall => t.iter().all(|&b| b),
+        };
+        if let Some(v) = value {
+            assert_eq!(v, truth, "cell {:?}: the matrix's value and its stack's disagree", cell.index);
+        }
+        out[at].truth = Some(truth);
+        Some(truth)
+    }
+    lifting::set_exact_only(exact_only);
+    lifting::take_path_counts();
+    let mut out = Vec::new();
+    with_lifter(s, order, hong, false, budget, |l| walk(l, &Cell::root(), &mut out));
+    lifting::set_exact_only(false);
+    (out, lifting::take_path_counts())
+}
+
+/// Both decompositions of `s`: the same cells in the same order, with the same signs, values,
+/// stack sizes and truth values; coordinates equal below the top level, and a top-level
+/// section's two isolating intervals (enclosures, Sturm counts) overlap and name the same
+/// factor. Returns the exact tree and the enclosed stacks' count.
+fn compare_trees(s: &str, order: &[&str], hong: bool) -> (Vec<Node>, PathCounts) {
+    let budget = Budget::new(4_000_000_000);
+    let t0 = std::time::Instant::now();
+    let (fast, fc) = full_tree(s, order, hong, false, &budget);
+    let t1 = std::time::Instant::now();
+    let (exact, ec) = full_tree(s, order, hong, true, &budget);
+    eprintln!("{s} (hong {hong}): {} cells, {fc:?} in {:?}; exact {ec:?} in {:?}", exact.len(), t1 - t0, t1.elapsed());
+    assert_eq!(ec.enclosed, 0, "{s}: the exact run used no enclosures");
+    assert_eq!(fc.enclosed + fc.sturm, ec.sturm, "{s}: the same stacks over points with two algebraic coordinates");
+    assert_eq!(fast.len(), exact.len(), "{s}: cell counts");
+    let n = order.len();
+    for (a, b) in fast.iter().zip(&exact) {
+        let at = &b.index;
+        assert_eq!(a.index, b.index, "{s}");
+        assert_eq!(a.section, b.section, "{s} at {at:?}");
+        assert_eq!(a.signs, b.signs, "{s} at {at:?}: signs");
+        assert_eq!(a.value, b.value, "{s} at {at:?}: the matrix's value");
+        assert_eq!(a.children, b.children, "{s} at {at:?}: stack sizes");
+        assert_eq!(a.truth, b.truth, "{s} at {at:?}: truth values");
+        let k = a.coords.len();
+        let below = if k == n { k - 1 } else { k };
+        for i in 0..below {
+            assert!(a.coords[i].cmp_budgeted(&b.coords[i], &Budget::unlimited()).unwrap().is_eq(), "{s} at {at:?}: coordinate {i}");
+        }
+        match (&a.top, &b.top) {
+            (Some((l1, h1, f1)), Some((l2, h2, f2))) => {
+                assert!(l1.max(l2) < h1.min(h2), "{s} at {at:?}: ({l1}, {h1}) and ({l2}, {h2}) isolate the same root");
+                assert_eq!(f1, f2, "{s} at {at:?}: the section's factor");
+            }
+            (None, None) => {}
+            (x, y) => panic!("{s} at {at:?}: {x:?} vs {y:?}"),
+        }
+    }
+    (exact, fc)
+}
+
+/// Every cell of the full decomposition (the 0-D cells with two algebraic coordinates and
+/// the sections over them included) is the same whether the top-level stacks go through the
+/// enclosures or the exact path; among the cases: double roots at tangencies, factors
+/// sharing roots, a factor nullified at a point, Hong's operator, top degrees 2 to 6. The
+/// enclosures must actually have been used, also with a double root.
+#[test]
+fn enclosed_stacks_give_the_exact_decomposition() {
+    // (formula, Hong's operator, enclosed stacks expected)
+    let cases: &[(&str, bool, bool)] = &[
+        ("all x: x^4 + a*x^2 + b*x + a*b > 0 or a^2 + b^2 < 2", false, true),
+        ("all x: x^4 + a*x^2 + b*x + a*b > 0 or a^2 + b^2 < 2", true, true),
+        ("ex x: (x^2 + a)^2 + b*x - 1 <= 0 and a^2 + b < 3", false, true),
+        ("ex x: (a^2 - 2)*x^2 + (b^2 - 2)*x + a*b - 2 < 0", false, true),
+        ("ex x: (a^2 - 2)*x^2 + (b^2 - 2)*x + a*b - 2 < 0", true, true),
+        ("ex x: (x^2 + a*x - 1)^2 + b*(x - a) = 0", false, false),
+        ("ex x: x^3 + a*x + b = 0 and x^2 + b*x + a < 0 and a^2 + b^2 < 2", false, false),
+        ("all x: x^6 + a*x^2 + b > 0 or a^2 + b^2 < 2", false, false),
+        ("all x: x^6 - a*x^3 + b >= 0 or b^2 > a + 2", false, false),
+    ];
+    let (mut enclosed, mut with_double) = (0, 0);
+    for &(s, hong, expect) in cases {
+        let (_, c) = compare_trees(s, &["a", "b", "x"], hong);
+        assert!(!expect || c.enclosed > 0, "{s}: no enclosed stack");
+        enclosed += c.enclosed;
+        with_double += c.with_double;
+    }
+    assert!(enclosed >= 100 && with_double >= 20, "{enclosed} enclosed stacks, {with_double} with a double root");
+}
+
+/// The answers of whole CAD runs (order choice, partial lifting, solution formulas, Brown's
+/// derivatives) with and without the enclosures are equivalent: at random rational points
+/// (and equal to the instance's exact decision there) and, exactly, at the algebraic sample
+/// points of the full decomposition's free cells (equal to the cell's truth value there).
+#[test]
+fn enclosed_and_exact_runs_give_equivalent_answers() {
+    let opts = QeOptions { method: Method::Cad, ..QeOptions::default() };
+    let (a, bv) = (Var::new("a"), Var::new("b"));
+    let mut enclosed = 0;
+    for s in [
+        "all x: x^4 + a*x^2 + b*x + a*b > 0 or a^2 + b^2 < 2",
+        "ex x: (x^2 + a)^2 + b*x - 1 <= 0 and a^2 + b < 3",
+        "ex x: (a^2 - 2)*x^2 + (b^2 - 2)*x + a*b - 2 < 0",
+    ] {
+        let budget = Budget::new(4_000_000_000);
+        lifting::take_path_counts();
+        let t0 = std::time::Instant::now();
+        let fast = eliminate(&f(s), &opts, &budget).unwrap_or_else(|e| panic!("{s}: {e}"));
+        let fc = lifting::take_path_counts();
+        let t1 = std::time::Instant::now();
+        lifting::set_exact_only(true);
+        let exact = eliminate(&f(s), &opts, &budget);
+        lifting::set_exact_only(false);
+        let exact = exact.unwrap_or_else(|e| panic!("{s} (exact): {e}"));
+        let ec = lifting::take_path_counts();
+        eprintln!("{s}: {fc:?} in {:?}, exact {ec:?} in {:?}", t1 - t0, t1.elapsed());
+        assert_eq!(ec.enclosed, 0);
+        assert_eq!(fc.exact_tops + ec.exact_tops, 0, "{s}: free variables need no exact top-level coordinate");
+        enclosed += fc.enclosed;
+        let mut state = 5u64;
+        let mut next = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((state >> 33) % 33) as i64 - 16
+        };
+        for _ in 0..60 {
+            let vals: HashMap<Var, Rat> = [(a, Rat::frac(next(), 8)), (bv, Rat::frac(next(), 8))].into_iter().collect();
+            let want = instance_truth(s, &vals);
+            assert_eq!(fast.result.eval(&|v| vals.get(&v).cloned()).unwrap(), want, "{s} at {vals:?}: {}", fast.result);
+            assert_eq!(exact.result.eval(&|v| vals.get(&v).cloned()).unwrap(), want, "{s} at {vals:?}: {}", exact.result);
+        }
+        let (tree, _) = full_tree(s, &["a", "b", "x"], false, true, &budget);
+        let mut points = 0;
+        let free = [a, bv];
+        for nd in tree.iter().filter(|nd| nd.coords.len() == 2) {
+            let at = Point::new(&free, &nd.coords);
+            for out in [&fast, &exact] {
+                let got = out.result.eval_with(&mut |t| Ok::<bool, ()>(t.rel.holds(sign_at(&t.poly, at, &Budget::unlimited()).unwrap()))).unwrap();
+                assert_eq!(Some(got), nd.truth, "{s} at cell {:?}: {}", nd.index, out.result);
+            }
+            points += usize::from(nd.coords.iter().all(|r| r.as_rat().is_none()));
+        }
+        assert!(points > 0, "{s}: no free cell with two algebraic coordinates");
+    }
+    assert!(enclosed > 0, "the runs used no enclosed stack");
+}
+
+/// With free variables no top-level section's coordinate is made exact (a norm over two
+/// algebraic coordinates) for a path nobody reads. Regression: deciding the free cells of this
+/// formula with `want_path` (as every run did before) spends more than 4*10^9 steps (16 s) in
+/// the norms of three false top-level sections over 0-D cells; without it, 1.8*10^5.
+#[test]
+fn free_variable_runs_make_no_top_level_section_exact() {
+    let s = "all x: x^4 + a*x^2 + b*x + a*b > 0 or a^2 + b^2 < 2";
+    let run = |want_path: bool| {
+        let budget = Budget::new(10_000_000);
+        lifting::take_path_counts();
+        let mut cells = Vec::new();
+        let r = with_lifter(s, &["a", "b", "x"], false, want_path, &budget, |l| l.free_cells(&Cell::root(), &mut cells));
+        (r, lifting::take_path_counts())
+    };
+    let (r, c) = run(false);
+    r.unwrap_or_else(|e| panic!("{e}"));
+    assert!(c.enclosed > 0 && c.exact_tops == 0, "{c:?}");
+    let (r, c) = run(true);
+    assert!(matches!(r, Err(Error::Budget(_))) && c.exact_tops > 0, "with want_path: {c:?}, {r:?}");
+    // Whole runs with free variables (mod.rs sets want_path = false for them) are checked in
+    // enclosed_and_exact_runs_give_equivalent_answers.
+}

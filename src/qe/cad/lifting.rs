@@ -257,9 +257,12 @@ impl Lifter<'_> {
         }
         let algebraic = cell.coords.iter().filter(|r| r.as_rat().is_none()).count();
         if k == n - 1 && eq.is_none() && algebraic >= 2 {
-            if let Some(out) = self.enclosed_top_stack(cell)? {
-                return Ok(out);
+            if !EXACT_ONLY.with(std::cell::Cell::get) {
+                if let Some(out) = self.enclosed_top_stack(cell)? {
+                    return Ok(out);
+                }
             }
+            count(|c| c.sturm += 1);
             return self.top_stack(cell);
         }
         let mut nullified = vec![false; fs.len()];
@@ -409,6 +412,11 @@ impl Lifter<'_> {
         let intervals: Vec<(Rat, Rat)> = found.iter().map(|(a, b, _)| (a.clone(), b.clone())).collect();
         let zeros: Vec<Vec<usize>> = found.iter().map(|(_, _, i)| vec![*i]).collect();
         let nullified = vec![false; fs.len()];
+        let with_double = double.contains(&true);
+        count(|c| {
+            c.enclosed += 1;
+            c.with_double += u64::from(with_double);
+        });
         Ok(Some(self.top_cells(cell, &intervals, &zeros, &nullified)?))
     }
 
@@ -527,6 +535,7 @@ impl Lifter<'_> {
     /// The exact last coordinate of a top-level section isolated by Sturm counts.
     fn exact_top(&self, cell: &Cell) -> Result<Vec<Real>> {
         let Some((lo, hi, i)) = &cell.top_interval else { return Ok(cell.coords.clone()) };
+        count(|c| c.exact_tops += 1);
         let k = cell.level() - 1;
         let vars: Vec<Var> = self.proj.order[..k].to_vec();
         let pt = Point::new(&vars, &cell.coords[..k]);
@@ -588,6 +597,48 @@ impl Lifter<'_> {
         }
         Ok(())
     }
+}
+
+/// How the top-level stacks over points with several algebraic coordinates were built on this
+/// thread ([`take_path_counts`]): what the differential tests check that they exercise.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PathCounts {
+    /// Stacks isolated by certified enclosures ([`Lifter::enclosed_top_stack`]).
+    pub enclosed: u64,
+    /// Of those, stacks where a factor has a double root.
+    pub with_double: u64,
+    /// Stacks isolated by Sturm counts at the point ([`Lifter::top_stack`]).
+    pub sturm: u64,
+    /// Top-level sections whose coordinate was made exact ([`Lifter::exact_top`], a norm).
+    pub exact_tops: u64,
+}
+
+thread_local! {
+    /// Set by [`set_exact_only`]: no enclosed stacks on this thread.
+    static EXACT_ONLY: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    static COUNTS: std::cell::Cell<PathCounts> = const { std::cell::Cell::new(PathCounts { enclosed: 0, with_double: 0, sturm: 0, exact_tops: 0 }) };
+}
+
+fn count(f: impl FnOnce(&mut PathCounts)) {
+    COUNTS.with(|c| {
+        let mut v = c.get();
+        f(&mut v);
+        c.set(v);
+    });
+}
+
+/// For differential tests: with `true`, CAD runs on this thread build every top-level stack by
+/// the exact path (Sturm counts at the point), never by enclosures. Harmless either way (both
+/// paths are exact; the enclosures only skip work), so not behind a feature.
+#[doc(hidden)]
+pub fn set_exact_only(on: bool) {
+    EXACT_ONLY.with(|c| c.set(on));
+}
+
+/// The counts since the last call on this thread, reset to zero.
+#[doc(hidden)]
+pub fn take_path_counts() -> PathCounts {
+    COUNTS.with(|c| c.replace(PathCounts::default()))
 }
 
 /// Resultants of pairs of top-level factors per `(f, g, y)`.
