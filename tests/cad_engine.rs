@@ -398,7 +398,7 @@ fn with_lifter<R>(s: &str, order: &[&str], hong: bool, want_path: bool, budget: 
     let quants: Vec<Quantifier> = prep.blocks.iter().flat_map(|(q, vs)| vs.iter().map(move |_| *q)).collect();
     let n = order.len();
     let free = prep.free.len();
-    let mut lifter = Lifter { proj: &proj, free, quants, matrix, atoms, cells: vec![0; n], budget, not_well_oriented: false, sectors_from: n, want_path };
+    let mut lifter = Lifter { proj: &proj, free, quants, matrix, atoms, cells: vec![0; n], budget, not_well_oriented: false, sectors_from: n, want_path, support: Default::default() };
     f(&mut lifter)
 }
 
@@ -491,17 +491,19 @@ fn compare_trees(s: &str, order: &[&str], hong: bool) -> (Vec<Node>, PathCounts)
 /// enclosures must actually have been used, also with a double root.
 #[test]
 fn enclosed_stacks_give_the_exact_decomposition() {
-    // (formula, Hong's operator, enclosed stacks expected)
+    // (formula, Hong's operator, enclosed stacks expected; in three of them only because a
+    // resultant's or discriminant's zeros are read off the basis factors it is not a product
+    // of: Lifter::nonzero_by_factors)
     let cases: &[(&str, bool, bool)] = &[
         ("all x: x^4 + a*x^2 + b*x + a*b > 0 or a^2 + b^2 < 2", false, true),
         ("all x: x^4 + a*x^2 + b*x + a*b > 0 or a^2 + b^2 < 2", true, true),
         ("ex x: (x^2 + a)^2 + b*x - 1 <= 0 and a^2 + b < 3", false, true),
         ("ex x: (a^2 - 2)*x^2 + (b^2 - 2)*x + a*b - 2 < 0", false, true),
         ("ex x: (a^2 - 2)*x^2 + (b^2 - 2)*x + a*b - 2 < 0", true, true),
-        ("ex x: (x^2 + a*x - 1)^2 + b*(x - a) = 0", false, false),
-        ("ex x: x^3 + a*x + b = 0 and x^2 + b*x + a < 0 and a^2 + b^2 < 2", false, false),
+        ("ex x: (x^2 + a*x - 1)^2 + b*(x - a) = 0", false, true),
+        ("ex x: x^3 + a*x + b = 0 and x^2 + b*x + a < 0 and a^2 + b^2 < 2", false, true),
         ("all x: x^6 + a*x^2 + b > 0 or a^2 + b^2 < 2", false, false),
-        ("all x: x^6 - a*x^3 + b >= 0 or b^2 > a + 2", false, false),
+        ("all x: x^6 - a*x^3 + b >= 0 or b^2 > a + 2", false, true),
     ];
     let (mut enclosed, mut with_double) = (0, 0);
     for &(s, hong, expect) in cases {
@@ -510,7 +512,7 @@ fn enclosed_stacks_give_the_exact_decomposition() {
         enclosed += c.enclosed;
         with_double += c.with_double;
     }
-    assert!(enclosed >= 100 && with_double >= 20, "{enclosed} enclosed stacks, {with_double} with a double root");
+    assert!(enclosed >= 130 && with_double >= 70, "{enclosed} enclosed stacks, {with_double} with a double root");
 }
 
 /// The answers of whole CAD runs (order choice, partial lifting, solution formulas, Brown's

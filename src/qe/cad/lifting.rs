@@ -181,6 +181,9 @@ pub struct Lifter<'a> {
     /// top-level section isolated by an interval is then made exact ([`Lifter::exact_top`]),
     /// which needs a norm; with free variables no path is used, so none is computed.
     pub want_path: bool,
+    /// Per polynomial of the lower levels, the basis factors whose zeros are its zeros
+    /// ([`Lifter::nonzero_by_factors`]; `None`: not found so). Start empty.
+    pub support: std::collections::HashMap<crate::poly::MPoly, Option<Vec<(usize, usize)>>>,
 }
 
 /// Whether the innermost block's levels may be decided on their full-dimensional cells only
@@ -364,6 +367,49 @@ impl Lifter<'_> {
         Ok(Some(s))
     }
 
+    /// Whether a polynomial in the levels below the cell's own is nonzero on `cell`, from the
+    /// recorded signs (`None`: not known that way). Beyond [`Lifter::sign_by_factors`]: the
+    /// basis keeps square-free parts, so a resultant or discriminant may be `prod b^e * rest`
+    /// with basis factors `b` dividing it and a `rest` whose irreducible factors all divide the
+    /// product of those `b` (checked by gcds, once per polynomial). Then it vanishes exactly
+    /// where one of those `b` does: nonzero when all their recorded signs are.
+    fn nonzero_by_factors(&mut self, p: &crate::poly::MPoly, cell: &Cell) -> Result<Option<bool>> {
+        if let Some(s) = self.sign_by_factors(p, cell)? {
+            return Ok(Some(s != Sign::Zero));
+        }
+        let budget = self.budget;
+        if !self.support.contains_key(p) {
+            let (found, mut rest) = self.proj.divide_out(p, budget)?;
+            let mut product = crate::poly::MPoly::one();
+            for &(l, i, _) in &found {
+                let b = &self.proj.levels[l][i];
+                budget.charge_words(STAGE, product.mul_cost_words(b))?;
+                product = &product * b;
+            }
+            let mut ok = !p.is_zero();
+            while ok && rest.as_constant().is_none() {
+                let h = rest.gcd_budgeted(&product, budget)?;
+                if h.as_constant().is_some() {
+                    ok = false;
+                    break;
+                }
+                budget.charge_words(STAGE, rest.mul_cost_words(&h))?;
+                rest = rest.exact_div(&h).ok_or_else(|| Error::invalid("cad", "internal: a gcd does not divide"))?;
+            }
+            let support = ok.then(|| found.iter().map(|&(l, i, _)| (l, i)).collect());
+            self.support.insert(p.clone(), support);
+        }
+        let Some(support) = &self.support[p] else { return Ok(None) };
+        for &(l, i) in support {
+            match cell.signs.get(l).and_then(|v| v[i]) {
+                None => return Ok(None),
+                Some(Sign::Zero) => return Ok(Some(false)),
+                Some(_) => {}
+            }
+        }
+        Ok(Some(true))
+    }
+
     /// The top level's stack over a point with several algebraic coordinates by certified
     /// enclosures ([`isolate_enclosed`]), when the cell's recorded signs say exactly what the
     /// enclosures need: every factor's leading coefficient is nonzero there, no two factors
@@ -385,25 +431,25 @@ impl Lifter<'_> {
         for f in fs {
             let sr = signed_subresultants(f, y, budget)?;
             let n = sr.len() - 1;
-            if !matches!(self.sign_by_factors(&sr[0], cell)?, Some(Sign::Positive | Sign::Negative)) {
+            if self.nonzero_by_factors(&sr[0], cell)? != Some(true) {
                 return Ok(None);
             }
             // sr_0 = +-res(f, f'), which is lc(f) times the discriminant.
-            match self.sign_by_factors(&sr[n], cell)? {
+            match self.nonzero_by_factors(&sr[n], cell)? {
                 None => return Ok(None),
-                Some(Sign::Zero) => {
+                Some(false) => {
                     if n < 2 || !matches!(sign_by_intervals(&sr[n - 1], pt, 6, budget)?, Some(Sign::Positive | Sign::Negative)) {
                         return Ok(None);
                     }
                     double.push(true);
                 }
-                Some(_) => double.push(false),
+                Some(true) => double.push(false),
             }
         }
         for i in 0..fs.len() {
             for j in i + 1..fs.len() {
                 let r = pair_resultant(&fs[i], &fs[j], y, budget)?;
-                if !matches!(self.sign_by_factors(&r, cell)?, Some(Sign::Positive | Sign::Negative)) {
+                if self.nonzero_by_factors(&r, cell)? != Some(true) {
                     return Ok(None);
                 }
             }

@@ -162,7 +162,7 @@ fn run_mode(prep: &Prepared, order: &[Var], budget: &Budget, memo: &projection::
         let projection_name = operator_name(&proj);
         let mut atoms = Vec::new();
         let matrix = Matrix::build(&prep.matrix, &proj, &mut atoms, budget)?;
-        let mut lifter = Lifter { proj: &proj, free, quants: quants.clone(), matrix, atoms, cells: vec![0; n], budget, not_well_oriented: false, sectors_from: sectors_from(prep, n), want_path: free == 0 };
+        let mut lifter = Lifter { proj: &proj, free, quants: quants.clone(), matrix, atoms, cells: vec![0; n], budget, not_well_oriented: false, sectors_from: sectors_from(prep, n), want_path: free == 0, support: Default::default() };
         let root = Cell::root();
         let stats = |l: &Lifter<'_>| CadStats {
             order: order.to_vec(),
@@ -247,7 +247,7 @@ pub fn run_cells(prep: &Prepared, order: &[Var], budget: &Budget) -> Result<(Vec
         let proj = if hong { projection::project_hong(&polys, order, budget)? } else { projection::project(&polys, order, eq.as_ref(), budget)? };
         let mut atoms = Vec::new();
         let matrix = Matrix::build(&prep.matrix, &proj, &mut atoms, budget)?;
-        let mut lifter = Lifter { proj: &proj, free, quants: quants.clone(), matrix, atoms, cells: vec![0; n], budget, not_well_oriented: false, sectors_from: sectors_from(prep, n), want_path: free == 0 };
+        let mut lifter = Lifter { proj: &proj, free, quants: quants.clone(), matrix, atoms, cells: vec![0; n], budget, not_well_oriented: false, sectors_from: sectors_from(prep, n), want_path: free == 0, support: Default::default() };
         let mut cells = Vec::new();
         match lifter.free_cells(&Cell::root(), &mut cells) {
             Err(_) if lifter.not_well_oriented && !hong => {

@@ -136,10 +136,24 @@ impl Projection {
     /// An internal error if `p` is not a product of basis factors (it always is for the
     /// polynomials the set was built from).
     pub fn factorize(&self, p: &MPoly, budget: &Budget) -> Result<(Rat, Vec<(usize, usize, u32)>)> {
+        if p.is_zero() {
+            return Ok((Rat::zero(), Vec::new()));
+        }
+        let (out, rest) = self.divide_out(p, budget)?;
+        match rest.as_constant() {
+            Some(c) => Ok((c, out)),
+            None => Err(Error::invalid("cad", format!("internal: `{p}` is not a product of projection factors (left `{rest}`)"))),
+        }
+    }
+
+    /// `p = rest * prod factors[l][i]^e`, dividing out basis factors greedily from the top
+    /// level down: `([(level, index, e)], rest)`; `rest` is a constant when `p` is a product
+    /// of basis factors.
+    pub fn divide_out(&self, p: &MPoly, budget: &Budget) -> Result<(Vec<(usize, usize, u32)>, MPoly)> {
         let mut rest = p.clone();
         let mut out = Vec::new();
         if rest.is_zero() {
-            return Ok((Rat::zero(), out));
+            return Ok((out, rest));
         }
         for (l, fs) in self.levels.iter().enumerate().rev() {
             for (i, b) in fs.iter().enumerate() {
@@ -163,10 +177,7 @@ impl Projection {
                 }
             }
         }
-        match rest.as_constant() {
-            Some(c) => Ok((c, out)),
-            None => Err(Error::invalid("cad", format!("internal: `{p}` is not a product of projection factors (left `{rest}`)"))),
-        }
+        Ok((out, rest))
     }
 }
 
