@@ -487,7 +487,8 @@ fn compare_trees(s: &str, order: &[&str], hong: bool) -> (Vec<Node>, PathCounts)
 /// Every cell of the full decomposition (the 0-D cells with two algebraic coordinates and
 /// the sections over them included) is the same whether the top-level stacks go through the
 /// enclosures or the exact path; among the cases: double roots at tangencies, factors
-/// sharing roots, a factor nullified at a point, Hong's operator, top degrees 2 to 6. The
+/// sharing roots, a factor nullified at a point, Hong's operator, top degrees 2 to 6, four
+/// levels (the top one over three coordinates, two or three of them algebraic). The
 /// enclosures must actually have been used, also with a double root.
 #[test]
 fn enclosed_stacks_give_the_exact_decomposition() {
@@ -505,9 +506,16 @@ fn enclosed_stacks_give_the_exact_decomposition() {
         ("all x: x^6 + a*x^2 + b > 0 or a^2 + b^2 < 2", false, false),
         ("all x: x^6 - a*x^3 + b >= 0 or b^2 > a + 2", false, true),
     ];
+    // Four levels: the top level over (a, b, y) with two or three algebraic coordinates.
+    let four: &[(&str, bool, bool)] = &[
+        ("ex y: all x: x^2 + a*x + y > 0 or y^2 + a^2 + b^2 > 2", false, true),
+        ("all y: ex x: x^2 + y*x + a*b = 0 and y^2 + a^2 < 2 + b", false, true),
+        ("ex y: ex x: x^2 + y^2 < 1 and x*y > a and y^2 - b*y + a < 0", true, true),
+    ];
     let (mut enclosed, mut with_double) = (0, 0);
-    for &(s, hong, expect) in cases {
-        let (_, c) = compare_trees(s, &["a", "b", "x"], hong);
+    let orders = cases.iter().map(|c| (c, &["a", "b", "x"][..])).chain(four.iter().map(|c| (c, &["a", "b", "y", "x"][..])));
+    for (&(s, hong, expect), order) in orders {
+        let (_, c) = compare_trees(s, order, hong);
         assert!(!expect || c.enclosed > 0, "{s}: no enclosed stack");
         enclosed += c.enclosed;
         with_double += c.with_double;
@@ -593,3 +601,4 @@ fn free_variable_runs_make_no_top_level_section_exact() {
     // Whole runs with free variables (mod.rs sets want_path = false for them) are checked in
     // enclosed_and_exact_runs_give_equivalent_answers.
 }
+
