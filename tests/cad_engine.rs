@@ -520,6 +520,7 @@ fn enclosed_stacks_give_the_exact_decomposition() {
         enclosed += c.enclosed;
         with_double += c.with_double;
     }
+    eprintln!("{enclosed} enclosed stacks, {with_double} with a double root");
     assert!(enclosed >= 130 && with_double >= 70, "{enclosed} enclosed stacks, {with_double} with a double root");
 }
 
