@@ -26,7 +26,7 @@ use crate::poly::Var;
 use crate::qe::Quantifier;
 
 use super::projection::Projection;
-use super::sample::{isolate_at, merge_roots, roots_over, sector_samples, sign_at, sign_nonzero, Point, RootsOver};
+use super::sample::{isolate_at, isolate_enclosed, merge_roots, roots_over, sector_samples, sign_at, sign_by_intervals, sign_nonzero, signed_subresultants, Point, RootsOver};
 
 const STAGE: &str = "CAD lifting";
 
@@ -177,6 +177,13 @@ pub struct Lifter<'a> {
     /// Levels from this one (0-based) up are decided on sectors only ([`sectors_suffice`]):
     /// `n` when every cell is needed.
     pub sectors_from: usize,
+    /// Whether a deciding cell's exact coordinates are wanted (a sentence's witness): a
+    /// top-level section isolated by an interval is then made exact ([`Lifter::exact_top`]),
+    /// which needs a norm; with free variables no path is used, so none is computed.
+    pub want_path: bool,
+    /// Per polynomial of the lower levels, the basis factors whose zeros are its zeros
+    /// ([`Lifter::nonzero_by_factors`]; `None`: not found so). Start empty.
+    pub support: std::collections::HashMap<crate::poly::MPoly, Option<Vec<(usize, usize)>>>,
 }
 
 /// Whether the innermost block's levels may be decided on their full-dimensional cells only
@@ -253,6 +260,12 @@ impl Lifter<'_> {
         }
         let algebraic = cell.coords.iter().filter(|r| r.as_rat().is_none()).count();
         if k == n - 1 && eq.is_none() && algebraic >= 2 {
+            if !EXACT_ONLY.with(std::cell::Cell::get) {
+                if let Some(out) = self.enclosed_top_stack(cell)? {
+                    return Ok(out);
+                }
+            }
+            count(|c| c.sturm += 1);
             return self.top_stack(cell);
         }
         let mut nullified = vec![false; fs.len()];
@@ -332,6 +345,127 @@ impl Lifter<'_> {
         super::report_progress(before, before + n as u64, k + 1);
     }
 
+    /// The sign on `cell` of a polynomial in the levels below the cell's own (`None` when it is
+    /// not a product of projection factors, or a factor's sign is not recorded): the product
+    /// of its factors' recorded signs, exactly.
+    fn sign_by_factors(&self, p: &crate::poly::MPoly, cell: &Cell) -> Result<Option<Sign>> {
+        let (c, factors) = match self.proj.factorize(p, self.budget) {
+            Ok(x) => x,
+            Err(Error::Budget(b)) => return Err(Error::Budget(b)),
+            Err(_) => return Ok(None),
+        };
+        let mut s = c.sign();
+        for (l, i, e) in factors {
+            let Some(t) = cell.signs.get(l).and_then(|v| v[i]) else { return Ok(None) };
+            if t == Sign::Zero {
+                return Ok(Some(Sign::Zero));
+            }
+            if e % 2 == 1 {
+                s = s * t;
+            }
+        }
+        Ok(Some(s))
+    }
+
+    /// Whether a polynomial in the levels below the cell's own is nonzero on `cell`, from the
+    /// recorded signs (`None`: not known that way). Beyond [`Lifter::sign_by_factors`]: the
+    /// basis keeps square-free parts, so a resultant or discriminant may be `prod b^e * rest`
+    /// with basis factors `b` dividing it and a `rest` whose irreducible factors all divide the
+    /// product of those `b` (checked by gcds, once per polynomial). Then it vanishes exactly
+    /// where one of those `b` does: nonzero when all their recorded signs are.
+    fn nonzero_by_factors(&mut self, p: &crate::poly::MPoly, cell: &Cell) -> Result<Option<bool>> {
+        if let Some(s) = self.sign_by_factors(p, cell)? {
+            return Ok(Some(s != Sign::Zero));
+        }
+        let budget = self.budget;
+        if !self.support.contains_key(p) {
+            let (found, mut rest) = self.proj.divide_out(p, budget)?;
+            let mut product = crate::poly::MPoly::one();
+            for &(l, i, _) in &found {
+                let b = &self.proj.levels[l][i];
+                budget.charge_words(STAGE, product.mul_cost_words(b))?;
+                product = &product * b;
+            }
+            let mut ok = !p.is_zero();
+            while ok && rest.as_constant().is_none() {
+                let h = rest.gcd_budgeted(&product, budget)?;
+                if h.as_constant().is_some() {
+                    ok = false;
+                    break;
+                }
+                budget.charge_words(STAGE, rest.mul_cost_words(&h))?;
+                rest = rest.exact_div(&h).ok_or_else(|| Error::invalid("cad", "internal: a gcd does not divide"))?;
+            }
+            let support = ok.then(|| found.iter().map(|&(l, i, _)| (l, i)).collect());
+            self.support.insert(p.clone(), support);
+        }
+        let Some(support) = &self.support[p] else { return Ok(None) };
+        for &(l, i) in support {
+            match cell.signs.get(l).and_then(|v| v[i]) {
+                None => return Ok(None),
+                Some(Sign::Zero) => return Ok(Some(false)),
+                Some(_) => {}
+            }
+        }
+        Ok(Some(true))
+    }
+
+    /// The top level's stack over a point with several algebraic coordinates by certified
+    /// enclosures ([`isolate_enclosed`]), when the cell's recorded signs say exactly what the
+    /// enclosures need: every factor's leading coefficient is nonzero there, no two factors
+    /// share a root (their resultant is not 0), and each factor's roots are simple (its
+    /// discriminant is not 0) or it has exactly one multiple root, double (the discriminant
+    /// is 0, the first principal subresultant coefficient certified nonzero by intervals).
+    /// Leading coefficients, discriminants and resultants are products of projection factors
+    /// (McCallum's and Hong's sets contain them), so their signs cost no arithmetic at the
+    /// point. `None` when a condition fails or the enclosures do not decide: the exact path
+    /// ([`Lifter::top_stack`]) follows.
+    fn enclosed_top_stack(&mut self, cell: &Cell) -> Result<Option<Vec<Cell>>> {
+        let k = cell.level();
+        let budget = self.budget;
+        let y = self.proj.order[k];
+        let fs = &self.proj.levels[k];
+        let vars: Vec<Var> = self.proj.order[..k].to_vec();
+        let pt = Point::new(&vars, &cell.coords);
+        let mut double = Vec::with_capacity(fs.len());
+        for f in fs {
+            let sr = signed_subresultants(f, y, budget)?;
+            let n = sr.len() - 1;
+            if self.nonzero_by_factors(&sr[0], cell)? != Some(true) {
+                return Ok(None);
+            }
+            // sr_0 = +-res(f, f'), which is lc(f) times the discriminant.
+            match self.nonzero_by_factors(&sr[n], cell)? {
+                None => return Ok(None),
+                Some(false) => {
+                    if n < 2 || !matches!(sign_by_intervals(&sr[n - 1], pt, 6, budget)?, Some(Sign::Positive | Sign::Negative)) {
+                        return Ok(None);
+                    }
+                    double.push(true);
+                }
+                Some(true) => double.push(false),
+            }
+        }
+        for i in 0..fs.len() {
+            for j in i + 1..fs.len() {
+                let r = pair_resultant(&fs[i], &fs[j], y, budget)?;
+                if self.nonzero_by_factors(&r, cell)? != Some(true) {
+                    return Ok(None);
+                }
+            }
+        }
+        let Some(found) = isolate_enclosed(fs, y, pt, &double, budget)? else { return Ok(None) };
+        let intervals: Vec<(Rat, Rat)> = found.iter().map(|(a, b, _)| (a.clone(), b.clone())).collect();
+        let zeros: Vec<Vec<usize>> = found.iter().map(|(_, _, i)| vec![*i]).collect();
+        let nullified = vec![false; fs.len()];
+        let with_double = double.contains(&true);
+        count(|c| {
+            c.enclosed += 1;
+            c.with_double += u64::from(with_double);
+        });
+        Ok(Some(self.top_cells(cell, &intervals, &zeros, &nullified)?))
+    }
+
     /// The top level's stack over a point with several algebraic coordinates, without norms:
     /// the distinct roots of the product of the factors are isolated by Sturm counts at the
     /// point ([`isolate_at`]); a factor vanishes in an interval when its signs at the ends
@@ -389,6 +523,25 @@ impl Lifter<'_> {
             }
             zeros.push(z);
         }
+        self.top_cells(cell, &intervals, &zeros, &nullified)
+    }
+
+    /// The cells of a top-level stack over `cell` from its sections' isolating intervals (open,
+    /// rational ends, increasing, disjoint; `zeros[j]` the factors vanishing in interval `j`,
+    /// no factor vanishing at an end or between intervals): sectors get the simplest rational
+    /// between neighbouring intervals, every other sign is taken at a rational point where the
+    /// factor is not 0 (a section's at its interval's left end).
+    fn top_cells(&mut self, cell: &Cell, intervals: &[(Rat, Rat)], zeros: &[Vec<usize>], nullified: &[bool]) -> Result<Vec<Cell>> {
+        let k = cell.level();
+        let budget = self.budget;
+        let y = self.proj.order[k];
+        let fs = &self.proj.levels[k];
+        let vars: Vec<Var> = self.proj.order[..k].to_vec();
+        let pt = Point::new(&vars, &cell.coords);
+        let sign_of = |f: &crate::poly::MPoly, a: &Rat| -> Result<Sign> {
+            let q = f.subst_rat_budgeted(y, a, STAGE, budget)?;
+            sign_nonzero(&q, pt, budget)
+        };
         // Sector samples: the simplest rational between neighbouring intervals.
         let m = intervals.len();
         let mut sectors = Vec::with_capacity(m + 1);
@@ -428,6 +581,7 @@ impl Lifter<'_> {
     /// The exact last coordinate of a top-level section isolated by Sturm counts.
     fn exact_top(&self, cell: &Cell) -> Result<Vec<Real>> {
         let Some((lo, hi, i)) = &cell.top_interval else { return Ok(cell.coords.clone()) };
+        count(|c| c.exact_tops += 1);
         let k = cell.level() - 1;
         let vars: Vec<Var> = self.proj.order[..k].to_vec();
         let pt = Point::new(&vars, &cell.coords[..k]);
@@ -468,7 +622,7 @@ impl Lifter<'_> {
         for ch in &children {
             let d = self.decide(ch)?;
             if d.truth == want {
-                if ch.top_interval.is_some() && d.path.len() == ch.level() {
+                if self.want_path && ch.top_interval.is_some() && d.path.len() == ch.level() {
                     return Ok(Decided { truth: d.truth, path: self.exact_top(ch)? });
                 }
                 return Ok(d);
@@ -489,4 +643,75 @@ impl Lifter<'_> {
         }
         Ok(())
     }
+}
+
+/// How the top-level stacks over points with several algebraic coordinates were built on this
+/// thread ([`take_path_counts`]): what the differential tests check that they exercise.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PathCounts {
+    /// Stacks isolated by certified enclosures ([`Lifter::enclosed_top_stack`]).
+    pub enclosed: u64,
+    /// Of those, stacks where a factor has a double root.
+    pub with_double: u64,
+    /// Stacks isolated by Sturm counts at the point ([`Lifter::top_stack`]).
+    pub sturm: u64,
+    /// Top-level sections whose coordinate was made exact ([`Lifter::exact_top`], a norm).
+    pub exact_tops: u64,
+}
+
+thread_local! {
+    /// Set by [`set_exact_only`]: no enclosed stacks on this thread.
+    static EXACT_ONLY: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    static COUNTS: std::cell::Cell<PathCounts> = const { std::cell::Cell::new(PathCounts { enclosed: 0, with_double: 0, sturm: 0, exact_tops: 0 }) };
+}
+
+fn count(f: impl FnOnce(&mut PathCounts)) {
+    COUNTS.with(|c| {
+        let mut v = c.get();
+        f(&mut v);
+        c.set(v);
+    });
+}
+
+/// For differential tests: with `true`, CAD runs on this thread build every top-level stack by
+/// the exact path (Sturm counts at the point), never by enclosures. Harmless either way (both
+/// paths are exact; the enclosures only skip work), so not behind a feature.
+#[doc(hidden)]
+pub fn set_exact_only(on: bool) {
+    EXACT_ONLY.with(|c| c.set(on));
+}
+
+/// The counts since the last call on this thread, reset to zero.
+#[doc(hidden)]
+pub fn take_path_counts() -> PathCounts {
+    COUNTS.with(|c| c.replace(PathCounts::default()))
+}
+
+/// Resultants of pairs of top-level factors per `(f, g, y)`.
+type PairMemo = std::collections::HashMap<(crate::poly::MPoly, crate::poly::MPoly, Var), crate::poly::MPoly>;
+
+thread_local! {
+    /// Resultants of pairs of top-level factors for [`Lifter::enclosed_top_stack`], computed
+    /// once per pair (the projection has them too, but as basis factors only). Cleared past
+    /// [`PAIR_MEMO_LEN`] entries.
+    static PAIR_MEMO: std::cell::RefCell<PairMemo> = std::cell::RefCell::new(PairMemo::new());
+}
+
+const PAIR_MEMO_LEN: usize = 256;
+
+fn pair_resultant(f: &crate::poly::MPoly, g: &crate::poly::MPoly, y: Var, budget: &Budget) -> Result<crate::poly::MPoly> {
+    let key = (f.clone(), g.clone(), y);
+    if let Some(r) = PAIR_MEMO.with(|m| m.borrow().get(&key).cloned()) {
+        budget.spend(STAGE, 1)?;
+        return Ok(r);
+    }
+    let r = f.resultant_budgeted(g, y, budget)?;
+    PAIR_MEMO.with(|m| {
+        let mut m = m.borrow_mut();
+        if m.len() >= PAIR_MEMO_LEN {
+            m.clear();
+        }
+        m.insert(key, r.clone());
+    });
+    Ok(r)
 }
