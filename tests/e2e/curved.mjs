@@ -4,6 +4,8 @@
 // - an infeasible family's time set is in words and marked on the plots;
 // - the family settings explain themselves; `continuity` is sent only when set, and planned;
 // - a family no finite time set rules out, proved infeasible by the whole-segment sentence;
+// - every curved example of the menu, picked in turn: feasible or infeasible as its name says
+//   (never unknown), an infeasible one with its certificate in words;
 // - the parameter region panel against the hand-built fixture (tests/js/fixtures/), served
 //   through a worker that adds it to the real solver's reply;
 // - the same panel with the real solver: Figure 1, input degree 2, free a(0), whose two-parameter
@@ -116,7 +118,8 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     const v = await loadExample('curved-figure1-goal-velocity-infeasible');
     expect(v.word === 'infeasible', `verdict ${v.word} ${v.reason.slice(0, 200)}`);
     const cert = await page.textContent('#verdict-certificate');
-    expect(/Segment 1: no path of this family exists, whatever its duration\. Certificate: the sentence over every time of the segment \(not a finite time set\), decided exactly by cylindrical algebraic decomposition/.test(cert), `certificate ${cert}`);
+    // The sentence may be split into parts that share no parameter, each its own CAD.
+    expect(/Segment 1: no path of this family exists, whatever its duration\. Certificate: the sentence over every time of the segment \(not a finite time set\), decided exactly by (\d+ independent parts [^:]*: )?cylindrical algebraic decomposition/.test(cert), `certificate ${cert}`);
     expect(await page.getAttribute('#plot', 'data-marks') === '0', `plot marks ${await page.getAttribute('#plot', 'data-marks')}`);
     await shot('curved-11-whole-segment');
   });
@@ -391,5 +394,23 @@ export async function curvedChecks({ page, root, check, expect, loadExample, seq
     await afterSolve(k);
     await settle();
     expect(await page.evaluate(() => window.qeplanPage.familyChoice()) === null, 'the choice is kept after "back"');
+  });
+
+  await check('every curved example of the menu, picked as a new user would, answers feasible or infeasible (never unknown), as its name says', async () => {
+    const names = await page.$$eval('#examples option', (os) => os.map((o) => o.value).filter((v) => v.startsWith('curved-')));
+    expect(names.length >= 20, `only ${names.length} curved examples in the menu`);
+    const slow = [];
+    for (const name of names) {
+      const t = Date.now();
+      const v = await loadExample(name);
+      const want = name.endsWith('-infeasible') ? 'infeasible' : 'feasible';
+      expect(v.word === want, `${name}: ${v.word} (wanted ${want}): ${v.reason.slice(0, 300)}`);
+      expect(v.kind !== 'error', `${name}: an error: ${v.reason.slice(0, 300)}`);
+      // An infeasible family says why in words (its certificate: a time set or the whole-segment sentence).
+      const cert = await page.textContent('#verdict-certificate');
+      expect(want === 'feasible' || cert.trim().length > 0, `${name}: no certificate shown`);
+      slow.push(`${name} ${Date.now() - t} ms`);
+    }
+    log('curved examples:', slow.join(', '));
   });
 }
