@@ -9,47 +9,12 @@
 //! from the reply's exact input and position coefficients; tampered trajectories must be refused
 //! with the waypoint named; the infeasible scene's certificate is re-checked by `verify`.
 
-use qeplan::api::{self, PlanRequest, VerifyRequest};
+mod plan_common;
+
+use plan_common::{coeffs, deriv, eval, plan, plan_err, rat, scene, verify_trajectory};
+use qeplan::api::{self, VerifyRequest};
 use qeplan::arith::Rat;
 use serde_json::{json, Value};
-
-fn scene(name: &str) -> Value {
-    let path = format!("{}/examples/scenes/{name}.json", env!("CARGO_MANIFEST_DIR"));
-    serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap()
-}
-
-fn plan(v: Value) -> Value {
-    serde_json::to_value(api::plan(&PlanRequest { problem: v, budget: None }).unwrap_or_else(|e| panic!("{e:?}"))).unwrap()
-}
-
-fn plan_err(v: Value) -> api::ApiError {
-    match api::plan(&PlanRequest { problem: v, budget: None }) {
-        Ok(o) => panic!("expected an error, got {}", serde_json::to_value(o).unwrap()["reason"]),
-        Err(e) => e,
-    }
-}
-
-fn rat(v: &Value) -> Rat {
-    Rat::parse(v.as_str().expect("exact string")).expect("rational")
-}
-
-fn coeffs(v: &Value) -> Vec<Rat> {
-    v.as_array().expect("coefficients").iter().map(rat).collect()
-}
-
-fn eval(c: &[Rat], t: &Rat) -> Rat {
-    c.iter().rev().fold(Rat::zero(), |acc, x| &(&acc * t) + x)
-}
-
-fn deriv(c: &[Rat]) -> Vec<Rat> {
-    c.iter().enumerate().skip(1).map(|(i, x)| x * &Rat::from_i64(i as i64)).collect()
-}
-
-fn verify_trajectory(problem: &Value, segments: Vec<Value>) -> Value {
-    let mut p = problem.clone();
-    p["trajectory"] = json!({ "segments": segments });
-    serde_json::to_value(api::verify(&VerifyRequest { problem: p, budget: None }).unwrap_or_else(|e| panic!("{e:?}"))).unwrap()
-}
 
 fn violated(report: &Value) -> Vec<String> {
     report["violations"].as_array().unwrap().iter().map(|v| v["constraint"].as_str().unwrap().to_string()).collect()

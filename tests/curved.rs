@@ -12,56 +12,18 @@
 
 mod common;
 mod qe_common;
+mod plan_common;
 
+use plan_common::*;
 use qe_common::{parse, z3_available, z3_check};
 use qeplan::api::{self, PlanRequest, VerifyRequest};
 use qeplan::arith::Rat;
 use serde_json::{json, Value};
 
-fn scene(name: &str) -> Value {
-    let path = format!("{}/examples/scenes/{name}.json", env!("CARGO_MANIFEST_DIR"));
-    serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap()
-}
-
-fn plan(v: Value) -> Value {
-    serde_json::to_value(api::plan(&PlanRequest { problem: v, budget: None }).unwrap_or_else(|e| panic!("{e:?}"))).unwrap()
-}
-
-fn rat(v: &Value) -> Rat {
-    Rat::parse(v.as_str().expect("exact string")).expect("rational")
-}
-
-fn coeffs(v: &Value) -> Vec<Rat> {
-    v.as_array().expect("coefficients").iter().map(rat).collect()
-}
-
-fn eval(c: &[Rat], t: &Rat) -> Rat {
-    c.iter().rev().fold(Rat::zero(), |acc, x| &(&acc * t) + x)
-}
-
-fn deriv(c: &[Rat]) -> Vec<Rat> {
-    c.iter().enumerate().skip(1).map(|(i, x)| x * &Rat::from_i64(i as i64)).collect()
-}
-
 /// The polynomial with these coefficients in `t`, as formula text.
 fn poly_text(c: &[Rat]) -> String {
     let parts: Vec<String> = c.iter().enumerate().map(|(i, x)| format!("({x})*t^{i}")).collect();
     if parts.is_empty() { "0".into() } else { parts.join(" + ") }
-}
-
-/// Feed the plan's trajectory back to `verify` with the problem; its report.
-fn verify_back(problem: &Value, out: &Value) -> Value {
-    let segs: Vec<Value> = out["segments"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .cloned()
-        .collect();
-    // Plan's segments verbatim (verify takes plan's output shape, `curved` report included).
-    let mut p = problem.clone();
-    p["trajectory"] = json!({ "segments": segs });
-    let report = api::verify(&VerifyRequest { problem: p, budget: None }).unwrap_or_else(|e| panic!("{e:?}"));
-    serde_json::to_value(report).unwrap()
 }
 
 /// The checks every feasible single-segment curved plan must pass, independently of the planner.

@@ -9,38 +9,14 @@
 
 mod common;
 mod qe_common;
+mod plan_common;
 
+use plan_common::*;
 use qe_common::parse;
 use qeplan::api::{self, PlanRequest, VerifyRequest};
 use qeplan::arith::Rat;
 use qeplan::poly::Var;
 use serde_json::{json, Value};
-
-fn scene(name: &str) -> Value {
-    let path = format!("{}/examples/scenes/{name}.json", env!("CARGO_MANIFEST_DIR"));
-    serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap()
-}
-
-fn plan(v: Value) -> Value {
-    serde_json::to_value(api::plan(&PlanRequest { problem: v, budget: None }).unwrap_or_else(|e| panic!("{e:?}"))).unwrap()
-}
-
-fn plan_err(v: Value) -> api::ApiError {
-    match api::plan(&PlanRequest { problem: v, budget: None }) {
-        Ok(o) => panic!("expected an error, got {}", serde_json::to_value(o).unwrap()),
-        Err(e) => e,
-    }
-}
-
-fn verify_back(problem: &Value, out: &Value) -> Value {
-    let mut p = problem.clone();
-    p["trajectory"] = json!({ "segments": out["segments"] });
-    serde_json::to_value(api::verify(&VerifyRequest { problem: p, budget: None }).unwrap_or_else(|e| panic!("{e:?}"))).unwrap()
-}
-
-fn rat(v: &Value) -> Rat {
-    Rat::parse(v.as_str().expect("exact string")).expect("rational")
-}
 
 /// A small deterministic generator (no dependency): rationals n/d with |n| <= 60 d.
 struct Lcg(u64);
@@ -199,14 +175,6 @@ fn bad_family_parameters_are_clear_errors_naming_the_field() {
     p["family_parameters"] = json!([{"segment": 1, "values": ["1"]}]);
     let e = plan_err(p);
     assert!(format!("{e:?}").contains("family_parameters[0].segment") && format!("{e:?}").contains("no family"), "{e:?}");
-}
-
-fn coeffs(v: &Value) -> Vec<Rat> {
-    v.as_array().unwrap().iter().map(rat).collect()
-}
-
-fn eval(c: &[Rat], t: &Rat) -> Rat {
-    c.iter().rev().fold(Rat::zero(), |acc, x| &(&acc * t) + x)
 }
 
 #[test]
