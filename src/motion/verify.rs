@@ -57,6 +57,22 @@ pub struct Violation {
     pub worst: Option<ExactValue>,
 }
 
+impl Violation {
+    /// A violation at the rational local time `time` of `seg` (segment `segment`, which starts
+    /// at `start_time`), with the position there.
+    fn at_time(segment: usize, seg: &Segment, start_time: &Rat, time: &Rat, constraint: String, message: String) -> Violation {
+        Violation {
+            segment,
+            constraint,
+            message,
+            time: Some(ExactValue::rat(time)),
+            global_time: Some(ExactValue::rat(&(start_time + time))),
+            position: Some(seg.position.iter().map(|p| p.eval(time).to_string()).collect()),
+            worst: None,
+        }
+    }
+}
+
 /// One passed or failed check, for the certificate.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct Check {
@@ -432,18 +448,11 @@ pub fn verify(problem: &Problem, traj: &Trajectory, budget: &Budget) -> Result<R
                 let ok = got == *want;
                 cx.check(i, name.clone(), ok);
                 if !ok {
-                    cx.violations.push(Violation {
-                        segment: i,
-                        constraint: name,
-                        message: format!(
-                            "segment {i}: {} at t = {time} is {}, but {} requires {}",
-                            deriv_name(j), fmt_vec(&got), if problem.shares(si, j) { format!("continuity with segment {}", i + 1) } else { problem.state_field(si) }, fmt_vec(want)
-                        ),
-                        time: Some(ExactValue::rat(time)),
-                        global_time: Some(ExactValue::rat(&(&start_time + time))),
-                        position: Some(seg.position.iter().map(|p| p.eval(time).to_string()).collect()),
-                        worst: None,
-                    });
+                    let message = format!(
+                        "segment {i}: {} at t = {time} is {}, but {} requires {}",
+                        deriv_name(j), fmt_vec(&got), if problem.shares(si, j) { format!("continuity with segment {}", i + 1) } else { problem.state_field(si) }, fmt_vec(want)
+                    );
+                    cx.violations.push(Violation::at_time(i, seg, &start_time, time, name, message));
                 }
             }
         }
@@ -456,18 +465,11 @@ pub fn verify(problem: &Problem, traj: &Trajectory, budget: &Budget) -> Result<R
             let ok = got == want;
             cx.check(i, name.clone(), ok);
             if !ok {
-                cx.violations.push(Violation {
-                    segment: i,
-                    constraint: name,
-                    message: format!(
-                        "segment {i}: acceleration at t = {} is {}, but continuity with segment {} at {} requires {} (its acceleration at t = 0)",
-                        seg.duration, fmt_vec(&got), i + 1, problem.state_field(i + 1), fmt_vec(&want)
-                    ),
-                    time: Some(ExactValue::rat(&seg.duration)),
-                    global_time: Some(ExactValue::rat(&(&start_time + &seg.duration))),
-                    position: Some(seg.position.iter().map(|p| p.eval(&seg.duration).to_string()).collect()),
-                    worst: None,
-                });
+                let message = format!(
+                    "segment {i}: acceleration at t = {} is {}, but continuity with segment {} at {} requires {} (its acceleration at t = 0)",
+                    seg.duration, fmt_vec(&got), i + 1, problem.state_field(i + 1), fmt_vec(&want)
+                );
+                cx.violations.push(Violation::at_time(i, seg, &start_time, &seg.duration, name, message));
             }
         }
         // Step 2: the input class (degree) and the zero initial acceleration.
@@ -490,12 +492,8 @@ pub fn verify(problem: &Problem, traj: &Trajectory, budget: &Budget) -> Result<R
             let ok = acc0.iter().all(|a| a.is_zero());
             cx.check(i, "initial_acceleration".into(), ok);
             if !ok {
-                cx.violations.push(Violation {
-                    segment: i, constraint: "initial_acceleration".into(),
-                    message: format!("segment {i}: acceleration at t = 0 is {}, but initial_acceleration is \"zero\"", fmt_vec(&acc0)),
-                    time: Some(ExactValue::rat(&zero)), global_time: Some(ExactValue::rat(&start_time)),
-                    position: Some(seg.position.iter().map(|p| p.eval(&zero).to_string()).collect()), worst: None,
-                });
+                let message = format!("segment {i}: acceleration at t = 0 is {}, but initial_acceleration is \"zero\"", fmt_vec(&acc0));
+                cx.violations.push(Violation::at_time(i, seg, &start_time, &zero, "initial_acceleration".into(), message));
             }
         }
         // Claimed velocity and input must be the position's derivatives.
