@@ -625,10 +625,9 @@ fn refine(p: &Problem, from: &State, to: &State, fam: &Family, cl: &Clearance, m
         };
         report.refinement_method = Some(out.method.clone());
         if out.result == Formula::False {
-            let names: Vec<String> = p.obstacles.iter().map(|o| format!("\"{}\"", o.name)).collect();
             let reason = format!(
                 "every path of this family meets {}{} at some time in {{{}}} ({}): the sentence 'ex free coefficients: the path avoids every obstacle{} at each of these times' is false (decided exactly by {}); {} rounded candidate(s) were certified before",
-                if names.len() == 1 { format!("obstacle {}", names[0]) } else { format!("one of the obstacles {}", names.join(", ")) },
+                p.obstacles_phrase(),
                 if p.workspace.is_some() { " or leaves the workspace" } else { "" },
                 fmt_times(&times),
                 unit,

@@ -308,10 +308,9 @@ pub(crate) fn refine_with(p: &Problem, from: &State, to: &State, cl: &Clearance,
         };
         report.refinement_method = Some(out.method.clone());
         if out.result == Formula::False {
-            let names: Vec<String> = p.obstacles.iter().map(|o| format!("\"{}\"", o.name)).collect();
             let reason = format!(
                 "every path of this family meets {}{} at some time in {{{}}} ({unit}), {}: the sentence 'ex duration T > 0{} and free coefficients: the path avoids every obstacle{}{} at each of these fractions of T' is false (decided exactly by {}{}); {} rounded candidate(s) were certified before",
-                if names.len() == 1 { format!("obstacle {}", names[0]) } else { format!("one of the obstacles {}", names.join(", ")) },
+                p.obstacles_phrase(),
                 if p.workspace.is_some() { " or leaves the workspace" } else { "" },
                 fmt_times(&times),
                 match (&fixed, coupled) {
@@ -396,10 +395,9 @@ pub(crate) fn whole_segment(p: &Problem, from: &State, to: &State, fixed: Option
     match wholesegment::decide(p, from, to, fixed, &wholesegment::Shared::default(), budget)? {
         Decided::Infeasible { sentence, method, with_bounds } => {
             let has_bounds = with_bounds && p.velocity_bounds.iter().chain(&p.acceleration_bounds).any(|b| b.is_some());
-            let names: Vec<String> = p.obstacles.iter().map(|o| format!("\"{}\"", o.name)).collect();
             let reason = format!(
                 "every path of this family meets {}{}{} at some time of the segment, {}: the whole-segment sentence 'ex {}free coefficients: for every fraction s in [0, 1] the path avoids every obstacle{}{}' is false (decided exactly by {method}; with the scaled coefficients c_j T^(j+{k}) and s = t/T its degrees stay low{}); before it: {reached}",
-                if names.len() == 1 { format!("obstacle {}", names[0]) } else { format!("one of the obstacles {}", names.join(", ")) },
+                p.obstacles_phrase(),
                 if p.workspace.is_some() { " or leaves the workspace" } else { "" },
                 if has_bounds { " or breaks a bound" } else { "" },
                 if fixed.is_some() { "at its fixed duration" } else { "whatever its duration" },

@@ -159,6 +159,16 @@ pub fn reserved_name(n: &str) -> bool {
 }
 
 impl Problem {
+    /// The obstacles as a reason names them: `obstacle "disk"`, or `one of the obstacles "a", "b"`.
+    pub(crate) fn obstacles_phrase(&self) -> String {
+        let names: Vec<String> = self.obstacles.iter().map(|o| format!("\"{}\"", o.name)).collect();
+        if names.len() == 1 {
+            format!("obstacle {}", names[0])
+        } else {
+            format!("one of the obstacles {}", names.join(", "))
+        }
+    }
+
     /// The states in order: start, waypoints, goal.
     pub fn states(&self) -> Vec<&State> {
         let mut v = vec![&self.start];

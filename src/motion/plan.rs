@@ -668,11 +668,10 @@ fn coupled_certificate(p: &Problem, given: &[State], i: usize, budget: &Budget) 
     let whatever = if fixed.is_some() { "at its fixed duration" } else { "whatever its duration" };
     match ws::decide(p, from, to, fixed, &Shared::of(p, i), budget)? {
         Decided::Infeasible { sentence, method, with_bounds } => {
-            let names: Vec<String> = p.obstacles.iter().map(|o| format!("\"{}\"", o.name)).collect();
             let has_bounds = with_bounds && p.velocity_bounds.iter().chain(&p.acceleration_bounds).any(|b| b.is_some());
             let reason = format!(
                 "every path of this segment meets {}{}{} at some time of the segment, {whatever} and whatever its shared waypoint states: the whole-segment sentence 'ex {}shared waypoint states and free coefficients: for every fraction s in [0, 1] the path avoids every obstacle{}{}' is false (decided exactly by {method}; the shared states enter as W_m = T^m x^(m), so the boundary equations stay linear); before it: {tried}",
-                if names.len() == 1 { format!("obstacle {}", names[0]) } else { format!("one of the obstacles {}", names.join(", ")) },
+                p.obstacles_phrase(),
                 if p.workspace.is_some() { " or leaves the workspace" } else { "" },
                 if has_bounds { " or breaks a bound" } else { "" },
                 if fixed.is_some() { "" } else { "duration T > 0, " },
