@@ -166,7 +166,8 @@ pub(crate) fn isolate_cf(h: Fx, to_caller: &dyn Fn(Rat) -> Rat, budget: &Budget,
             continue;
         }
         // Descartes on (0, inf) directly (a count of 0 or 1 is exact).
-        budget.charge_words(STAGE, h.len() as u128)?;
+        // Each sign reads up to the coefficient's limbs.
+        budget.charge_words(STAGE, h.limbs() as u128)?;
         match h.variations_capped(2) {
             0 => {
                 pool.push(h);
@@ -181,7 +182,8 @@ pub(crate) fn isolate_cf(h: Fx, to_caller: &dyn Fn(Rat) -> Rat, budget: &Budget,
             _ => {}
         }
         // Step 1: shift by the lower bound on the positive roots, when it is at least 1.
-        budget.charge_words(STAGE, (h.len() as u128).pow(2) / 4 + 2 * h.len() as u128)?;
+        // The bound compares n^2 / 4 pairs; signs and bit lengths read every limb.
+        budget.charge_words(STAGE, (h.len() as u128).pow(2) / 4 + 2 * h.limbs() as u128)?;
         if let Some(u) = lmq_log2_fx(&h, true) {
             if u <= 0 {
                 // Every positive root is >= 2^t >= 1: scale by 2^t (so the roots are >= 1),

@@ -134,6 +134,11 @@ impl Fx {
         self.len
     }
 
+    /// The limbs stored: what a pass over every coefficient reads.
+    pub(crate) fn limbs(&self) -> usize {
+        self.len * self.w
+    }
+
     #[inline]
     fn coef(&self, i: usize) -> &[u64] {
         &self.d[i * self.w..(i + 1) * self.w]

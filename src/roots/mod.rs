@@ -189,7 +189,10 @@ fn roots_of_square_free(f: &ZPoly, budget: &Budget) -> Result<Vec<RootKind>, Bud
     // less than the modular filter.
     let lc = f.lc().abs();
     let n_open = pieces.iter().filter(|p| matches!(p, Piece::Open(..))).count();
-    budget.charge_words(STAGE, 4 * n_open as u128 * u128::from(crate::budget::cost::limbs(f.lc().bit_len() as u64 + 64)))?;
+    // Per open piece: its two ends times lc(f), by their sizes.
+    let lc_bits = f.lc().bit_len() as u64;
+    let ends: u128 = pieces.iter().filter_map(|p| if let Piece::Open(a, b) = p { Some(crate::budget::cost::mul((a.bit_len() as u64).saturating_add(b.bit_len() as u64), lc_bits)) } else { None }).sum();
+    budget.charge_words(STAGE, 4 * n_open as u128 * u128::from(crate::budget::cost::limbs(lc_bits + 64)) + 2 * ends)?;
     // The points k / lc strictly inside (a, b): k from floor(a lc) + 1 to ceil(b lc) - 1.
     let span = |a: &Rat, b: &Rat| (floor_times(a, &lc) + Int::one(), -floor_times(&-b, &lc) - Int::one());
     let spans: Vec<Option<(Int, Int)>> = pieces.iter().map(|p| if let Piece::Open(a, b) = p { Some(span(a, b)) } else { None }).collect();
