@@ -343,6 +343,12 @@ mod tests {
             let q = |d: Rat, b: i64| UPoly::new(vec![-(Rat::from_i64(7) + d), Rat::from_i64(b), Rat::one()]);
             ps.push((format!("close quadratics {k}"), &(&q(Rat::zero(), 0) * &q(eps.clone(), 0)) * &q(-eps, 1)));
         }
+        // Clusters at non-dyadic points, where the bisection's streak of splits keeping every
+        // root in one child (not at an end) hands the node to continued fractions early.
+        for k in [20usize, 70, 130] {
+            let cl = |a: i64, b: i64| &(&up(&[-a, b]) * &up(&[-a, b])).scale(&Rat::one().mul_pow2(2 * k as i64)) - &UPoly::one();
+            ps.push((format!("cluster at 1/3 and 5/7, 2^-{k}"), &(&cl(1, 3) * &cl(5, 7)) * &mignotte(9, 37, 5)));
+        }
         for (name, p) in &ps {
             for depth in [Some(0), Some(3), None] {
                 CF_DEPTH.with(|d| d.set(depth));

@@ -250,14 +250,27 @@ struct Node {
     g: Fx,
     c: Int,
     depth: i64,
+    /// The node's Descartes count on (0, 1), capped at 2 (1 or 2: nodes with none are dropped).
+    v: u32,
+    /// How many splits in a row kept every root of the parent in this one child (the sibling
+    /// had no sign variation and the midpoint was no root).
+    streak: u32,
 }
+
+/// Splits in a row that keep every root in one child after which a node with two or more sign
+/// variations goes to continued fractions whatever its depth: the roots are a cluster (or a
+/// complex pair near the axis) that the bisection is closing in on one level per bit, where a
+/// continued fraction jumps by the lower bound on its roots.
+const CF_STREAK: u32 = 2;
 
 /// The positive real roots of a square-free `p` with `p(0) != 0`, isolated by VCA bisection
 /// and appended to `out` (unordered).
 ///
 /// The node polynomials live in fixed-width two's complement ([`Fx`]), each at a width with
 /// room for the growth of the next shift; their buffers are recycled through a pool, so the
-/// bisection allocates only while the tree deepens.
+/// bisection allocates only while the tree deepens. A node's Descartes test is run when it is
+/// made, so a child without roots is never stacked and a split that leaves every root in one
+/// child is seen at once (see [`CF_STREAK`]).
 ///
 /// # Errors
 /// [`BudgetExceeded`] in stage `"root isolation"`.
@@ -276,42 +289,44 @@ pub(crate) fn isolate_positive(p: &ZPoly, budget: &Budget, out: &mut Vec<Piece>)
     let mut g0 = if k >= 0 { p.scale_up_pow2(k as usize) } else { p.scale_down_pow2((-k) as usize) }.into_coeffs();
     remove_two_content(&mut g0);
     let at = |c: &Int, depth: i64| Rat::from_int(c.clone()).mul_pow2(k - depth);
-    let mut stack = vec![Node { g: Fx::from_ints(&g0, 0), c: Int::zero(), depth: 0 }];
-    drop(g0);
     let mut scratch = Fx::empty();
     let mut pool: Vec<Fx> = Vec::new();
+    // The Descartes test is a Taylor shift by one: n^2 / 2 additions of numbers of the
+    // coefficients' bit length plus n (the shift grows them by up to n bits).
+    let count = |g: &Fx, scratch: &mut Fx| -> Result<u32, BudgetExceeded> {
+        let bits = g.bits();
+        budget.charge_words(STAGE, shift_words(g.len() as u64, bits, 1))?;
+        Ok(g.descartes_01_bits(bits, scratch))
+    };
+    let root = Fx::from_ints(&g0, 0);
+    drop(g0);
+    let v = count(&root, &mut scratch)?;
+    let mut stack = Vec::new();
+    if v > 0 {
+        stack.push(Node { g: root, c: Int::zero(), depth: 0, v, streak: 0 });
+    }
     let deep = cf_depth(p.coeffs().len());
     // Step 2: depth-first bisection.
-    while let Some(Node { g, c, depth }) = stack.pop() {
-        // The Descartes test is a Taylor shift by one: n^2 / 2 additions of numbers of the
-        // coefficients' bit length plus n (the shift grows them by up to n bits).
-        let n = g.len() as u64;
-        let bits = g.bits();
-        budget.charge_words(STAGE, shift_words(n, bits, 1))?;
-        match g.descartes_01_bits(bits, &mut scratch) {
-            2 if depth >= deep => {
-                // Still unresolved deep in the tree: continued fractions from here (the node's
-                // roots in (0, 1) are those of (y + 1)^n g(1 / (y + 1)) in (0, inf)).
-                let h = super::cf::invert_shift(&g, budget)?;
-                let to_caller = |x: Rat| (Rat::from_int(c.clone()) + x).mul_pow2(k - depth);
-                super::cf::isolate_cf(h, &to_caller, budget, out)?;
-                pool.push(g);
-                continue;
-            }
-            0 => {
-                pool.push(g);
-                continue;
-            }
-            1 => {
-                let c1 = &c + &Int::one();
-                out.push(Piece::Open(at(&c, depth), at(&c1, depth)));
-                pool.push(g);
-                continue;
-            }
-            _ => {}
+    while let Some(Node { g, c, depth, v, streak }) = stack.pop() {
+        if v == 1 {
+            let c1 = &c + &Int::one();
+            out.push(Piece::Open(at(&c, depth), at(&c1, depth)));
+            pool.push(g);
+            continue;
+        }
+        if depth >= deep || streak >= CF_STREAK {
+            // A cluster, or still unresolved deep in the tree: continued fractions from here
+            // (the node's roots in (0, 1) are those of (y + 1)^n g(1 / (y + 1)) in (0, inf)).
+            let h = super::cf::invert_shift(&g, budget)?;
+            let to_caller = |x: Rat| (Rat::from_int(c.clone()) + x).mul_pow2(k - depth);
+            super::cf::isolate_cf(h, &to_caller, budget, out)?;
+            pool.push(g);
+            continue;
         }
         // Step 3: children g_l(y) = 2^n g(y/2) on (0, 1/2), g_r(y) = g_l(y + 1) on (1/2, 1).
         // Children: n shifts of up to n bits, then one Taylor shift by one.
+        let n = g.len() as u64;
+        let bits = g.bits();
         budget.alloc(STAGE, 2 * u128::from(n) * u128::from(cost::limbs(bits.saturating_add(2 * n))))?;
         budget.charge_words(STAGE, shift_words(n, bits.saturating_add(n), 1))?;
         let mut left = pool.pop().unwrap_or_else(Fx::empty);
@@ -325,14 +340,28 @@ pub(crate) fn isolate_positive(p: &ZPoly, budget: &Budget, out: &mut Vec<Piece>)
         pool.push(g);
         let c2 = c.shl(1);
         let c2p1 = &c2 + &Int::one();
-        if right.is_zero_at(0) {
+        let mid_root = right.is_zero_at(0);
+        if mid_root {
             // The midpoint is a root: record it, divide y out of g_r and (y - 1) out of g_l.
             out.push(Piece::Exact(at(&c2p1, depth + 1)));
             right.drop_first();
             left.divide_by_y_minus_one();
         }
-        stack.push(Node { g: right, c: c2p1, depth: depth + 1 });
-        stack.push(Node { g: left, c: c2, depth: depth + 1 });
+        let vl = count(&left, &mut scratch)?;
+        let vr = count(&right, &mut scratch)?;
+        // Every root stayed in one child. Not counted when that child has an end at 0 or at the
+        // root bound: that is a loose bound (or roots near 0) being narrowed, which bisection
+        // does well, not a cluster being closed in on.
+        let kept = !mid_root
+            && ((vl == 0 && c2p1 != Int::one().shl(depth as usize + 1) - Int::one()) || (vr == 0 && !c2.is_zero()));
+        let streak = if kept { streak + 1 } else { 0 };
+        for (g, c, v) in [(right, c2p1, vr), (left, c2, vl)] {
+            if v == 0 {
+                pool.push(g);
+            } else {
+                stack.push(Node { g, c, depth: depth + 1, v, streak });
+            }
+        }
     }
     Ok(())
 }
