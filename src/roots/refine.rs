@@ -497,13 +497,38 @@ impl Bracket {
         }
         Ok(None)
     }
+    /// [`Bracket::cut`] at a dyadic `x`, its exact sign from [`approx_value_at`] (charged there).
+    fn cut_dyadic(&mut self, p: &ZPoly, x: Rat, sh: &mut Shifted, stage: &'static str, budget: &Budget) -> Result<Option<Rat>, BudgetExceeded> {
+        debug_assert!(self.lo < x && x < self.hi);
+        let e = dyadic_exponent(&x).expect("a dyadic cut point");
+        let (v, _) = approx_value_at(p, &x.numer(), e, sh, stage, budget)?;
+        let s = v.sign();
+        if s == Sign::Zero {
+            return Ok(Some(x));
+        }
+        if s == self.s_lo {
+            self.lo = x;
+        } else {
+            self.hi = x;
+        }
+        Ok(None)
+    }
     /// Make both ends dyadic by cuts at dyadic points (ends from continued fractions are not):
     /// for a non-dyadic `lo`, cut at a dyadic point in `(lo, lo + w / 2^j]` for `j = 1, 2, 4, ...`
     /// (the width `w` shrinking with each cut that keeps the root left of the point) until the
     /// point lies left of the root, and then likewise for `hi`. A root `eps` right of `lo` costs
     /// about `log2 log2 (w / eps)` evaluations instead of the `log2 (w / eps)` of bisection.
     /// `Some(x)` when a cut point is the root.
+    ///
+    /// The cut points are dyadic, so their signs come from fixed-point enclosures first
+    /// ([`approx_value_at`]: the sign is exact, the exact value is computed only when the
+    /// enclosures do not exclude 0), with `p`'s shifted coefficients shared by every cut.
     pub(crate) fn make_dyadic(&mut self, p: &ZPoly, stage: &'static str, budget: &Budget) -> Result<Option<Rat>, BudgetExceeded> {
+        if self.lo.is_dyadic() && self.hi.is_dyadic() {
+            return Ok(None);
+        }
+        let mut sh = Shifted::new(p);
+        sh.int_room = self.lo.abs().ceil().bit_len().max(self.hi.abs().ceil().bit_len());
         // Both loops end: each cut shrinks the gap to the root's side doubly exponentially, and
         // a point beyond the root (or on it) ends the loop; every cut is charged.
         let mut j: i64 = 1;
@@ -512,7 +537,7 @@ impl Bracket {
             let k = 1 - gap.floor_log2_abs().expect("non-empty interval");
             let m = Rat::from_int((&self.lo + &gap).mul_pow2(k).ceil()).mul_pow2(-k);
             debug_assert!(self.lo < m && m < self.hi);
-            if let Some(r) = self.cut(p, m, stage, budget)? {
+            if let Some(r) = self.cut_dyadic(p, m, &mut sh, stage, budget)? {
                 return Ok(Some(r));
             }
             j = j.saturating_mul(2).min(1 << 30);
@@ -523,7 +548,7 @@ impl Bracket {
             let k = 1 - gap.floor_log2_abs().expect("non-empty interval");
             let m = Rat::from_int((&self.hi - &gap).mul_pow2(k).floor()).mul_pow2(-k);
             debug_assert!(self.lo < m && m < self.hi);
-            if let Some(r) = self.cut(p, m, stage, budget)? {
+            if let Some(r) = self.cut_dyadic(p, m, &mut sh, stage, budget)? {
                 return Ok(Some(r));
             }
             j = j.saturating_mul(2).min(1 << 30);
