@@ -255,6 +255,11 @@ impl Rat {
         if !ip.bytes().all(|b| b.is_ascii_digit()) || !fp.bytes().all(|b| b.is_ascii_digit()) {
             return Err(RatParseError::Malformed);
         }
+        // Most literals are short integers: read them in a machine word (18 digits < 2^63).
+        if fp.is_empty() && ip.len() <= 18 {
+            let v = ip.bytes().fold(0i64, |v, b| v * 10 + i64::from(b - b'0'));
+            return Ok(Rat::from_int(Int::from(if neg { -v } else { v })));
+        }
         let mut all = String::with_capacity(ip.len() + fp.len());
         all.push_str(ip);
         all.push_str(fp);
@@ -270,6 +275,10 @@ impl Rat {
     /// The decimal expansion rounded to `digits` digits after the point (half away from zero),
     /// without trailing zeros. Exact when the expansion terminates within `digits`.
     pub fn to_decimal(&self, digits: usize) -> String {
+        if self.is_integer() {
+            // Exact, with no point: nothing to round.
+            return self.numer().to_string();
+        }
         let scale = Int::from(10u32).pow(digits as u32);
         let x = self * &Rat::from_int(scale.clone());
         // round half away from zero
@@ -356,5 +365,29 @@ impl Neg for &Rat {
     type Output = Rat;
     fn neg(self) -> Rat {
         Rat(-&self.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The machine-word path for short integer literals and the integer path of `to_decimal`
+    /// agree with the general ones (big-number parsing, rounding of `x 10^digits`).
+    #[test]
+    fn short_integers_take_the_word_path_exactly() {
+        for s in ["0", "-0", "7", "-7", "007", "+42", "999999999999999999", "-999999999999999999", "1000000000000000000", "-9223372036854775808", "123456789012345678901234567890"] {
+            let fast = Rat::parse(s).unwrap();
+            let body = s.trim_start_matches(['+', '-']);
+            let slow = Rat(RBig::from_parts(IBig::from_str_radix(body, 10).unwrap(), UBig::ONE));
+            let slow = if s.starts_with('-') { -slow } else { slow };
+            assert_eq!(fast, slow, "{s}");
+            // The general path rounds a point 10^-7 away to the same digits.
+            let near = &fast + &Rat::new(Int::one(), Int::from(10u32).pow(7));
+            assert_eq!(fast.to_decimal(5), near.to_decimal(5), "{s}");
+            assert_eq!(fast.to_decimal(0), near.to_decimal(0), "{s}");
+        }
+        assert_eq!(Rat::parse("-12.50").unwrap().to_decimal(3), "-12.5");
+        assert_eq!(Rat::parse("1/3").unwrap().to_decimal(4), "0.3333");
     }
 }
