@@ -490,7 +490,7 @@ impl MPoly {
     /// [`BudgetExceeded`] in `stage` (too large an object included).
     pub fn coeffs_in_budgeted(&self, v: Var, stage: &'static str, budget: &Budget) -> Result<Vec<MPoly>, BudgetExceeded> {
         let d = u128::from(self.degree_in(v)) + 1;
-        budget.alloc(stage, d * (std::mem::size_of::<MPoly>() as u128).div_ceil(8) + self.len() as u128 * TERM_OP_WORDS)?;
+        budget.alloc(stage, d * MPOLY_WORDS + self.len() as u128 * TERM_OP_WORDS)?;
         Ok(self.coeffs_in(v))
     }
     /// [`MPoly::to_upoly`], charged first by the dense coefficient vector it builds (`deg + 1`
@@ -563,8 +563,13 @@ fn print_key(m: &Monomial) -> PrintKey {
     (std::cmp::Reverse(m.degree()), ps)
 }
 
-/// Words one rational occupies with small parts (its two big-number headers).
-pub(crate) const RAT_WORDS: u128 = (std::mem::size_of::<Rat>() as u128).div_ceil(8);
+/// Words one rational occupies with small parts (its two big-number headers), as on a 64-bit
+/// target: a constant, not `size_of`, so that one budget gives the same answer natively and in
+/// wasm32 (whose pointers are half as wide).
+pub(crate) const RAT_WORDS: u128 = 6;
+
+/// Words of one `MPoly` header, as on a 64-bit target (see [`RAT_WORDS`]).
+pub(crate) const MPOLY_WORDS: u128 = 3;
 
 /// Word operations charged per term product and map insertion besides the coefficient
 /// arithmetic (monomial merge and allocation, a tree search, a rational normalisation);
@@ -783,5 +788,16 @@ impl Composer {
         let nb = acc.iter().map(|a| a.bit_len() as u64).max().unwrap_or(0).max(den.bit_len() as u64);
         budget.charge_words(stage, len as u128 * 3 * cost::mul(nb, nb))?;
         Ok(Some(UPoly::new(acc.into_iter().map(|a| Rat::new(a, den.clone())).collect())))
+    }
+}
+
+#[cfg(test)]
+mod size_tests {
+    /// The charged header sizes are the 64-bit layout's (a changed layout must update them).
+    #[test]
+    #[cfg(target_pointer_width = "64")]
+    fn charged_sizes_are_the_64_bit_layout() {
+        assert_eq!(super::RAT_WORDS, (std::mem::size_of::<crate::arith::Rat>() as u128).div_ceil(8));
+        assert_eq!(super::MPOLY_WORDS, (std::mem::size_of::<super::MPoly>() as u128).div_ceil(8));
     }
 }
