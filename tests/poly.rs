@@ -644,3 +644,37 @@ fn prop_mpoly_square_free_part() {
         }
     }
 }
+
+/// Substituting several rationals at once (integers, common denominators) equals substituting
+/// them one after another, on random polynomials with rational coefficients, including values
+/// that make terms cancel and variables left over.
+#[test]
+fn subst_rats_equals_one_at_a_time() {
+    let vars = [Var::new("x"), Var::new("y"), Var::new("z"), Var::new("w")];
+    let mut state = 2026u64;
+    let mut next = move |m: u64| {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (state >> 33) % m
+    };
+    let mut compared = 0;
+    for round in 0..300 {
+        let terms: Vec<(Rat, Monomial)> = (0..1 + next(8))
+            .map(|_| {
+                let pairs: Vec<(Var, u32)> = vars.iter().map(|&v| (v, next(4) as u32)).collect();
+                let c = Rat::frac(next(21) as i64 - 10, 1 + next(4) as i64);
+                (c, Monomial::from_pairs(&pairs))
+            })
+            .collect();
+        let p = MPoly::from_terms(terms);
+        let k = 1 + (round % 4) as usize;
+        let vals: Vec<(Var, Rat)> = vars[..k].iter().map(|&v| (v, Rat::frac(next(11) as i64 - 5, 1 + next(5) as i64))).collect();
+        let mut one = p.clone();
+        for (v, r) in &vals {
+            one = one.subst_rat(*v, r);
+        }
+        let at: Vec<(Var, &Rat)> = vals.iter().map(|(v, r)| (*v, r)).collect();
+        assert_eq!(p.subst_rats(&at), one, "{p} at {vals:?}");
+        compared += 1;
+    }
+    assert_eq!(compared, 300);
+}

@@ -98,8 +98,7 @@ impl Int {
     }
     /// Number of bits of `|self|` (0 for 0).
     pub fn bit_len(&self) -> usize {
-        use dashu_int::ops::BitTest;
-        self.0.unsigned_abs_ref().bit_len()
+        ibig_bits(&self.0)
     }
     /// `self * 2^k`.
     pub fn shl(&self, k: usize) -> Int {
@@ -189,6 +188,19 @@ impl Int {
             k += 1;
         }
         p
+    }
+}
+
+/// Number of bits of `|x|` (0 for 0), read from the magnitude's words (no copy: this is on
+/// the path of every cost estimate).
+pub(crate) fn ibig_bits(x: &IBig) -> usize {
+    let (_, words) = x.as_sign_words();
+    match words.last() {
+        None => 0,
+        Some(&top) => {
+            let bits = 8 * std::mem::size_of::<dashu_int::Word>();
+            (words.len() - 1) * bits + (bits - top.leading_zeros() as usize)
+        }
     }
 }
 

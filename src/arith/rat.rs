@@ -8,16 +8,6 @@ use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssi
 
 use super::{Int, Sign};
 
-trait AbsBits {
-    fn unsigned_abs_bits(self) -> usize;
-}
-impl AbsBits for IBig {
-    fn unsigned_abs_bits(self) -> usize {
-        use dashu_int::ops::{BitTest, UnsignedAbs};
-        self.unsigned_abs().bit_len()
-    }
-}
-
 /// A rational number, always in canonical form (`gcd(num, den) = 1`, `den > 0`).
 #[derive(Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
 pub struct Rat(pub(crate) RBig);
@@ -157,7 +147,7 @@ impl Rat {
     /// `max(bits(numerator), bits(denominator))`: a size measure for cost accounting.
     pub fn bit_len(&self) -> usize {
         use dashu_int::ops::BitTest;
-        self.0.numerator().clone().unsigned_abs_bits().max(self.0.denominator().bit_len())
+        super::int::ibig_bits(self.0.numerator()).max(self.0.denominator().bit_len())
     }
     /// `floor(log2 |self|)` for non-zero `self` (`None` for 0): `2^k <= |self| < 2^(k+1)`.
     pub fn floor_log2_abs(&self) -> Option<i64> {
@@ -165,7 +155,7 @@ impl Rat {
         if self.is_zero() {
             return None;
         }
-        let nb = self.0.numerator().clone().unsigned_abs_bits() as i64;
+        let nb = super::int::ibig_bits(self.0.numerator()) as i64;
         let db = self.0.denominator().bit_len() as i64;
         // 2^(nb-1) <= |n| < 2^nb and 2^(db-1) <= d < 2^db, so k is nb-db or nb-db-1.
         let k = nb - db;

@@ -735,14 +735,11 @@ fn image_gcd_degree(a: &MPoly, b: &MPoly, v: Var, vars: &[Var], budget: &Budget)
     let mut good = 0;
     for attempt in 0..8u64 {
         budget.spend(STAGE, (a.len() + b.len()) as u64)?;
-        let mut lc_at = lc.clone();
-        let (mut ea, mut eb) = (a.clone(), b.clone());
-        for (i, &w) in vars.iter().enumerate().filter(|&(_, &w)| w != v) {
-            let t = point(attempt, i);
-            lc_at = lc_at.subst_rat_budgeted(w, &t, STAGE, budget)?;
-            ea = ea.subst_rat_budgeted(w, &t, STAGE, budget)?;
-            eb = eb.subst_rat_budgeted(w, &t, STAGE, budget)?;
-        }
+        let pts: Vec<(Var, Rat)> = vars.iter().enumerate().filter(|&(_, &w)| w != v).map(|(i, &w)| (w, point(attempt, i))).collect();
+        let at: Vec<(Var, &Rat)> = pts.iter().map(|(w, t)| (*w, t)).collect();
+        let lc_at = lc.subst_rats_budgeted(&at, STAGE, budget)?;
+        let ea = a.subst_rats_budgeted(&at, STAGE, budget)?;
+        let eb = b.subst_rats_budgeted(&at, STAGE, budget)?;
         if lc_at.is_zero() {
             continue;
         }

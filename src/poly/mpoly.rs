@@ -6,7 +6,7 @@
 
 use crate::arith::Rat;
 use crate::budget::{cost, Budget, BudgetExceeded, MAX_DEGREE, WORDS_PER_STEP};
-use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::collections::{BTreeMap, HashMap};
 use std::fmt;
 use std::ops::{Add, Mul, Neg, Sub};
 
@@ -193,9 +193,17 @@ impl MPoly {
     }
     /// The variables that occur, sorted by name.
     pub fn vars(&self) -> Vec<Var> {
-        let s: BTreeSet<Var> = self.terms.keys().flat_map(|m| m.0.iter().map(|&(v, _)| v)).collect();
-        let mut v: Vec<Var> = s.into_iter().collect();
-        v.sort_by_key(|x| x.name());
+        // Few variables per polynomial: a vector with a linear membership test, and the names
+        // (behind the interner's lock) looked up once per variable for the sort.
+        let mut v: Vec<Var> = Vec::new();
+        for m in self.terms.keys() {
+            for &(w, _) in &m.0 {
+                if !v.contains(&w) {
+                    v.push(w);
+                }
+            }
+        }
+        v.sort_by_cached_key(|x| x.name());
         v
     }
     pub fn contains_var(&self, v: Var) -> bool {
@@ -397,6 +405,138 @@ impl MPoly {
         }
         budget.charge_words(stage, words)?;
         Ok(self.subst_rat(v, r))
+    }
+    /// Substitute several rationals at once (`vals`: distinct variables), in one pass over the
+    /// terms and in integers: with `x_j = n_j / d_j` and `D_j` the degree in `x_j`, each term
+    /// `c * prod x_j^e_j * m` contributes `c * prod n_j^e_j * d_j^(D_j - e_j)` to the integer
+    /// sum of its remaining monomial `m`, and the sums are divided by `prod d_j^D_j` once at
+    /// the end (after clearing the coefficients' denominators). Equal to substituting one
+    /// variable after another ([`MPoly::subst_rat`]), without the intermediate polynomials and
+    /// the gcd of every rational product.
+    pub fn subst_rats(&self, vals: &[(Var, &Rat)]) -> MPoly {
+        self.subst_rats_budgeted(vals, "substitution", &Budget::unlimited()).expect("unlimited budget")
+    }
+    /// [`MPoly::subst_rats`] charged before it is computed: the powers by their bit lengths, and
+    /// per term its products (the coefficient times one power of each numerator and
+    /// denominator, each of at most the term's final size) and its share of the result.
+    ///
+    /// # Errors
+    /// [`BudgetExceeded`] in `stage`.
+    pub fn subst_rats_budgeted(&self, vals: &[(Var, &Rat)], stage: &'static str, budget: &Budget) -> Result<MPoly, BudgetExceeded> {
+        use crate::arith::Int;
+        // One pass: the degree in each substituted variable, and whether a term keeps another.
+        let mut deg = vec![0u32; vals.len()];
+        let mut partial = false;
+        let mut integral = true;
+        for (m, c) in &self.terms {
+            for &(w, e) in &m.0 {
+                match vals.iter().position(|&(v, _)| v == w) {
+                    Some(j) => deg[j] = deg[j].max(e),
+                    None => partial = true,
+                }
+            }
+            integral &= c.is_integer();
+        }
+        let subs: Vec<(usize, u32)> = deg.iter().enumerate().filter(|&(_, &d)| d > 0).map(|(j, &d)| (j, d)).collect();
+        match subs.len() {
+            0 => return Ok(self.clone()),
+            1 => return self.subst_rat_budgeted(vals[subs[0].0].0, vals[subs[0].0].1, stage, budget),
+            _ => {}
+        }
+        // Charged first: the powers by their bit lengths, per term its products (each of at
+        // most the term's final size), and the result.
+        let mut all_pow_bits = 0u64;
+        let mut words: u128 = 0;
+        for &(j, d) in &subs {
+            let b = vals[j].1.bit_len() as u64;
+            let pb = u64::from(d).saturating_mul(b);
+            all_pow_bits = all_pow_bits.saturating_add(pb);
+            words += 2 * u128::from(d) * cost::mul(pb, b);
+            budget.alloc(stage, 2 * u128::from(d + 1) * u128::from(cost::limbs(pb)))?;
+        }
+        let mut lcm_bits = 0u64;
+        for c in self.terms.values() {
+            let cb = c.bit_len() as u64;
+            let tb = cb.saturating_add(all_pow_bits);
+            words += (2 * subs.len() as u128 + 2) * cost::mul(tb, tb) + TERM_OP_WORDS;
+            if !integral {
+                lcm_bits = lcm_bits.saturating_add(cb);
+            }
+        }
+        budget.alloc(stage, self.len() as u128 * u128::from(cost::limbs(lcm_bits.saturating_add(all_pow_bits).saturating_add(64))))?;
+        budget.charge_words(stage, words)?;
+        // Powers of numerators and denominators, exponents 0..=D_j, indexed like `vals`.
+        let mut pn: Vec<Vec<Int>> = vec![Vec::new(); vals.len()];
+        let mut pd: Vec<Vec<Int>> = vec![Vec::new(); vals.len()];
+        for &(j, d) in &subs {
+            let (n, q) = (vals[j].1.numer(), vals[j].1.denom());
+            let (mut a, mut b) = (Vec::with_capacity(d as usize + 1), Vec::with_capacity(d as usize + 1));
+            a.push(Int::one());
+            b.push(Int::one());
+            for e in 1..=d as usize {
+                let x = &a[e - 1] * &n;
+                a.push(x);
+                let y = &b[e - 1] * &q;
+                b.push(y);
+            }
+            pn[j] = a;
+            pd[j] = b;
+        }
+        // The common denominator of the coefficients.
+        let mut l = Int::one();
+        if !integral {
+            for c in self.terms.values() {
+                if !c.is_integer() {
+                    l = l.lcm(&c.denom());
+                }
+            }
+        }
+        // A term's integer contribution `c * L * prod n_j^e_j * d_j^(D_j - e_j)`.
+        let term_value = |m: &Monomial, c: &Rat| -> Int {
+            let mut t = if l.is_one() { c.numer() } else { &c.numer() * &l.div_exact(&c.denom()) };
+            for &(j, d) in &subs {
+                let e = m.degree_in(vals[j].0);
+                if e > 0 {
+                    t = &t * &pn[j][e as usize];
+                }
+                if e < d {
+                    t = &t * &pd[j][(d - e) as usize];
+                }
+            }
+            t
+        };
+        let mut den = l.clone();
+        for &(j, d) in &subs {
+            den = &den * &pd[j][d as usize];
+        }
+        let finish = |s: Int| if den.is_one() { Rat::from_int(s) } else { Rat::new(s, den.clone()) };
+        if !partial {
+            // Every variable substituted: one integer sum.
+            let mut sum = Int::zero();
+            for (m, c) in &self.terms {
+                sum += term_value(m, c);
+            }
+            return Ok(MPoly::constant(finish(sum)));
+        }
+        let mut sums: BTreeMap<Monomial, Int> = BTreeMap::new();
+        for (m, c) in &self.terms {
+            let t = term_value(m, c);
+            let rest = Monomial(m.0.iter().copied().filter(|&(w, _)| vals.iter().all(|&(v, _)| v != w)).collect());
+            use std::collections::btree_map::Entry;
+            match sums.entry(rest) {
+                Entry::Vacant(e) => {
+                    e.insert(t);
+                }
+                Entry::Occupied(mut e) => *e.get_mut() += &t,
+            }
+        }
+        let mut terms = BTreeMap::new();
+        for (m, s) in sums {
+            if !s.is_zero() {
+                terms.insert(m, finish(s));
+            }
+        }
+        Ok(MPoly { terms })
     }
     /// [`MPoly::subst`] under a budget: the result's degree is checked first, and every Horner
     /// step's product ([`MPoly::mul_budgeted_in`]) and sum is charged before it is computed.

@@ -228,11 +228,9 @@ fn square_free_by_image(prim: &MPoly, v: Var, budget: &Budget) -> Result<bool, B
     }
     let others: Vec<Var> = prim.vars().into_iter().filter(|&w| w != v).collect();
     for attempt in 0..2i64 {
-        let mut q = prim.clone();
-        for (i, &w) in others.iter().enumerate() {
-            let a = crate::arith::Rat::from_i64(3 + 7 * i as i64 + 13 * attempt);
-            q = q.subst_rat_budgeted(w, &a, STAGE, budget)?;
-        }
+        let pts: Vec<(Var, crate::arith::Rat)> = others.iter().enumerate().map(|(i, &w)| (w, crate::arith::Rat::from_i64(3 + 7 * i as i64 + 13 * attempt))).collect();
+        let at: Vec<(Var, &crate::arith::Rat)> = pts.iter().map(|(w, a)| (*w, a)).collect();
+        let q = prim.subst_rats_budgeted(&at, STAGE, budget)?;
         let Some(u) = q.to_upoly_budgeted(v, STAGE, budget)? else { continue };
         if u.degree() != Some(d as usize) {
             continue;

@@ -49,15 +49,16 @@ impl<'a> Point<'a> {
 
 /// `p` with the point's rational coordinates substituted; the algebraic variables left.
 fn substitute_rationals<'a>(p: &MPoly, pt: Point<'a>, budget: &Budget) -> Result<(MPoly, Vec<(Var, &'a Real)>)> {
-    let mut q = p.clone();
     let mut alg = Vec::new();
+    let mut rats = Vec::new();
     for v in p.vars() {
         let Some(r) = pt.value(v) else { continue };
         match r.as_rat() {
-            Some(x) => q = q.subst_rat_budgeted(v, x, STAGE, budget)?,
+            Some(x) => rats.push((v, x)),
             None => alg.push((v, r)),
         }
     }
+    let q = p.subst_rats_budgeted(&rats, STAGE, budget)?;
     alg.retain(|(v, _)| q.contains_var(*v));
     Ok((q, alg))
 }
