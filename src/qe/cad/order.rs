@@ -4,7 +4,10 @@
 //! candidates are projected and the one with the smallest sum of total degrees ("sotd",
 //! Dolzmann, Seidl and Sturm 2004) wins, ties broken by the number of factors: every
 //! combination of orders within the groups when there are at most [`MAX_CANDIDATES`], else a
-//! greedy choice place by place from the top ([`choose_with`]).
+//! greedy choice place by place from the top ([`choose_with`]). The candidates race: one whose
+//! projection costs more than [`RACE`] times the cheapest scored so far is cut off unscored,
+//! and the greedy choice tries them in the order of Brown's heuristic, the likely cheapest
+//! first, so a hopeless order costs a few times the good one's work instead of its own.
 
 use crate::budget::Budget;
 use crate::error::{Error, Result};
@@ -18,6 +21,14 @@ use super::Prepared;
 
 /// The most candidate orders projected whole; beyond, the greedy choice.
 pub const MAX_CANDIDATES: usize = 6;
+
+/// A candidate order's projection may cost this many times the cheapest one scored so far
+/// at the same place before it is cut off ([`choose_with`]).
+pub const RACE: u64 = 2;
+
+/// Steps every candidate may spend whatever the cheapest one cost (small projections are
+/// never cut off).
+pub const RACE_FLOOR: u64 = 20_000;
 
 /// The groups of variables whose order is free: free variables, then each block.
 fn groups(prep: &Prepared) -> Vec<Vec<Var>> {
@@ -154,15 +165,28 @@ pub fn choose_with(prep: &Prepared, budget: &Budget, memo: &projection::Memo) ->
     // Each projection may use a share of what is left, so a hopeless order cannot eat it all.
     let share = (budget.remaining() / (evaluations as u64 + 2)).max(1);
     let mut last_err = None;
+    // The least cost of a projection scored so far, per place (`down_to`): a candidate whose
+    // projection costs more than RACE times that is cut off unscored (a swelling projection
+    // means large factors, which the sotd would rank worse anyway), so a hopeless order costs
+    // a few times the good one's work, not its own.
+    let mut cheapest: Vec<Option<u64>> = Vec::new();
     // Score `o` by its projection from the top down to level `down_to`.
     let mut score = |o: &[Var], down_to: usize| -> Result<Option<(u64, usize)>> {
         let n = o.len();
         let eq = if n > free { equational_constraint(&prep.matrix, o[n - 1], quants[quants.len() - 1]) } else { None };
-        let child = Budget::new(share.min(budget.remaining()));
+        if cheapest.len() <= down_to {
+            cheapest.resize(down_to + 1, None);
+        }
+        let cap = cheapest[down_to].map_or(u64::MAX, |c| c.saturating_mul(RACE).max(RACE_FLOOR));
+        let child = Budget::new(share.min(budget.remaining()).min(cap));
         let r = projection::project_with(&polys, o, eq.as_ref(), down_to, &child, memo);
         budget.spend("CAD variable order", child.spent().max(1))?;
         match r {
-            Ok(p) => Ok(Some((p.sotd(), p.levels.iter().map(Vec::len).sum::<usize>()))),
+            Ok(p) => {
+                let c = child.spent().max(1);
+                cheapest[down_to] = Some(cheapest[down_to].map_or(c, |b| b.min(c)));
+                Ok(Some((p.sotd(), p.levels.iter().map(Vec::len).sum::<usize>())))
+            }
             Err(e) => {
                 last_err = Some(e);
                 Ok(None)
@@ -196,20 +220,44 @@ pub fn choose_with(prep: &Prepared, budget: &Budget, memo: &projection::Memo) ->
         for gi in (0..gs.len()).rev() {
             let mut left = gs[gi].clone();
             while left.len() > 1 {
-                let mut best: Option<((u64, usize), Var)> = None;
-                for &v in &left {
+                let order_with = |v: Var| -> Vec<Var> {
                     let mut o: Vec<Var> = gs[..gi].iter().flatten().copied().collect();
                     o.extend(left.iter().copied().filter(|&u| u != v));
-                    let place = o.len();
                     o.push(v);
                     o.extend(fixed.iter().rev().copied());
+                    o
+                };
+                // Candidates in the order of Brown's heuristic on what is projected onto the
+                // places up to this one (the same polynomials for every candidate, computed
+                // once, shared through the memo): the likely cheapest first, so that the race
+                // cuts the expensive ones short. Ties go to the written order.
+                let mut ranked: Vec<(usize, Var)> = left.iter().copied().enumerate().collect();
+                let first = order_with(left[left.len() - 1]);
+                let place = first.len() - fixed.len() - 1;
+                if place + 1 < first.len() {
+                    let n = first.len();
+                    let eq = if n > free { equational_constraint(&prep.matrix, first[n - 1], quants[quants.len() - 1]) } else { None };
+                    let child = Budget::new(share.min(budget.remaining()));
+                    let below = projection::project_with(&polys, &first, eq.as_ref(), place + 1, &child, memo);
+                    budget.spend("CAD variable order", child.spent().max(1))?;
+                    if let Ok(p) = below {
+                        let lower: Vec<&MPoly> = p.levels[..=place].iter().flatten().collect();
+                        let keys: Vec<(u32, u32, usize)> = ranked.iter().map(|&(_, v)| brown_key(&lower, v)).collect();
+                        let mut idx: Vec<usize> = (0..ranked.len()).collect();
+                        idx.sort_by_key(|&i| (keys[i], i));
+                        ranked = idx.into_iter().map(|i| ranked[i]).collect();
+                    }
+                }
+                let mut best: Option<((u64, usize), usize, Var)> = None;
+                for &(pos, v) in &ranked {
+                    let o = order_with(v);
                     if let Some(sc) = score(&o, place.max(1))? {
-                        if best.as_ref().is_none_or(|(s, _)| sc < *s) {
-                            best = Some((sc, v));
+                        if best.as_ref().is_none_or(|(s, p, _)| (sc, pos) < (*s, *p)) {
+                            best = Some((sc, pos, v));
                         }
                     }
                 }
-                let Some((_, v)) = best else {
+                let Some((_, _, v)) = best else {
                     ok = false;
                     break;
                 };
@@ -230,6 +278,24 @@ pub fn choose_with(prep: &Prepared, budget: &Budget, memo: &projection::Memo) ->
         // (the run then reports the stage that ran out).
         (None, _) => Ok(written),
     }
+}
+
+/// Brown's heuristic for projecting `v` away from `polys` (Brown 2004, as in QEPCAD B and
+/// Maple): its greatest degree, then the greatest total degree of a term containing it, then
+/// the number of terms containing it; smaller is cheaper.
+fn brown_key(polys: &[&MPoly], v: Var) -> (u32, u32, usize) {
+    let mut key = (0, 0, 0);
+    for p in polys {
+        for (m, _) in p.terms() {
+            let e = m.degree_in(v);
+            if e > 0 {
+                key.0 = key.0.max(e);
+                key.1 = key.1.max(m.degree());
+                key.2 += 1;
+            }
+        }
+    }
+    key
 }
 
 /// Whether renaming `from[i]` to `to[i]` maps the set of polynomials `polys` onto itself.
