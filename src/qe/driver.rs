@@ -492,6 +492,11 @@ impl Driver<'_> {
                 vals.extend(absent.into_iter().map(|v| (v, TestValue::Term(rational_term(&Rat::zero())))));
             }
             if present.is_empty() {
+                // A true disjunct decides the disjunction: the rest need no work (unless
+                // answers are tracked, which list every disjunct).
+                if phi == Formula::True && !track {
+                    return Ok(vec![(phi, vals)]);
+                }
                 out.push((phi, vals));
                 continue;
             }
@@ -514,6 +519,9 @@ impl Driver<'_> {
                                 r.to_decimal_budgeted(20, budget)?
                             )),
                         }
+                    }
+                    if !track {
+                        return Ok(vec![(Formula::True, vals)]);
                     }
                     out.push((Formula::True, vals));
                 }
@@ -639,6 +647,9 @@ impl Driver<'_> {
                     if !self.notes.contains(&note) {
                         self.notes.push(note);
                     }
+                }
+                if done.result == Formula::True && !track {
+                    return Ok(vec![(Formula::True, vals)]);
                 }
                 out.push((done.result, vals));
                 continue;
