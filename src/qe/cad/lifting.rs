@@ -294,7 +294,12 @@ impl Lifter<'_> {
         let sections = merge_roots(items, budget)?;
         let roots: Vec<Real> = sections.iter().map(|(r, _)| r.clone()).collect();
         let sectors = sector_samples(&roots, budget)?;
-        let mut out = Vec::with_capacity(2 * roots.len() + 1);
+        // The factors with the cell's rational coordinates substituted once for the whole
+        // stack (each child then substitutes only its own last coordinate).
+        let rats: Vec<(Var, &Rat)> = vars.iter().zip(&cell.coords).filter_map(|(v, r)| r.as_rat().map(|q| (*v, q))).collect();
+        let based: Vec<crate::poly::MPoly> = if rats.is_empty() { Vec::new() } else { fs.iter().map(|f| f.subst_rats_budgeted(&rats, STAGE, budget)).collect::<std::result::Result<_, _>>()? };
+        let base = |i: usize| if based.is_empty() { &fs[i] } else { &based[i] };
+        let mut out: Vec<Cell> = Vec::with_capacity(2 * roots.len() + 1);
         let mut vars_y = vars.clone();
         vars_y.push(y);
         for j in 0..(2 * roots.len() + 1) {
@@ -311,14 +316,20 @@ impl Lifter<'_> {
                 fixed = Some(q == Quantifier::Forall);
                 signs = vec![None; fs.len()];
             } else {
-                for (i, f) in fs.iter().enumerate() {
+                for i in 0..fs.len() {
                     let s = if nullified[i] || (is_section && sections[j / 2].1.contains(&i)) {
                         Sign::Zero
                     } else if eq.is_some_and(|e| !e.contains(&i)) {
                         // Not a boundary of this stack: it may vanish at the section.
-                        sign_at(f, child_pt, budget)?
+                        sign_at(base(i), child_pt, budget)?
+                    } else if let (true, Some(Some(s))) = (is_section, out.last().map(|c| c.signs[k][i])) {
+                        // Every root of this factor over the cell is a section of the stack
+                        // and it does not vanish here: no root lies between the sector
+                        // below and this section, so its sign is the sector's (no
+                        // evaluation at an algebraic point).
+                        s
                     } else {
-                        sign_nonzero(f, child_pt, budget)?
+                        sign_nonzero(base(i), child_pt, budget)?
                     };
                     signs.push(Some(s));
                 }
