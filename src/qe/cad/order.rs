@@ -170,8 +170,9 @@ pub fn choose_with(prep: &Prepared, budget: &Budget, memo: &projection::Memo) ->
     // means large factors, which the sotd would rank worse anyway), so a hopeless order costs
     // a few times the good one's work, not its own.
     let mut cheapest: Vec<Option<u64>> = Vec::new();
-    // Score `o` by its projection from the top down to level `down_to`.
-    let mut score = |o: &[Var], down_to: usize| -> Result<Option<(u64, usize)>> {
+    // Score `o` by its projection from the top down to level `down_to`; `None` when it
+    // cannot beat `bound` (the best sotd at this place so far) or does not fit.
+    let mut score = |o: &[Var], down_to: usize, bound: Option<u64>| -> Result<Option<(u64, usize)>> {
         let n = o.len();
         let eq = if n > free { equational_constraint(&prep.matrix, o[n - 1], quants[quants.len() - 1]) } else { None };
         if cheapest.len() <= down_to {
@@ -179,10 +180,11 @@ pub fn choose_with(prep: &Prepared, budget: &Budget, memo: &projection::Memo) ->
         }
         let cap = cheapest[down_to].map_or(u64::MAX, |c| c.saturating_mul(RACE).max(RACE_FLOOR));
         let child = Budget::new(share.min(budget.remaining()).min(cap));
-        let r = projection::project_with(&polys, o, eq.as_ref(), down_to, &child, memo);
+        let r = projection::project_bounded(&polys, o, eq.as_ref(), down_to, bound, &child, memo);
         budget.spend("CAD variable order", child.spent().max(1))?;
         match r {
-            Ok(p) => {
+            Ok(None) => Ok(None),
+            Ok(Some(p)) => {
                 let c = child.spent().max(1);
                 cheapest[down_to] = Some(cheapest[down_to].map_or(c, |b| b.min(c)));
                 Ok(Some((p.sotd(), p.levels.iter().map(Vec::len).sum::<usize>())))
@@ -206,7 +208,7 @@ pub fn choose_with(prep: &Prepared, budget: &Budget, memo: &projection::Memo) ->
                 continue;
             }
             seen.push(o.clone());
-            if let Some(sc) = score(&o, 1)? {
+            if let Some(sc) = score(&o, 1, best.as_ref().map(|b| b.0 .0))? {
                 if best.as_ref().is_none_or(|(s, _)| sc < *s) {
                     best = Some((sc, o));
                 }
@@ -251,7 +253,7 @@ pub fn choose_with(prep: &Prepared, budget: &Budget, memo: &projection::Memo) ->
                 let mut best: Option<((u64, usize), usize, Var)> = None;
                 for &(pos, v) in &ranked {
                     let o = order_with(v);
-                    if let Some(sc) = score(&o, place.max(1))? {
+                    if let Some(sc) = score(&o, place.max(1), best.as_ref().map(|b| b.0 .0))? {
                         if best.as_ref().is_none_or(|(s, p, _)| (sc, pos) < (*s, *p)) {
                             best = Some((sc, pos, v));
                         }

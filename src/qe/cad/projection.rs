@@ -284,12 +284,30 @@ pub fn project(polys: &[MPoly], order: &[Var], eq_poly: Option<&MPoly>, budget: 
 /// # Errors
 /// As [`project`].
 pub fn project_with(polys: &[MPoly], order: &[Var], eq_poly: Option<&MPoly>, down_to: usize, budget: &Budget, memo: &Memo) -> Result<Projection> {
+    Ok(project_bounded(polys, order, eq_poly, down_to, None, budget, memo)?.expect("invariant: without a bound the projection is complete"))
+}
+
+/// [`project_with`], abandoned (`Ok(None)`) as soon as the factors found so far have a sum of
+/// total degrees above `bound`: a level's sum never decreases as factors are added (a
+/// square-free part is taken before insertion, and a gcd split replaces a factor by pieces of
+/// the same total degree), so the finished set's [`Projection::sotd`] would exceed it too. The
+/// order heuristic's exact branch and bound: a candidate that cannot beat the best scored so
+/// far stops before its remaining discriminants and resultants.
+///
+/// # Errors
+/// As [`project`].
+pub fn project_bounded(polys: &[MPoly], order: &[Var], eq_poly: Option<&MPoly>, down_to: usize, bound: Option<u64>, budget: &Budget, memo: &Memo) -> Result<Option<Projection>> {
     let n = order.len();
     let mut b = Builder { order, levels: vec![Vec::new(); n], budget, memo };
     for p in polys {
         b.add(p)?;
     }
-    project_built(b, order, eq_poly, down_to.max(1), budget)
+    project_built(b, order, eq_poly, down_to.max(1), bound, budget)
+}
+
+/// The sum of total degrees of the factors found so far.
+fn partial_sotd(levels: &[Vec<MPoly>]) -> u64 {
+    levels.iter().flatten().map(|p| u64::from(p.total_degree())).sum()
 }
 
 /// Hong's projection (1990), complete without any well-orientedness condition: for every
@@ -365,7 +383,8 @@ pub fn project_hong(polys: &[MPoly], order: &[Var], budget: &Budget) -> Result<P
     Ok(Projection { order: order.to_vec(), levels: b.levels, eq: None, hong: true })
 }
 
-fn project_built(mut b: Builder<'_>, order: &[Var], eq_poly: Option<&MPoly>, down_to: usize, budget: &Budget) -> Result<Projection> {
+fn project_built(mut b: Builder<'_>, order: &[Var], eq_poly: Option<&MPoly>, down_to: usize, bound: Option<u64>, budget: &Budget) -> Result<Option<Projection>> {
+    let over = |levels: &[Vec<MPoly>]| bound.is_some_and(|c| partial_sotd(levels) > c);
     let n = order.len();
     // The equational constraint's factors, if all are top-level.
     let mut eq: Option<Vec<usize>> = None;
@@ -411,6 +430,9 @@ fn project_built(mut b: Builder<'_>, order: &[Var], eq_poly: Option<&MPoly>, dow
                 b.add(c)?;
             }
             if f.degree_in(v) >= 2 {
+                if over(&b.levels) {
+                    return Ok(None);
+                }
                 let d = b.memo.discriminant(f, v, budget)?;
                 b.add(&d)?;
             }
@@ -420,10 +442,16 @@ fn project_built(mut b: Builder<'_>, order: &[Var], eq_poly: Option<&MPoly>, dow
                 if reduced && !in_e(i) && !in_e(j) {
                     continue;
                 }
+                if over(&b.levels) {
+                    return Ok(None);
+                }
                 let r = b.memo.resultant(&fs[i], &fs[j], v, budget)?;
                 b.add(&r)?;
             }
         }
     }
-    Ok(Projection { order: order.to_vec(), levels: b.levels, eq, hong: false })
+    if over(&b.levels) {
+        return Ok(None);
+    }
+    Ok(Some(Projection { order: order.to_vec(), levels: b.levels, eq, hong: false }))
 }
