@@ -81,6 +81,8 @@ use super::{decide_closed, Answer, DecidedBy, Method, QeOptions, QeOutput, Quant
 /// [`Error::Budget`] naming the stage.
 pub fn eliminate(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOutput> {
     budget.spend("quantifier elimination", 1)?;
+    // The atoms' normal forms are shared by the whole elimination's simplifications.
+    let _atoms = super::simplify::AtomCache::enter();
     if f.is_quantifier_free() {
         let result = simplify(f, budget)?;
         return Ok(QeOutput {

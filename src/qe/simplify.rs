@@ -100,14 +100,66 @@ enum Op {
     Or,
 }
 
+thread_local! {
+    /// Normal forms of atoms shared by every [`simplify`] call within one [`AtomCache`] scope
+    /// (one quantifier elimination: its steps simplify overlapping formulas again and again).
+    static SHARED: std::cell::RefCell<Option<HashMap<Atom, Formula>>> = const { std::cell::RefCell::new(None) };
+}
+
+/// The most atoms the shared cache holds before it is emptied.
+const SHARED_LEN: usize = 1 << 16;
+
+/// While alive, [`simplify`] calls on this thread share the atoms' normal forms (a hit costs
+/// one step, as within one call). Scopes nest: only the outermost one empties the cache when
+/// dropped, so what a request pays does not depend on the requests before it.
+pub struct AtomCache {
+    outermost: bool,
+}
+
+impl AtomCache {
+    pub fn enter() -> AtomCache {
+        let outermost = SHARED.with(|c| {
+            let mut c = c.borrow_mut();
+            if c.is_none() {
+                *c = Some(HashMap::new());
+                true
+            } else {
+                false
+            }
+        });
+        AtomCache { outermost }
+    }
+}
+
+impl Drop for AtomCache {
+    fn drop(&mut self) {
+        if self.outermost {
+            SHARED.with(|c| *c.borrow_mut() = None);
+        }
+    }
+}
+
 impl Simp<'_> {
     fn atom(&mut self, a: &Atom) -> Result<Formula> {
         if let Some(f) = self.cache.get(a) {
             self.budget.spend(STAGE, 1)?;
             return Ok(f.clone());
         }
+        if let Some(f) = SHARED.with(|c| c.borrow().as_ref().and_then(|m| m.get(a).cloned())) {
+            self.budget.spend(STAGE, 1)?;
+            self.cache.insert(a.clone(), f.clone());
+            return Ok(f);
+        }
         let f = normalize_atom(a, self.budget)?;
         self.cache.insert(a.clone(), f.clone());
+        SHARED.with(|c| {
+            if let Some(m) = c.borrow_mut().as_mut() {
+                if m.len() >= SHARED_LEN {
+                    m.clear();
+                }
+                m.insert(a.clone(), f.clone());
+            }
+        });
         Ok(f)
     }
 
@@ -309,29 +361,51 @@ impl Simp<'_> {
         // printed once to sort them below: charged by its size, as nested junctions pay it again
         // at every level.
         self.budget.spend(STAGE, know.keys().map(|n| 2 + 6 * n.len() as u64).sum::<u64>() + groups.len() as u64)?;
-        let mut inner = know.clone();
-        for (n, s) in groups.values() {
-            let s = if op == Op::And { s.clone() } else { s.complement() };
-            let e = inner.entry(n.clone()).or_insert_with(RSet::full);
-            *e = e.meet(&s);
-        }
-        for (f, neg) in rest {
-            let g = self.simp(f, neg, &inner)?;
-            if decided(&mut groups, &mut others, g) {
-                return Ok(absorbing);
+        // (Only junctions with non-atom members need the copy.)
+        if !rest.is_empty() {
+            let mut inner = know.clone();
+            for (n, s) in groups.values() {
+                let s = if op == Op::And { s.clone() } else { s.complement() };
+                let e = inner.entry(n.clone()).or_insert_with(RSet::full);
+                *e = e.meet(&s);
+            }
+            for (f, neg) in rest {
+                let g = self.simp(f, neg, &inner)?;
+                if decided(&mut groups, &mut others, g) {
+                    return Ok(absorbing);
+                }
             }
         }
         // A key of known strict sign that divides a sign condition's key is divided out:
-        // `a > 0 and a^2 - a > 0` is `a > 0 and a - 1 > 0`.
-        let mut ctx = know.clone();
-        for (n, s) in groups.values() {
-            let s = if op == Op::And { s.clone() } else { s.complement() };
-            let e = ctx.entry(n.clone()).or_insert_with(RSet::full);
-            *e = e.meet(&s);
+        // `a > 0 and a^2 - a > 0` is `a > 0 and a - 1 > 0`. The signs known here: the outer
+        // knowledge met with the groups' sets (read in place, not copied).
+        let mut signs: Vec<(MPoly, i32)> = Vec::new();
+        {
+            let mut grouped: HashMap<&MPoly, RSet> = HashMap::new();
+            for (n, s) in groups.values() {
+                let s = if op == Op::And { s.clone() } else { s.complement() };
+                let e = grouped.entry(n).or_insert_with(RSet::full);
+                *e = e.meet(&s);
+            }
+            for (m, s) in know {
+                if !grouped.contains_key(m) {
+                    let sg = s.strict_sign();
+                    if sg != 0 {
+                        signs.push((m.clone(), sg));
+                    }
+                }
+            }
+            for (n, s) in grouped {
+                let sg = match know.get(n) {
+                    Some(k) => k.meet(&s).strict_sign(),
+                    None => s.strict_sign(),
+                };
+                if sg != 0 {
+                    signs.push((n.clone(), sg));
+                }
+            }
         }
-        let mut signs: Vec<(MPoly, i32)> =
-            ctx.iter().map(|(m, s)| (m.clone(), s.strict_sign())).filter(|(_, sg)| *sg != 0).collect();
-        signs.sort_by_key(|(m, _)| m.to_string());
+        signs.sort_by_cached_key(|(m, _)| m.to_string());
         loop {
             let mut change = None;
             'find: for (k, (n, s)) in &groups {
