@@ -150,6 +150,22 @@ pub fn eliminate(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOut
 /// Method `auto` after the one-variable and exists-forall decisions: the pipeline in half the
 /// budget, then CAD.
 fn auto(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOutput> {
+    // A sentence whose innermost block CAD decides on full-dimensional cells only (an `ex`
+    // block over strict atoms, an `all` block over non-strict ones: every sample rational,
+    // the witness point a by-product) goes to CAD first, in half the budget: virtual
+    // substitution's case splits multiply with each variable, and its witness point costs
+    // further eliminations (McCallum's balls: 17 k steps by CAD, 133 k by substitution).
+    if f.is_closed() && sectors_first(f, budget)? {
+        let half = Budget::new(budget.remaining() / 2);
+        let first = super::cad::eliminate(f, opts, &half);
+        budget.spend("quantifier elimination", half.spent().max(1))?;
+        match first {
+            Ok(out) => return Ok(out),
+            Err(Error::Unsupported { .. }) => {}
+            Err(Error::Budget(b)) if !b.is_size_limit() => {}
+            Err(e) => return Err(e),
+        }
+    }
     // CAD for what the pipeline cannot do (degree above 2 everywhere), and for what it
     // cannot do in half the budget (virtual substitution's case splits explode where CAD's
     // cells stay few).
@@ -167,6 +183,16 @@ fn auto(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOutput> {
         Err(Error::Budget(b)) => Err(Error::Budget(crate::budget::BudgetExceeded { limit: budget.limit(), ..b })),
         other => other,
     }
+}
+
+/// Whether `f`'s innermost quantifier block is decided on sectors only by CAD
+/// ([`super::cad::lifting::sectors_suffice`] on the prepared matrix).
+fn sectors_first(f: &Formula, budget: &Budget) -> Result<bool> {
+    let prep = super::cad::prepare(f, budget)?;
+    Ok(match prep.blocks.last() {
+        Some((q, _)) => super::cad::lifting::sectors_suffice(&prep.matrix, *q),
+        None => false,
+    })
 }
 
 /// Marks a budget error from CAD on a disjunct that virtual substitution left.
