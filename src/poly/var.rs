@@ -37,10 +37,22 @@ impl Var {
         g.ids.insert(leaked, id);
         Var(id)
     }
-    /// The variable's name.
+    /// The variable's name. Names are only ever appended (and leaked), so each thread keeps
+    /// a copy of the table and takes the lock only for a variable newer than its copy
+    /// (printing and sorting by name call this constantly).
     pub fn name(self) -> &'static str {
-        let g = interner().lock().unwrap_or_else(|e| e.into_inner());
-        g.names[self.0 as usize]
+        thread_local! {
+            static NAMES: std::cell::RefCell<Vec<&'static str>> = const { std::cell::RefCell::new(Vec::new()) };
+        }
+        NAMES.with(|n| {
+            if let Some(&s) = n.borrow().get(self.0 as usize) {
+                return s;
+            }
+            let g = interner().lock().unwrap_or_else(|e| e.into_inner());
+            let s = g.names[self.0 as usize];
+            *n.borrow_mut() = g.names.clone();
+            s
+        })
     }
     pub fn index(self) -> u32 {
         self.0
