@@ -317,17 +317,13 @@ impl Lifter<'_> {
                 signs = vec![None; fs.len()];
             } else {
                 for i in 0..fs.len() {
+                    // (A section's sign could be read off the sector below, but evaluating it
+                    // refines the section's coordinate, which the stacks above it need.)
                     let s = if nullified[i] || (is_section && sections[j / 2].1.contains(&i)) {
                         Sign::Zero
                     } else if eq.is_some_and(|e| !e.contains(&i)) {
                         // Not a boundary of this stack: it may vanish at the section.
                         sign_at(base(i), child_pt, budget)?
-                    } else if let (true, Some(Some(s))) = (is_section, out.last().map(|c| c.signs[k][i])) {
-                        // Every root of this factor over the cell is a section of the stack
-                        // and it does not vanish here: no root lies between the sector
-                        // below and this section, so its sign is the sector's (no
-                        // evaluation at an algebraic point).
-                        s
                     } else {
                         sign_nonzero(base(i), child_pt, budget)?
                     };
