@@ -73,6 +73,11 @@ const MAX_FACTOR_MEMBERS: usize = 32;
 pub fn simplify(f: &Formula, budget: &Budget) -> Result<Formula> {
     let mut s = Simp { budget, cache: HashMap::new() };
     let mut cur = s.simp(f, false, &Know::new())?;
+    // The pass is a function of its input: an input it returns unchanged is a fixed point
+    // already (the driver simplifies formulas that are simplified), no confirming pass.
+    if cur == *f {
+        return Ok(cur);
+    }
     for _ in 1..MAX_ROUNDS {
         let next = s.simp(&cur, false, &Know::new())?;
         if next == cur {
