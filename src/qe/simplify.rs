@@ -145,26 +145,45 @@ impl Drop for AtomCache {
 }
 
 impl Simp<'_> {
+    /// The normal form of `a` (negated if `neg`) with the variables `know` fixes substituted;
+    /// the atom is copied only when it changes.
+    fn known_atom(&mut self, a: &Atom, neg: bool, know: &Know) -> Result<Formula> {
+        if !neg && !fixes_a_variable(a, know) {
+            return self.atom(a);
+        }
+        let a = subst_known(if neg { a.negate() } else { a.clone() }, know, self.budget)?;
+        self.atom(&a)
+    }
+
+    /// The normal form of an atom, from the elimination's shared cache when one is open (one
+    /// lookup), else from this call's.
     fn atom(&mut self, a: &Atom) -> Result<Formula> {
+        let shared = SHARED.with(|c| c.borrow().as_ref().map(|m| m.get(a).cloned()));
+        match shared {
+            Some(Some(f)) => {
+                self.budget.spend(STAGE, 1)?;
+                return Ok(f);
+            }
+            Some(None) => {
+                let f = normalize_atom(a, self.budget)?;
+                SHARED.with(|c| {
+                    if let Some(m) = c.borrow_mut().as_mut() {
+                        if m.len() >= SHARED_LEN {
+                            m.clear();
+                        }
+                        m.insert(a.clone(), f.clone());
+                    }
+                });
+                return Ok(f);
+            }
+            None => {}
+        }
         if let Some(f) = self.cache.get(a) {
             self.budget.spend(STAGE, 1)?;
             return Ok(f.clone());
         }
-        if let Some(f) = SHARED.with(|c| c.borrow().as_ref().and_then(|m| m.get(a).cloned())) {
-            self.budget.spend(STAGE, 1)?;
-            self.cache.insert(a.clone(), f.clone());
-            return Ok(f);
-        }
         let f = normalize_atom(a, self.budget)?;
         self.cache.insert(a.clone(), f.clone());
-        SHARED.with(|c| {
-            if let Some(m) = c.borrow_mut().as_mut() {
-                if m.len() >= SHARED_LEN {
-                    m.clear();
-                }
-                m.insert(a.clone(), f.clone());
-            }
-        });
         Ok(f)
     }
 
@@ -176,8 +195,7 @@ impl Simp<'_> {
             Formula::False => Formula::constant(neg),
             Formula::Not(g) => self.simp(g, !neg, know)?,
             Formula::Atom(a) => {
-                let a = subst_known(if neg { a.negate() } else { a.clone() }, know, self.budget)?;
-                let g = self.atom(&a)?;
+                let g = self.known_atom(a, neg, know)?;
                 match g {
                     Formula::Atom(_) => self.junction(Op::And, vec![(&g, false)], know)?,
                     Formula::And(_) | Formula::Or(_) => self.junction_normalized(g, know)?,
@@ -275,8 +293,7 @@ impl Simp<'_> {
         let mut pending: Vec<Formula> = Vec::new();
         for (f, neg) in flat {
             if let Formula::Atom(a) = f {
-                let a = subst_known(if neg { a.negate() } else { a.clone() }, know, self.budget)?;
-                pending.push(self.atom(&a)?);
+                pending.push(self.known_atom(a, neg, know)?);
             } else if matches!(f, Formula::True | Formula::False) {
                 pending.push(if neg { f.clone().not() } else { f.clone() });
             } else {
@@ -591,6 +608,11 @@ fn factor_common(op: Op, members: &[Formula]) -> Option<Formula> {
     let mut out: Vec<Formula> = members.iter().enumerate().filter(|(i, _)| !group.contains(i)).map(|(_, f)| f.clone()).collect();
     out.push(factored);
     Some(if op == Op::Or { Formula::or(out) } else { Formula::and(out) })
+}
+
+/// Whether the knowledge fixes a variable of `a` to a value ([`subst_known`] would change it).
+fn fixes_a_variable(a: &Atom, know: &Know) -> bool {
+    !know.is_empty() && a.poly.vars().into_iter().any(|v| know.get(&MPoly::var(v)).and_then(RSet::single_point).is_some())
 }
 
 /// The atom with the variables that the knowledge fixes to a value replaced by it.
