@@ -155,7 +155,8 @@ fn auto(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOutput> {
     // the witness point a by-product) goes to CAD first, in half the budget: virtual
     // substitution's case splits multiply with each variable, and its witness point costs
     // further eliminations (McCallum's balls: 17 k steps by CAD, 133 k by substitution).
-    if f.is_closed() && sectors_first(f, budget)? {
+    // (Not when answers are asked for: CAD gives no witness terms.)
+    if f.is_closed() && !opts.answers && sectors_first(f, budget)? {
         let half = Budget::new(budget.remaining() / 2);
         let first = super::cad::eliminate(f, opts, &half);
         budget.spend("quantifier elimination", half.spent().max(1))?;
