@@ -1127,3 +1127,31 @@ fn output_names_the_procedure_that_decided() {
     assert_eq!(vs_only.decided_by, DecidedBy::Elimination);
     assert!(vs_only.one_variable_witness().is_none());
 }
+
+/// Method auto sends a sentence whose innermost block CAD decides on full-dimensional cells
+/// (ex over strict atoms, all over non-strict ones) to CAD first: the answer and the witness
+/// point come from the deciding cell. With answers asked for, it stays with virtual
+/// substitution, which gives witness terms (CAD gives none). A true ex without answers stops
+/// at its first true disjunct; the answer and the point must not change.
+#[test]
+fn open_sentences_go_to_cad_first_unless_answers_are_asked_for() {
+    let s = "ex x, y, z: x^2 + y^2 + z^2 < 1 and (x - 1)^2 + (y - 1)^2 + (z - 1)^2 < 1";
+    let out = qe(s);
+    assert_eq!(out.result, Formula::True);
+    assert!(out.method.starts_with("cylindrical algebraic decomposition"), "{}", out.method);
+    let pt = out.point.clone().unwrap_or_else(|| panic!("no point: {}", out.method));
+    let m = f("x^2 + y^2 + z^2 < 1 and (x - 1)^2 + (y - 1)^2 + (z - 1)^2 < 1");
+    assert_eq!(point_holds(&m, &pt), Some(true), "{pt:?}");
+    let out = qe_with(s, &answers_opts());
+    assert_eq!(out.result, Formula::True);
+    assert!(out.method.contains("virtual substitution"), "{}", out.method);
+    assert!(!out.answers.is_empty(), "answers asked for, none given: {}", out.method);
+    // False: every cell is tried, by CAD too.
+    let out = qe("ex x, y, z: x^2 + y^2 + z^2 < 1 and (x - 1)^2 + (y - 1)^2 + (z - 1)^2 < 1 and (x - 3/2)^2 + (y - 2)^2 + z^2 < 1");
+    assert_eq!(out.result, Formula::False);
+    assert!(out.point.is_none());
+    // A closed matrix (non-strict atoms) under ex is not decided on sectors: the pipeline.
+    let out = qe("ex x, y: x^2 + y^2 <= 1 and x + y >= 1");
+    assert_eq!(out.result, Formula::True);
+    assert!(!out.method.starts_with("cylindrical algebraic decomposition"), "{}", out.method);
+}
