@@ -368,9 +368,12 @@ fn regressions_unbounded_clearance_and_strict_first_root() {
 #[test]
 fn method_ef_budget_error_reports_the_request_limit() {
     let ef = QeOptions { method: Method::ExistsForall, ..QeOptions::default() };
-    match eliminate(&parse(FORM10_FREE), &ef, &Budget::new(300_000)) {
+    // A budget the refinement's first round cannot finish: with a larger one the outcome
+    // depends on how far the steps go (an undecided relaxation is `unsupported`; the
+    // simplifier's shared atom cache made 300 000 steps reach that).
+    match eliminate(&parse(FORM10_FREE), &ef, &Budget::new(30_000)) {
         Err(Error::Budget(b)) => {
-            assert_eq!(b.limit, 300_000);
+            assert_eq!(b.limit, 30_000);
             assert!(b.reached.as_deref().is_some_and(|r| r.contains("exists-forall")), "{b}");
         }
         Ok(out) => {
