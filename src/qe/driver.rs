@@ -81,6 +81,8 @@ use super::{decide_closed, Answer, DecidedBy, Method, QeOptions, QeOutput, Quant
 /// [`Error::Budget`] naming the stage.
 pub fn eliminate(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOutput> {
     budget.spend("quantifier elimination", 1)?;
+    // The atoms' normal forms are shared by the whole elimination's simplifications.
+    let _atoms = super::simplify::AtomCache::enter();
     if f.is_quantifier_free() {
         let result = simplify(f, budget)?;
         return Ok(QeOutput {
@@ -148,6 +150,23 @@ pub fn eliminate(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOut
 /// Method `auto` after the one-variable and exists-forall decisions: the pipeline in half the
 /// budget, then CAD.
 fn auto(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOutput> {
+    // A sentence whose innermost block CAD decides on full-dimensional cells only (an `ex`
+    // block over strict atoms, an `all` block over non-strict ones: every sample rational,
+    // the witness point a by-product) goes to CAD first, in half the budget: virtual
+    // substitution's case splits multiply with each variable, and its witness point costs
+    // further eliminations (McCallum's balls: 17 k steps by CAD, 133 k by substitution).
+    // (Not when answers are asked for: CAD gives no witness terms.)
+    if f.is_closed() && !opts.answers && sectors_first(f, budget)? {
+        let half = Budget::new(budget.remaining() / 2);
+        let first = super::cad::eliminate(f, opts, &half);
+        budget.spend("quantifier elimination", half.spent().max(1))?;
+        match first {
+            Ok(out) => return Ok(out),
+            Err(Error::Unsupported { .. }) => {}
+            Err(Error::Budget(b)) if !b.is_size_limit() => {}
+            Err(e) => return Err(e),
+        }
+    }
     // CAD for what the pipeline cannot do (degree above 2 everywhere), and for what it
     // cannot do in half the budget (virtual substitution's case splits explode where CAD's
     // cells stay few).
@@ -165,6 +184,16 @@ fn auto(f: &Formula, opts: &QeOptions, budget: &Budget) -> Result<QeOutput> {
         Err(Error::Budget(b)) => Err(Error::Budget(crate::budget::BudgetExceeded { limit: budget.limit(), ..b })),
         other => other,
     }
+}
+
+/// Whether `f`'s innermost quantifier block is decided on sectors only by CAD
+/// ([`super::cad::lifting::sectors_suffice`] on the prepared matrix).
+fn sectors_first(f: &Formula, budget: &Budget) -> Result<bool> {
+    let prep = super::cad::prepare(f, budget)?;
+    Ok(match prep.blocks.last() {
+        Some((q, _)) => super::cad::lifting::sectors_suffice(&prep.matrix, *q),
+        None => false,
+    })
 }
 
 /// Marks a budget error from CAD on a disjunct that virtual substitution left.
@@ -492,6 +521,11 @@ impl Driver<'_> {
                 vals.extend(absent.into_iter().map(|v| (v, TestValue::Term(rational_term(&Rat::zero())))));
             }
             if present.is_empty() {
+                // A true disjunct decides the disjunction: the rest need no work (unless
+                // answers are tracked, which list every disjunct).
+                if phi == Formula::True && !track {
+                    return Ok(vec![(phi, vals)]);
+                }
                 out.push((phi, vals));
                 continue;
             }
@@ -514,6 +548,9 @@ impl Driver<'_> {
                                 r.to_decimal_budgeted(20, budget)?
                             )),
                         }
+                    }
+                    if !track {
+                        return Ok(vec![(Formula::True, vals)]);
                     }
                     out.push((Formula::True, vals));
                 }
@@ -639,6 +676,9 @@ impl Driver<'_> {
                     if !self.notes.contains(&note) {
                         self.notes.push(note);
                     }
+                }
+                if done.result == Formula::True && !track {
+                    return Ok(vec![(Formula::True, vals)]);
                 }
                 out.push((done.result, vals));
                 continue;

@@ -73,6 +73,11 @@ const MAX_FACTOR_MEMBERS: usize = 32;
 pub fn simplify(f: &Formula, budget: &Budget) -> Result<Formula> {
     let mut s = Simp { budget, cache: HashMap::new() };
     let mut cur = s.simp(f, false, &Know::new())?;
+    // The pass is a function of its input: an input it returns unchanged is a fixed point
+    // already (the driver simplifies formulas that are simplified), no confirming pass.
+    if cur == *f {
+        return Ok(cur);
+    }
     for _ in 1..MAX_ROUNDS {
         let next = s.simp(&cur, false, &Know::new())?;
         if next == cur {
@@ -100,8 +105,79 @@ enum Op {
     Or,
 }
 
+thread_local! {
+    /// Normal forms of atoms shared by every [`simplify`] call within one [`AtomCache`] scope
+    /// (one quantifier elimination: its steps simplify overlapping formulas again and again).
+    static SHARED: std::cell::RefCell<Option<HashMap<Atom, Formula>>> = const { std::cell::RefCell::new(None) };
+}
+
+/// The most atoms the shared cache holds before it is emptied.
+const SHARED_LEN: usize = 1 << 16;
+
+/// While alive, [`simplify`] calls on this thread share the atoms' normal forms (a hit costs
+/// one step, as within one call). Scopes nest: only the outermost one empties the cache when
+/// dropped, so what a request pays does not depend on the requests before it.
+pub struct AtomCache {
+    outermost: bool,
+}
+
+impl AtomCache {
+    pub fn enter() -> AtomCache {
+        let outermost = SHARED.with(|c| {
+            let mut c = c.borrow_mut();
+            if c.is_none() {
+                *c = Some(HashMap::new());
+                true
+            } else {
+                false
+            }
+        });
+        AtomCache { outermost }
+    }
+}
+
+impl Drop for AtomCache {
+    fn drop(&mut self) {
+        if self.outermost {
+            SHARED.with(|c| *c.borrow_mut() = None);
+        }
+    }
+}
+
 impl Simp<'_> {
+    /// The normal form of `a` (negated if `neg`) with the variables `know` fixes substituted;
+    /// the atom is copied only when it changes.
+    fn known_atom(&mut self, a: &Atom, neg: bool, know: &Know) -> Result<Formula> {
+        if !neg && !fixes_a_variable(a, know) {
+            return self.atom(a);
+        }
+        let a = subst_known(if neg { a.negate() } else { a.clone() }, know, self.budget)?;
+        self.atom(&a)
+    }
+
+    /// The normal form of an atom, from the elimination's shared cache when one is open (one
+    /// lookup), else from this call's.
     fn atom(&mut self, a: &Atom) -> Result<Formula> {
+        let shared = SHARED.with(|c| c.borrow().as_ref().map(|m| m.get(a).cloned()));
+        match shared {
+            Some(Some(f)) => {
+                self.budget.spend(STAGE, 1)?;
+                return Ok(f);
+            }
+            Some(None) => {
+                let f = normalize_atom(a, self.budget)?;
+                SHARED.with(|c| {
+                    if let Some(m) = c.borrow_mut().as_mut() {
+                        if m.len() >= SHARED_LEN {
+                            m.clear();
+                        }
+                        m.insert(a.clone(), f.clone());
+                    }
+                });
+                return Ok(f);
+            }
+            None => {}
+        }
         if let Some(f) = self.cache.get(a) {
             self.budget.spend(STAGE, 1)?;
             return Ok(f.clone());
@@ -119,8 +195,7 @@ impl Simp<'_> {
             Formula::False => Formula::constant(neg),
             Formula::Not(g) => self.simp(g, !neg, know)?,
             Formula::Atom(a) => {
-                let a = subst_known(if neg { a.negate() } else { a.clone() }, know, self.budget)?;
-                let g = self.atom(&a)?;
+                let g = self.known_atom(a, neg, know)?;
                 match g {
                     Formula::Atom(_) => self.junction(Op::And, vec![(&g, false)], know)?,
                     Formula::And(_) | Formula::Or(_) => self.junction_normalized(g, know)?,
@@ -218,8 +293,7 @@ impl Simp<'_> {
         let mut pending: Vec<Formula> = Vec::new();
         for (f, neg) in flat {
             if let Formula::Atom(a) = f {
-                let a = subst_known(if neg { a.negate() } else { a.clone() }, know, self.budget)?;
-                pending.push(self.atom(&a)?);
+                pending.push(self.known_atom(a, neg, know)?);
             } else if matches!(f, Formula::True | Formula::False) {
                 pending.push(if neg { f.clone().not() } else { f.clone() });
             } else {
@@ -309,29 +383,51 @@ impl Simp<'_> {
         // printed once to sort them below: charged by its size, as nested junctions pay it again
         // at every level.
         self.budget.spend(STAGE, know.keys().map(|n| 2 + 6 * n.len() as u64).sum::<u64>() + groups.len() as u64)?;
-        let mut inner = know.clone();
-        for (n, s) in groups.values() {
-            let s = if op == Op::And { s.clone() } else { s.complement() };
-            let e = inner.entry(n.clone()).or_insert_with(RSet::full);
-            *e = e.meet(&s);
-        }
-        for (f, neg) in rest {
-            let g = self.simp(f, neg, &inner)?;
-            if decided(&mut groups, &mut others, g) {
-                return Ok(absorbing);
+        // (Only junctions with non-atom members need the copy.)
+        if !rest.is_empty() {
+            let mut inner = know.clone();
+            for (n, s) in groups.values() {
+                let s = if op == Op::And { s.clone() } else { s.complement() };
+                let e = inner.entry(n.clone()).or_insert_with(RSet::full);
+                *e = e.meet(&s);
+            }
+            for (f, neg) in rest {
+                let g = self.simp(f, neg, &inner)?;
+                if decided(&mut groups, &mut others, g) {
+                    return Ok(absorbing);
+                }
             }
         }
         // A key of known strict sign that divides a sign condition's key is divided out:
-        // `a > 0 and a^2 - a > 0` is `a > 0 and a - 1 > 0`.
-        let mut ctx = know.clone();
-        for (n, s) in groups.values() {
-            let s = if op == Op::And { s.clone() } else { s.complement() };
-            let e = ctx.entry(n.clone()).or_insert_with(RSet::full);
-            *e = e.meet(&s);
+        // `a > 0 and a^2 - a > 0` is `a > 0 and a - 1 > 0`. The signs known here: the outer
+        // knowledge met with the groups' sets (read in place, not copied).
+        let mut signs: Vec<(MPoly, i32)> = Vec::new();
+        {
+            let mut grouped: HashMap<&MPoly, RSet> = HashMap::new();
+            for (n, s) in groups.values() {
+                let s = if op == Op::And { s.clone() } else { s.complement() };
+                let e = grouped.entry(n).or_insert_with(RSet::full);
+                *e = e.meet(&s);
+            }
+            for (m, s) in know {
+                if !grouped.contains_key(m) {
+                    let sg = s.strict_sign();
+                    if sg != 0 {
+                        signs.push((m.clone(), sg));
+                    }
+                }
+            }
+            for (n, s) in grouped {
+                let sg = match know.get(n) {
+                    Some(k) => k.meet(&s).strict_sign(),
+                    None => s.strict_sign(),
+                };
+                if sg != 0 {
+                    signs.push((n.clone(), sg));
+                }
+            }
         }
-        let mut signs: Vec<(MPoly, i32)> =
-            ctx.iter().map(|(m, s)| (m.clone(), s.strict_sign())).filter(|(_, sg)| *sg != 0).collect();
-        signs.sort_by_key(|(m, _)| m.to_string());
+        signs.sort_by_cached_key(|(m, _)| m.to_string());
         loop {
             let mut change = None;
             'find: for (k, (n, s)) in &groups {
@@ -512,6 +608,11 @@ fn factor_common(op: Op, members: &[Formula]) -> Option<Formula> {
     let mut out: Vec<Formula> = members.iter().enumerate().filter(|(i, _)| !group.contains(i)).map(|(_, f)| f.clone()).collect();
     out.push(factored);
     Some(if op == Op::Or { Formula::or(out) } else { Formula::and(out) })
+}
+
+/// Whether the knowledge fixes a variable of `a` to a value ([`subst_known`] would change it).
+fn fixes_a_variable(a: &Atom, know: &Know) -> bool {
+    !know.is_empty() && a.poly.vars().into_iter().any(|v| know.get(&MPoly::var(v)).and_then(RSet::single_point).is_some())
 }
 
 /// The atom with the variables that the knowledge fixes to a value replaced by it.
