@@ -487,31 +487,27 @@ impl Bracket {
         debug_assert!(self.lo < x && x < self.hi);
         charge_eval(p, &x, stage, budget)?;
         let s = sign_at(p, &x);
+        Ok(self.keep_side(x, s))
+    }
+    /// The half of `(lo, hi)` holding the root, given the sign `s` of `p` at the cut `x`:
+    /// `Some(x)` when `s` is zero (`x` is the root).
+    fn keep_side(&mut self, x: Rat, s: Sign) -> Option<Rat> {
         if s == Sign::Zero {
-            return Ok(Some(x));
+            return Some(x);
         }
         if s == self.s_lo {
             self.lo = x;
         } else {
             self.hi = x;
         }
-        Ok(None)
+        None
     }
     /// [`Bracket::cut`] at a dyadic `x`, its exact sign from [`approx_value_at`] (charged there).
     fn cut_dyadic(&mut self, p: &ZPoly, x: Rat, sh: &mut Shifted, stage: &'static str, budget: &Budget) -> Result<Option<Rat>, BudgetExceeded> {
         debug_assert!(self.lo < x && x < self.hi);
         let e = dyadic_exponent(&x).expect("a dyadic cut point");
         let (v, _) = approx_value_at(p, &x.numer(), e, sh, stage, budget)?;
-        let s = v.sign();
-        if s == Sign::Zero {
-            return Ok(Some(x));
-        }
-        if s == self.s_lo {
-            self.lo = x;
-        } else {
-            self.hi = x;
-        }
-        Ok(None)
+        Ok(self.keep_side(x, v.sign()))
     }
     /// Make both ends dyadic by cuts at dyadic points (ends from continued fractions are not):
     /// for a non-dyadic `lo`, cut at a dyadic point in `(lo, lo + w / 2^j]` for `j = 1, 2, 4, ...`
