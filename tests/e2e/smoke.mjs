@@ -85,8 +85,12 @@ async function check(name, fn) {
   } catch (err) {
     failed++;
     log(`FAIL ${name}: ${err && err.message ? err.message : err}`);
+    // A check that fails half-way may leave the page on another tab: go back to the scene, so
+    // the next checks test what they name instead of failing on a hidden control.
+    if (afterFailure) await afterFailure().catch(() => {});
   }
 }
+let afterFailure = null;
 
 const expect = (cond, message) => { if (!cond) throw new Error(message); };
 
@@ -104,6 +108,7 @@ try {
   });
   const context = await browser.newContext({ viewport: { width: 1280, height: 900 }, acceptDownloads: true });
   const page = await context.newPage();
+  afterFailure = async () => { if (await page.isVisible('#tab-scene')) await page.click('#tab-scene', { timeout: 3000 }); };
   page.setDefaultTimeout(TIMEOUT);
   page.on('pageerror', (e) => problems.push(`pageerror: ${e}`));
   page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()} ${r.failure()?.errorText ?? ''}`));
@@ -399,7 +404,8 @@ try {
     await page.setInputFiles('#import-file', { name: 'bad-goal.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(bad)) });
     // Wait for this file's error (a stale verdict of the previous solve may show for a moment).
     await page.waitForFunction(() => document.querySelector('#verdict').dataset.verdict === 'error' && /goal\.position\[1\]/.test(document.querySelector('#verdict-reason').textContent), null, { timeout: TIMEOUT }).catch(() => {});
-    expect(/goal\.position\[1\]/.test(await page.textContent('#verdict-reason')), 'the error does not name goal.position[1]');
+    const said = `${await page.getAttribute('#verdict', 'data-verdict')}: ${await page.textContent('#verdict-reason')}`;
+    expect(/goal\.position\[1\]/.test(said), `the error does not name goal.position[1]: ${said.slice(0, 300)}`);
     expect((await page.getAttribute('#points > li:last-child input[data-axis="1"]', 'aria-invalid')) === 'true', 'the goal y input is not marked');
     expect((await page.getAttribute('#points > li:last-child input[data-axis="0"]', 'aria-invalid')) !== 'true', 'the goal x input is marked');
     expect(v.word === 'unknown' && /not a proof of infeasibility/.test(v.reason) && /whole-segment sentence .* ran out of its share/.test(v.reason), `got ${v.word}: ${v.reason}`);
@@ -723,6 +729,12 @@ try {
     await shot('08d-cad-view-disk');
     // The arrow keys step to the cell above (the upper half circle, a section).
     await page.focus('#cad-canvas');
+    // Focusing may scroll, and Chromium then sends the pointer's cell a move of its own: point at
+    // the centre again (where the canvas is now) so the keys start from cell (3, 3) whatever the
+    // scroll did.
+    const again = await page.$eval('#cad-canvas', (c) => { const r = c.getBoundingClientRect(); return { x: r.left + r.width / 2, y: r.top + r.height / 2 }; });
+    await page.mouse.move(again.x + 3, again.y + 3);
+    await page.waitForFunction(() => /^cell \(3, 3\)/.test(document.querySelector('#cad-readout').textContent), null, { timeout: 3000 });
     await page.keyboard.press('ArrowUp');
     expect(/^cell \(3, 4\): a curve/.test(await page.textContent('#cad-readout')), `ArrowUp: ${await page.textContent('#cad-readout')}`);
     // Hide and show again.

@@ -61,6 +61,8 @@ const page = {
     $('formula-texts').replaceChildren();
     // Loading a scene is an edit too (an example picked by mistake is undone).
     page.record();
+    // An edit's re-solve still waiting for its delay was for the scene this one replaces.
+    clearTimeout(page.editTimer);
     if (solve) page.solver.request('full');
   },
   /** The panels and the canvas show problem `p` (hiding obstacles `hide`). */
