@@ -493,6 +493,95 @@ fn parsed_expressions_evaluate_like_an_independent_evaluator() {
     }
 }
 
+/// Terms made only of signed literals and names with literal exponents take the parser's fast
+/// path (one term, no polynomial per factor): they must build what an independent product
+/// builds, and what the general rules build for the same term with every factor parenthesised
+/// (which the fast path does not take), inside sums too.
+#[test]
+fn simple_terms_build_what_the_general_rules_build() {
+    let mut g = Gen::new("simple_terms", 0x5eed_0007);
+    let names = ["x", "y", "z1", "B_"];
+    for _ in 0..cases(600) {
+        let mut fast = String::new();
+        let mut general = String::new();
+        let mut coefficient = Rat::one();
+        let mut pairs: Vec<(Var, u32)> = Vec::new();
+        let n = 1 + g.below(4);
+        for i in 0..n {
+            if i > 0 && g.chance(1, 4) {
+                // A divisor: a non-zero literal (the fast path reads literals, not
+                // parenthesised fractions).
+                let (r, s) = loop {
+                    let (r, s) = random_literal(&mut g);
+                    if !s.starts_with('(') && !r.is_zero() {
+                        break (r, s);
+                    }
+                };
+                fast.push('/');
+                general.push('/');
+                let signs = "-".repeat(g.below(3) as usize);
+                if signs.len() % 2 == 1 {
+                    coefficient = -coefficient;
+                }
+                fast.push_str(&format!("{signs}{s}"));
+                general.push_str(&format!("({signs}{s})"));
+                coefficient = coefficient / r;
+                continue;
+            }
+            if i > 0 {
+                fast.push('*');
+                general.push('*');
+            }
+            let signs = "-".repeat(g.below(3) as usize);
+            if signs.len() % 2 == 1 {
+                coefficient = -coefficient;
+            }
+            if g.chance(1, 2) {
+                let (r, s) = loop {
+                    let (r, s) = random_literal(&mut g);
+                    if !s.starts_with('(') {
+                        break (r, s);
+                    }
+                };
+                fast.push_str(&format!("{signs}{s}"));
+                general.push_str(&format!("({signs}{s})"));
+                coefficient = coefficient * r;
+            } else {
+                let v = *g.pick(&names);
+                let e = g.below(12) as u32;
+                let spelled = if g.chance(1, 5) { format!("00{e}") } else { e.to_string() };
+                if g.chance(1, 4) {
+                    fast.push_str(&format!("{signs}{v}"));
+                    general.push_str(&format!("({signs}{v})"));
+                    pairs.push((Var::new(v), 1));
+                } else {
+                    fast.push_str(&format!("{signs}{v}^{spelled}"));
+                    general.push_str(&format!("({signs}({v})^({e}))"));
+                    pairs.push((Var::new(v), e));
+                }
+            }
+        }
+        let expected = MPoly::from_terms([(coefficient, Monomial::from_pairs(&pairs))]);
+        assert_eq!(poly(&fast), expected, "{fast}");
+        assert_eq!(poly(&general), expected, "{general}");
+        let sum = format!("{fast} - 2*x + ({general}) - 3/7");
+        let twice = expected.scale(&Rat::from_i64(2)) - x().scale(&Rat::from_i64(2)) - MPoly::constant(Rat::frac(3, 7));
+        assert_eq!(poly(&sum), twice, "{sum}");
+    }
+    // Shapes the fast path leaves to the general rules keep their errors.
+    for (src, message) in [
+        ("x^2^3", "chained `^` is ambiguous"),
+        ("3*x/0", "division by zero"),
+        ("3*x/0.00", "division by zero"),
+        ("x^10001", "exponent 10001 is more than the limit of 10000"),
+        ("x^5000*y^5000*z", "degree 10001 is more than the limit of 10000"),
+        ("x^1.5", "exponent must be a natural number, found `1.5`"),
+    ] {
+        assert_eq!(parse_error(src).0, message, "{src}");
+    }
+    assert_eq!(poly("2^3*x^0*y/4"), poly("2*y"));
+}
+
 /// The span is within the text, on character boundaries, and its line and column agree with
 /// its start offset.
 fn check_span(src: &str, span: &Span) {

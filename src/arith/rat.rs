@@ -308,13 +308,47 @@ impl From<i32> for Rat {
     }
 }
 
+/// A big integer in decimal, through a machine word when it fits (the common case, and several
+/// times cheaper than the general radix conversion).
+fn write_ibig(f: &mut impl fmt::Write, n: &IBig) -> fmt::Result {
+    match i64::try_from(n) {
+        Ok(v) => write!(f, "{v}"),
+        Err(_) => write!(f, "{n}"),
+    }
+}
+
+/// [`write_ibig`] for a natural number.
+fn write_ubig(f: &mut impl fmt::Write, n: &UBig) -> fmt::Result {
+    match u64::try_from(n) {
+        Ok(v) => write!(f, "{v}"),
+        Err(_) => write!(f, "{n}"),
+    }
+}
+
+impl Rat {
+    /// `|self|` in the grammar's notation (`3/4`, `7`), written to `out` without a copy.
+    pub(crate) fn write_abs(&self, out: &mut impl fmt::Write) -> fmt::Result {
+        let n = self.0.numerator();
+        match i64::try_from(n) {
+            Ok(v) => write!(out, "{}", v.unsigned_abs())?,
+            Err(_) => write!(out, "{}", dashu_int::ops::UnsignedAbs::unsigned_abs(n))?,
+        }
+        if !self.is_integer() {
+            out.write_char('/')?;
+            write_ubig(out, self.0.denominator())?;
+        }
+        Ok(())
+    }
+}
+
 impl fmt::Display for Rat {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.is_integer() {
-            write!(f, "{}", self.0.numerator())
-        } else {
-            write!(f, "{}/{}", self.0.numerator(), self.0.denominator())
+        write_ibig(f, self.0.numerator())?;
+        if !self.is_integer() {
+            f.write_str("/")?;
+            write_ubig(f, self.0.denominator())?;
         }
+        Ok(())
     }
 }
 impl fmt::Debug for Rat {
@@ -379,5 +413,29 @@ mod tests {
         }
         assert_eq!(Rat::parse("-12.50").unwrap().to_decimal(3), "-12.5");
         assert_eq!(Rat::parse("1/3").unwrap().to_decimal(4), "0.3333");
+    }
+
+    /// Printing through a machine word (`Display`, `write_abs`) writes what the big-number
+    /// radix conversion writes, at the word boundaries too.
+    #[test]
+    fn word_printing_agrees_with_the_big_number_printing() {
+        let edges = ["0", "1", "9223372036854775807", "9223372036854775808", "18446744073709551615", "18446744073709551616", "123456789012345678901234567890"];
+        for n in edges {
+            for d in edges.iter().skip(1) {
+                for neg in [false, true] {
+                    let (nb, db) = (IBig::from_str_radix(n, 10).unwrap(), UBig::from_str_radix(d, 10).unwrap());
+                    let nb = if neg { -nb } else { nb };
+                    let r = Rat(RBig::from_parts(nb, db));
+                    let (num, den) = (r.0.numerator().clone(), r.0.denominator().clone());
+                    let slow = if r.is_integer() { format!("{num}") } else { format!("{num}/{den}") };
+                    assert_eq!(r.to_string(), slow, "{n}/{d}");
+                    let mut abs = String::new();
+                    r.write_abs(&mut abs).unwrap();
+                    assert_eq!(abs, slow.trim_start_matches('-'), "{n}/{d}");
+                }
+            }
+        }
+        assert_eq!((-Rat::from_i64(i64::MIN)).to_string(), "9223372036854775808");
+        assert_eq!(Rat::from_i64(i64::MIN).to_string(), "-9223372036854775808");
     }
 }

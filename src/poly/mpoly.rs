@@ -29,6 +29,9 @@ impl Monomial {
     }
     /// From arbitrary pairs (merged, sorted, zero exponents dropped).
     pub fn from_pairs(pairs: &[(Var, u32)]) -> Monomial {
+        if let [(v, e)] = *pairs {
+            return Monomial::var(v, e);
+        }
         let mut m: BTreeMap<Var, u32> = BTreeMap::new();
         for &(v, e) in pairs {
             *m.entry(v).or_insert(0) += e;
@@ -89,9 +92,26 @@ impl Monomial {
     }
     /// Formatted in the grammar, variables sorted by name: `x^2*y`.
     pub fn format(&self) -> String {
+        let mut s = String::new();
+        self.write_to(&mut s);
+        s
+    }
+    /// [`Monomial::format`] appended to `out`.
+    pub(crate) fn write_to(&self, out: &mut String) {
+        let mut write = |i: usize, n: &str, e: u32| {
+            if i > 0 {
+                out.push('*');
+            }
+            super::print::push_power(out, n, e);
+        };
+        if let [(v, e)] = self.0[..] {
+            return write(0, v.name(), e);
+        }
         let mut ps: Vec<(&'static str, u32)> = self.0.iter().map(|&(v, e)| (v.name(), e)).collect();
         ps.sort();
-        ps.iter().map(|&(n, e)| super::print::power(n, e)).collect::<Vec<_>>().join("*")
+        for (i, &(n, e)) in ps.iter().enumerate() {
+            write(i, n, e);
+        }
     }
 }
 
@@ -179,6 +199,10 @@ impl MPoly {
     /// Terms in canonical (internal) order.
     pub fn terms(&self) -> impl Iterator<Item = (&Monomial, &Rat)> {
         self.terms.iter()
+    }
+    /// The terms, moved out (in monomial order).
+    pub(crate) fn into_terms(self) -> impl Iterator<Item = (Monomial, Rat)> {
+        self.terms.into_iter()
     }
     /// The value if the polynomial is constant.
     pub fn as_constant(&self) -> Option<Rat> {
@@ -834,7 +858,7 @@ impl fmt::Display for MPoly {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let mut out = String::new();
         for (m, c) in self.sorted_terms() {
-            super::print::push_term(&mut out, c, &m.format());
+            super::print::push_term_with(&mut out, c, !m.is_one(), |out| m.write_to(out));
         }
         if out.is_empty() {
             out.push('0');

@@ -123,7 +123,7 @@ impl Grammar<'_, '_> {
         while matches!(self.c.peek(), TokenKind::Plus | TokenKind::Minus) {
             let negate = self.c.bump().kind == TokenKind::Minus;
             let t = self.term()?;
-            acc.add(&t, negate).map_err(|e| coefficient_error(self.c, e, start))?;
+            acc.add_owned(t, negate).map_err(|e| coefficient_error(self.c, e, start))?;
         }
         Ok(acc.finish())
     }
@@ -131,12 +131,134 @@ impl Grammar<'_, '_> {
     /// `term := signed (('*' | '/') signed)*`.
     fn term(&mut self) -> Result<MPoly, Error> {
         let first = self.c.mark();
+        if self.is_simple_term() {
+            return self.simple_term(first);
+        }
         let f = self.signed()?;
         if matches!(self.c.peek(), TokenKind::Star | TokenKind::Slash) {
             self.term_rest(f, first)
         } else {
             Ok(f)
         }
+    }
+
+    /// Whether the term ahead is a product of signed numbers and of names raised to literal
+    /// exponents, divided only by non-zero number literals (`-3/4*x^2*y`, `210*x^19`), within
+    /// [`MAX_DEGREE`]: the shape of nearly every term written, which [`Grammar::simple_term`]
+    /// builds as one term instead of one polynomial per factor. Anything else (a group, a power
+    /// of a number, a chained or non-literal exponent, a division by zero, a degree too large) is
+    /// left to the general rules, which report its errors; nothing is consumed here.
+    fn is_simple_term(&self) -> bool {
+        let c = &*self.c;
+        let signs = |mut k: usize| {
+            while matches!(c.peek_at(k), TokenKind::Plus | TokenKind::Minus) {
+                k += 1;
+            }
+            k
+        };
+        let mut k = 0;
+        let mut degree = 0u32;
+        loop {
+            // A factor.
+            k = signs(k);
+            match c.peek_at(k) {
+                TokenKind::Number => {
+                    k += 1;
+                    if c.peek_at(k) == TokenKind::Caret {
+                        return false;
+                    }
+                }
+                TokenKind::Name => {
+                    k += 1;
+                    if c.peek_at(k) == TokenKind::Caret {
+                        let Some(e) = (c.peek_at(k + 1) == TokenKind::Number).then(|| small_natural(c.text_at(k + 1))).flatten() else {
+                            return false;
+                        };
+                        k += 2;
+                        if c.peek_at(k) == TokenKind::Caret {
+                            return false;
+                        }
+                        degree += e;
+                    } else {
+                        degree += 1;
+                    }
+                    if degree > MAX_DEGREE {
+                        return false;
+                    }
+                }
+                _ => return false,
+            }
+            // Divisions by number literals, then a product or the end of the term.
+            loop {
+                match c.peek_at(k) {
+                    TokenKind::Star => {
+                        k += 1;
+                        break;
+                    }
+                    TokenKind::Slash => {
+                        k = signs(k + 1);
+                        if c.peek_at(k) != TokenKind::Number || is_zero_literal(c.text_at(k)) || c.peek_at(k + 1) == TokenKind::Caret {
+                            return false;
+                        }
+                        k += 1;
+                    }
+                    _ => return true,
+                }
+            }
+        }
+    }
+
+    /// The term [`Grammar::is_simple_term`] accepted, starting at token `first`: its coefficient
+    /// multiplied and divided out literal by literal (each product charged before it is made,
+    /// and checked against the coefficient limit as [`Grammar::multiply`] and
+    /// [`Grammar::divide`] check theirs), its exponents added.
+    #[inline(never)]
+    fn simple_term(&mut self, first: usize) -> Result<MPoly, Error> {
+        let mut coefficient = Rat::one();
+        let mut negate = false;
+        let mut pairs: Vec<(Var, u32)> = Vec::new();
+        let mut divide = false;
+        loop {
+            while matches!(self.c.peek(), TokenKind::Plus | TokenKind::Minus) {
+                negate ^= self.c.bump().kind == TokenKind::Minus;
+            }
+            let t = self.c.bump();
+            let text = self.c.text(&t);
+            if t.kind == TokenKind::Number {
+                self.charge(text.len() as u64 / 16 + 1)?;
+                let value = parse_rat(text);
+                self.charge(rational_cost(bits(&coefficient) + bits(&value)))?;
+                if divide {
+                    coefficient /= value;
+                } else {
+                    coefficient *= value;
+                }
+                if !coefficient_fits(&coefficient) {
+                    return Err(coefficient_error(self.c, SizeError::Coefficient, first));
+                }
+            } else {
+                let v = Var::new(text);
+                let e = if self.c.peek() == TokenKind::Caret {
+                    self.c.bump();
+                    let t = self.c.bump();
+                    small_natural(self.c.text(&t)).expect("invariant: is_simple_term checked the exponent")
+                } else {
+                    1
+                };
+                self.charge(1)?;
+                pairs.push((v, e));
+            }
+            match self.c.peek() {
+                TokenKind::Star => divide = false,
+                TokenKind::Slash => divide = true,
+                _ => break,
+            }
+            self.c.bump();
+        }
+        if negate {
+            coefficient = -coefficient;
+        }
+        Ok(MPoly::term(coefficient, Monomial::from_pairs(&pairs)))
     }
 
     /// The rest of a product after its first factor `acc`, which starts at token `first`.
@@ -397,6 +519,20 @@ impl Grammar<'_, '_> {
     }
 }
 
+/// A natural-number literal of at most [`MAX_DEGREE`] written in digits only (`19`, `007`), as
+/// the general rules read it; `None` for anything else (they report it).
+fn small_natural(text: &str) -> Option<u32> {
+    if text.is_empty() || text.len() > 9 || !text.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    text.parse::<u32>().ok().filter(|&e| e <= MAX_DEGREE)
+}
+
+/// Whether a number literal is zero (`0`, `0.00`).
+fn is_zero_literal(text: &str) -> bool {
+    text.bytes().all(|b| b == b'0' || b == b'.')
+}
+
 /// A literal the lexer has validated.
 fn parse_rat(text: &str) -> Rat {
     Rat::parse(text).expect("invariant: the lexer only emits well-formed numbers")
@@ -463,16 +599,32 @@ impl<'b> Sum<'b> {
                 None => {
                     self.terms.insert(m.clone(), c);
                 }
-                Some(acc) => {
-                    *acc += c;
-                    if !coefficient_fits(acc) {
-                        return Err(SizeError::Coefficient);
-                    }
-                    self.budget.spend("parsing", rational_cost(bits(acc))).map_err(SizeError::Budget)?;
-                }
+                Some(acc) => Self::accumulate(self.budget, acc, c)?,
             }
         }
         Ok(())
+    }
+    /// [`Sum::add`] of a polynomial no longer needed, its terms moved in.
+    fn add_owned(&mut self, p: MPoly, negate: bool) -> Result<(), SizeError> {
+        use std::collections::btree_map::Entry;
+        self.budget.spend("parsing", p.len() as u64 + 1).map_err(SizeError::Budget)?;
+        for (m, c) in p.into_terms() {
+            let c = if negate { -c } else { c };
+            match self.terms.entry(m) {
+                Entry::Vacant(e) => {
+                    e.insert(c);
+                }
+                Entry::Occupied(mut e) => Self::accumulate(self.budget, e.get_mut(), c)?,
+            }
+        }
+        Ok(())
+    }
+    fn accumulate(budget: &Budget, acc: &mut Rat, c: Rat) -> Result<(), SizeError> {
+        *acc += c;
+        if !coefficient_fits(acc) {
+            return Err(SizeError::Coefficient);
+        }
+        budget.spend("parsing", rational_cost(bits(acc))).map_err(SizeError::Budget)
     }
     fn finish(self) -> MPoly {
         MPoly::from_terms(self.terms.into_iter().map(|(m, c)| (c, m)))

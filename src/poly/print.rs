@@ -4,11 +4,11 @@
 
 use crate::arith::Rat;
 
-/// Append one term `coef * mono` to `out`, where `mono` is an already formatted monomial
-/// (empty for the constant term). Handles signs and unit coefficients.
-pub(crate) fn push_term(out: &mut String, coef: &Rat, mono: &str) {
+/// Append one term `coef * mono` to `out`, the monomial written by `mono` (`has_mono` false for
+/// the constant term), with signs and unit coefficients handled, and no monomial or coefficient
+/// string built on the way.
+pub(crate) fn push_term_with(out: &mut String, coef: &Rat, has_mono: bool, mono: impl FnOnce(&mut String)) {
     let neg = coef.is_negative();
-    let a = coef.abs();
     if out.is_empty() {
         if neg {
             out.push('-');
@@ -16,23 +16,23 @@ pub(crate) fn push_term(out: &mut String, coef: &Rat, mono: &str) {
     } else {
         out.push_str(if neg { " - " } else { " + " });
     }
-    if mono.is_empty() {
-        out.push_str(&a.to_string());
-    } else if a.is_one() {
-        out.push_str(mono);
-    } else {
-        out.push_str(&a.to_string());
-        out.push('*');
-        out.push_str(mono);
+    if !has_mono || !coef.is_one() && !(neg && (-coef).is_one()) {
+        coef.write_abs(out).expect("writing to a String cannot fail");
+        if has_mono {
+            out.push('*');
+        }
+    }
+    if has_mono {
+        mono(out);
     }
 }
 
-/// `x`, `x^3`.
-pub(crate) fn power(v: &str, k: u32) -> String {
-    if k == 1 {
-        v.to_string()
-    } else {
-        format!("{v}^{k}")
+/// Append `x` or `x^3` to `out`.
+pub(crate) fn push_power(out: &mut String, v: &str, k: u32) {
+    use std::fmt::Write;
+    out.push_str(v);
+    if k != 1 {
+        write!(out, "^{k}").expect("writing to a String cannot fail");
     }
 }
 
@@ -43,8 +43,7 @@ pub fn format_univariate(c: &[Rat], v: &str) -> String {
         if a.is_zero() {
             continue;
         }
-        let mono = if k == 0 { String::new() } else { power(v, k as u32) };
-        push_term(&mut out, a, &mono);
+        push_term_with(&mut out, a, k > 0, |out| push_power(out, v, k as u32));
     }
     if out.is_empty() {
         out.push('0');

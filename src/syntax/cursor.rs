@@ -44,6 +44,10 @@ impl<'a> Cursor<'a> {
     pub(crate) fn peek_at(&self, k: usize) -> TokenKind {
         self.toks[(self.pos + k).min(self.toks.len() - 1)].kind
     }
+    /// The text of the token `k` places ahead (the last token past the end).
+    pub(crate) fn text_at(&self, k: usize) -> &'a str {
+        self.text(&self.toks[(self.pos + k).min(self.toks.len() - 1)])
+    }
     pub(crate) fn bump(&mut self) -> Token {
         let t = self.toks[self.pos];
         if self.pos + 1 < self.toks.len() {
