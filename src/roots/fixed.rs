@@ -583,26 +583,30 @@ pub(crate) fn horner_floor_fixed(cf: &Fx, m: &Int, e: usize) -> Option<Int> {
     let n = cf.len.checked_sub(1)?;
     let mut acc = cf.coef(n).to_vec();
     // The signed product acc * m in two's complement over w + kl limbs, then floor division by
-    // 2^e as an arithmetic shift (floor is exactly what a two's complement shift gives).
+    // 2^e as an arithmetic shift (floor is exactly what a two's complement shift gives). `prod`
+    // has q + 2 limbs past the product for the shift's reads, holding its sign extension.
     let pl = w + kl;
-    let mut prod = vec![0u64; pl + 1];
     let (q, r) = (e / 64, (e % 64) as u32);
+    let mut prod = vec![0u64; pl + q + 2];
     for i in (0..n).rev() {
-        for l in prod.iter_mut() {
-            *l = 0;
-        }
-        // acc's bit pattern as an unsigned number times |m| ...
+        // acc's bit pattern as an unsigned number times |m|, one limb of m at a time (m has
+        // one or two limbs at the precisions of refinement); the first row is written, not added.
+        let y = mag.first().copied().unwrap_or(0);
+        let mut carry = 0u64;
         for (j, &x) in acc.iter().enumerate() {
-            if x == 0 {
-                continue;
-            }
-            let mut carry = 0u128;
-            for (t, &y) in mag.iter().enumerate() {
-                let cur = u128::from(prod[j + t]) + mul_wide(x, y) + carry;
+            let cur = mul_wide(x, y) + u128::from(carry);
+            prod[j] = cur as u64;
+            carry = (cur >> 64) as u64;
+        }
+        prod[w] = carry;
+        for (t, &y) in mag.iter().enumerate().skip(1) {
+            let mut carry = 0u64;
+            for (j, &x) in acc.iter().enumerate() {
+                let cur = u128::from(prod[j + t]) + mul_wide(x, y) + u128::from(carry);
                 prod[j + t] = cur as u64;
-                carry = cur >> 64;
+                carry = (cur >> 64) as u64;
             }
-            prod[j + kl] = carry as u64;
+            prod[w + t] = carry;
         }
         // ... minus |m| 2^(64 w) when acc is negative (its pattern is acc + 2^(64 w)); the
         // product then fits pl limbs as a signed number.
@@ -618,27 +622,31 @@ pub(crate) fn horner_floor_fixed(cf: &Fx, m: &Int, e: usize) -> Option<Int> {
         prod[pl] = if (prod[pl - 1] as i64) < 0 { u64::MAX } else { 0 };
         if m_neg {
             let mut carry = true;
-            for l in prod.iter_mut() {
+            for l in prod[..=pl].iter_mut() {
                 let (v, c) = (!*l).overflowing_add(u64::from(carry));
                 *l = v;
                 carry = c;
             }
         }
         let ext = if (prod[pl] as i64) < 0 { u64::MAX } else { 0 };
-        let get = |j: usize| if j < prod.len() { prod[j] } else { ext };
-        // The quotient must fit w limbs with two bits of room for the addition (else the
-        // caller's width assumption failed: give up, the general path decides).
-        for j in w..pl + 1 {
-            let lo = get(j + q) >> r;
-            let hi = if r > 0 { get(j + q + 1) << (64 - r) } else { 0 };
-            if lo | hi != ext {
+        prod[pl + 1..].fill(ext);
+        // The quotient's limbs: limb j is bits 64 j + e .. 64 (j + 1) + e of the product. It
+        // must fit w limbs with two bits of room for the addition (else the caller's width
+        // assumption failed: give up, the general path decides).
+        let src = &prod[q..];
+        if r == 0 {
+            if src[w..=pl].iter().any(|&l| l != ext) {
                 return None;
             }
-        }
-        for (j, l) in acc.iter_mut().enumerate() {
-            let lo = get(j + q) >> r;
-            let hi = if r > 0 { get(j + q + 1) << (64 - r) } else { 0 };
-            *l = lo | hi;
+            acc.copy_from_slice(&src[..w]);
+        } else {
+            let join = |pair: &[u64]| (pair[0] >> r) | (pair[1] << (64 - r));
+            if src[w..pl + 2].windows(2).any(|pair| join(pair) != ext) {
+                return None;
+            }
+            for (l, pair) in acc.iter_mut().zip(src.windows(2)) {
+                *l = join(pair);
+            }
         }
         if ((acc[w - 1] as i64) >> 61) != ext as i64 {
             return None;
