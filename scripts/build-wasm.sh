@@ -27,7 +27,8 @@ size() { wc -c <"$1" | tr -d ' '; }
 export CARGO_PROFILE_RELEASE_OPT_LEVEL=s
 step "cargo build --target wasm32-unknown-unknown --release --lib (opt-level s)"
 cargo build --target wasm32-unknown-unknown --release --lib
-raw=target/wasm32-unknown-unknown/release/qeplan.wasm
+# Cargo writes where CARGO_TARGET_DIR says when it is set (a shared build directory).
+raw="${CARGO_TARGET_DIR:-target}/wasm32-unknown-unknown/release/qeplan.wasm"
 
 step "wasm-bindgen --target web --out-dir www/pkg"
 .tools/bin/wasm-bindgen --target web --out-dir www/pkg "$raw"
