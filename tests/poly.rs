@@ -678,3 +678,41 @@ fn subst_rats_equals_one_at_a_time() {
     }
     assert_eq!(compared, 300);
 }
+
+/// The canonical associate is the unique multiple with integer coprime coefficients and a
+/// positive leading coefficient: checked against those defining properties on random
+/// polynomials (integer and rational coefficients, either sign, with and without content),
+/// including the shortcut for polynomials that are already primitive over Z.
+#[test]
+fn canonical_associates_are_primitive_positive_multiples() {
+    let mut g = Gen::new("canonical_associates", 0x5eed_00ca);
+    let names = ["x", "y", "z"];
+    for _ in 0..cases(400) {
+        let n = 1 + g.below(5) as usize;
+        let content = Rat::from_i64(g.range(1, 4)) / Rat::from_i64(g.range(1, 3));
+        let content = if g.chance(1, 2) { -content } else { content };
+        let p = MPoly::from_terms((0..n).map(|_| {
+            let pairs: Vec<(Var, u32)> = (0..g.below(3)).map(|_| (Var::new(g.pick::<&str>(&names)), g.below(4) as u32)).collect();
+            let c = if g.chance(1, 2) { Rat::from_i64(g.range(-9, 9)) } else { g.rat() };
+            (c, Monomial::from_pairs(&pairs))
+        }))
+        .scale(&content);
+        let q = p.canonical_associate();
+        if p.is_zero() {
+            assert!(q.is_zero());
+            continue;
+        }
+        // Integer coefficients with gcd 1 and a positive leading coefficient...
+        let mut gcd = Int::zero();
+        for (_, c) in q.terms() {
+            assert!(c.is_integer(), "{p} -> {q}");
+            gcd = gcd.gcd(&c.numer());
+        }
+        assert!(gcd.is_one(), "{p} -> {q}");
+        assert!(q.leading_term().is_some_and(|(_, c)| c.is_positive()), "{p} -> {q}");
+        // ... and a rational multiple of p.
+        let (m, c) = p.leading_term().unwrap();
+        let k = q.terms().find(|(mm, _)| *mm == m).map(|(_, cq)| cq / c).unwrap();
+        assert_eq!(p.scale(&k), q, "{p} -> {q}");
+    }
+}

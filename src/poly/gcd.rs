@@ -497,13 +497,24 @@ impl MPoly {
         }
         let mut den = Int::one();
         for (_, c) in self.terms() {
-            den = den.lcm(&c.denom());
+            if !c.is_integer() {
+                den = den.lcm(&c.denom());
+            }
         }
         let mut num = Int::zero();
         for (_, c) in self.terms() {
-            num = num.gcd(&(c.numer() * den.clone()).div_exact(&c.denom()));
+            let n = if den.is_one() { c.numer() } else { (c.numer() * den.clone()).div_exact(&c.denom()) };
+            num = num.gcd(&n);
+            if num.is_one() {
+                // The gcd of the rest is 1 too.
+                break;
+            }
         }
         let lead_negative = self.leading_term().is_some_and(|(_, c)| c.is_negative());
+        // Already primitive with integer coefficients (the common case): no products.
+        if den.is_one() && num.is_one() {
+            return if lead_negative { -self } else { self.clone() };
+        }
         let k = Rat::new(if lead_negative { -den } else { den }, num);
         self.scale(&k)
     }
