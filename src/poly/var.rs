@@ -49,9 +49,12 @@ impl Var {
                 return s;
             }
             let g = interner().lock().unwrap_or_else(|e| e.into_inner());
-            let s = g.names[self.0 as usize];
-            *n.borrow_mut() = g.names.clone();
-            s
+            // Only the names added since the last copy (a full copy per new variable would be
+            // quadratic in the number of variables).
+            let mut n = n.borrow_mut();
+            let have = n.len();
+            n.extend_from_slice(&g.names[have..]);
+            g.names[self.0 as usize]
         })
     }
     pub fn index(self) -> u32 {
