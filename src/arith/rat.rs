@@ -308,16 +308,8 @@ impl From<i32> for Rat {
     }
 }
 
-/// A big integer in decimal, through a machine word when it fits (the common case, and several
-/// times cheaper than the general radix conversion).
-fn write_ibig(f: &mut impl fmt::Write, n: &IBig) -> fmt::Result {
-    match i64::try_from(n) {
-        Ok(v) => write!(f, "{v}"),
-        Err(_) => write!(f, "{n}"),
-    }
-}
-
-/// [`write_ibig`] for a natural number.
+/// A natural number in decimal, through a machine word when it fits (the common case, and
+/// several times cheaper than the general radix conversion).
 fn write_ubig(f: &mut impl fmt::Write, n: &UBig) -> fmt::Result {
     match u64::try_from(n) {
         Ok(v) => write!(f, "{v}"),
@@ -339,16 +331,18 @@ impl Rat {
         }
         Ok(())
     }
+    /// Whether `|self| = 1`.
+    pub(crate) fn abs_is_one(&self) -> bool {
+        self.is_integer() && (*self.0.numerator() == IBig::ONE || *self.0.numerator() == IBig::NEG_ONE)
+    }
 }
 
 impl fmt::Display for Rat {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write_ibig(f, self.0.numerator())?;
-        if !self.is_integer() {
-            f.write_str("/")?;
-            write_ubig(f, self.0.denominator())?;
+        if self.is_negative() {
+            f.write_str("-")?;
         }
-        Ok(())
+        self.write_abs(f)
     }
 }
 impl fmt::Debug for Rat {

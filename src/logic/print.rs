@@ -12,7 +12,7 @@
 //! as what they mean (`true`, `false`, the single child, the body), the last as they are.
 
 use super::{Atom, Formula};
-use crate::arith::{Int, Rat, Rel};
+use crate::arith::{Rat, Rel};
 use crate::poly::{MPoly, Var};
 use std::fmt::{self, Write};
 
@@ -200,7 +200,7 @@ fn qepcad_atom(a: &Atom) -> String {
 
 /// `p` times the positive lcm of its coefficients' denominators.
 fn integer_multiple(p: &MPoly) -> MPoly {
-    let l = p.terms().fold(Int::one(), |l, (_, c)| l.lcm(&c.denom()));
+    let l = p.denominator_lcm();
     if l.is_one() {
         p.clone()
     } else {

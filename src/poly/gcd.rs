@@ -495,12 +495,7 @@ impl MPoly {
         if self.is_zero() {
             return MPoly::zero();
         }
-        let mut den = Int::one();
-        for (_, c) in self.terms() {
-            if !c.is_integer() {
-                den = den.lcm(&c.denom());
-            }
-        }
+        let den = self.denominator_lcm();
         let mut num = Int::zero();
         for (_, c) in self.terms() {
             let n = if den.is_one() { c.numer() } else { (c.numer() * den.clone()).div_exact(&c.denom()) };

@@ -200,6 +200,16 @@ impl MPoly {
     pub fn terms(&self) -> impl Iterator<Item = (&Monomial, &Rat)> {
         self.terms.iter()
     }
+    /// The positive lcm of the coefficients' denominators (1 for integer coefficients).
+    pub fn denominator_lcm(&self) -> crate::arith::Int {
+        let mut l = crate::arith::Int::one();
+        for c in self.terms.values() {
+            if !c.is_integer() {
+                l = l.lcm(&c.denom());
+            }
+        }
+        l
+    }
     /// The terms, moved out (in monomial order).
     pub(crate) fn into_terms(self) -> impl Iterator<Item = (Monomial, Rat)> {
         self.terms.into_iter()
@@ -507,14 +517,7 @@ impl MPoly {
             pd[j] = b;
         }
         // The common denominator of the coefficients.
-        let mut l = Int::one();
-        if !integral {
-            for c in self.terms.values() {
-                if !c.is_integer() {
-                    l = l.lcm(&c.denom());
-                }
-            }
-        }
+        let l = if integral { Int::one() } else { self.denominator_lcm() };
         // A term's integer contribution `c * L * prod n_j^e_j * d_j^(D_j - e_j)`.
         let term_value = |m: &Monomial, c: &Rat| -> Int {
             let mut t = if l.is_one() { c.numer() } else { &c.numer() * &l.div_exact(&c.denom()) };

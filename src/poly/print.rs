@@ -16,7 +16,7 @@ pub(crate) fn push_term_with(out: &mut String, coef: &Rat, has_mono: bool, mono:
     } else {
         out.push_str(if neg { " - " } else { " + " });
     }
-    if !has_mono || !coef.is_one() && !(neg && (-coef).is_one()) {
+    if !has_mono || !coef.abs_is_one() {
         coef.write_abs(out).expect("writing to a String cannot fail");
         if has_mono {
             out.push('*');

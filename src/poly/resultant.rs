@@ -583,10 +583,7 @@ fn dense_z(p: &MPoly, v: Var, u: Var, budget: &Budget) -> Result<(Int, Vec<ZPoly
     let du = p.degree_in(u) as usize;
     budget.alloc(STAGE, (dv as u128 + 1) * (du as u128 + 1) * (2 + u128::from(crate::budget::cost::limbs(2 * bits))))?;
     budget.charge_words(STAGE, terms * (4 + 3 * crate::budget::cost::mul(bits, bits)))?;
-    let mut l = Int::one();
-    for (_, c) in p.terms() {
-        l = l.lcm(&c.denom());
-    }
+    let l = p.denominator_lcm();
     let mut rows = vec![vec![Int::zero(); du + 1]; dv + 1];
     for (m, c) in p.terms() {
         let n = (c.numer() * l.clone()).div_exact(&c.denom());
