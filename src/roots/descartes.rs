@@ -333,7 +333,13 @@ pub(crate) fn isolate_positive(p: &ZPoly, budget: &Budget, out: &mut Vec<Piece>)
         // Room for the right child's shift (n - 1 bits) and the partial sums of a division
         // by y - 1 (log2 n bits).
         g.scaled_left_into_bits(bits, n, &mut left);
-        left.remove_two_content();
+        // The left child of the root node (the bound's scale 2^k, one of `k i` bits on
+        // coefficient i) loses that scale again as content: narrowed, the right child's shift
+        // runs at its own width instead of up to `k n` bits wider (a third of the width on
+        // sparse1000). A content under a limb cannot narrow anything.
+        if left.remove_two_content() >= 64 {
+            left.narrow(n);
+        }
         let mut right = pool.pop().unwrap_or_else(Fx::empty);
         left.copy_into(&mut right);
         right.taylor_shift_one();
@@ -431,6 +437,12 @@ mod tests {
             if a.iter().all(Int::is_zero) {
                 a[0] = Int::one();
             }
+            if case % 4 == 3 {
+                // The root node's shape after scaling a bound 2^k to 1: a_i 2^(k i), whose
+                // left child loses 2^(k deg) as content (and is narrowed).
+                let k = 1 + case % 7;
+                a = a.iter().enumerate().map(|(i, x)| x.shl(k * i)).collect();
+            }
             let fx = Fx::from_ints(&a, 0);
             assert_eq!(fx.descartes_01(&mut Fx::empty()), descartes_01(&a, &mut Vec::new()), "case {case}: {a:?}");
             let mut sh = Fx::from_ints(&a, n as u64);
@@ -450,18 +462,25 @@ mod tests {
             let mut left = Fx::empty();
             fx.scaled_left_into(n as u64, &mut left);
             left.remove_two_content();
-            let lr = Fx::from_ints(&left_ref, 0);
-            for i in 0..n {
-                assert_eq!(left.sign(i), lr.sign(i), "case {case}: left {i}");
-            }
+            left.narrow(n as u64);
+            assert_eq!(left.to_ints(), left_ref, "case {case}: left");
             let mut right = Fx::empty();
             left.copy_into(&mut right);
             right.taylor_shift_one();
-            assert_eq!(right.descartes_01(&mut Fx::empty()), {
-                let mut r = left_ref.clone();
-                taylor_shift_one(&mut r);
-                descartes_01(&r, &mut Vec::new())
-            });
+            let mut r = left_ref.clone();
+            taylor_shift_one(&mut r);
+            assert_eq!(right.to_ints(), r, "case {case}: right");
+            assert_eq!(right.descartes_01(&mut Fx::empty()), descartes_01(&r, &mut Vec::new()));
+            // and the division by y - 1 the left child may need, at the narrowed width
+            let mut with_root: Vec<Int> = vec![Int::zero(); n + 1];
+            for (i, x) in left_ref.iter().enumerate() {
+                with_root[i + 1] += x;
+                with_root[i] -= x;
+            }
+            let mut wr = Fx::from_ints(&with_root, 700);
+            wr.narrow(n as u64 + 1);
+            wr.divide_by_y_minus_one();
+            assert_eq!(wr.to_ints(), left_ref, "case {case}: division by y - 1");
         }
         // division by y - 1 of (y - 1)(y^2 - 3y + 5) = y^3 - 4y^2 + 8y - 5
         let mut f = Fx::from_ints(&[Int::from(-5), Int::from(8), Int::from(-4), Int::from(1)], 8);

@@ -438,8 +438,9 @@ impl Fx {
         self.remapped_into(|i| i, |i| t * i, max, extra, out);
     }
 
-    /// Divide out the largest power of two common to all coefficients.
-    pub(crate) fn remove_two_content(&mut self) {
+    /// Divide out the largest power of two common to all coefficients; the number of bits
+    /// divided out.
+    pub(crate) fn remove_two_content(&mut self) -> u64 {
         let w = self.w;
         let mut tz = u64::MAX;
         for i in 0..self.len {
@@ -447,12 +448,12 @@ impl Fx {
             if let Some(j) = c.iter().position(|&x| x != 0) {
                 tz = tz.min(j as u64 * 64 + u64::from(c[j].trailing_zeros()));
                 if tz == 0 {
-                    return;
+                    return 0;
                 }
             }
         }
         if tz == u64::MAX || tz == 0 {
-            return;
+            return 0;
         }
         let (q, r) = ((tz / 64) as usize, (tz % 64) as u32);
         let mut tmp = vec![0u64; w];
@@ -467,6 +468,25 @@ impl Fx {
             }
             c.copy_from_slice(&tmp);
         }
+        tz
+    }
+
+    /// Repack at the width for the coefficients plus `room` bits, when that is narrower (after
+    /// [`Fx::remove_two_content`] took many bits off, say): every later pass over the
+    /// coefficients then reads fewer limbs. The values are unchanged (the limbs dropped are
+    /// pure sign extension).
+    pub(crate) fn narrow(&mut self, room: u64) {
+        let w = self.w;
+        let nw = width_for(self.bits().saturating_add(room));
+        if nw >= w {
+            return;
+        }
+        // Front to back: coefficient i moves from i w to i nw <= i w.
+        for i in 1..self.len {
+            self.d.copy_within(i * w..i * w + nw, i * nw);
+        }
+        self.d.truncate(self.len * nw);
+        self.w = nw;
     }
 
     /// Drop coefficient 0 (division by `y` when it is zero).
