@@ -658,24 +658,50 @@ pub fn refine(p: &ZPoly, iv: &RootInterval, width: &Rat, budget: &Budget) -> Res
 
 const FILTER_PRIMES: [u64; 8] = [101, 103, 107, 109, 113, 127, 131, 137];
 
+/// The product of [`FILTER_PRIMES`] (about 2^54.8): one remainder of each coefficient by it
+/// serves every prime.
+const FILTER_PRODUCT: u64 = {
+    let mut m = 1u64;
+    let mut i = 0;
+    while i < FILTER_PRIMES.len() {
+        m *= FILTER_PRIMES[i];
+        i += 1;
+    }
+    m
+};
+
 /// Whether `c` (coefficients modulo `Q`, lowest first) has a root modulo `Q`: Horner at every
-/// residue, with `Q` a constant so the remainders compile to multiplications.
-fn has_root_mod<const Q: u64>(c: &[u64]) -> bool {
-    (0..Q).any(|x| c.iter().rev().fold(0u64, |acc, &a| (acc * x + a) % Q) == 0)
+/// residue at once, one lane per residue (`acc x + a < Q^2 + Q < 2^16` for `Q < 256`, so the
+/// lanes are 16-bit and the constant remainder compiles to a vector multiply), instead of
+/// `Q` dependent chains of 64-bit remainders (thirty to fifty times slower at degree 50).
+fn has_root_mod<const Q: usize>(c: &[u16]) -> bool {
+    const { assert!(Q < 256) };
+    let mut acc = [0u16; Q];
+    let xs: [u16; Q] = std::array::from_fn(|i| i as u16);
+    for &a in c.iter().rev() {
+        for (v, &x) in acc.iter_mut().zip(xs.iter()) {
+            *v = (*v * x + a) % (Q as u16);
+        }
+    }
+    acc.contains(&0)
 }
 
 /// Whether the primitive `p` may have a rational root: `false` proves it has none (some prime
 /// not dividing `lc(p)` leaves `p` without roots modulo that prime).
 pub(crate) fn may_have_rational_root(p: &ZPoly, budget: &Budget) -> Result<bool, BudgetExceeded> {
-    let lc = p.lc();
+    // One remainder per coefficient (its limbs), then per prime q evaluations of n operations.
+    let n = p.coeffs().len() as u128;
+    budget.charge_words(STAGE, n * u128::from(cost::limbs(p.max_bits() as u64)))?;
+    let residues: Vec<u64> = p.coeffs().iter().map(|a| a.rem_u64(FILTER_PRODUCT)).collect();
+    let lc = p.lc().rem_u64(FILTER_PRODUCT);
+    let mut c: Vec<u16> = Vec::with_capacity(residues.len());
     for q in FILTER_PRIMES {
-        if lc.rem_u64(q) == 0 {
+        if lc % q == 0 {
             continue;
         }
-        // One remainder per coefficient (its limbs), then q evaluations of n word operations.
-        let n = p.coeffs().len() as u128;
-        budget.charge_words(STAGE, n * u128::from(cost::limbs(p.max_bits() as u64)) + n * u128::from(q))?;
-        let c: Vec<u64> = p.coeffs().iter().map(|a| a.rem_u64(q)).collect();
+        budget.charge_words(STAGE, n + n * u128::from(q))?;
+        c.clear();
+        c.extend(residues.iter().map(|&r| (r % q) as u16));
         let has_root = match q {
             101 => has_root_mod::<101>(&c),
             103 => has_root_mod::<103>(&c),
@@ -759,6 +785,39 @@ mod tests {
             let want = horner_floor(&sh.c, &m, e).0;
             let got = crate::roots::fixed::horner_floor_fixed(sh.fx.as_ref().unwrap(), &m, e);
             assert!(got.is_none() || got == Some(want), "case {case}");
+        }
+    }
+
+    /// The vectorised filter answers exactly as Horner over the integers modulo each prime
+    /// (negative and huge coefficients, leading coefficients divisible by some primes), and
+    /// never rules out a polynomial that has a rational root.
+    #[test]
+    fn rational_root_filter_matches_integer_evaluation() {
+        let mut st = 7u64;
+        let mut next = || {
+            st = st.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            st >> 7
+        };
+        let naive = |p: &ZPoly| -> bool {
+            FILTER_PRIMES.iter().all(|&q| p.lc().rem_u64(q) == 0 || (0..q).any(|x| p.coeffs().iter().rev().fold(Int::zero(), |acc, a| &acc * &Int::from(x) + a).rem_u64(q) == 0))
+        };
+        for case in 0..400 {
+            let n = 1 + (next() % 12) as usize;
+            let mut c: Vec<Int> = (0..=n).map(|_| Int::from((next() % 2001) as i64 - 1000).shl((next() % 90) as usize)).collect();
+            if case % 5 == 0 {
+                // lc divisible by some filter primes
+                c[n] = Int::from(101 * 127) * Int::from(1 + (next() % 5) as i64);
+            }
+            if c[n].is_zero() {
+                c[n] = Int::one();
+            }
+            let p = ZPoly::new(c);
+            assert_eq!(may_have_rational_root(&p, &Budget::unlimited()).unwrap(), naive(&p), "case {case}: {p:?}");
+        }
+        // (3x - 2)(x^2 + 1) and (x + 5)(7x^3 - 2): a rational root is never ruled out
+        for c in [vec![-2, 3, -2, 3], vec![-10, -2, 0, 35, 7]] {
+            let p = ZPoly::new(c.into_iter().map(Int::from).collect());
+            assert!(may_have_rational_root(&p, &Budget::unlimited()).unwrap());
         }
     }
 
