@@ -30,6 +30,7 @@
 
 pub mod arith;
 pub mod budget;
+pub mod hash;
 pub mod error;
 pub mod syntax;
 pub mod poly;

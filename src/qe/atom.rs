@@ -46,8 +46,8 @@ std::thread_local! {
     /// whole formula, and the final answer once more, so the same atoms come back many times;
     /// a decomposition is a function of the polynomial alone (variables are interned for the
     /// process), so one computed under the full local budget serves every later call.
-    static DECOMPOSITIONS: std::cell::RefCell<std::collections::HashMap<MPoly, (Option<Vec<(MPoly, u32)>>, u64)>> =
-        std::cell::RefCell::new(std::collections::HashMap::new());
+    static DECOMPOSITIONS: std::cell::RefCell<crate::hash::FastMap<MPoly, (Option<Vec<(MPoly, u32)>>, u64)>> =
+        std::cell::RefCell::new(crate::hash::FastMap::default());
 }
 
 /// One atom in normal form: `true`, `false`, an atom `q rel 0` with `q` primitive, integer,

@@ -45,7 +45,8 @@ use crate::budget::Budget;
 use crate::error::Result;
 use crate::logic::{Atom, Formula};
 use crate::poly::{MPoly, Var};
-use std::collections::{BTreeMap, HashMap};
+use crate::hash::FastMap;
+use std::collections::BTreeMap;
 
 use super::atom::{key_of, normalize_atom, set_formula, STAGE};
 
@@ -71,15 +72,15 @@ const MAX_FACTOR_MEMBERS: usize = 32;
 /// [`crate::Error::Budget`] (stage "simplification", or a polynomial stage) if the budget runs
 /// out.
 pub fn simplify(f: &Formula, budget: &Budget) -> Result<Formula> {
-    let mut s = Simp { budget, cache: HashMap::new() };
-    let mut cur = s.simp(f, false, &Know::new())?;
+    let mut s = Simp { budget, cache: FastMap::default() };
+    let mut cur = s.simp(f, false, &Know::default())?;
     // The pass is a function of its input: an input it returns unchanged is a fixed point
     // already (the driver simplifies formulas that are simplified), no confirming pass.
     if cur == *f {
         return Ok(cur);
     }
     for _ in 1..MAX_ROUNDS {
-        let next = s.simp(&cur, false, &Know::new())?;
+        let next = s.simp(&cur, false, &Know::default())?;
         if next == cur {
             break;
         }
@@ -92,11 +93,11 @@ pub fn simplify(f: &Formula, budget: &Budget) -> Result<Formula> {
 // The pass.
 
 /// What is known about keys: `N` lies in the set.
-type Know = HashMap<MPoly, RSet>;
+type Know = FastMap<MPoly, RSet>;
 
 struct Simp<'b> {
     budget: &'b Budget,
-    cache: HashMap<Atom, Formula>,
+    cache: FastMap<Atom, Formula>,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -108,7 +109,7 @@ enum Op {
 thread_local! {
     /// Normal forms of atoms shared by every [`simplify`] call within one [`AtomCache`] scope
     /// (one quantifier elimination: its steps simplify overlapping formulas again and again).
-    static SHARED: std::cell::RefCell<Option<HashMap<Atom, Formula>>> = const { std::cell::RefCell::new(None) };
+    static SHARED: std::cell::RefCell<Option<FastMap<Atom, Formula>>> = const { std::cell::RefCell::new(None) };
 }
 
 /// The most atoms the shared cache holds before it is emptied.
@@ -126,7 +127,7 @@ impl AtomCache {
         let outermost = SHARED.with(|c| {
             let mut c = c.borrow_mut();
             if c.is_none() {
-                *c = Some(HashMap::new());
+                *c = Some(FastMap::default());
                 true
             } else {
                 false
@@ -342,7 +343,7 @@ impl Simp<'_> {
                 if let Some(e) = err {
                     return Err(e.into());
                 }
-                *slot = self.simp(&sub, false, &Know::new())?;
+                *slot = self.simp(&sub, false, &Know::default())?;
             }
         }
         // Absorb the atoms; `add` returns false when the junction is decided.
@@ -403,7 +404,7 @@ impl Simp<'_> {
         // knowledge met with the groups' sets (read in place, not copied).
         let mut signs: Vec<(MPoly, i32)> = Vec::new();
         {
-            let mut grouped: HashMap<&MPoly, RSet> = HashMap::new();
+            let mut grouped: FastMap<&MPoly, RSet> = FastMap::default();
             for (n, s) in groups.values() {
                 let s = if op == Op::And { s.clone() } else { s.complement() };
                 let e = grouped.entry(n).or_insert_with(RSet::full);
@@ -451,7 +452,7 @@ impl Simp<'_> {
             // `s` has the one breakpoint 0, so reflecting it keeps that breakpoint.
             let s = if (sg < 0) != (r.lex_leading_sign() != rc.lex_leading_sign()) { s.reflected() } else { s };
             let g = set_formula(&rc, &s, op == Op::And);
-            let g = self.simp(&g, false, &Know::new())?;
+            let g = self.simp(&g, false, &Know::default())?;
             if decided(&mut groups, &mut others, g) {
                 return Ok(absorbing);
             }

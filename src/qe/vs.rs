@@ -55,7 +55,7 @@ use crate::budget::Budget;
 use crate::error::{Error, Result};
 use crate::logic::{Atom, Formula};
 use crate::poly::{MPoly, Monomial, UPoly, Var};
-use std::collections::{HashMap, HashSet};
+use crate::hash::{FastMap, FastSet};
 use std::fmt;
 
 const STAGE: &str = "virtual substitution";
@@ -156,12 +156,12 @@ pub fn eliminate_exists_reduced(x: Var, phi: &Formula, ctx: &mut VsContext, budg
         phi
     };
     let atoms: Vec<Atom> = {
-        let mut seen = HashSet::new();
+        let mut seen = FastSet::default();
         phi.atoms().into_iter().filter(|a| seen.insert(*a)).cloned().collect()
     };
     // Step 4: the elimination set, equal values merged.
     let mut set: Vec<(TestValue, Vec<Formula>)> = vec![(TestValue::MinusInfinity, vec![Formula::True])];
-    let mut index: HashMap<TestValue, usize> = HashMap::new();
+    let mut index: FastMap<TestValue, usize> = FastMap::default();
     index.insert(TestValue::MinusInfinity, 0);
     for a in &atoms {
         budget.spend(STAGE, 1 + a.poly.len() as u64)?;
@@ -279,7 +279,7 @@ fn or_dedup(v: Vec<Formula>) -> Formula {
 /// The formulas without repeats, in first-occurrence order (linear time: a wide conjunction
 /// must not cost quadratically many comparisons).
 fn dedup(parts: Vec<Formula>) -> Vec<Formula> {
-    let mut seen: HashSet<Formula> = HashSet::with_capacity(parts.len());
+    let mut seen: FastSet<Formula> = FastSet::with_capacity_and_hasher(parts.len(), Default::default());
     parts.into_iter().filter(|p| seen.insert(p.clone())).collect()
 }
 

@@ -183,7 +183,7 @@ pub struct Lifter<'a> {
     pub want_path: bool,
     /// Per polynomial of the lower levels, the basis factors whose zeros are its zeros
     /// ([`Lifter::nonzero_by_factors`]; `None`: not found so). Start empty.
-    pub support: std::collections::HashMap<crate::poly::MPoly, Option<Vec<(usize, usize)>>>,
+    pub support: crate::hash::FastMap<crate::poly::MPoly, Option<Vec<(usize, usize)>>>,
 }
 
 /// Whether the innermost block's levels may be decided on their full-dimensional cells only
@@ -695,13 +695,13 @@ pub fn take_path_counts() -> PathCounts {
 }
 
 /// Resultants of pairs of top-level factors per `(f, g, y)`.
-type PairMemo = std::collections::HashMap<(crate::poly::MPoly, crate::poly::MPoly, Var), crate::poly::MPoly>;
+type PairMemo = crate::hash::FastMap<(crate::poly::MPoly, crate::poly::MPoly, Var), crate::poly::MPoly>;
 
 thread_local! {
     /// Resultants of pairs of top-level factors for [`Lifter::enclosed_top_stack`], computed
     /// once per pair (the projection has them too, but as basis factors only). Cleared past
     /// [`PAIR_MEMO_LEN`] entries.
-    static PAIR_MEMO: std::cell::RefCell<PairMemo> = std::cell::RefCell::new(PairMemo::new());
+    static PAIR_MEMO: std::cell::RefCell<PairMemo> = std::cell::RefCell::new(PairMemo::default());
 }
 
 const PAIR_MEMO_LEN: usize = 256;

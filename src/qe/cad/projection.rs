@@ -23,7 +23,7 @@
 //! builds the top stacks from `E`'s roots only.
 
 use std::cell::RefCell;
-use std::collections::HashMap;
+use crate::hash::FastMap as HashMap;
 
 use crate::arith::Rat;
 use crate::budget::Budget;

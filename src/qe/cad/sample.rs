@@ -479,13 +479,13 @@ fn from_coeffs(cs: &[MPoly], y: Var) -> MPoly {
 }
 
 /// Signed subresultant coefficients per `(factor, variable)`.
-type SresMemo = std::collections::HashMap<(MPoly, Var), std::rc::Rc<Vec<MPoly>>>;
+type SresMemo = crate::hash::FastMap<(MPoly, Var), std::rc::Rc<Vec<MPoly>>>;
 
 thread_local! {
     /// Signed subresultant coefficients of `(p, dp/dy)` per `(p, y)`, for
     /// [`count_by_subresultants`]: a factor's are computed once and signed at every point of
     /// its stacks. Cleared past [`SRES_MEMO_LEN`] entries.
-    static SRES_MEMO: std::cell::RefCell<SresMemo> = std::cell::RefCell::new(SresMemo::new());
+    static SRES_MEMO: std::cell::RefCell<SresMemo> = std::cell::RefCell::new(SresMemo::default());
 }
 
 const SRES_MEMO_LEN: usize = 64;
