@@ -716,3 +716,72 @@ fn canonical_associates_are_primitive_positive_multiples() {
         assert_eq!(p.scale(&k), q, "{p} -> {q}");
     }
 }
+
+/// Monomials are stored in place up to `INLINE` pairs and on the heap beyond: across that
+/// boundary, equality, order, hashing and products behave exactly as the plain sorted vectors
+/// they stand for (lexicographic order over the pairs), including products that cross it
+/// either way and removals that bring a monomial back in place.
+#[test]
+fn monomials_across_the_inline_boundary_behave_as_vectors() {
+    const INLINE: usize = Monomial::INLINE;
+    use std::hash::{BuildHasher, Hash};
+    let vars: Vec<Var> = (0..9).map(|i| Var::new(&format!("m{i}"))).collect();
+    let mut sorted = vars.clone();
+    sorted.sort();
+    let mut s = 0x5eed_u64;
+    let mut next = move |m: u64| {
+        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (s >> 33) % m
+    };
+    let mut random = |next: &mut dyn FnMut(u64) -> u64| -> Vec<(Var, u32)> {
+        // 0 to 2 INLINE + 1 pairs, biased to the boundary
+        let k = match next(4) {
+            0 => INLINE,
+            1 => INLINE + 1,
+            _ => next(2 * INLINE as u64 + 2) as usize,
+        }
+        .min(sorted.len());
+        let mut vs: Vec<Var> = sorted.clone();
+        while vs.len() > k {
+            vs.remove(next(vs.len() as u64) as usize);
+        }
+        vs.into_iter().map(|v| (v, 1 + next(3) as u32)).collect()
+    };
+    let hasher = std::collections::hash_map::RandomState::new();
+    let h = |m: &Monomial| {
+        let mut st = hasher.build_hasher();
+        m.hash(&mut st);
+        std::hash::Hasher::finish(&st)
+    };
+    for _ in 0..2000 {
+        let (a, b) = (random(&mut next), random(&mut next));
+        let (ma, mb) = (Monomial::from_pairs(&a), Monomial::from_pairs(&b));
+        assert_eq!(ma.pairs(), &a[..]);
+        assert_eq!(ma.cmp(&mb), a.cmp(&b), "{a:?} vs {b:?}");
+        assert_eq!(ma == mb, a == b);
+        let ma2: Monomial = a.iter().copied().collect();
+        assert_eq!(ma2, ma);
+        assert_eq!(h(&ma2), h(&ma));
+        // the product, as a merge of the sorted lists
+        let mut want: Vec<(Var, u32)> = a.clone();
+        for &(v, e) in &b {
+            match want.iter_mut().find(|(w, _)| *w == v) {
+                Some(p) => p.1 += e,
+                None => want.push((v, e)),
+            }
+        }
+        want.sort();
+        let p = ma.mul(&mb);
+        assert_eq!(p.pairs(), &want[..]);
+        assert_eq!(p, Monomial::from_pairs(&want));
+        assert_eq!(h(&p), h(&Monomial::from_pairs(&want)));
+        // removing a variable may bring a heap monomial back in place: still equal
+        if let Some(&(v, _)) = want.first() {
+            let rest: Vec<(Var, u32)> = want.iter().copied().filter(|&(w, _)| w != v).collect();
+            assert_eq!(p.without(v), Monomial::from_pairs(&rest));
+            assert_eq!(h(&p.without(v)), h(&Monomial::from_pairs(&rest)));
+            assert_eq!(p.without(v).degree(), rest.iter().map(|&(_, e)| e).sum::<u32>());
+        }
+    }
+    assert!(Monomial::one().is_one() && Monomial::default() == Monomial::one());
+}

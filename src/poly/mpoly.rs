@@ -13,18 +13,138 @@ use std::ops::{Add, Mul, Neg, Sub};
 use super::{UPoly, Var};
 
 /// A monomial `x1^e1 * ... * xk^ek`, sorted by variable, exponents positive.
-#[derive(Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Default, Debug)]
-pub struct Monomial(Vec<(Var, u32)>);
+///
+/// Up to [`Monomial::INLINE`] pairs are stored in place, more on the heap: the monomials of QE
+/// problems rarely have more than four variables, and a heap vector per term made every
+/// polynomial clone, product and drop one allocation per term (allocation was about a third of
+/// a QE run's instructions). Comparisons, hashing and printing see only [`Monomial::pairs`], so
+/// the two representations are indistinguishable (and a monomial of at most
+/// [`Monomial::INLINE`] pairs is always stored in place).
+#[derive(Clone)]
+pub struct Monomial(Pairs);
+
+/// Pairs stored in place, at most this many ([`Monomial::INLINE`]).
+const INLINE: usize = 4;
+
+#[derive(Clone)]
+enum Pairs {
+    Inline(u8, [(Var, u32); INLINE]),
+    Heap(Vec<(Var, u32)>),
+}
+
+const FILL: (Var, u32) = (Var::FILLER, 0);
+
+/// Pairs collected in place while they fit, then on the heap.
+struct Builder(Pairs);
+
+impl Builder {
+    fn with_capacity(n: usize) -> Builder {
+        Builder(if n <= INLINE { Pairs::Inline(0, [FILL; INLINE]) } else { Pairs::Heap(Vec::with_capacity(n)) })
+    }
+    #[inline]
+    fn push(&mut self, p: (Var, u32)) {
+        match &mut self.0 {
+            Pairs::Inline(n, a) if usize::from(*n) < INLINE => {
+                a[usize::from(*n)] = p;
+                *n += 1;
+            }
+            Pairs::Inline(_, a) => {
+                let mut v = Vec::with_capacity(2 * INLINE);
+                v.extend_from_slice(a);
+                v.push(p);
+                self.0 = Pairs::Heap(v);
+            }
+            Pairs::Heap(v) => v.push(p),
+        }
+    }
+    fn extend_from_slice(&mut self, ps: &[(Var, u32)]) {
+        for &p in ps {
+            self.push(p);
+        }
+    }
+    fn finish(self) -> Monomial {
+        match self.0 {
+            Pairs::Heap(v) if v.len() <= INLINE => Monomial::from_slice(&v),
+            p => Monomial(p),
+        }
+    }
+}
+
+impl PartialEq for Monomial {
+    fn eq(&self, o: &Monomial) -> bool {
+        self.pairs() == o.pairs()
+    }
+}
+
+impl Eq for Monomial {}
+
+impl PartialOrd for Monomial {
+    fn partial_cmp(&self, o: &Monomial) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
+/// Lexicographic over the pairs, as the vector it replaced.
+impl Ord for Monomial {
+    fn cmp(&self, o: &Monomial) -> std::cmp::Ordering {
+        self.pairs().cmp(o.pairs())
+    }
+}
+
+impl std::hash::Hash for Monomial {
+    fn hash<H: std::hash::Hasher>(&self, h: &mut H) {
+        self.pairs().hash(h);
+    }
+}
+
+impl Default for Monomial {
+    fn default() -> Monomial {
+        Monomial::one()
+    }
+}
+
+impl fmt::Debug for Monomial {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_tuple("Monomial").field(&self.pairs()).finish()
+    }
+}
+
+impl FromIterator<(Var, u32)> for Monomial {
+    /// Pairs already sorted by variable with positive exponents (the invariant is the caller's).
+    fn from_iter<I: IntoIterator<Item = (Var, u32)>>(it: I) -> Monomial {
+        let it = it.into_iter();
+        let mut b = Builder::with_capacity(it.size_hint().0);
+        for p in it {
+            b.push(p);
+        }
+        b.finish()
+    }
+}
 
 impl Monomial {
+    /// Pairs stored in place (without a heap allocation), at most.
+    pub const INLINE: usize = INLINE;
+
     pub fn one() -> Monomial {
-        Monomial(Vec::new())
+        Monomial(Pairs::Inline(0, [FILL; INLINE]))
     }
     pub fn var(v: Var, e: u32) -> Monomial {
         if e == 0 {
             Monomial::one()
         } else {
-            Monomial(vec![(v, e)])
+            let mut a = [FILL; INLINE];
+            a[0] = (v, e);
+            Monomial(Pairs::Inline(1, a))
+        }
+    }
+    /// From pairs already sorted by variable with positive exponents.
+    fn from_slice(ps: &[(Var, u32)]) -> Monomial {
+        if ps.len() <= INLINE {
+            let mut a = [FILL; INLINE];
+            a[..ps.len()].copy_from_slice(ps);
+            Monomial(Pairs::Inline(ps.len() as u8, a))
+        } else {
+            Monomial(Pairs::Heap(ps.to_vec()))
         }
     }
     /// From arbitrary pairs (merged, sorted, zero exponents dropped).
@@ -36,23 +156,26 @@ impl Monomial {
         for &(v, e) in pairs {
             *m.entry(v).or_insert(0) += e;
         }
-        Monomial(m.into_iter().filter(|&(_, e)| e > 0).collect())
+        m.into_iter().filter(|&(_, e)| e > 0).collect()
     }
     pub fn pairs(&self) -> &[(Var, u32)] {
-        &self.0
+        match &self.0 {
+            Pairs::Inline(n, a) => &a[..usize::from(*n)],
+            Pairs::Heap(v) => v,
+        }
     }
     pub fn is_one(&self) -> bool {
-        self.0.is_empty()
+        self.pairs().is_empty()
     }
     pub fn degree(&self) -> u32 {
-        self.0.iter().map(|&(_, e)| e).sum()
+        self.pairs().iter().map(|&(_, e)| e).sum()
     }
     pub fn degree_in(&self, v: Var) -> u32 {
-        self.0.iter().find(|&&(w, _)| w == v).map_or(0, |&(_, e)| e)
+        self.pairs().iter().find(|&&(w, _)| w == v).map_or(0, |&(_, e)| e)
     }
     /// This monomial with variable `v` removed.
     pub fn without(&self, v: Var) -> Monomial {
-        Monomial(self.0.iter().copied().filter(|&(w, _)| w != v).collect())
+        self.pairs().iter().copied().filter(|&(w, _)| w != v).collect()
     }
     /// The product, for callers that know no exponent can pass [`MAX_DEGREE`] (e.g. the
     /// factors have disjoint variables, or one is a part of a monomial that exists).
@@ -62,8 +185,8 @@ impl Monomial {
     /// The product, or `Err(e)` with the first exponent `e` past [`MAX_DEGREE`] (computed
     /// without wrapping).
     pub fn checked_mul(&self, o: &Monomial) -> Result<Monomial, u64> {
-        let (a, b) = (&self.0, &o.0);
-        let mut out = Vec::with_capacity(a.len() + b.len());
+        let (a, b) = (self.pairs(), o.pairs());
+        let mut out = Builder::with_capacity(a.len() + b.len());
         let (mut i, mut j) = (0, 0);
         while i < a.len() && j < b.len() {
             if a[i].0 == b[j].0 {
@@ -84,11 +207,11 @@ impl Monomial {
         }
         out.extend_from_slice(&a[i..]);
         out.extend_from_slice(&b[j..]);
-        Ok(Monomial(out))
+        Ok(out.finish())
     }
     /// Largest exponent of any variable (0 for the constant monomial).
     pub fn max_exponent(&self) -> u32 {
-        self.0.iter().map(|&(_, e)| e).max().unwrap_or(0)
+        self.pairs().iter().map(|&(_, e)| e).max().unwrap_or(0)
     }
     /// Formatted in the grammar, variables sorted by name: `x^2*y`.
     pub fn format(&self) -> String {
@@ -104,10 +227,10 @@ impl Monomial {
             }
             super::print::push_power(out, n, e);
         };
-        if let [(v, e)] = self.0[..] {
+        if let [(v, e)] = *self.pairs() {
             return write(0, v.name(), e);
         }
-        let mut ps: Vec<(&'static str, u32)> = self.0.iter().map(|&(v, e)| (v.name(), e)).collect();
+        let mut ps: Vec<(&'static str, u32)> = self.pairs().iter().map(|&(v, e)| (v.name(), e)).collect();
         ps.sort();
         for (i, &(n, e)) in ps.iter().enumerate() {
             write(i, n, e);
@@ -165,8 +288,8 @@ impl MPoly {
     pub fn is_valid(&self) -> bool {
         self.terms.iter().all(|(m, c)| {
             !c.is_zero()
-                && m.0.iter().all(|&(_, e)| e > 0)
-                && m.0.windows(2).all(|w| w[0].0 < w[1].0)
+                && m.pairs().iter().all(|&(_, e)| e > 0)
+                && m.pairs().windows(2).all(|w| w[0].0 < w[1].0)
         })
     }
     fn add_term(&mut self, c: Rat, m: Monomial) {
@@ -231,7 +354,7 @@ impl MPoly {
         // (behind the interner's lock) looked up once per variable for the sort.
         let mut v: Vec<Var> = Vec::new();
         for m in self.terms.keys() {
-            for &(w, _) in &m.0 {
+            for &(w, _) in m.pairs() {
                 if !v.contains(&w) {
                     v.push(w);
                 }
@@ -325,7 +448,7 @@ impl MPoly {
             budget.alloc(STAGE, 2 * u128::from(cost::limbs(bits)))?;
             // Repeated squaring: the last squaring dominates; the geometric sum at most doubles it.
             budget.charge_words(STAGE, 4 * cost::mul(bits / 2, bits / 2))?;
-            let pairs: Vec<(Var, u32)> = m.0.iter().map(|&(v, k)| (v, k * e)).collect();
+            let pairs: Vec<(Var, u32)> = m.pairs().iter().map(|&(v, k)| (v, k * e)).collect();
             return Ok(MPoly::term(c.pow_u(e), Monomial::from_pairs(&pairs)));
         }
         let mut result = MPoly::one();
@@ -386,7 +509,7 @@ impl MPoly {
         let mut acc = Rat::zero();
         for (m, c) in &self.terms {
             let mut t = c.clone();
-            for &(v, e) in &m.0 {
+            for &(v, e) in m.pairs() {
                 let p = match cache.get(&(v, e)) {
                     Some(p) => p.clone(),
                     None => {
@@ -463,7 +586,7 @@ impl MPoly {
         let mut partial = false;
         let mut integral = true;
         for (m, c) in &self.terms {
-            for &(w, e) in &m.0 {
+            for &(w, e) in m.pairs() {
                 match vals.iter().position(|&(v, _)| v == w) {
                     Some(j) => deg[j] = deg[j].max(e),
                     None => partial = true,
@@ -548,7 +671,7 @@ impl MPoly {
         let mut sums: BTreeMap<Monomial, Int> = BTreeMap::new();
         for (m, c) in &self.terms {
             let t = term_value(m, c);
-            let rest = Monomial(m.0.iter().copied().filter(|&(w, _)| vals.iter().all(|&(v, _)| v != w)).collect());
+            let rest: Monomial = m.pairs().iter().copied().filter(|&(w, _)| vals.iter().all(|&(v, _)| v != w)).collect();
             use std::collections::btree_map::Entry;
             match sums.entry(rest) {
                 Entry::Vacant(e) => {
@@ -676,7 +799,7 @@ impl MPoly {
         let mut c = vec![Rat::zero(); self.degree_in(v) as usize + 1];
         for (m, a) in &self.terms {
             let e = m.degree_in(v);
-            if m.0.len() > usize::from(e > 0) {
+            if m.pairs().len() > usize::from(e > 0) {
                 return None;
             }
             c[e as usize] = a.clone();
@@ -699,7 +822,7 @@ impl MPoly {
     /// Rename variables.
     pub fn rename(&self, f: &dyn Fn(Var) -> Var) -> MPoly {
         MPoly::from_terms(self.terms.iter().map(|(m, c)| {
-            let pairs: Vec<(Var, u32)> = m.0.iter().map(|&(v, e)| (f(v), e)).collect();
+            let pairs: Vec<(Var, u32)> = m.pairs().iter().map(|&(v, e)| (f(v), e)).collect();
             (c.clone(), Monomial::from_pairs(&pairs))
         }))
     }
@@ -725,7 +848,7 @@ impl MPoly {
 type PrintKey = (std::cmp::Reverse<u32>, Vec<(&'static str, std::cmp::Reverse<u32>)>);
 
 fn print_key(m: &Monomial) -> PrintKey {
-    let mut ps: Vec<(&'static str, std::cmp::Reverse<u32>)> = m.0.iter().map(|&(v, e)| (v.name(), std::cmp::Reverse(e))).collect();
+    let mut ps: Vec<(&'static str, std::cmp::Reverse<u32>)> = m.pairs().iter().map(|&(v, e)| (v.name(), std::cmp::Reverse(e))).collect();
     ps.sort();
     (std::cmp::Reverse(m.degree()), ps)
 }

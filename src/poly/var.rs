@@ -12,6 +12,11 @@ use std::sync::{Mutex, OnceLock};
 #[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Var(u32);
 
+impl Var {
+    /// A placeholder for unused slots of fixed-size storage (never read as a variable).
+    pub(crate) const FILLER: Var = Var(u32::MAX);
+}
+
 struct Interner {
     names: Vec<&'static str>,
     ids: HashMap<&'static str, u32>,
