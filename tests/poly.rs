@@ -785,3 +785,61 @@ fn monomials_across_the_inline_boundary_behave_as_vectors() {
     }
     assert!(Monomial::one().is_one() && Monomial::default() == Monomial::one());
 }
+
+/// Polynomials print their terms by total degree descending, then by their (name, exponent)
+/// pairs in name order (a larger exponent first, a prefix first), whatever order the variables
+/// were created in, with five or more variables in a term, and with exponents of several
+/// digits: checked against a reference printer built from the public pieces.
+#[test]
+fn polynomials_print_in_name_order_whatever_the_interning_order() {
+    use std::cmp::Reverse;
+    // created in an order unlike their names' order
+    let names = ["pz", "pb", "py", "pa", "px", "pc"];
+    let vars: Vec<Var> = names.iter().map(|n| Var::new(n)).collect();
+    let mut s = 0xfeed_u64;
+    let mut next = move |m: u64| {
+        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (s >> 33) % m
+    };
+    for _ in 0..300 {
+        let mut terms = Vec::new();
+        for _ in 0..1 + next(8) {
+            let k = next(vars.len() as u64 + 1) as usize;
+            let pairs: Vec<(Var, u32)> = (0..k).map(|_| (vars[next(vars.len() as u64) as usize], [1, 2, 3, 10, 123][next(5) as usize])).collect();
+            let c = Rat::new(Int::from(next(7) as i64 - 3), Int::from(1 + next(3) as i64));
+            terms.push((c, Monomial::from_pairs(&pairs)));
+        }
+        let p = MPoly::from_terms(terms);
+        let key = |m: &Monomial| {
+            let mut ps: Vec<(&str, Reverse<u32>)> = m.pairs().iter().map(|&(v, e)| (v.name(), Reverse(e))).collect();
+            ps.sort();
+            (Reverse(m.degree()), ps)
+        };
+        let mut want: Vec<(&Monomial, &Rat)> = p.terms().collect();
+        want.sort_by_key(|(m, _)| key(m));
+        assert_eq!(p.sorted_terms(), want);
+        assert_eq!(p.leading_term(), want.first().copied());
+        let mut text = String::new();
+        for (m, c) in &want {
+            let neg = c.is_negative();
+            text.push_str(match (text.is_empty(), neg) {
+                (true, true) => "-",
+                (true, false) => "",
+                (false, true) => " - ",
+                (false, false) => " + ",
+            });
+            let a = c.abs();
+            if m.is_one() {
+                text.push_str(&a.to_string());
+            } else if a == Rat::one() {
+                text.push_str(&m.format());
+            } else {
+                text.push_str(&format!("{a}*{}", m.format()));
+            }
+        }
+        if text.is_empty() {
+            text.push('0');
+        }
+        assert_eq!(p.to_string(), text);
+    }
+}

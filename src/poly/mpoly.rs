@@ -828,29 +828,90 @@ impl MPoly {
     }
     /// Terms sorted for printing: total degree descending, then by variable names.
     pub fn sorted_terms(&self) -> Vec<(&Monomial, &Rat)> {
-        let mut ts: Vec<(&Monomial, &Rat)> = self.terms.iter().collect();
-        ts.sort_by_cached_key(|(m, _)| print_key(m));
-        ts
+        self.print_order().1.into_iter().map(|(_, t)| t).collect()
     }
     /// The first of [`MPoly::sorted_terms`], found in one pass without sorting.
     pub fn leading_term(&self) -> Option<(&Monomial, &Rat)> {
+        let names = self.vars();
         let mut best: Option<(PrintKey, (&Monomial, &Rat))> = None;
         for t in &self.terms {
-            let k = print_key(t.0);
+            let k = print_key(t.0, &names);
             if best.as_ref().is_none_or(|(b, _)| k < *b) {
                 best = Some((k, t));
             }
         }
         best.map(|(_, t)| t)
     }
+    /// The variables sorted by name, and the terms in print order with their keys.
+    fn print_order(&self) -> (Vec<Var>, Vec<(PrintKey, (&Monomial, &Rat))>) {
+        let names = self.vars();
+        let mut ts: Vec<(PrintKey, (&Monomial, &Rat))> = self.terms.iter().map(|t| (print_key(t.0, &names), t)).collect();
+        // Distinct monomials have distinct keys: no order among equal keys to keep.
+        ts.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+        (names, ts)
+    }
 }
 
-type PrintKey = (std::cmp::Reverse<u32>, Vec<(&'static str, std::cmp::Reverse<u32>)>);
+/// A term's place in print order: total degree descending, then its `(variable, exponent)`
+/// pairs in name order compared lexicographically (a smaller name first, then a larger
+/// exponent first, and a prefix first). Variables are compared by their rank in the
+/// polynomial's name-sorted variables, which orders them exactly as their names (distinct
+/// variables have distinct names), without a string comparison or an allocation per term.
+#[derive(PartialEq, Eq, PartialOrd, Ord)]
+struct PrintKey(std::cmp::Reverse<u32>, KeyPairs);
 
-fn print_key(m: &Monomial) -> PrintKey {
-    let mut ps: Vec<(&'static str, std::cmp::Reverse<u32>)> = m.pairs().iter().map(|&(v, e)| (v.name(), std::cmp::Reverse(e))).collect();
-    ps.sort();
-    (std::cmp::Reverse(m.degree()), ps)
+/// `(rank, Reverse(exponent))` pairs sorted by rank; in place up to [`INLINE`] pairs.
+enum KeyPairs {
+    Inline(u8, [(u32, std::cmp::Reverse<u32>); INLINE]),
+    Heap(Vec<(u32, std::cmp::Reverse<u32>)>),
+}
+
+impl KeyPairs {
+    fn as_slice(&self) -> &[(u32, std::cmp::Reverse<u32>)] {
+        match self {
+            KeyPairs::Inline(n, a) => &a[..usize::from(*n)],
+            KeyPairs::Heap(v) => v,
+        }
+    }
+}
+
+impl PartialEq for KeyPairs {
+    fn eq(&self, o: &KeyPairs) -> bool {
+        self.as_slice() == o.as_slice()
+    }
+}
+
+impl Eq for KeyPairs {}
+
+impl PartialOrd for KeyPairs {
+    fn partial_cmp(&self, o: &KeyPairs) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
+impl Ord for KeyPairs {
+    fn cmp(&self, o: &KeyPairs) -> std::cmp::Ordering {
+        self.as_slice().cmp(o.as_slice())
+    }
+}
+
+/// The print key of `m`, given the polynomial's variables sorted by name.
+fn print_key(m: &Monomial, names: &[Var]) -> PrintKey {
+    let rank = |v: Var| names.iter().position(|&w| w == v).expect("invariant: a variable of the polynomial") as u32;
+    let ps = m.pairs();
+    let pairs = if ps.len() <= INLINE {
+        let mut a = [(0u32, std::cmp::Reverse(0u32)); INLINE];
+        for (slot, &(v, e)) in a.iter_mut().zip(ps) {
+            *slot = (rank(v), std::cmp::Reverse(e));
+        }
+        a[..ps.len()].sort_unstable();
+        KeyPairs::Inline(ps.len() as u8, a)
+    } else {
+        let mut v: Vec<(u32, std::cmp::Reverse<u32>)> = ps.iter().map(|&(v, e)| (rank(v), std::cmp::Reverse(e))).collect();
+        v.sort_unstable();
+        KeyPairs::Heap(v)
+    };
+    PrintKey(std::cmp::Reverse(m.degree()), pairs)
 }
 
 /// Words one rational occupies with small parts (its two big-number headers), as on a 64-bit
@@ -983,8 +1044,18 @@ impl Neg for MPoly { type Output = MPoly; fn neg(self) -> MPoly { -&self } }
 impl fmt::Display for MPoly {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let mut out = String::new();
-        for (m, c) in self.sorted_terms() {
-            super::print::push_term_with(&mut out, c, !m.is_one(), |out| m.write_to(out));
+        let (vars, terms) = self.print_order();
+        let names: Vec<&'static str> = vars.iter().map(|v| v.name()).collect();
+        for (key, (m, c)) in terms {
+            // The key's pairs are the monomial's in name order: written from them directly.
+            super::print::push_term_with(&mut out, c, !m.is_one(), |out| {
+                for (i, &(r, std::cmp::Reverse(e))) in key.1.as_slice().iter().enumerate() {
+                    if i > 0 {
+                        out.push('*');
+                    }
+                    super::print::push_power(out, names[r as usize], e);
+                }
+            });
         }
         if out.is_empty() {
             out.push('0');

@@ -29,11 +29,27 @@ pub(crate) fn push_term_with(out: &mut String, coef: &Rat, has_mono: bool, mono:
 
 /// Append `x` or `x^3` to `out`.
 pub(crate) fn push_power(out: &mut String, v: &str, k: u32) {
-    use std::fmt::Write;
     out.push_str(v);
     if k != 1 {
-        write!(out, "^{k}").expect("writing to a String cannot fail");
+        out.push('^');
+        push_u32(out, k);
     }
+}
+
+/// Append the decimal digits of `k` (without the formatting machinery: exponents are printed
+/// for every term of every polynomial shown or compared by its text).
+pub(crate) fn push_u32(out: &mut String, mut k: u32) {
+    let mut buf = [0u8; 10];
+    let mut i = buf.len();
+    loop {
+        i -= 1;
+        buf[i] = b'0' + (k % 10) as u8;
+        k /= 10;
+        if k == 0 {
+            break;
+        }
+    }
+    out.push_str(std::str::from_utf8(&buf[i..]).expect("ASCII digits"));
 }
 
 /// Format a dense univariate coefficient list (lowest first) in variable `v`.
