@@ -20,82 +20,108 @@ use super::{UPoly, Var};
 /// a QE run's instructions). Comparisons, hashing and printing see only [`Monomial::pairs`], so
 /// the two representations are indistinguishable (and a monomial of at most
 /// [`Monomial::INLINE`] pairs is always stored in place).
-#[derive(Clone)]
-pub struct Monomial(Pairs);
+#[derive(Clone, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Monomial(Small<(Var, u32)>);
 
 /// Pairs stored in place, at most this many ([`Monomial::INLINE`]).
 const INLINE: usize = 4;
 
+/// Up to [`INLINE`] items in place, more on the heap, and always in place when they fit (so
+/// each sequence has one representation). Equality, order (lexicographic, as a vector's) and
+/// hashing are the slice's. Used by monomials and by their print keys.
 #[derive(Clone)]
-enum Pairs {
-    Inline(u8, [(Var, u32); INLINE]),
-    Heap(Vec<(Var, u32)>),
+enum Small<T: Copy> {
+    Inline(u8, [T; INLINE]),
+    Heap(Vec<T>),
 }
 
-const FILL: (Var, u32) = (Var::FILLER, 0);
-
-/// Pairs collected in place while they fit, then on the heap.
-struct Builder(Pairs);
-
-impl Builder {
-    fn with_capacity(n: usize) -> Builder {
-        Builder(if n <= INLINE { Pairs::Inline(0, [FILL; INLINE]) } else { Pairs::Heap(Vec::with_capacity(n)) })
+impl<T: Copy> Small<T> {
+    /// Empty, with room for `n` items; `fill` pads the unused slots (never read).
+    fn with_capacity(n: usize, fill: T) -> Small<T> {
+        if n <= INLINE {
+            Small::Inline(0, [fill; INLINE])
+        } else {
+            Small::Heap(Vec::with_capacity(n))
+        }
+    }
+    fn from_slice(xs: &[T], fill: T) -> Small<T> {
+        if xs.len() <= INLINE {
+            let mut a = [fill; INLINE];
+            a[..xs.len()].copy_from_slice(xs);
+            Small::Inline(xs.len() as u8, a)
+        } else {
+            Small::Heap(xs.to_vec())
+        }
+    }
+    fn as_slice(&self) -> &[T] {
+        match self {
+            Small::Inline(n, a) => &a[..usize::from(*n)],
+            Small::Heap(v) => v,
+        }
+    }
+    fn as_mut_slice(&mut self) -> &mut [T] {
+        match self {
+            Small::Inline(n, a) => &mut a[..usize::from(*n)],
+            Small::Heap(v) => v,
+        }
     }
     #[inline]
-    fn push(&mut self, p: (Var, u32)) {
-        match &mut self.0 {
-            Pairs::Inline(n, a) if usize::from(*n) < INLINE => {
-                a[usize::from(*n)] = p;
+    fn push(&mut self, x: T) {
+        match self {
+            Small::Inline(n, a) if usize::from(*n) < INLINE => {
+                a[usize::from(*n)] = x;
                 *n += 1;
             }
-            Pairs::Inline(_, a) => {
+            Small::Inline(_, a) => {
                 let mut v = Vec::with_capacity(2 * INLINE);
                 v.extend_from_slice(a);
-                v.push(p);
-                self.0 = Pairs::Heap(v);
+                v.push(x);
+                *self = Small::Heap(v);
             }
-            Pairs::Heap(v) => v.push(p),
+            Small::Heap(v) => v.push(x),
         }
     }
-    fn extend_from_slice(&mut self, ps: &[(Var, u32)]) {
-        for &p in ps {
-            self.push(p);
+    fn extend_from_slice(&mut self, xs: &[T]) {
+        for &x in xs {
+            self.push(x);
         }
     }
-    fn finish(self) -> Monomial {
-        match self.0 {
-            Pairs::Heap(v) if v.len() <= INLINE => Monomial::from_slice(&v),
-            p => Monomial(p),
+    /// In place again when the items fit (a heap vector reserved larger than needed).
+    fn canonical(self, fill: T) -> Small<T> {
+        match self {
+            Small::Heap(v) if v.len() <= INLINE => Small::from_slice(&v, fill),
+            s => s,
         }
     }
 }
 
-impl PartialEq for Monomial {
-    fn eq(&self, o: &Monomial) -> bool {
-        self.pairs() == o.pairs()
+impl<T: Copy + PartialEq> PartialEq for Small<T> {
+    fn eq(&self, o: &Small<T>) -> bool {
+        self.as_slice() == o.as_slice()
     }
 }
 
-impl Eq for Monomial {}
+impl<T: Copy + Eq> Eq for Small<T> {}
 
-impl PartialOrd for Monomial {
-    fn partial_cmp(&self, o: &Monomial) -> Option<std::cmp::Ordering> {
+impl<T: Copy + Ord> PartialOrd for Small<T> {
+    fn partial_cmp(&self, o: &Small<T>) -> Option<std::cmp::Ordering> {
         Some(self.cmp(o))
     }
 }
 
-/// Lexicographic over the pairs, as the vector it replaced.
-impl Ord for Monomial {
-    fn cmp(&self, o: &Monomial) -> std::cmp::Ordering {
-        self.pairs().cmp(o.pairs())
+impl<T: Copy + Ord> Ord for Small<T> {
+    fn cmp(&self, o: &Small<T>) -> std::cmp::Ordering {
+        self.as_slice().cmp(o.as_slice())
     }
 }
 
-impl std::hash::Hash for Monomial {
+impl<T: Copy + std::hash::Hash> std::hash::Hash for Small<T> {
     fn hash<H: std::hash::Hasher>(&self, h: &mut H) {
-        self.pairs().hash(h);
+        self.as_slice().hash(h);
     }
 }
+
+const FILL: (Var, u32) = (Var::FILLER, 0);
 
 impl Default for Monomial {
     fn default() -> Monomial {
@@ -113,11 +139,11 @@ impl FromIterator<(Var, u32)> for Monomial {
     /// Pairs already sorted by variable with positive exponents (the invariant is the caller's).
     fn from_iter<I: IntoIterator<Item = (Var, u32)>>(it: I) -> Monomial {
         let it = it.into_iter();
-        let mut b = Builder::with_capacity(it.size_hint().0);
+        let mut b = Small::with_capacity(it.size_hint().0, FILL);
         for p in it {
             b.push(p);
         }
-        b.finish()
+        Monomial(b.canonical(FILL))
     }
 }
 
@@ -126,25 +152,13 @@ impl Monomial {
     pub const INLINE: usize = INLINE;
 
     pub fn one() -> Monomial {
-        Monomial(Pairs::Inline(0, [FILL; INLINE]))
+        Monomial(Small::with_capacity(0, FILL))
     }
     pub fn var(v: Var, e: u32) -> Monomial {
         if e == 0 {
             Monomial::one()
         } else {
-            let mut a = [FILL; INLINE];
-            a[0] = (v, e);
-            Monomial(Pairs::Inline(1, a))
-        }
-    }
-    /// From pairs already sorted by variable with positive exponents.
-    fn from_slice(ps: &[(Var, u32)]) -> Monomial {
-        if ps.len() <= INLINE {
-            let mut a = [FILL; INLINE];
-            a[..ps.len()].copy_from_slice(ps);
-            Monomial(Pairs::Inline(ps.len() as u8, a))
-        } else {
-            Monomial(Pairs::Heap(ps.to_vec()))
+            Monomial(Small::from_slice(&[(v, e)], FILL))
         }
     }
     /// From arbitrary pairs (merged, sorted, zero exponents dropped).
@@ -159,10 +173,7 @@ impl Monomial {
         m.into_iter().filter(|&(_, e)| e > 0).collect()
     }
     pub fn pairs(&self) -> &[(Var, u32)] {
-        match &self.0 {
-            Pairs::Inline(n, a) => &a[..usize::from(*n)],
-            Pairs::Heap(v) => v,
-        }
+        self.0.as_slice()
     }
     pub fn is_one(&self) -> bool {
         self.pairs().is_empty()
@@ -186,7 +197,7 @@ impl Monomial {
     /// without wrapping).
     pub fn checked_mul(&self, o: &Monomial) -> Result<Monomial, u64> {
         let (a, b) = (self.pairs(), o.pairs());
-        let mut out = Builder::with_capacity(a.len() + b.len());
+        let mut out = Small::with_capacity(a.len() + b.len(), FILL);
         let (mut i, mut j) = (0, 0);
         while i < a.len() && j < b.len() {
             if a[i].0 == b[j].0 {
@@ -207,7 +218,7 @@ impl Monomial {
         }
         out.extend_from_slice(&a[i..]);
         out.extend_from_slice(&b[j..]);
-        Ok(out.finish())
+        Ok(Monomial(out.canonical(FILL)))
     }
     /// Largest exponent of any variable (0 for the constant monomial).
     pub fn max_exponent(&self) -> u32 {
@@ -861,56 +872,17 @@ impl MPoly {
 struct PrintKey(std::cmp::Reverse<u32>, KeyPairs);
 
 /// `(rank, Reverse(exponent))` pairs sorted by rank; in place up to [`INLINE`] pairs.
-enum KeyPairs {
-    Inline(u8, [(u32, std::cmp::Reverse<u32>); INLINE]),
-    Heap(Vec<(u32, std::cmp::Reverse<u32>)>),
-}
-
-impl KeyPairs {
-    fn as_slice(&self) -> &[(u32, std::cmp::Reverse<u32>)] {
-        match self {
-            KeyPairs::Inline(n, a) => &a[..usize::from(*n)],
-            KeyPairs::Heap(v) => v,
-        }
-    }
-}
-
-impl PartialEq for KeyPairs {
-    fn eq(&self, o: &KeyPairs) -> bool {
-        self.as_slice() == o.as_slice()
-    }
-}
-
-impl Eq for KeyPairs {}
-
-impl PartialOrd for KeyPairs {
-    fn partial_cmp(&self, o: &KeyPairs) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(o))
-    }
-}
-
-impl Ord for KeyPairs {
-    fn cmp(&self, o: &KeyPairs) -> std::cmp::Ordering {
-        self.as_slice().cmp(o.as_slice())
-    }
-}
+type KeyPairs = Small<(u32, std::cmp::Reverse<u32>)>;
 
 /// The print key of `m`, given the polynomial's variables sorted by name.
 fn print_key(m: &Monomial, names: &[Var]) -> PrintKey {
     let rank = |v: Var| names.iter().position(|&w| w == v).expect("invariant: a variable of the polynomial") as u32;
     let ps = m.pairs();
-    let pairs = if ps.len() <= INLINE {
-        let mut a = [(0u32, std::cmp::Reverse(0u32)); INLINE];
-        for (slot, &(v, e)) in a.iter_mut().zip(ps) {
-            *slot = (rank(v), std::cmp::Reverse(e));
-        }
-        a[..ps.len()].sort_unstable();
-        KeyPairs::Inline(ps.len() as u8, a)
-    } else {
-        let mut v: Vec<(u32, std::cmp::Reverse<u32>)> = ps.iter().map(|&(v, e)| (rank(v), std::cmp::Reverse(e))).collect();
-        v.sort_unstable();
-        KeyPairs::Heap(v)
-    };
+    let mut pairs: KeyPairs = Small::with_capacity(ps.len(), (0, std::cmp::Reverse(0)));
+    for &(v, e) in ps {
+        pairs.push((rank(v), std::cmp::Reverse(e)));
+    }
+    pairs.as_mut_slice().sort_unstable();
     PrintKey(std::cmp::Reverse(m.degree()), pairs)
 }
 

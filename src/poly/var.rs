@@ -12,11 +12,6 @@ use std::sync::{Mutex, OnceLock};
 #[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Var(u32);
 
-impl Var {
-    /// A placeholder for unused slots of fixed-size storage (never read as a variable).
-    pub(crate) const FILLER: Var = Var(u32::MAX);
-}
-
 struct Interner {
     names: Vec<&'static str>,
     ids: HashMap<&'static str, u32>,
@@ -28,6 +23,9 @@ fn interner() -> &'static Mutex<Interner> {
 }
 
 impl Var {
+    /// A placeholder for unused slots of fixed-size storage (never read as a variable).
+    pub(crate) const FILLER: Var = Var(u32::MAX);
+
     pub const MAX_NAME_LEN: usize = crate::syntax::MAX_NAME_LEN;
 
     /// The variable called `name` (created on first use).
