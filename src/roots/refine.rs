@@ -753,14 +753,18 @@ thread_local! {
 mod tests {
     use super::*;
 
+    /// A deterministic pseudo-random stream (a 64-bit LCG, its low bits dropped).
+    fn lcg(mut st: u64) -> impl FnMut() -> u64 {
+        move || {
+            st = st.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            st >> 7
+        }
+    }
+
     /// The machine-word Horner of `fixed` computes exactly the integer of [`horner_floor`].
     #[test]
     fn fixed_horner_matches() {
-        let mut st = 99u64;
-        let mut next = || {
-            st = st.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            st >> 7
-        };
+        let mut next = lcg(99u64);
         for case in 0..300 {
             let n = 1 + (next() % 30) as usize;
             let c: Vec<Int> = (0..=n).map(|_| Int::from((next() % 2001) as i64 - 1000).shl((next() % 100) as usize)).collect();
@@ -793,11 +797,7 @@ mod tests {
     /// never rules out a polynomial that has a rational root.
     #[test]
     fn rational_root_filter_matches_integer_evaluation() {
-        let mut st = 7u64;
-        let mut next = || {
-            st = st.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            st >> 7
-        };
+        let mut next = lcg(7u64);
         let naive = |p: &ZPoly| -> bool {
             FILTER_PRIMES.iter().all(|&q| p.lc().rem_u64(q) == 0 || (0..q).any(|x| p.coeffs().iter().rev().fold(Int::zero(), |acc, a| &acc * &Int::from(x) + a).rem_u64(q) == 0))
         };
